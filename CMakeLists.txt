@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(surfvol VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# The Python module must match the interpreter of the Blender that loads it.
+# Debian's blender runs the system interpreter /usr/bin/python3 (3.11 on
+# Debian 12, 3.13 on Debian 13) -- not whatever python3 is first on PATH.
+set(SURFVOL_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter the module is built for")
+option(SURFVOL_BUILD_PYTHON "Build the Python module _surfvol" ON)
+option(SURFVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SURFVOL_BUILD_BENCH "Build the benchmarks (needs CGAL)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(native)
+
+if(SURFVOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(SURFVOL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

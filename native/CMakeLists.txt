@@ -1,0 +1,36 @@
+# Native core: no Python, no Blender.
+add_library(surfvol_core STATIC
+  src/common/parallel.cpp
+  src/mesh/validate.cpp
+  src/mesh/vertex_normals.cpp
+  src/mesh/read_mesh.cpp
+  src/mesh/write_ply.cpp
+  src/mesh/colormap.cpp
+  src/curvature/normal_based.cpp
+)
+target_include_directories(surfvol_core PUBLIC include PRIVATE src)
+target_link_libraries(surfvol_core PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore TBB::tbb)
+target_compile_options(surfvol_core PRIVATE -Wall -Wextra -O3)
+target_compile_definitions(surfvol_core PRIVATE _USE_MATH_DEFINES)
+
+add_executable(surfvol_cli cli/main.cpp)
+set_target_properties(surfvol_cli PROPERTIES OUTPUT_NAME surfvol)
+target_link_libraries(surfvol_cli PRIVATE surfvol_core nlohmann_json::nlohmann_json)
+
+if(SURFVOL_BUILD_PYTHON)
+  set(PYTHON_EXECUTABLE ${SURFVOL_PYTHON})
+  set(Python_EXECUTABLE ${SURFVOL_PYTHON})
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_surfvol python/module.cpp)
+  target_link_libraries(_surfvol PRIVATE surfvol_core)
+  # The add-on bundles libOpenMeshCore next to the module (tools/package_addon.py).
+  set_target_properties(_surfvol PROPERTIES INSTALL_RPATH "$ORIGIN" BUILD_WITH_INSTALL_RPATH OFF)
+  # Assemble an importable package in the build tree: <build>/python/surfvol/
+  set(SURFVOL_PKG_DIR ${CMAKE_BINARY_DIR}/python/surfvol)
+  set_target_properties(_surfvol PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SURFVOL_PKG_DIR})
+  file(GLOB SURFVOL_PY_FILES CONFIGURE_DEPENDS python/surfvol/*.py)
+  add_custom_command(TARGET _surfvol POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SURFVOL_PY_FILES} ${SURFVOL_PKG_DIR}/
+    COMMENT "Assembling the surfvol Python package")
+endif()
