@@ -24,6 +24,7 @@ if(SURFVOL_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_surfvol python/module.cpp)
   target_link_libraries(_surfvol PRIVATE surfvol_core)
+  target_compile_definitions(_surfvol PRIVATE SURFVOL_VERSION="${PROJECT_VERSION}")
   # The add-on bundles libOpenMeshCore next to the module (tools/package_addon.py).
   set_target_properties(_surfvol PROPERTIES INSTALL_RPATH "$ORIGIN" BUILD_WITH_INSTALL_RPATH OFF)
   # Assemble an importable package in the build tree: <build>/python/surfvol/
