@@ -16,6 +16,7 @@ target_compile_definitions(surfvol_core PRIVATE _USE_MATH_DEFINES)
 add_executable(surfvol_cli cli/main.cpp)
 set_target_properties(surfvol_cli PROPERTIES OUTPUT_NAME surfvol)
 target_link_libraries(surfvol_cli PRIVATE surfvol_core nlohmann_json::nlohmann_json)
+target_compile_definitions(surfvol_cli PRIVATE SURFVOL_VERSION="${PROJECT_VERSION}")
 
 if(SURFVOL_BUILD_PYTHON)
   set(PYTHON_EXECUTABLE ${SURFVOL_PYTHON})

@@ -11,6 +11,7 @@
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/Mesh/ArrayKernel.hh>
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -34,6 +35,7 @@ class FlatImporter : public IO::BaseImporter {
   VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p)); }
   VertexHandle add_vertex(const Vec3d& p) override {
     mesh.positions.insert(mesh.positions.end(), {p[0], p[1], p[2]});
+    property_sink_.new_vertex();
     return VertexHandle(int(n_vertices()) - 1);
   }
   VertexHandle add_vertex() override { return add_vertex(Vec3d(0, 0, 0)); }
@@ -49,10 +51,15 @@ class FlatImporter : public IO::BaseImporter {
         return fail("face " + std::to_string(face) + " references vertex " + std::to_string(vh.idx()) +
                     ", but only " + std::to_string(n_vertices()) + " vertices are defined");
     if (corners.size() > 3) ++mesh.polygons_triangulated;
+    property_sink_.new_face();
     for (std::size_t k = 1; k + 1 < corners.size(); ++k)  // fan, keeps the face's orientation
       mesh.triangles.insert(mesh.triangles.end(), {corners[0].idx(), corners[k].idx(), corners[k + 1].idx()});
     return FaceHandle(int(face));
   }
+  // Readers store custom properties (e.g. PLY's curv_mean) in kernel()
+  // without checking for null (OpenMesh 11); give them a kernel with one
+  // vertex and face per element read, whose properties we ignore.
+  BaseKernel* kernel() override { return &property_sink_; }
   std::size_t n_vertices() const override { return mesh.positions.size() / 3; }
   std::size_t n_faces() const override { return faces_; }
   std::size_t n_edges() const override { return 0; }
@@ -96,6 +103,7 @@ class FlatImporter : public IO::BaseImporter {
 
  private:
   std::size_t faces_ = 0;
+  ArrayKernel property_sink_;
   FaceHandle fail(const std::string& message) {
     if (error.empty()) error = message;
     return FaceHandle();
