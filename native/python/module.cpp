@@ -120,7 +120,21 @@ PYBIND11_MODULE(_surfvol, m) {
   m.attr("__version__") = SURFVOL_VERSION;
 
   auto error = py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
-  py::register_exception<InvalidInput>(m, "InvalidInput", PyExc_ValueError);
+  // InvalidInput is both a surfvol.Error and a ValueError, so callers can
+  // catch it either way; pybind11's register_exception takes one base only.
+  static py::handle invalid_input;
+  {
+    py::tuple bases = py::make_tuple(error, py::handle(PyExc_ValueError));
+    invalid_input = PyErr_NewException("surfvol.InvalidInput", bases.ptr(), nullptr);
+    m.attr("InvalidInput") = invalid_input;
+  }
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidInput& e) {
+      PyErr_SetString(invalid_input.ptr(), e.what());
+    }
+  });
   py::register_exception<ParseError>(m, "ParseError", error.ptr());
   py::register_exception<Cancelled>(m, "Cancelled", error.ptr());
 
