@@ -130,3 +130,17 @@ def test_colors_and_range():
     assert c[0, 2] > c[0, 0] and c[2, 0] > c[2, 2]
     with pytest.raises(ValueError):
         surfvol.symmetric_range(values, 0)
+
+
+def test_second_order_convergence_on_regular_torus():
+    # Documented in docs/curvature.md: halving h divides the mean error by ~4,
+    # with the surface's normals and with area-weighted estimated normals.
+    errors = {"exact": [], "area": []}
+    for n in (16, 32, 64, 128):
+        V, F, N, K, H = torus(1.0, 0.4, 2 * n, n)
+        for key, normals in (("exact", N), ("area", None)):
+            res = surfvol.curvature(V, F, normals)
+            errors[key].append((np.abs(res.gauss - K).mean(), np.abs(res.mean - H).mean()))
+    for key, errs in errors.items():
+        for (k0, h0), (k1, h1) in zip(errs, errs[1:]):
+            assert k1 / k0 < 0.3 and h1 / h0 < 0.3, (key, errs)
