@@ -1,13 +1,8 @@
 # Native core: no Python, no Blender.
-add_library(surfvol_core STATIC
-  src/common/parallel.cpp
-  src/mesh/validate.cpp
-  src/mesh/vertex_normals.cpp
-  src/mesh/read_mesh.cpp
-  src/mesh/write_ply.cpp
-  src/mesh/colormap.cpp
-  src/curvature/normal_based.cpp
-)
+# One folder per capability under src/, one file per algorithm; new files
+# are picked up without editing this list.
+file(GLOB_RECURSE SURFVOL_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(surfvol_core STATIC ${SURFVOL_CORE_SOURCES})
 target_include_directories(surfvol_core PUBLIC include PRIVATE src)
 target_link_libraries(surfvol_core PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore TBB::tbb)
 target_compile_options(surfvol_core PRIVATE -Wall -Wextra -O3)
@@ -23,7 +18,8 @@ if(SURFVOL_BUILD_PYTHON)
   set(Python_EXECUTABLE ${SURFVOL_PYTHON})
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_surfvol python/module.cpp)
+  file(GLOB SURFVOL_BINDING_SOURCES CONFIGURE_DEPENDS python/*.cpp)
+  pybind11_add_module(_surfvol ${SURFVOL_BINDING_SOURCES})
   target_link_libraries(_surfvol PRIVATE surfvol_core)
   target_compile_definitions(_surfvol PRIVATE SURFVOL_VERSION="${PROJECT_VERSION}")
   # The add-on bundles libOpenMeshCore next to the module (tools/package_addon.py).
