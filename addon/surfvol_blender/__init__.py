@@ -1,0 +1,35 @@
+"""surfvol for Blender: curvature of meshes from the surfvol native core.
+
+Works as a legacy add-on (Blender 3.4+, ``bl_info``) and as an extension
+(Blender 4.2+, ``blender_manifest.toml``); both load the bundled native module
+through ``native``.
+"""
+import bpy
+
+from . import native, operators, panel
+
+bl_info = {
+    "name": "surfvol",
+    "author": "surfvol developers",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "View3D > Sidebar > surfvol; Object > surfvol Curvature",
+    "description": "Curvature of meshes (principal curvatures and directions) from the surfvol native core",
+    "category": "Mesh",
+}
+
+_classes = (operators.SURFVOL_OT_curvature, panel.VIEW3D_PT_surfvol)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+    bpy.types.VIEW3D_MT_object.append(operators.menu_entry)
+    if native.problem:
+        print(f"{__package__}: {native.problem}")
+
+
+def unregister():
+    bpy.types.VIEW3D_MT_object.remove(operators.menu_entry)
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

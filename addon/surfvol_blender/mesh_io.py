@@ -1,0 +1,104 @@
+"""Blender meshes to flat numpy arrays and results back: foreach_get/foreach_set only.
+
+Everything here moves whole arrays; there are no per-vertex Python loops.
+Works with Blender 3.4 to 4.x: the API differences (corner normals, the colour
+attribute that the viewport and renderer use) are handled where they occur.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+# foreach_set key per attribute data type, and the value shape per vertex.
+_ATTRIBUTE_KEYS = {"FLOAT": ("value", ()), "FLOAT_VECTOR": ("vector", (3,)), "FLOAT_COLOR": ("color", (4,))}
+
+
+class TopologyChanged(Exception):
+    """The evaluated mesh has other vertices than the object's mesh data."""
+
+    def __init__(self, evaluated, original):
+        super().__init__(f"the modifiers change the vertex count ({original:,} -> {evaluated:,})")
+        self.evaluated = evaluated
+        self.original = original
+
+
+@dataclass
+class TriangleMesh:
+    """A mesh as flat arrays, in object space."""
+
+    vertices: np.ndarray  # (n, 3) float64
+    triangles: np.ndarray  # (m, 3) int32, Blender's loop triangles
+    corner_normals: np.ndarray | None  # (3m, 3) float64, the normals of the triangles' corners, or None
+
+
+def _read(collection, key, count, components, dtype):
+    flat = np.empty(count * components, dtype=dtype)
+    collection.foreach_get(key, flat)
+    return flat.reshape(count, components) if components > 1 else flat
+
+
+def _loop_normals(mesh):
+    """(loops, 3) float32: Blender's face-corner normals (smooth, flat, sharp edges, custom)."""
+    count = len(mesh.loops)
+    if hasattr(mesh, "corner_normals"):  # Blender 4.1+: always up to date
+        return _read(mesh.corner_normals, "vector", count, 3, np.float32)
+    mesh.calc_normals_split()  # Blender < 4.1: computed on demand into loops[].normal
+    return _read(mesh.loops, "normal", count, 3, np.float32)
+
+
+def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
+    """The object's mesh as a TriangleMesh, its topology untouched.
+
+    With `use_modifiers` the mesh is evaluated (modifiers, shape keys); the
+    result must then have the vertices of ``obj.data`` in the same order, else
+    TopologyChanged is raised. N-gons are triangulated the way Blender draws
+    them (loop triangles of a temporary copy). `corner_normals` also reads the
+    normals of the triangles' corners.
+    """
+    source = obj.evaluated_get(depsgraph) if use_modifiers else obj
+    mesh = source.to_mesh()
+    try:
+        count = len(mesh.vertices)
+        if count != len(obj.data.vertices):
+            raise TopologyChanged(count, len(obj.data.vertices))
+        mesh.calc_loop_triangles()
+        triangle_count = len(mesh.loop_triangles)
+        vertices = _read(mesh.vertices, "co", count, 3, np.float32).astype(np.float64)
+        triangles = _read(mesh.loop_triangles, "vertices", triangle_count, 3, np.int32)
+        normals = None
+        if corner_normals:
+            loops = _read(mesh.loop_triangles, "loops", triangle_count, 3, np.int32)
+            normals = _loop_normals(mesh)[loops.ravel()].astype(np.float64)
+        return TriangleMesh(vertices, triangles, normals)
+    finally:
+        source.to_mesh_clear()
+
+
+def write_point_attributes(mesh, attributes):
+    """Stores {name: (data_type, values)} as POINT attributes of `mesh`.
+
+    data_type is 'FLOAT', 'FLOAT_VECTOR' or 'FLOAT_COLOR'; values has one row
+    per vertex. An existing attribute of that name with another type or domain
+    is replaced.
+    """
+    for name, (data_type, values) in attributes.items():
+        key, shape = _ATTRIBUTE_KEYS[data_type]
+        values = np.ascontiguousarray(values, dtype=np.float32)
+        if values.shape != (len(mesh.vertices), *shape):
+            raise ValueError(f"attribute {name!r}: {values.shape} values for {len(mesh.vertices)} vertices")
+        attribute = mesh.attributes.get(name)
+        if attribute is not None and (attribute.data_type != data_type or attribute.domain != 'POINT'):
+            mesh.attributes.remove(attribute)
+            attribute = None
+        if attribute is None:
+            attribute = mesh.attributes.new(name, data_type, 'POINT')
+        attribute.data.foreach_set(key, values.ravel())
+    mesh.update()
+
+
+def show_color_attribute(mesh, name):
+    """Makes colour attribute `name` the active one (Solid viewport "Attribute"
+    colour, Vertex Paint) and the default one (render, material Attribute nodes
+    without a name)."""
+    colors = mesh.color_attributes
+    colors.active_color = colors[name]
+    colors.render_color_index = colors.find(name)
