@@ -1,0 +1,72 @@
+"""Helpers for the Blender tests: test meshes and attribute access as numpy arrays."""
+import bpy
+import numpy as np
+
+ATTRIBUTES = {"curv_k1": 'FLOAT', "curv_k2": 'FLOAT', "curv_mean": 'FLOAT', "curv_gauss": 'FLOAT',
+              "curv_dir1": 'FLOAT_VECTOR', "curv_dir2": 'FLOAT_VECTOR', "curv_color": 'FLOAT_COLOR'}
+_KEYS = {'FLOAT': ("value", 1), 'FLOAT_VECTOR': ("vector", 3), 'FLOAT_COLOR': ("color", 4)}
+
+
+def point_attribute(mesh, name):
+    """A POINT attribute as (n,) or (n, k) float array."""
+    attribute = mesh.attributes[name]
+    assert attribute.domain == 'POINT', (name, attribute.domain)
+    key, components = _KEYS[attribute.data_type]
+    values = np.empty(len(mesh.vertices) * components, np.float32)
+    attribute.data.foreach_get(key, values)
+    return values.reshape(-1, components) if components > 1 else values
+
+
+def positions(mesh):
+    values = np.empty(len(mesh.vertices) * 3, np.float32)
+    mesh.vertices.foreach_get("co", values)
+    return values.reshape(-1, 3).astype(np.float64)
+
+
+def curvature(**properties):
+    """Runs the operator on the active object; asserts that it finished."""
+    result = bpy.ops.surfvol.curvature(**properties)
+    assert result == {'FINISHED'}, result
+    return bpy.context.active_object.data
+
+
+def uv_sphere(radius, segments=32, rings=16):
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=segments, ring_count=rings, radius=radius)
+    return bpy.context.active_object
+
+
+def torus(major, minor, major_segments=48, minor_segments=12):
+    bpy.ops.mesh.primitive_torus_add(major_radius=major, minor_radius=minor, major_segments=major_segments,
+                                     minor_segments=minor_segments)
+    return bpy.context.active_object
+
+
+def mesh_object(name, vertices, faces):
+    """A new object from vertex coordinates and faces (lists), made active and selected."""
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([tuple(v) for v in vertices], [], [tuple(f) for f in faces])
+    mesh.update()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    return obj
+
+
+def open_tube(radius, height, segments=32, rings=11):
+    """An open cylinder of quads around the z axis, `rings` rings of `segments` vertices."""
+    angle = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+    z = np.linspace(-height / 2, height / 2, rings)
+    vertices = np.column_stack([np.tile(radius * np.cos(angle), rings), np.tile(radius * np.sin(angle), rings),
+                                np.repeat(z, segments)])
+    i, j = np.meshgrid(np.arange(rings - 1), np.arange(segments), indexing="ij")
+    a, b = i * segments + j, i * segments + (j + 1) % segments
+    faces = np.stack([a, b, b + segments, a + segments], axis=-1).reshape(-1, 4)
+    return mesh_object("Tube", vertices.tolist(), faces.tolist())
+
+
+def topology(mesh):
+    """What the operator must never change: element counts and face corners."""
+    corners = np.empty(len(mesh.loops), np.int32)
+    mesh.loops.foreach_get("vertex_index", corners)
+    return len(mesh.vertices), len(mesh.edges), len(mesh.polygons), corners.tolist()
