@@ -1,4 +1,6 @@
 """Helpers for the Blender tests: test meshes and attribute access as numpy arrays."""
+from pathlib import Path
+
 import bpy
 import numpy as np
 
@@ -70,3 +72,8 @@ def topology(mesh):
     corners = np.empty(len(mesh.loops), np.int32)
     mesh.loops.foreach_get("vertex_index", corners)
     return len(mesh.vertices), len(mesh.edges), len(mesh.polygons), corners.tolist()
+
+
+def user_addons_directory():
+    """Where Preferences > Add-ons > Install puts legacy add-ons (in the test's user directories)."""
+    return Path(bpy.utils.user_resource('SCRIPTS', path="addons", create=True))
