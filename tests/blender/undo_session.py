@@ -3,7 +3,9 @@ window (under Xvfb): in background mode Blender has no undo stack.
 
     blender --factory-startup --python undo_session.py -- ADDON_MODULE RESULT_JSON
 
-Writes {"steps": [...], "error": traceback or null} to RESULT_JSON, then quits.
+Writes {"steps": [...], "error": traceback or null} to RESULT_JSON, then
+exits (sys.exit: wm.quit_blender waits for an event loop turn that, in
+Blender 4.x without input events, never comes).
 """
 import json
 import sys
@@ -42,7 +44,7 @@ def main():
         result["error"] = traceback.format_exc()
     with open(result_path, "w") as out:
         json.dump(result, out)
-    bpy.ops.wm.quit_blender()
+    sys.exit(0 if result["error"] is None else 1)
 
 
 main()
