@@ -8,7 +8,8 @@ target_link_libraries(surfvol_core PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore TBB
 target_compile_options(surfvol_core PRIVATE -Wall -Wextra -O3)
 target_compile_definitions(surfvol_core PRIVATE _USE_MATH_DEFINES)
 
-add_executable(surfvol_cli cli/main.cpp)
+file(GLOB SURFVOL_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(surfvol_cli ${SURFVOL_CLI_SOURCES})
 set_target_properties(surfvol_cli PROPERTIES OUTPUT_NAME surfvol)
 target_link_libraries(surfvol_cli PRIVATE surfvol_core nlohmann_json::nlohmann_json)
 target_compile_definitions(surfvol_cli PRIVATE SURFVOL_VERSION="${PROJECT_VERSION}")

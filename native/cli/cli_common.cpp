@@ -1,0 +1,103 @@
+#include "cli_common.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace surfvol::cli {
+
+bool Args::flag(const std::string& name) {
+  const auto it = std::find(args_.begin(), args_.end(), name);
+  if (it == args_.end()) return false;
+  args_.erase(it);
+  return true;
+}
+
+std::optional<std::string> Args::value(const std::string& name) {
+  const auto it = std::find(args_.begin(), args_.end(), name);
+  if (it == args_.end()) return std::nullopt;
+  if (it + 1 == args_.end()) throw UsageError(name + " needs a value");
+  std::string v = *(it + 1);
+  args_.erase(it, it + 2);
+  return v;
+}
+
+std::optional<std::string> Args::choice(const std::string& name, const std::vector<std::string>& choices) {
+  auto v = value(name);
+  if (v && std::find(choices.begin(), choices.end(), *v) == choices.end()) {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+    throw UsageError(name + " must be one of " + list + ", got '" + *v + "'");
+  }
+  return v;
+}
+
+std::optional<int> Args::integer(const std::string& name, int min) {
+  const auto v = value(name);
+  if (!v) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const int i = std::stoi(*v, &used);
+    if (used == v->size() && i >= min) return i;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(name + " must be a whole number >= " + std::to_string(min) + ", got '" + *v + "'");
+}
+
+std::optional<double> Args::number(const std::string& name) {
+  const auto v = value(name);
+  if (!v) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(*v, &used);
+    if (used == v->size() && std::isfinite(d)) return d;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(name + " must be a number, got '" + *v + "'");
+}
+
+std::string Args::positional(const std::string& what) {
+  const auto it = std::find_if(args_.begin(), args_.end(), [](const std::string& a) { return a.empty() || a[0] != '-'; });
+  if (it == args_.end()) throw UsageError("missing " + what);
+  std::string v = *it;
+  args_.erase(it);
+  return v;
+}
+
+void Args::finish() const {
+  if (args_.empty()) return;
+  const std::string& a = args_.front();
+  throw UsageError(!a.empty() && a[0] == '-' ? "unknown option '" + a + "'" : "unexpected argument '" + a + "'");
+}
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+json summary(const std::vector<double>& values) {
+  double lo = INFINITY, hi = -INFINITY, sum = 0;
+  std::size_t finite = 0;
+  for (double v : values)
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      sum += v;
+      ++finite;
+    }
+  if (finite == 0) return {{"min", nullptr}, {"max", nullptr}, {"mean", nullptr}};
+  return {{"min", lo}, {"max", hi}, {"mean", sum / double(finite)}};
+}
+
+ProgressCallback progress_bar() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](double f) {
+    const int width = 30, filled = int(std::lround(f * width));
+    std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(std::size_t(filled), '#').c_str(),
+                 std::string(std::size_t(width - filled), ' ').c_str(), int(std::lround(100 * f)));
+    if (f >= 1.0) std::fprintf(stderr, "\r%*s\r", width + 8, "");
+    std::fflush(stderr);
+    return true;
+  };
+}
+
+}  // namespace surfvol::cli
