@@ -1,0 +1,153 @@
+"""Curvature demo scene: a torus coloured by its Gaussian curvature.
+
+    blender --background --factory-startup --python-exit-code 1 \\
+        --python blend_examples/curvature_demo.py -- --addon dist/surfvol_blender.zip --out build/demo
+
+--addon is an add-on zip made by tools/package_addon.py (legacy or extension
+layout) or an add-on folder that carries its native module. It is enabled from
+a temporary copy, so nothing is installed into the user's Blender setup.
+
+Builds a torus (both signs of Gaussian curvature: convex outside, saddle-shaped
+inside), runs surfvol.curvature on it, shows curv_color through a material
+Attribute node, and writes <out>/curvature_demo.png and .blend. Renders with
+Cycles on the CPU: it needs neither a GPU nor an X server, unlike Eevee and
+Workbench, which need an OpenGL context (xvfb-run) even in background mode.
+"""
+import argparse
+import math
+import sys
+import tempfile
+import time
+import zipfile
+from pathlib import Path
+
+import addon_utils
+import bpy
+from mathutils import Vector
+
+MAJOR_RADIUS, MINOR_RADIUS = 1.0, 0.3
+# K is 1/(r (R + r)) = 2.6 at the outer equator and -1/(r (R - r)) = -4.8 at the
+# inner one; the colour range is the 75th percentile of |K|, so the outside is
+# nearly full red and only the innermost band saturates blue.
+COLOR_PERCENTILE = 75.0
+RESOLUTION = (800, 450)
+SAMPLES = 32
+
+
+def parse_arguments():
+    parser = argparse.ArgumentParser(prog="curvature_demo.py", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+
+
+def unpack_addon(path, directory):
+    """The add-on `path` (zip or folder) as an importable package in `directory`;
+    returns its module name."""
+    if path.is_dir():
+        sys.path.insert(0, str(path.resolve().parent))
+        return path.resolve().name
+    with zipfile.ZipFile(path) as archive:
+        names = archive.namelist()
+        if "__init__.py" in names:  # extension layout: files at the zip root
+            archive.extractall(directory / "surfvol_blender")
+            module = "surfvol_blender"
+        else:  # legacy layout: one top folder
+            archive.extractall(directory)
+            module = names[0].split("/")[0]
+    sys.path.insert(0, str(directory))
+    return module
+
+
+def enable_addon(path, directory):
+    module_name = unpack_addon(path, directory)
+    module = addon_utils.enable(module_name, default_set=True)
+    if module is None:
+        sys.exit(f"curvature_demo: could not enable the add-on {module_name} from {path}")
+    if module.native.problem:
+        sys.exit(f"curvature_demo: {module.native.problem}")
+    return module
+
+
+def build_torus():
+    bpy.ops.mesh.primitive_torus_add(major_radius=MAJOR_RADIUS, minor_radius=MINOR_RADIUS, major_segments=96,
+                                     minor_segments=48)
+    torus = bpy.context.active_object
+    bpy.ops.object.shade_smooth()
+    return torus
+
+
+def curvature_material():
+    """Base colour from the curv_color attribute (Attribute node, Geometry type)."""
+    material = bpy.data.materials.new("Curvature")
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_type = 'GEOMETRY'
+    attribute.attribute_name = "curv_color"
+    attribute.location = (-300, 300)
+    shader = nodes["Principled BSDF"]
+    shader.inputs["Roughness"].default_value = 0.45
+    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
+    return material
+
+
+def look_at(obj, target):
+    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
+
+
+def stage(scene):
+    """Camera, lights, world and render settings."""
+    bpy.ops.object.camera_add(location=(0.0, -3.6, 2.9))
+    camera = bpy.context.active_object
+    camera.data.lens = 40
+    look_at(camera, (0.0, 0.0, -0.05))
+    scene.camera = camera
+    bpy.ops.object.light_add(type='SUN', location=(2, -2, 4))
+    sun = bpy.context.active_object
+    sun.data.energy = 3.0
+    sun.data.angle = math.radians(10)
+    look_at(sun, (0, 0, 0))
+    world = bpy.data.worlds.new("Studio") if scene.world is None else scene.world
+    scene.world = world
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.25, 0.25, 0.27, 1.0)
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.6
+
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device = 'CPU'
+    scene.cycles.samples = SAMPLES
+    scene.cycles.use_denoising = False  # Debian's Cycles is built without OpenImageDenoise
+    scene.cycles.max_bounces = 3  # a lone matte object: more bounces cost time and add nothing
+    scene.render.resolution_x, scene.render.resolution_y = RESOLUTION
+    scene.render.resolution_percentage = 100
+    scene.render.image_settings.file_format = 'PNG'
+    scene.view_settings.view_transform = 'Standard'  # show the colour map as it is (not Filmic/AgX)
+
+
+def main():
+    args = parse_arguments()
+    args.out.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with tempfile.TemporaryDirectory(prefix="surfvol-demo-") as directory:
+        enable_addon(args.addon, Path(directory))
+        torus = build_torus()
+        result = bpy.ops.surfvol.curvature(normals='AREA', color_by='GAUSS', color_percentile=COLOR_PERCENTILE)
+        if result != {'FINISHED'}:
+            sys.exit(f"curvature_demo: surfvol.curvature returned {result}")
+        torus.data.materials.append(curvature_material())
+        scene = bpy.context.scene
+        stage(scene)
+        image = args.out / "curvature_demo.png"
+        scene.render.filepath = str(image)
+        start = time.perf_counter()
+        bpy.ops.render.render(write_still=True)
+        print(f"curvature_demo: rendered {image} with Cycles ({SAMPLES} samples, {RESOLUTION[0]}x{RESOLUTION[1]}) "
+              f"in {time.perf_counter() - start:.1f} s")
+        blend = args.out / "curvature_demo.blend"
+        bpy.context.preferences.filepaths.save_version = 0  # no curvature_demo.blend1 next to it
+        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+        print(f"curvature_demo: saved {blend}")
+
+
+main()

@@ -1,0 +1,32 @@
+"""blend_examples/curvature_demo.py renders red (convex) and blue (saddle) curvature colours."""
+import subprocess
+
+import bpy
+import numpy as np
+
+from conftest import REPO
+
+DEMO = REPO / "blend_examples" / "curvature_demo.py"
+
+
+def image_pixels(path):
+    image = bpy.data.images.load(str(path))
+    try:
+        pixels = np.empty(image.size[0] * image.size[1] * 4, np.float32)
+        image.pixels.foreach_get(pixels)
+        return pixels.reshape(-1, 4)
+    finally:
+        bpy.data.images.remove(image)
+
+
+def test_demo_renders_both_signs(addon, tmp_path):
+    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+               "--python", str(DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path)]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    assert (tmp_path / "curvature_demo.blend").is_file()
+    assert not (tmp_path / "curvature_demo.blend1").exists()
+    rgb = image_pixels(tmp_path / "curvature_demo.png")[:, :3]
+    red = np.mean(rgb[:, 0] > rgb[:, 2] + 0.2)
+    blue = np.mean(rgb[:, 2] > rgb[:, 0] + 0.2)
+    assert red > 0.05 and blue > 0.04, (red, blue)  # measured 0.084-0.090 and 0.077-0.080
