@@ -49,9 +49,7 @@ def _unavailable_message(context):
 
 
 class SURFVOL_OT_curvature(bpy.types.Operator):
-    """Estimate principal curvatures and directions per vertex (normal-based,
-    thesis 3.2) and store them as attributes curv_*, with a colour attribute
-    curv_color for display"""
+    """Estimate curvature and principal directions per vertex, stored as curv_* attributes"""
 
     bl_idname = "surfvol.curvature"
     bl_label = "Curvature"
@@ -135,7 +133,7 @@ class SURFVOL_OT_curvature(bpy.types.Operator):
                 values = getattr(result, self.color_by.lower())
                 limit = surfvol.symmetric_range(values, self.color_percentile)
                 colors = surfvol.diverging_colors(values, -limit, limit)
-        except (surfvol.Error, surfvol.InvalidInput) as error:
+        except surfvol.Error as error:  # InvalidInput, Cancelled, ... derive from it
             self.report({'ERROR'}, f"surfvol: curvature of {obj.name!r} failed: {error}")
             return {'CANCELLED'}
 

@@ -65,6 +65,17 @@ def test_panel_in_sidebar_tab(addon):
     assert layout.texts("operator") == ["surfvol.curvature"]
 
 
+def test_panel_offers_the_viewport_colour_after_a_run(addon):
+    obj = support.uv_sphere(1.0)
+    support.curvature()
+    shading = SimpleNamespace(type='SOLID', color_type='MATERIAL')
+    context = SimpleNamespace(active_object=obj, space_data=SimpleNamespace(shading=shading),
+                              region=SimpleNamespace(width=300), preferences=bpy.context.preferences)
+    layout = draw_panel(bpy.types.VIEW3D_PT_surfvol, context)
+    assert "Shown: curv_color" in layout.texts("label")
+    assert ("prop", (shading, "color_type"), {"text": ""}) in layout.calls
+
+
 def test_poll_needs_a_mesh_in_object_mode(addon):
     support.uv_sphere(1.0)
     assert bpy.ops.surfvol.curvature.poll()
