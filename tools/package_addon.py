@@ -98,7 +98,8 @@ def find_library(soname, root):
             found = resolve_in_root(root, candidate)
             if found.is_file():
                 return found
-    raise PackagingError(f"{soname} not found under {root} ({', '.join(LIBRARY_DIRS)})")
+    hint = "; for a build made in a chroot give its root: --build DIR:SYSROOT" if root == Path("/") else ""
+    raise PackagingError(f"{soname} not found under {root} ({', '.join(LIBRARY_DIRS)}){hint}")
 
 
 def libraries_to_bundle(module_so, root):
@@ -185,6 +186,8 @@ def main(argv=None):
     parser.add_argument("--addon", type=Path, default=ADDON_DIR, help=f"add-on source (default: {ADDON_DIR})")
     args = parser.parse_args(argv)
     try:
+        if (args.addon / PACKAGE).exists():
+            raise PackagingError(f"{args.addon / PACKAGE} exists: remove it, the bundled module comes from --build")
         version = addon_version(args.addon)
         files = addon_sources(args.addon)
         files.update({f"{PACKAGE}/{name}": path for name, path in collect_native(args.build).items()})

@@ -19,7 +19,7 @@ def format_duration(seconds):
 
 class ProgressForwarder:
     """The module's progress callback, forwarded to the window manager's
-    progress indicator (the cursor counter; the status bar in Blender 4.x)."""
+    progress indicator (wm.progress_begin/update/end)."""
 
     def __init__(self, window_manager):
         self.window_manager = window_manager
@@ -45,6 +45,8 @@ def _unavailable_message(context):
         return "The active object must be a mesh"
     if context.mode != 'OBJECT':
         return "Switch to Object Mode first"
+    if obj.data.library is not None:
+        return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
     return None
 
 

@@ -82,10 +82,10 @@ def surfvol(addon):
 
 @pytest.fixture(autouse=True)
 def empty_scene():
-    """Each test starts without objects, meshes or materials, in Object Mode."""
+    """Each test starts without objects, meshes, materials or libraries, in Object Mode."""
     if bpy.context.mode != 'OBJECT':
         bpy.ops.object.mode_set(mode='OBJECT')
-    for collection in (bpy.data.objects, bpy.data.meshes, bpy.data.materials):
+    for collection in (bpy.data.objects, bpy.data.meshes, bpy.data.materials, bpy.data.libraries):
         for block in list(collection):
             collection.remove(block)
     yield

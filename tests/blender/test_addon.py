@@ -86,6 +86,20 @@ def test_poll_needs_a_mesh_in_object_mode(addon):
     assert not bpy.ops.surfvol.curvature.poll()
 
 
+def test_poll_refuses_a_mesh_linked_from_a_library(addon, tmp_path):
+    obj = support.uv_sphere(1.0)
+    library = tmp_path / "library.blend"
+    bpy.data.libraries.write(str(library), {obj.data})
+    with bpy.data.libraries.load(str(library), link=True) as (source, target):
+        target.meshes = [obj.data.name]
+    linked = target.meshes[0]
+    assert linked.library is not None
+    obj.data = linked
+    assert not bpy.ops.surfvol.curvature.poll()
+    with pytest.raises(RuntimeError, match="is linked from a library"):
+        bpy.ops.surfvol.curvature()
+
+
 def test_report_gives_counts_and_time(addon, capfd):
     support.torus(1.0, 0.25, 48, 12)
     support.curvature()
