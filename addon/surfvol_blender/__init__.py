@@ -1,13 +1,9 @@
 """surfvol for Blender: curvature of meshes from the surfvol native core.
 
 Works as a legacy add-on (Blender 3.4+, ``bl_info``) and as an extension
-(Blender 4.2+, ``blender_manifest.toml``); both load the bundled native module
-through ``native``.
+(Blender 4.2+, ``blender_manifest.toml``; keep both versions in step); both
+load the bundled native module through ``native``.
 """
-import bpy
-
-from . import native, operators, panel
-
 bl_info = {
     "name": "surfvol",
     "author": "surfvol developers",
@@ -17,6 +13,10 @@ bl_info = {
     "description": "Curvature of meshes (principal curvatures and directions) from the surfvol native core",
     "category": "Mesh",
 }
+
+import bpy  # noqa: E402 (bl_info first, as Blender's add-on list expects)
+
+from . import native, operators, panel  # noqa: E402
 
 _classes = (operators.SURFVOL_OT_curvature, panel.VIEW3D_PT_surfvol)
 

@@ -32,6 +32,12 @@ def _build_label(suffix):
     return "{}.{}".format(*match.groups()) if match else suffix.lstrip(".")
 
 
+def _label_order(label):
+    """Sort key: Python versions numerically (3.9 before 3.10), then other suffixes."""
+    parts = label.split(".")
+    return (0, [int(p) for p in parts], "") if all(p.isdigit() for p in parts) else (1, [], label)
+
+
 def bundled_builds(directory=BUNDLE_DIR):
     """File-name suffixes of the compiled modules in `directory`, sorted."""
     try:
@@ -54,7 +60,7 @@ def diagnose(error, directory=BUNDLE_DIR, suffixes=None):
                 f"({directory}); install a zip made by tools/package_addon.py")
     builds = bundled_builds(directory)
     if not any(build in suffixes for build in builds):
-        found = ", ".join(sorted({_build_label(b) for b in builds})) or "none"
+        found = ", ".join(sorted({_build_label(b) for b in builds}, key=_label_order)) or "none"
         return f"surfvol native module not found for Python {python} (found builds for: {found})"
     return f"surfvol native module for Python {python} failed to load: {error}"
 

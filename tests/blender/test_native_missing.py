@@ -25,8 +25,9 @@ COPY = "surfvol_blender_without_native"
 def test_message_for_a_build_for_another_python(addon, tmp_path):
     (tmp_path / FOREIGN_BUILD).touch()
     (tmp_path / "_surfvol.cpython-310-x86_64-linux-gnu.so").touch()
+    (tmp_path / "_surfvol.cpython-39-x86_64-linux-gnu.so").touch()
     message = addon.package.native.diagnose(ImportError("No module named '_surfvol'"), str(tmp_path))
-    assert message == f"surfvol native module not found for Python {PYTHON} (found builds for: 3.10, 3.99)"
+    assert message == f"surfvol native module not found for Python {PYTHON} (found builds for: 3.9, 3.10, 3.99)"
 
 
 def test_message_without_any_build(addon, tmp_path):
