@@ -23,8 +23,9 @@ if(SURFVOL_BUILD_PYTHON)
   pybind11_add_module(_surfvol ${SURFVOL_BINDING_SOURCES})
   target_link_libraries(_surfvol PRIVATE surfvol_core)
   target_compile_definitions(_surfvol PRIVATE SURFVOL_VERSION="${PROJECT_VERSION}")
-  # The add-on bundles libOpenMeshCore next to the module (tools/package_addon.py).
-  set_target_properties(_surfvol PROPERTIES INSTALL_RPATH "$ORIGIN" BUILD_WITH_INSTALL_RPATH OFF)
+  # The add-on bundles libOpenMeshCore next to the module (tools/package_addon.py):
+  # RUNPATH $ORIGIN finds it there (the system copy is used where it exists).
+  set_target_properties(_surfvol PROPERTIES BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
   # Assemble an importable package in the build tree: <build>/python/surfvol/
   set(SURFVOL_PKG_DIR ${CMAKE_BINARY_DIR}/python/surfvol)
   set_target_properties(_surfvol PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SURFVOL_PKG_DIR})
