@@ -12,6 +12,8 @@ PYTHON ?= /usr/bin/python3
 HOST_BUILD := build/host
 TRIXIE_BUILD := build/trixie
 DIST := dist
+CHROOT ?= /var/lib/surfvol/trixie
+export SURFVOL_CHROOT := $(CHROOT)
 BLENDER_TEST = blender --background --factory-startup --python-exit-code 1 --python tests/blender/run_in_blender.py --
 
 .PHONY: all setup build test test-cpp test-python test-blender chroot build-trixie test-trixie package demo bench clean
@@ -44,7 +46,7 @@ test-trixie: build-trixie
 
 # Add-on zips (legacy for 3.4, extension for 4.2+) carrying both module builds.
 package: build build-trixie
-	$(PYTHON) tools/package_addon.py --build $(HOST_BUILD) --build $(TRIXIE_BUILD) --out $(DIST)
+	$(PYTHON) tools/package_addon.py --build $(HOST_BUILD) --build $(TRIXIE_BUILD):$(CHROOT) --out $(DIST)
 
 test-blender: package
 	SURFVOL_DIST=$(abspath $(DIST)) $(BLENDER_TEST) tests/blender -q

@@ -14,7 +14,7 @@ set -euo pipefail
 ROOT=${SURFVOL_CHROOT:-/var/lib/surfvol/trixie}
 MIRROR=${SURFVOL_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 PACKAGES="blender python3-numpy python3-pytest python3-dev cmake g++ make pybind11-dev libeigen3-dev
-libopenmesh-dev libtbb-dev nlohmann-json3-dev libgtest-dev"
+libopenmesh-dev libtbb-dev nlohmann-json3-dev libgtest-dev xvfb xauth libgl1-mesa-dri"
 STAMP="$ROOT/.surfvol-packages"
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 SHARE=$(dirname "$REPO")
@@ -48,6 +48,7 @@ create() {
     echo "chroot: debootstrap trixie into $ROOT"
     as_root debootstrap --variant=minbase trixie "$ROOT.partial" "$MIRROR" > /tmp/surfvol-debootstrap.log 2>&1 ||
       { tail -20 /tmp/surfvol-debootstrap.log; exit 1; }
+    as_root ln -sf /proc/self/mounts "$ROOT.partial/etc/mtab"  # Blender asks for the mounted file systems
     as_root rm -rf "$ROOT"
     as_root mv "$ROOT.partial" "$ROOT"
   fi

@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libopenmesh-dev libtbb-dev nlohmann-json3-dev pybind11-dev python3-dev
   libgtest-dev libbenchmark-dev libcgal-dev
   python3-numpy python3-pytest python3-matplotlib
-  blender xvfb xauth debootstrap
+  blender xvfb xauth libgl1-mesa-dri debootstrap
 )
 
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
