@@ -1,0 +1,162 @@
+// Lossless coding of triangle-mesh connectivity with divide-and-conquer
+// zig-zag strips and the binary tree of strip lengths (thesis Chapter 4;
+// Ivrissimtzis, Rössl, Seidel 2002 and 2003; Rössl et al. 2003).
+//
+// The encoder (Algorithm 4.1) grows a zig-zag strip from a gate until its
+// leading vertex is already conquered; the strip splits what is left into a
+// left and a right submesh, which are encoded the same way. The result is a
+// binary tree with the strip lengths in its nodes (StripTree). Two decoders
+// rebuild the mesh from it: preorder (Algorithm 4.2: create strips top-down,
+// glue bottom-up) and postorder reverse decoding (Algorithm 4.3: one pass,
+// a stack of gates). The tree is written as a byte stream with one of three
+// coders of the interwoven symbols 4·length + (b_l b_r)₂ (Section 4.3.2).
+//
+// Meshes are flat arrays (mesh.h). The decoded mesh has the same
+// connectivity as the input up to the permutations the encoder returns; see
+// docs/connectivity.md for the stream layout and every choice made where the
+// thesis is vague.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "surfvol/mesh.h"
+#include "surfvol/progress.h"
+
+namespace surfvol {
+
+// Which submeshes of a strip are non-empty: the two-bit number (b_l b_r)₂ of
+// thesis 4.3.2, i.e. the node's children in the tree. The letters are the
+// thesis' (4.2.4): E none, R right only, L left only, S both.
+namespace strip_children {
+inline constexpr uint8_t E = 0, R = 1, L = 2, S = 3;
+inline constexpr uint8_t left_bit = 2, right_bit = 1;
+}  // namespace strip_children
+
+// The binary tree of strip lengths of a whole mesh, in preorder (node, left
+// subtree, right subtree), one tree per connected component.
+struct StripTree {
+  struct Component {
+    uint32_t nodes = 0;   // consecutive nodes of this component's tree
+    bool closed = false;  // no boundary: one triangle was removed before encoding and is restored after decoding
+  };
+  // A handle or hole (thesis 4.2.5): the right submesh of S-node `node` is
+  // the same as its left submesh, so no right subtree follows. Instead the
+  // right leading edge of `node` is glued to an empty leading edge of node
+  // `target` in the left subtree (`side` 0: its left leading edge, 1: its right).
+  struct Split {
+    uint32_t node = 0;
+    uint32_t target = 0;
+    uint8_t side = 0;
+  };
+
+  std::vector<uint32_t> lengths;   // strip length (>= 1) of every node
+  std::vector<uint8_t> children;   // strip_children value of every node
+  std::vector<Component> components;
+  std::vector<Split> splits;       // sorted by node
+  uint32_t num_vertices = 0;       // including isolated vertices
+  uint32_t isolated_vertices = 0;  // vertices no triangle uses; they are numbered last
+
+  std::size_t num_nodes() const { return lengths.size(); }
+  std::size_t num_triangles() const;  // sum of the lengths plus one per closed component
+};
+
+// The encoder's output: the tree and where every decoded element comes from.
+// Decoded vertex i is input vertex vertex_order[i]; decoded triangle j is
+// input triangle face_order[j], and its corner k is that triangle's corner
+// (k + face_rotation[j]) % 3 (same orientation, possibly rotated), so
+// positions, per-vertex, per-face and per-corner attributes can be reordered
+// to match the decoded connectivity.
+struct StripTreeEncoding {
+  StripTree tree;
+  std::vector<int32_t> vertex_order;
+  std::vector<int32_t> face_order;
+  std::vector<uint8_t> face_rotation;
+};
+
+// Algorithm 4.1 on every connected component. Requires an oriented manifold
+// (every edge used by at most two triangles, in opposite directions; a single
+// fan of triangles around every vertex; no triangle with a repeated vertex);
+// any genus, any number of holes and components. Throws InvalidInput naming
+// the offending edge, vertex or triangle otherwise. Positions are not used
+// (but must be valid, see validate_mesh). The traversal is iterative: no
+// recursion whose depth grows with the mesh.
+StripTreeEncoding encode_strip_tree(MeshView mesh, const ProgressCallback& progress = {});
+
+// The order of the nodes in a stream, and with it the decoder: preorder
+// (Algorithm 4.2) or postorder reverse decoding (Algorithm 4.3).
+enum class StripTraversal : uint8_t { Preorder = 0, Postorder = 1 };
+
+// A decoded connectivity: triangles (3 per triangle) over num_vertices vertices.
+struct DecodedConnectivity {
+  std::vector<int32_t> triangles;
+  std::size_t num_vertices = 0;
+};
+
+// Theorem 4.2 and Section 4.3.4 on a whole tree: every component is one
+// binary tree; (i) length sum + 1 <= 2 * nodes for every subtree (with two
+// less boundary edges per split inside it); (ii) nodes with only a left child
+// have odd lengths, nodes with only a right child length 1 or even; splits
+// sit at S-nodes and name an empty leading edge in the left subtree. Throws
+// ParseError naming the first offending node (preorder index). Decoding
+// checks all of this too, and more (it builds the mesh).
+void validate_strip_tree(const StripTree& tree);
+
+// Rebuilds the mesh from a tree with the decoder of `traversal` (the tree is
+// fed to it in that order). Throws ParseError for invalid trees.
+DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal traversal);
+
+// Entropy coders of the node symbols 4·length + (b_l b_r)₂ (thesis 4.3.2,
+// Table 4.1): Fixed (FIXED: length in unary, then the child bits that its
+// parity leaves open; < 4 bits per vertex for planar meshes), Huffman (HC) and
+// Arithmetic (F&AC: the FIXED bits through an adaptive binary range coder).
+enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2 };
+
+struct ConnectivityStreamOptions {
+  ConnectivityCoder coder = ConnectivityCoder::Arithmetic;
+  StripTraversal traversal = StripTraversal::Postorder;
+};
+
+// Sizes of the parts of a stream (bits).
+struct ConnectivityStreamSizes {
+  std::size_t header_bits = 0;   // version, coder, counts, components, splits
+  std::size_t table_bits = 0;    // the Huffman code table (Huffman only)
+  std::size_t payload_bits = 0;  // the coded node symbols
+  std::size_t total_bits() const { return header_bits + table_bits + payload_bits; }
+};
+
+// Writes a validated tree as a self-contained byte stream (layout in
+// docs/connectivity.md). `sizes`, if given, receives the size of each part.
+std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const ConnectivityStreamOptions& options = {},
+                                               ConnectivityStreamSizes* sizes = nullptr);
+
+struct ConnectivityDecodeOptions {
+  // Streams claiming more triangles are rejected before anything is
+  // allocated; memory use is bounded by this (about 60 bytes per triangle).
+  std::size_t max_triangles = std::size_t(1) << 28;
+  ProgressCallback progress;
+};
+
+// Decodes a stream with the decoder its traversal calls for. Corrupt or
+// malicious input throws ParseError saying which node or byte is wrong; it
+// never crashes, never loops, and every accepted stream yields an oriented
+// manifold (no repeated vertex in a triangle, no edge used twice in one
+// direction, one fan per vertex).
+DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream,
+                                               const ConnectivityDecodeOptions& options = {});
+
+// Everything at once: encode_strip_tree and write_connectivity_stream.
+struct ConnectivityEncodeOptions {
+  ConnectivityStreamOptions stream;
+  ProgressCallback progress;
+};
+
+struct EncodedConnectivity {
+  std::vector<uint8_t> stream;
+  StripTreeEncoding encoding;  // the tree and the permutations
+  ConnectivityStreamSizes sizes;
+};
+
+EncodedConnectivity encode_connectivity(MeshView mesh, const ConnectivityEncodeOptions& options = {});
+
+}  // namespace surfvol

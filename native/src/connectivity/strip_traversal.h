@@ -1,0 +1,23 @@
+// Internal: a strip tree's nodes in the order a stream carries them.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "surfvol/connectivity.h"
+
+namespace surfvol::detail {
+
+struct StripSequence {
+  std::vector<uint32_t> lengths;
+  std::vector<uint8_t> children;
+  // node and target in stream order, sorted by node. The target is always
+  // in the node's left subtree: after it in preorder, before it in postorder.
+  std::vector<StripTree::Split> splits;
+};
+
+// The nodes of `tree` (preorder) in `order`. Throws ParseError if a
+// component's nodes do not form exactly one binary tree or a split does not
+// sit at a node with a right submesh.
+StripSequence strip_sequence(const StripTree& tree, StripTraversal order);
+
+}  // namespace surfvol::detail
