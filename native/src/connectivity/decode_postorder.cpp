@@ -155,17 +155,7 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
       if (left_child[v] != kNone) walk.push_back(left_child[v]);
     }
   }
-  DecodedConnectivity out;
-  const int64_t vertices = label_vertices(mesh.twins(), output, out.triangles);
-  if (vertices < 0)
-    throw ParseError("invalid connectivity code: decoded triangle " + std::to_string(-1 - vertices) +
-                     " repeats a vertex or doubles an edge");
-  if (uint64_t(vertices) + layout.isolated_vertices != layout.num_vertices)
-    throw ParseError("invalid connectivity code: " + std::to_string(vertices) + " vertices decoded (+" +
-                     std::to_string(layout.isolated_vertices) + " isolated), the header says " +
-                     std::to_string(layout.num_vertices));
-  out.num_vertices = layout.num_vertices;
-  return out;
+  return finish_decoding(layout, mesh.twins(), output, node_first);
 }
 
 }  // namespace surfvol::detail

@@ -147,17 +147,7 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
                      " triangles decoded, the header says " + std::to_string(layout.num_triangles));
   std::vector<uint32_t> order_ids(mesh.num_triangles());
   for (std::size_t i = 0; i < order_ids.size(); ++i) order_ids[i] = uint32_t(i);
-  DecodedConnectivity out;
-  const int64_t vertices = label_vertices(mesh.twins(), order_ids, out.triangles);
-  if (vertices < 0)
-    throw ParseError("invalid connectivity code: decoded triangle " + std::to_string(-1 - vertices) +
-                     " repeats a vertex or doubles an edge");
-  if (uint64_t(vertices) + layout.isolated_vertices != layout.num_vertices)
-    throw ParseError("invalid connectivity code: " + std::to_string(vertices) + " vertices decoded (+" +
-                     std::to_string(layout.isolated_vertices) + " isolated), the header says " +
-                     std::to_string(layout.num_vertices));
-  out.num_vertices = layout.num_vertices;
-  return out;
+  return finish_decoding(layout, mesh.twins(), order_ids, node_first);
 }
 
 }  // namespace surfvol::detail

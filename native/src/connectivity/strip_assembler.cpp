@@ -18,6 +18,10 @@
 // is linear.
 #include "connectivity/strip_assembler.h"
 
+#include <algorithm>
+
+#include "connectivity/strip_decoders.h"
+
 namespace surfvol::detail {
 
 void StripAssembler::reserve(std::size_t triangles) {
@@ -128,8 +132,8 @@ bool StripAssembler::close_with_triangle(uint32_t t, int32_t gate) {
   return true;
 }
 
-int64_t label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
-                       std::vector<int32_t>& triangles) {
+VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
+                            std::vector<int32_t>& triangles) {
   auto next = [](int32_t c) { return c % 3 == 2 ? c - 2 : c + 1; };
   auto prev = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
   // Corner c is where half-edge c starts. Around its vertex, the corner after
@@ -170,20 +174,46 @@ int64_t label_vertices(std::span<const int32_t> twins, std::span<const uint32_t>
     int32_t start = first_corner[v];
     for (int32_t t = twins[std::size_t(start)]; t >= 0 && next(t) != first_corner[v]; t = twins[std::size_t(start)])
       start = next(t);
-    auto mark = [&](int32_t neighbour) {
-      if (neighbour == int32_t(v) || seen_from[std::size_t(neighbour)] == int32_t(v)) return false;
-      seen_from[std::size_t(neighbour)] = int32_t(v);
-      return true;
+    VertexLabels bad;
+    auto mark = [&](int32_t neighbour, int32_t corner) {
+      if (neighbour != int32_t(v) && seen_from[std::size_t(neighbour)] != int32_t(v)) {
+        seen_from[std::size_t(neighbour)] = int32_t(v);
+        return true;
+      }
+      bad.bad_triangle = int64_t(output_index[std::size_t(corner / 3)]);
+      bad.repeated_vertex = neighbour == int32_t(v);
+      return false;
     };
-    auto bad_triangle = [&](int32_t corner) { return -1 - int64_t(output_index[std::size_t(corner / 3)]); };
     int32_t c = start;
-    if (twins[std::size_t(c)] < 0 && !mark(label[std::size_t(next(c))])) return bad_triangle(c);
+    if (twins[std::size_t(c)] < 0 && !mark(label[std::size_t(next(c))], c)) return bad;
     do {
-      if (!mark(label[std::size_t(prev(c))])) return bad_triangle(c);
+      if (!mark(label[std::size_t(prev(c))], c)) return bad;
       c = twins[std::size_t(prev(c))];
     } while (c >= 0 && c != start);
   }
-  return int64_t(first_corner.size());
+  VertexLabels good;
+  good.vertices = first_corner.size();
+  return good;
+}
+
+DecodedConnectivity finish_decoding(const StripStreamLayout& layout, std::span<const int32_t> twins,
+                                    std::span<const uint32_t> order, std::span<const uint32_t> node_first) {
+  DecodedConnectivity out;
+  const VertexLabels labels = label_vertices(twins, order, out.triangles);
+  if (labels.bad_triangle >= 0) {
+    const uint32_t t = order[std::size_t(labels.bad_triangle)];
+    const auto node = std::size_t(std::upper_bound(node_first.begin(), node_first.end(), t) - node_first.begin());
+    fail_node(layout.traversal, node == 0 ? 0 : node - 1,
+              "decoded triangle " + std::to_string(labels.bad_triangle) +
+                  (labels.repeated_vertex ? " repeats a vertex" : " has an edge between two vertices that another edge already joins") +
+                  " (not a simplicial mesh)");
+  }
+  if (uint64_t(labels.vertices) + layout.isolated_vertices != layout.num_vertices)
+    throw ParseError("invalid connectivity code: " + std::to_string(labels.vertices) + " vertices decoded (+" +
+                     std::to_string(layout.isolated_vertices) + " isolated), the header says " +
+                     std::to_string(layout.num_vertices));
+  out.num_vertices = layout.num_vertices;
+  return out;
 }
 
 }  // namespace surfvol::detail

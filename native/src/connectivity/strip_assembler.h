@@ -73,10 +73,16 @@ class StripAssembler {
 // Numbers the vertices of an assembled mesh by first appearance along
 // `order` (triangle ids in output order, corners 0, 1, 2 each) and writes
 // the triangles in that order. A vertex is an orbit of corners around the
-// twins, so every vertex has one fan by construction. Returns the number of
-// vertices, or -1 - j if output triangle j is not a proper manifold
-// triangle: a repeated vertex, or an edge its vertex already has (two edges
-// between the same vertices).
-int64_t label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order, std::vector<int32_t>& triangles);
+// twins, so every vertex has one fan by construction; what the twins alone
+// cannot exclude is checked: no triangle with a repeated vertex and no two
+// edges between the same two vertices. Theorem 4.2 does not exclude the
+// latter (see docs/connectivity.md), so this check is part of validation.
+struct VertexLabels {
+  std::size_t vertices = 0;
+  int64_t bad_triangle = -1;  // output index of the first triangle that is not simplicial, or -1
+  bool repeated_vertex = false;  // what is wrong with it: a repeated vertex, else a double edge
+};
+VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
+                            std::vector<int32_t>& triangles);
 
 }  // namespace surfvol::detail

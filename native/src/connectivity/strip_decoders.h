@@ -2,6 +2,7 @@
 // checks of Theorem 4.2 they share with validate_strip_tree.
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,13 @@ inline std::string check_node(uint32_t length, uint8_t children, const SubtreeCo
 }
 
 inline const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
+
+// The end of both decoders: numbers the vertices along `order` (triangle ids
+// in output order), checks that the result is simplicial and has the
+// header's vertex count. node_first: first triangle of each node (stream
+// order, increasing), to name the node of an offending triangle.
+DecodedConnectivity finish_decoding(const StripStreamLayout& layout, std::span<const int32_t> twins,
+                                    std::span<const uint32_t> order, std::span<const uint32_t> node_first);
 
 [[noreturn]] inline void fail_node(StripTraversal traversal, std::size_t node, const std::string& what) {
   throw ParseError("invalid connectivity code at node " + std::to_string(node) + " (" + traversal_name(traversal) +

@@ -1,0 +1,289 @@
+// Test support for the connectivity codec: shared meshes, small meshes, an
+// independent topology checker (std::map based, no code shared with the
+// library) and random valid strip trees.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "surfvol/connectivity.h"
+#include "surfvol/mesh.h"
+
+namespace surfvol::test {
+
+inline std::vector<std::string> shared_mesh_paths() {
+  std::vector<std::string> paths;
+  const std::filesystem::path dir = std::filesystem::path(SURFVOL_SHARED_DATA) / "meshes";
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".off") paths.push_back(e.path().string());
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+inline std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+inline Mesh shared_mesh(const std::string& name) {
+  return read_mesh((std::filesystem::path(SURFVOL_SHARED_DATA) / "meshes" / (name + ".off")).string());
+}
+
+// A mesh from triangles only (positions on a line: connectivity does not use them).
+inline Mesh mesh_of(std::vector<int32_t> triangles, int32_t vertices = -1) {
+  Mesh m;
+  if (vertices < 0) vertices = triangles.empty() ? 0 : *std::max_element(triangles.begin(), triangles.end()) + 1;
+  for (int32_t v = 0; v < vertices; ++v) m.positions.insert(m.positions.end(), {double(v), 0.0, 0.0});
+  m.triangles = std::move(triangles);
+  return m;
+}
+
+// A rows x cols grid of quads, each split by a diagonal (a disk).
+inline Mesh grid_disk(int rows, int cols, unsigned seed = 1) {
+  std::vector<int32_t> t;
+  std::mt19937 rng(seed);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const int a = r * (cols + 1) + c, b = a + 1, d = a + cols + 1, e = d + 1;
+      if (rng() % 2) t.insert(t.end(), {a, b, e, a, e, d});
+      else t.insert(t.end(), {a, b, d, b, e, d});
+    }
+  return mesh_of(std::move(t), (rows + 1) * (cols + 1));
+}
+
+// Topology of a triangle list, computed independently of the library.
+struct Topology {
+  bool manifold = true;  // oriented manifold: no repeated vertex in a triangle, each directed edge once, one fan per vertex
+  std::size_t components = 0, boundary_loops = 0, edges = 0, used_vertices = 0;
+  std::vector<int64_t> component_euler;          // V - E + F per component
+  std::vector<std::size_t> component_loops;      // boundary loops per component
+  std::vector<std::size_t> component_vertices;   // used vertices per component
+};
+
+inline Topology topology(const std::vector<int32_t>& T, std::size_t num_vertices) {
+  Topology r;
+  const std::size_t m = T.size() / 3;
+  std::map<std::pair<int32_t, int32_t>, int> directed;
+  for (std::size_t f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = T[3 * f + k], b = T[3 * f + (k + 1) % 3];
+      if (a == b) r.manifold = false;
+      if (++directed[{a, b}] > 1) r.manifold = false;
+    }
+  std::set<std::pair<int32_t, int32_t>> undirected;
+  for (const auto& [e, count] : directed) undirected.insert({std::min(e.first, e.second), std::max(e.first, e.second)});
+  r.edges = undirected.size();
+  // Components over triangles sharing a vertex (manifold: same as sharing an edge).
+  std::vector<int32_t> parent(num_vertices);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int32_t x) {
+    while (parent[std::size_t(x)] != x) x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+    return x;
+  };
+  std::vector<uint8_t> used(num_vertices, 0);
+  for (std::size_t f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) {
+      used[std::size_t(T[3 * f + k])] = 1;
+      parent[std::size_t(find(T[3 * f + k]))] = find(T[3 * f + (k + 1) % 3]);
+    }
+  std::map<int32_t, std::size_t> comp;
+  for (std::size_t v = 0; v < num_vertices; ++v)
+    if (used[v] && !comp.count(find(int32_t(v)))) comp[find(int32_t(v))] = comp.size();
+  r.components = comp.size();
+  r.component_euler.assign(r.components, 0);
+  r.component_loops.assign(r.components, 0);
+  r.component_vertices.assign(r.components, 0);
+  for (std::size_t v = 0; v < num_vertices; ++v)
+    if (used[v]) {
+      ++r.used_vertices;
+      ++r.component_vertices[comp[find(int32_t(v))]];
+      ++r.component_euler[comp[find(int32_t(v))]];
+    }
+  for (const auto& e : undirected) --r.component_euler[comp[find(e.first)]];
+  for (std::size_t f = 0; f < m; ++f) ++r.component_euler[comp[find(T[3 * f])]];
+  // Boundary: directed edges without their reverse. In a manifold every
+  // boundary vertex starts exactly one boundary edge; follow them as loops.
+  std::map<int32_t, int32_t> boundary_next;
+  for (const auto& [e, count] : directed)
+    if (!directed.count({e.second, e.first}))
+      if (!boundary_next.emplace(e.first, e.second).second) r.manifold = false;
+  std::set<int32_t> visited;
+  for (const auto& [start, unused] : boundary_next) {
+    if (visited.count(start)) continue;
+    ++r.boundary_loops;
+    ++r.component_loops[comp[find(start)]];
+    for (int32_t v = start; !visited.count(v);) {
+      visited.insert(v);
+      const auto it = boundary_next.find(v);
+      if (it == boundary_next.end()) {
+        r.manifold = false;
+        break;
+      }
+      v = it->second;
+    }
+  }
+  // One fan per vertex: the triangles around v, linked across shared edges
+  // (v, x), must be connected.
+  std::vector<std::vector<std::size_t>> around(num_vertices);
+  for (std::size_t f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) around[std::size_t(T[3 * f + k])].push_back(f);
+  for (std::size_t v = 0; v < num_vertices && r.manifold; ++v) {
+    const auto& fs = around[v];
+    if (fs.size() < 2) continue;
+    std::vector<int> group(fs.size());
+    std::iota(group.begin(), group.end(), 0);
+    std::function<int(int)> g = [&](int x) { return group[std::size_t(x)] == x ? x : group[std::size_t(x)] = g(group[std::size_t(x)]); };
+    std::map<int32_t, std::vector<int>> by_neighbour;
+    for (std::size_t i = 0; i < fs.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const int32_t x = T[3 * fs[i] + k];
+        if (x != int32_t(v)) by_neighbour[x].push_back(int(i));
+      }
+    for (const auto& [x, list] : by_neighbour)
+      for (std::size_t j = 1; j < list.size(); ++j) group[std::size_t(g(list[j]))] = g(list[0]);
+    for (std::size_t i = 1; i < fs.size(); ++i)
+      if (g(int(i)) != g(0)) r.manifold = false;
+  }
+  return r;
+}
+
+// Decoded connectivity equals the input up to the encoder's permutations.
+inline ::testing::AssertionResult same_connectivity(MeshView input, const StripTreeEncoding& e,
+                                                    const DecodedConnectivity& d) {
+  const std::size_t n = input.num_vertices(), m = input.num_triangles();
+  if (d.num_vertices != n) return ::testing::AssertionFailure() << d.num_vertices << " vertices instead of " << n;
+  if (d.triangles.size() != 3 * m) return ::testing::AssertionFailure() << d.triangles.size() / 3 << " triangles";
+  std::vector<int32_t> vs(e.vertex_order), fs(e.face_order);
+  std::sort(vs.begin(), vs.end());
+  std::sort(fs.begin(), fs.end());
+  for (std::size_t i = 0; i < n; ++i)
+    if (vs[i] != int32_t(i)) return ::testing::AssertionFailure() << "vertex_order is not a permutation";
+  for (std::size_t j = 0; j < m; ++j)
+    if (fs[j] != int32_t(j)) return ::testing::AssertionFailure() << "face_order is not a permutation";
+  for (std::size_t j = 0; j < m; ++j)
+    for (int k = 0; k < 3; ++k) {
+      const int32_t original = input.triangles[3 * std::size_t(e.face_order[j]) + (std::size_t(k) + e.face_rotation[j]) % 3];
+      if (e.vertex_order[std::size_t(d.triangles[3 * j + std::size_t(k)])] != original)
+        return ::testing::AssertionFailure() << "decoded triangle " << j << " corner " << k << " differs";
+    }
+  return ::testing::AssertionSuccess();
+}
+
+// A random binary tree with `nodes` nodes whose lengths satisfy Theorem 4.2:
+// a valid code of a planar mesh (a disk). `long_strips` picks lengths
+// uniformly from the legal set (few boundary vertices), otherwise short ones.
+inline StripTree random_planar_tree(std::mt19937& rng, uint32_t nodes, bool long_strips) {
+  StripTree t;
+  std::vector<uint32_t> sizes{nodes};
+  while (!sizes.empty()) {
+    const uint32_t size = sizes.back();
+    sizes.pop_back();
+    const uint32_t left = uint32_t(rng() % size), right = size - 1 - left;
+    t.children.push_back(uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0)));
+    t.lengths.push_back(0);
+    if (right) sizes.push_back(right);
+    if (left) sizes.push_back(left);
+  }
+  // Lengths in postorder from the children's boundary sizes b = 2n - t + 2.
+  struct Frame {
+    std::size_t node;
+    int state;
+    int64_t b_left, b_right;
+  };
+  std::vector<Frame> stack{{0, 0, 2, 2}};
+  std::size_t next = 1;
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    const uint8_t c = t.children[f.node];
+    if (f.state == 0 && (f.state = 1, c & strip_children::left_bit)) {
+      stack.push_back({next++, 0, 2, 2});
+      continue;
+    }
+    if (f.state == 1 && (f.state = 2, c & strip_children::right_bit)) {
+      stack.push_back({next++, 0, 2, 2});
+      continue;
+    }
+    std::vector<uint32_t> legal;
+    for (int64_t s = 1; f.b_left + f.b_right - s >= 3; ++s) {
+      if (c == strip_children::L && s % 2 == 0) continue;
+      if (c == strip_children::R && s != 1 && s % 2 == 1) continue;
+      legal.push_back(uint32_t(s));
+    }
+    const std::size_t pick = long_strips ? rng() % legal.size() : std::min<std::size_t>(rng() % 3, legal.size() - 1);
+    t.lengths[f.node] = legal[pick];
+    const int64_t b = f.b_left + f.b_right - legal[pick];
+    stack.pop_back();
+    if (!stack.empty()) (stack.back().state == 1 ? stack.back().b_left : stack.back().b_right) = b;
+  }
+  t.components.push_back({nodes, false});
+  t.num_vertices = nodes + 2;  // Theorem 4.1
+  return t;
+}
+
+// The first node, in the order a postorder walk checks them, at which a
+// planar tree breaks Theorem 4.2: {preorder index, postorder index}, or
+// {-1, -1}. (ii) L-nodes odd, R-nodes 1 or even; (i) b = 2n - t + 2 >= 3.
+inline std::pair<int64_t, int64_t> first_theorem_42_violation(const StripTree& t) {
+  struct Frame {
+    std::size_t node;
+    int state;
+    int64_t n, w;  // nodes and length sum of the subtree so far
+  };
+  std::vector<Frame> stack{{0, 0, 0, 0}};
+  std::size_t next = 1;
+  int64_t post = 0;
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    const uint8_t c = t.children[f.node];
+    if (f.state == 0 && (f.state = 1, c & strip_children::left_bit)) {
+      stack.push_back({next++, 0, 0, 0});
+      continue;
+    }
+    if (f.state == 1 && (f.state = 2, c & strip_children::right_bit)) {
+      stack.push_back({next++, 0, 0, 0});
+      continue;
+    }
+    const int64_t s = t.lengths[f.node], n = f.n + 1, w = f.w + s;
+    const bool parity_ok = !(c == strip_children::L && s % 2 == 0) && !(c == strip_children::R && s > 1 && s % 2 == 1);
+    if (!parity_ok || w + 1 > 2 * n) return {int64_t(f.node), post};
+    ++post;
+    stack.pop_back();
+    if (!stack.empty()) {
+      stack.back().n += n;
+      stack.back().w += w;
+    }
+  }
+  return {-1, -1};
+}
+
+// The thesis' preorder output of Algorithm 4.1 with 0 for every empty subtree (Figure 4.3).
+inline std::vector<uint32_t> preorder_with_zeros(const StripTree& t) {
+  std::vector<uint32_t> out;
+  std::size_t next = 1;
+  std::vector<std::pair<std::size_t, int>> frames{{0, 0}};
+  out.push_back(t.lengths[0]);
+  while (!frames.empty()) {
+    auto& [v, state] = frames.back();
+    if (state == 2) {
+      frames.pop_back();
+      continue;
+    }
+    const uint8_t bit = state == 0 ? strip_children::left_bit : strip_children::right_bit;
+    ++state;
+    if (t.children[v] & bit) {
+      out.push_back(t.lengths[next]);
+      frames.push_back({next++, 0});
+    } else {
+      out.push_back(0);
+    }
+  }
+  return out;
+}
+
+}  // namespace surfvol::test
