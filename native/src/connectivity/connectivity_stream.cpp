@@ -1,0 +1,165 @@
+// The connectivity stream: a header with the counts, the components and the
+// splits (4.2.5), then the node symbols in preorder or postorder coded with
+// FIXED, HC or F&AC (4.3.2). Layout (varints are LEB128):
+//
+//   byte    format version (1)
+//   byte    coder: 0 FIXED, 1 HC, 2 F&AC
+//   byte    traversal: 0 preorder (Algorithm 4.2), 1 postorder (4.3)
+//   varint  vertices, isolated vertices, triangles, nodes
+//   varint  components, then per component (nodes << 1 | closed)
+//   varint  splits, then per split: node (as the gap to the previous
+//           split's node), ((distance to the target - 1) << 1 | side);
+//           the target lies after the node in preorder, before it in postorder
+//   varint  payload bytes, then the payload (to the end of the stream)
+//
+// The splits are kept out of the symbol stream: there are 2g + h - 1 of
+// them (a handful), and marking right children in-band would cost every
+// S-node a bit. Before anything is allocated the header must be consistent:
+// the vertex count is what the tree implies (n + 2 - 2 splits per
+// component), the triangles fit the nodes (Theorem 4.2 (i) at the roots),
+// and for FIXED and HC every node needs a payload bit; so a short stream
+// cannot make the decoder allocate much.
+#include <algorithm>
+
+#include "connectivity/bit_io.h"
+#include "connectivity/node_coders.h"
+#include "connectivity/strip_decoders.h"
+#include "connectivity/strip_traversal.h"
+
+namespace surfvol {
+namespace {
+
+constexpr uint8_t kFormatVersion = 1;
+
+detail::CodedNodes code_nodes(ConnectivityCoder coder, const detail::StripSequence& s) {
+  switch (coder) {
+    case ConnectivityCoder::Fixed: return detail::encode_nodes_fixed(s.lengths, s.children);
+    case ConnectivityCoder::Huffman: return detail::encode_nodes_huffman(s.lengths, s.children);
+    case ConnectivityCoder::Arithmetic: return detail::encode_nodes_arithmetic(s.lengths, s.children);
+  }
+  throw InvalidInput("unknown connectivity coder " + std::to_string(int(coder)));
+}
+
+}  // namespace
+
+std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const ConnectivityStreamOptions& options,
+                                               ConnectivityStreamSizes* sizes) {
+  try {
+    validate_strip_tree(tree);
+  } catch (const ParseError& e) {
+    throw InvalidInput(std::string("cannot write an invalid strip tree: ") + e.what());
+  }
+  if (options.traversal != StripTraversal::Preorder && options.traversal != StripTraversal::Postorder)
+    throw InvalidInput("unknown strip traversal " + std::to_string(int(options.traversal)));
+  const detail::StripSequence sequence = detail::strip_sequence(tree, options.traversal);
+  const detail::CodedNodes coded = code_nodes(options.coder, sequence);
+
+  detail::ByteWriter w;
+  w.byte(kFormatVersion);
+  w.byte(uint8_t(options.coder));
+  w.byte(uint8_t(options.traversal));
+  w.varint(tree.num_vertices);
+  w.varint(tree.isolated_vertices);
+  w.varint(tree.num_triangles());
+  w.varint(tree.num_nodes());
+  w.varint(tree.components.size());
+  for (const StripTree::Component& c : tree.components) w.varint(uint64_t(c.nodes) << 1 | (c.closed ? 1 : 0));
+  w.varint(sequence.splits.size());
+  uint32_t previous = 0;
+  for (const StripTree::Split& s : sequence.splits) {
+    const uint32_t distance = s.target > s.node ? s.target - s.node : s.node - s.target;
+    w.varint(s.node - previous);
+    w.varint(uint64_t(distance - 1) << 1 | s.side);
+    previous = s.node;
+  }
+  w.varint(coded.bytes.size());
+  const std::size_t header_bytes = w.bytes.size();
+  w.append(coded.bytes);
+  if (sizes) {
+    sizes->header_bits = 8 * header_bytes;
+    sizes->table_bits = coded.table_bits;
+    sizes->payload_bits = coded.payload_bits;
+  }
+  return std::move(w.bytes);
+}
+
+DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, const ConnectivityDecodeOptions& options) {
+  detail::ByteReader r(stream);
+  const uint8_t version = r.byte("format version");
+  if (version != kFormatVersion)
+    r.fail("format version", "version " + std::to_string(version) + ", this decoder reads " + std::to_string(kFormatVersion));
+  const uint8_t coder = r.byte("coder");
+  if (coder > uint8_t(ConnectivityCoder::Arithmetic)) r.fail("coder", "unknown coder " + std::to_string(coder));
+  const uint8_t traversal = r.byte("traversal");
+  if (traversal > uint8_t(StripTraversal::Postorder)) r.fail("traversal", "unknown traversal " + std::to_string(traversal));
+  detail::StripStreamLayout layout;
+  layout.traversal = StripTraversal(traversal);
+  const uint64_t vertices = r.varint("vertex count"), isolated = r.varint("isolated vertex count");
+  const uint64_t triangles = r.varint("triangle count"), nodes = r.varint("node count");
+  if (triangles > options.max_triangles || 3 * triangles > uint64_t(INT32_MAX))
+    r.fail("triangle count", std::to_string(triangles) + " triangles, more than the limit of " +
+                                 std::to_string(std::min<uint64_t>(options.max_triangles, INT32_MAX / 3)));
+  if (nodes == 0 || nodes > triangles) r.fail("node count", std::to_string(nodes) + " nodes for " + std::to_string(triangles) + " triangles");
+  const uint64_t components = r.varint("component count");
+  if (isolated > vertices) r.fail("isolated vertex count", "more isolated vertices than vertices");
+  if (components == 0 || components > nodes) r.fail("component count", std::to_string(components) + " components");
+  uint64_t node_sum = 0, closed = 0;
+  for (uint64_t i = 0; i < components; ++i) {
+    const uint64_t code = r.varint("component");
+    if ((code >> 1) == 0 || (code >> 1) > nodes - node_sum)
+      r.fail("component", "node counts do not add up to " + std::to_string(nodes));
+    layout.components.push_back({uint32_t(code >> 1), (code & 1) != 0});
+    node_sum += code >> 1;
+    closed += code & 1;
+  }
+  if (node_sum != nodes) r.fail("component", "node counts add up to " + std::to_string(node_sum) + ", not " + std::to_string(nodes));
+  const uint64_t splits = r.varint("split count");
+  if (splits > nodes) r.fail("split count", std::to_string(splits) + " splits for " + std::to_string(nodes) + " nodes");
+  uint64_t node = 0;
+  for (uint64_t i = 0; i < splits; ++i) {
+    node += r.varint("split node");
+    const uint64_t target = r.varint("split target");
+    const uint64_t distance = (target >> 1) + 1;
+    if ((i > 0 && layout.splits.back().node >= node) || node >= nodes)
+      r.fail("split node", "split nodes must increase and exist");
+    const bool pre = layout.traversal == StripTraversal::Preorder;
+    if (pre ? distance >= nodes - node : distance > node) r.fail("split target", "names a node outside the tree");
+    layout.splits.push_back({uint32_t(node), uint32_t(pre ? node + distance : node - distance), uint8_t(target & 1)});
+  }
+  // The tree implies the vertex count, and Theorem 4.2 (i) at the roots
+  // (t + 1 <= 2n - 2 splits) bounds the triangles.
+  const auto n = int64_t(nodes), c = int64_t(components), sp = int64_t(splits);  // all < 2^31
+  if (int64_t(vertices) != n + 2 * c - 2 * sp + int64_t(isolated) || vertices > uint64_t(INT32_MAX))
+    r.fail("vertex count", std::to_string(vertices) + " vertices do not fit " + std::to_string(nodes) + " nodes, " +
+                               std::to_string(components) + " components and " + std::to_string(splits) + " splits");
+  if (int64_t(triangles) > 2 * n - c - 2 * sp + int64_t(closed) || triangles < nodes + closed)
+    r.fail("triangle count", std::to_string(triangles) + " triangles do not fit " + std::to_string(nodes) + " nodes");
+  const uint64_t payload_size = r.varint("payload size");
+  if (payload_size != r.remaining())
+    r.fail("payload size", std::to_string(payload_size) + " payload bytes announced, " + std::to_string(r.remaining()) + " follow");
+  const std::span<const uint8_t> payload = r.bytes(std::size_t(payload_size), "payload");
+  if (coder != uint8_t(ConnectivityCoder::Arithmetic) && nodes > 8 * payload_size)
+    r.fail("node count", std::to_string(nodes) + " nodes cannot fit " + std::to_string(payload_size) + " payload bytes");
+  layout.num_nodes = std::size_t(nodes);
+  layout.num_triangles = std::size_t(triangles);
+  layout.num_vertices = uint32_t(vertices);
+  layout.isolated_vertices = uint32_t(isolated);
+
+  std::unique_ptr<detail::StripNodeReader> reader;
+  switch (ConnectivityCoder(coder)) {
+    case ConnectivityCoder::Fixed: reader = detail::fixed_node_reader(payload, layout.traversal); break;
+    case ConnectivityCoder::Huffman: reader = detail::huffman_node_reader(payload, layout.traversal); break;
+    case ConnectivityCoder::Arithmetic: reader = detail::arithmetic_node_reader(payload, layout.traversal); break;
+  }
+  return layout.traversal == StripTraversal::Preorder ? detail::decode_preorder(layout, *reader, options.progress)
+                                                      : detail::decode_postorder(layout, *reader, options.progress);
+}
+
+EncodedConnectivity encode_connectivity(MeshView mesh, const ConnectivityEncodeOptions& options) {
+  EncodedConnectivity out;
+  out.encoding = encode_strip_tree(mesh, options.progress);
+  out.stream = write_connectivity_stream(out.encoding.tree, options.stream, &out.sizes);
+  return out;
+}
+
+}  // namespace surfvol

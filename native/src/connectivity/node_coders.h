@@ -1,0 +1,31 @@
+// Internal: the three coders of the node symbols 4 * length + (b_l b_r)_2
+// (thesis 4.3.2, Table 4.1). Each writes a payload for the nodes in stream
+// order and reads it back as a StripNodeReader.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "connectivity/strip_decoders.h"
+
+namespace surfvol::detail {
+
+struct CodedNodes {
+  std::vector<uint8_t> bytes;
+  std::size_t table_bits = 0;    // code table inside `bytes` (Huffman)
+  std::size_t payload_bits = 0;  // the coded symbols
+};
+
+CodedNodes encode_nodes_fixed(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
+CodedNodes encode_nodes_huffman(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
+CodedNodes encode_nodes_arithmetic(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
+
+// Readers over a payload; they throw ParseError naming the node (in
+// `order`) when the payload ends early or holds an impossible symbol. The
+// payload must outlive the reader.
+std::unique_ptr<StripNodeReader> fixed_node_reader(std::span<const uint8_t> payload, StripTraversal order);
+std::unique_ptr<StripNodeReader> huffman_node_reader(std::span<const uint8_t> payload, StripTraversal order);
+std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t> payload, StripTraversal order);
+
+}  // namespace surfvol::detail

@@ -1,0 +1,108 @@
+// Internal: adaptive binary range coder (the binary arithmetic coder of
+// F&AC, thesis 4.3.2 after Moffat, Neal, Witten 1998), in the LZMA style:
+// 32-bit range, carry propagation through a cached byte, and 11-bit
+// probabilities that move 1/32 of the way towards each coded bit. The
+// leading byte of LZMA's output is always zero and is not stored.
+#pragma once
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace surfvol::detail {
+
+// P(bit = 0) in units of 2^-11, starting at 1/2.
+struct BitModel {
+  uint16_t p0 = 1024;
+};
+
+inline constexpr int kModelBits = 11, kAdaptShift = 5;
+inline constexpr uint32_t kTop = 1u << 24;
+
+class RangeEncoder {
+ public:
+  void encode(BitModel& m, bool bit) {
+    const uint32_t bound = (range_ >> kModelBits) * m.p0;
+    if (!bit) {
+      range_ = bound;
+      m.p0 = uint16_t(m.p0 + (((1u << kModelBits) - m.p0) >> kAdaptShift));
+    } else {
+      low_ += bound;
+      range_ -= bound;
+      m.p0 = uint16_t(m.p0 - (m.p0 >> kAdaptShift));
+    }
+    while (range_ < kTop) {
+      range_ <<= 8;
+      shift_low();
+    }
+  }
+  std::vector<uint8_t> finish() {
+    for (int i = 0; i < 5; ++i) shift_low();
+    return std::move(out_);
+  }
+
+ private:
+  uint64_t low_ = 0;
+  uint32_t range_ = 0xffffffffu;
+  uint8_t cache_ = 0;
+  uint64_t cache_size_ = 1;
+  bool first_ = true;  // the always-zero leading byte
+  std::vector<uint8_t> out_;
+
+  void shift_low() {
+    if (uint32_t(low_) < 0xff000000u || (low_ >> 32) != 0) {
+      const auto carry = uint8_t(low_ >> 32);
+      uint8_t byte = cache_;
+      do {
+        if (!first_) out_.push_back(uint8_t(byte + carry));
+        first_ = false;
+        byte = 0xff;
+      } while (--cache_size_ != 0);
+      cache_ = uint8_t(low_ >> 24);
+    }
+    ++cache_size_;
+    low_ = (low_ & 0x00ffffffu) << 8;
+  }
+};
+
+class RangeDecoder {
+ public:
+  explicit RangeDecoder(std::span<const uint8_t> bytes) : p_(bytes.data()), end_(bytes.data() + bytes.size()) {
+    for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next_byte();
+  }
+  bool decode(BitModel& m) {
+    const uint32_t bound = (range_ >> kModelBits) * m.p0;
+    bool bit;
+    if (code_ < bound) {
+      range_ = bound;
+      m.p0 = uint16_t(m.p0 + (((1u << kModelBits) - m.p0) >> kAdaptShift));
+      bit = false;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      m.p0 = uint16_t(m.p0 - (m.p0 >> kAdaptShift));
+      bit = true;
+    }
+    while (range_ < kTop) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | next_byte();
+    }
+    return bit;
+  }
+  // True once the decoder needed bytes beyond the input (a valid stream
+  // never does: the encoder flushes everything the decoder will read).
+  bool exhausted() const { return overrun_; }
+
+ private:
+  const uint8_t* p_;
+  const uint8_t* end_;
+  uint32_t range_ = 0xffffffffu, code_ = 0;
+  bool overrun_ = false;
+
+  uint32_t next_byte() {
+    if (p_ < end_) return *p_++;
+    overrun_ = true;
+    return 0;
+  }
+};
+
+}  // namespace surfvol::detail
