@@ -31,8 +31,16 @@ inline std::vector<std::string> shared_mesh_paths() {
 
 inline std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-inline Mesh shared_mesh(const std::string& name) {
-  return read_mesh((std::filesystem::path(SURFVOL_SHARED_DATA) / "meshes" / (name + ".off")).string());
+// Parsed once per test run: several tests walk all 17 meshes.
+inline const Mesh& mesh_at(const std::string& path) {
+  static std::map<std::string, Mesh> cache;
+  auto it = cache.find(path);
+  if (it == cache.end()) it = cache.emplace(path, read_mesh(path)).first;
+  return it->second;
+}
+
+inline const Mesh& shared_mesh(const std::string& name) {
+  return mesh_at((std::filesystem::path(SURFVOL_SHARED_DATA) / "meshes" / (name + ".off")).string());
 }
 
 // A mesh from triangles only (positions on a line: connectivity does not use them).
@@ -69,17 +77,18 @@ struct Topology {
 inline Topology topology(const std::vector<int32_t>& T, std::size_t num_vertices) {
   Topology r;
   const std::size_t m = T.size() / 3;
-  std::map<std::pair<int32_t, int32_t>, int> directed;
+  // Directed edges, sorted: duplicates and reverses are neighbours in order.
+  std::vector<std::pair<int32_t, int32_t>> directed;
+  directed.reserve(T.size());
   for (std::size_t f = 0; f < m; ++f)
     for (int k = 0; k < 3; ++k) {
       const int32_t a = T[3 * f + k], b = T[3 * f + (k + 1) % 3];
       if (a == b) r.manifold = false;
-      if (++directed[{a, b}] > 1) r.manifold = false;
+      directed.push_back({a, b});
     }
-  std::set<std::pair<int32_t, int32_t>> undirected;
-  for (const auto& [e, count] : directed) undirected.insert({std::min(e.first, e.second), std::max(e.first, e.second)});
-  r.edges = undirected.size();
-  // Components over triangles sharing a vertex (manifold: same as sharing an edge).
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) r.manifold = false;
+  auto has = [&](int32_t a, int32_t b) { return std::binary_search(directed.begin(), directed.end(), std::make_pair(a, b)); };
   std::vector<int32_t> parent(num_vertices);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int32_t x) {
@@ -92,63 +101,83 @@ inline Topology topology(const std::vector<int32_t>& T, std::size_t num_vertices
       used[std::size_t(T[3 * f + k])] = 1;
       parent[std::size_t(find(T[3 * f + k]))] = find(T[3 * f + (k + 1) % 3]);
     }
-  std::map<int32_t, std::size_t> comp;
+  std::vector<int64_t> comp(num_vertices, -1);  // component of each root
   for (std::size_t v = 0; v < num_vertices; ++v)
-    if (used[v] && !comp.count(find(int32_t(v)))) comp[find(int32_t(v))] = comp.size();
-  r.components = comp.size();
+    if (used[v] && comp[std::size_t(find(int32_t(v)))] < 0) comp[std::size_t(find(int32_t(v)))] = int64_t(r.components++);
+  auto component = [&](int32_t v) { return std::size_t(comp[std::size_t(find(v))]); };
   r.component_euler.assign(r.components, 0);
   r.component_loops.assign(r.components, 0);
   r.component_vertices.assign(r.components, 0);
   for (std::size_t v = 0; v < num_vertices; ++v)
     if (used[v]) {
       ++r.used_vertices;
-      ++r.component_vertices[comp[find(int32_t(v))]];
-      ++r.component_euler[comp[find(int32_t(v))]];
+      ++r.component_vertices[component(int32_t(v))];
+      ++r.component_euler[component(int32_t(v))];
     }
-  for (const auto& e : undirected) --r.component_euler[comp[find(e.first)]];
-  for (std::size_t f = 0; f < m; ++f) ++r.component_euler[comp[find(T[3 * f])]];
-  // Boundary: directed edges without their reverse. In a manifold every
-  // boundary vertex starts exactly one boundary edge; follow them as loops.
-  std::map<int32_t, int32_t> boundary_next;
-  for (const auto& [e, count] : directed)
-    if (!directed.count({e.second, e.first}))
-      if (!boundary_next.emplace(e.first, e.second).second) r.manifold = false;
-  std::set<int32_t> visited;
-  for (const auto& [start, unused] : boundary_next) {
-    if (visited.count(start)) continue;
+  // Undirected edges: each directed edge whose reverse is absent or larger.
+  std::vector<int32_t> boundary_next(num_vertices, -1);
+  for (const auto& [a, b] : directed) {
+    const bool reverse = has(b, a);
+    if (!reverse || a < b) {
+      ++r.edges;
+      --r.component_euler[component(a)];
+    }
+    if (!reverse) {  // a boundary edge; in a manifold each boundary vertex starts exactly one
+      if (boundary_next[std::size_t(a)] >= 0) r.manifold = false;
+      boundary_next[std::size_t(a)] = b;
+    }
+  }
+  for (std::size_t f = 0; f < m; ++f) ++r.component_euler[component(T[3 * f])];
+  std::vector<uint8_t> visited(num_vertices, 0);
+  for (std::size_t start = 0; start < num_vertices; ++start) {
+    if (boundary_next[start] < 0 || visited[start]) continue;
     ++r.boundary_loops;
-    ++r.component_loops[comp[find(start)]];
-    for (int32_t v = start; !visited.count(v);) {
-      visited.insert(v);
-      const auto it = boundary_next.find(v);
-      if (it == boundary_next.end()) {
+    ++r.component_loops[component(int32_t(start))];
+    for (auto v = int32_t(start); !visited[std::size_t(v)];) {
+      visited[std::size_t(v)] = 1;
+      v = boundary_next[std::size_t(v)];
+      if (v < 0) {
         r.manifold = false;
         break;
       }
-      v = it->second;
     }
   }
-  // One fan per vertex: the triangles around v, linked across shared edges
-  // (v, x), must be connected.
-  std::vector<std::vector<std::size_t>> around(num_vertices);
+  // One fan per vertex: around v, triangle (v, x, y) is followed by the one
+  // with edge v -> y and preceded by the one with edge y' -> v ... i.e. the
+  // triangle (v, u, x). Walking both ways from one triangle must reach all.
+  using Key = std::pair<int32_t, int32_t>;
+  std::vector<std::pair<Key, int32_t>> forward, backward;  // (v, x) -> y and (v, y) -> x of triangle (v, x, y)
+  forward.reserve(T.size());
+  backward.reserve(T.size());
   for (std::size_t f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k) around[std::size_t(T[3 * f + k])].push_back(f);
-  for (std::size_t v = 0; v < num_vertices && r.manifold; ++v) {
-    const auto& fs = around[v];
-    if (fs.size() < 2) continue;
-    std::vector<int> group(fs.size());
-    std::iota(group.begin(), group.end(), 0);
-    std::function<int(int)> g = [&](int x) { return group[std::size_t(x)] == x ? x : group[std::size_t(x)] = g(group[std::size_t(x)]); };
-    std::map<int32_t, std::vector<int>> by_neighbour;
-    for (std::size_t i = 0; i < fs.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        const int32_t x = T[3 * fs[i] + k];
-        if (x != int32_t(v)) by_neighbour[x].push_back(int(i));
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = T[3 * f + k], x = T[3 * f + (k + 1) % 3], y = T[3 * f + (k + 2) % 3];
+      forward.push_back({{v, x}, y});
+      backward.push_back({{v, y}, x});
+    }
+  std::sort(forward.begin(), forward.end());
+  std::sort(backward.begin(), backward.end());
+  auto lookup = [](const std::vector<std::pair<Key, int32_t>>& map, int32_t v, int32_t x) -> int32_t {
+    const auto it = std::lower_bound(map.begin(), map.end(), std::make_pair(Key{v, x}, INT32_MIN));
+    return it != map.end() && it->first == Key{v, x} ? it->second : -1;
+  };
+  std::vector<std::size_t> degree(num_vertices, 0);
+  for (int32_t v : T) ++degree[std::size_t(v)];
+  for (std::size_t i = 0; i < forward.size() && r.manifold; ++i) {
+    if (i > 0 && forward[i - 1].first.first == forward[i].first.first) continue;  // one start per vertex
+    const int32_t v = forward[i].first.first, x0 = forward[i].first.second;
+    std::size_t seen = 0;
+    bool closed = false;
+    for (int32_t x = x0, y; seen <= degree[std::size_t(v)] && (y = lookup(forward, v, x)) >= 0; x = y) {
+      ++seen;
+      if (y == x0) {
+        closed = true;
+        break;
       }
-    for (const auto& [x, list] : by_neighbour)
-      for (std::size_t j = 1; j < list.size(); ++j) group[std::size_t(g(list[j]))] = g(list[0]);
-    for (std::size_t i = 1; i < fs.size(); ++i)
-      if (g(int(i)) != g(0)) r.manifold = false;
+    }
+    if (!closed)
+      for (int32_t w = x0, u; seen <= degree[std::size_t(v)] && (u = lookup(backward, v, w)) >= 0; w = u) ++seen;
+    if (seen != degree[std::size_t(v)]) r.manifold = false;
   }
   return r;
 }

@@ -88,7 +88,7 @@ TEST(StripCodec, RoundTripOnEverySharedMeshWithBothDecoders) {
   const auto paths = test::shared_mesh_paths();
   ASSERT_EQ(paths.size(), 17u) << "shared meshes missing: " << SURFVOL_SHARED_DATA;
   for (const std::string& path : paths) {
-    const Mesh m = read_mesh(path);
+    const Mesh& m = test::mesh_at(path);
     const StripTreeEncoding e = encode_strip_tree(m.view());
     EXPECT_NO_THROW(validate_strip_tree(e.tree)) << path;
     EXPECT_EQ(e.tree.num_triangles(), m.view().num_triangles()) << path;
@@ -99,7 +99,7 @@ TEST(StripCodec, RoundTripOnEverySharedMeshWithBothDecoders) {
 
 TEST(StripCodec, Theorem41AndSplitsMatchTheTopologyOfEverySharedMesh) {
   for (const std::string& path : test::shared_mesh_paths()) {
-    const Mesh m = read_mesh(path);
+    const Mesh& m = test::mesh_at(path);
     const test::Topology top = test::topology(m.triangles, m.view().num_vertices());
     ASSERT_TRUE(top.manifold) << path;
     const StripTreeEncoding e = encode_strip_tree(m.view());
@@ -176,7 +176,7 @@ TEST(StripCodec, SeveralComponentsAndIsolatedVertices) {
 
 TEST(StripCodec, PermutationsCarryPositionsAlong) {
   // Positions reordered with vertex_order sit where the decoded triangles expect them.
-  const Mesh m = test::shared_mesh("cow");
+  const Mesh& m = test::shared_mesh("cow");
   const StripTreeEncoding e = encode_strip_tree(m.view());
   const DecodedConnectivity d = decode_strip_tree(e.tree, StripTraversal::Postorder);
   std::vector<double> positions(m.positions.size());
@@ -323,4 +323,21 @@ TEST(StripEncoder, RejectsNonManifoldInput) {
   Mesh bad = test::mesh_of({0, 1, 2});
   bad.triangles[2] = 7;
   EXPECT_NE(message(bad).find("references vertex 7"), std::string::npos);
+}
+
+TEST(ConnectivityTestSupport, TopologyCheckerSeesDefects) {
+  // The checker the round-trip and fuzz tests rely on, on known cases.
+  const Mesh torus = test::torus(1.0, 0.4, 12, 8).mesh;
+  const test::Topology t = test::topology(torus.triangles, torus.view().num_vertices());
+  EXPECT_TRUE(t.manifold);
+  EXPECT_EQ(t.component_euler, std::vector<int64_t>{0});
+  EXPECT_EQ(t.boundary_loops, 0u);
+  const test::Topology disk = test::topology(test::grid_disk(3, 3).triangles, 16);
+  EXPECT_TRUE(disk.manifold);
+  EXPECT_EQ(disk.component_euler, std::vector<int64_t>{1});
+  EXPECT_EQ(disk.boundary_loops, 1u);
+  EXPECT_FALSE(test::topology({0, 1, 2, 0, 3, 4}, 5).manifold);           // two fans at vertex 0
+  EXPECT_FALSE(test::topology({0, 1, 2, 0, 1, 3}, 4).manifold);           // edge 0 -> 1 twice
+  EXPECT_FALSE(test::topology({0, 1, 1}, 2).manifold);                    // repeated vertex
+  EXPECT_FALSE(test::topology({0, 1, 2, 1, 0, 3, 0, 1, 4}, 5).manifold);  // three triangles on an edge
 }

@@ -133,19 +133,23 @@ class ByteReader {
  public:
   explicit ByteReader(std::span<const uint8_t> b) : b_(b) {}
   uint8_t byte(const char* what) {
+    field_ = pos_;
     if (pos_ >= b_.size()) fail(what, "the stream ends");
     return b_[pos_++];
   }
   uint64_t varint(const char* what) {
+    const std::size_t start = pos_;
     uint64_t x = 0;
     for (int shift = 0; shift < 64; shift += 7) {
       const uint8_t b = byte(what);
+      field_ = start;
       x |= uint64_t(b & 0x7f) << shift;
       if (!(b & 0x80)) return x;
     }
     fail(what, "varint longer than 64 bits");
   }
   std::span<const uint8_t> bytes(std::size_t n, const char* what) {
+    field_ = pos_;
     if (n > b_.size() - pos_) fail(what, "the stream ends");
     const auto out = b_.subspan(pos_, n);
     pos_ += n;
@@ -153,13 +157,14 @@ class ByteReader {
   }
   std::size_t position() const { return pos_; }
   std::size_t remaining() const { return b_.size() - pos_; }
+  // Names the byte where the field read last starts.
   [[noreturn]] void fail(const char* what, const std::string& problem) const {
-    throw ParseError("connectivity stream, byte " + std::to_string(pos_) + " (" + what + "): " + problem);
+    throw ParseError("connectivity stream, byte " + std::to_string(field_) + " (" + what + "): " + problem);
   }
 
  private:
   std::span<const uint8_t> b_;
-  std::size_t pos_ = 0;
+  std::size_t pos_ = 0, field_ = 0;
 };
 
 }  // namespace surfvol::detail

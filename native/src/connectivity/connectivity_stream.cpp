@@ -17,12 +17,13 @@
 // S-node a bit. Before anything is allocated the header must be consistent:
 // the vertex count is what the tree implies (n + 2 - 2 splits per
 // component), the triangles fit the nodes (Theorem 4.2 (i) at the roots),
-// and for FIXED and HC every node needs a payload bit; so a short stream
-// cannot make the decoder allocate much.
+// and the nodes fit the payload (range_coder.h: max_decisions); so a short
+// stream cannot make the decoder allocate much.
 #include <algorithm>
 
 #include "connectivity/bit_io.h"
 #include "connectivity/node_coders.h"
+#include "connectivity/range_coder.h"
 #include "connectivity/strip_decoders.h"
 #include "connectivity/strip_traversal.h"
 
@@ -138,8 +139,14 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   if (payload_size != r.remaining())
     r.fail("payload size", std::to_string(payload_size) + " payload bytes announced, " + std::to_string(r.remaining()) + " follow");
   const std::span<const uint8_t> payload = r.bytes(std::size_t(payload_size), "payload");
-  if (coder != uint8_t(ConnectivityCoder::Arithmetic) && nodes > 8 * payload_size)
-    r.fail("node count", std::to_string(nodes) + " nodes cannot fit " + std::to_string(payload_size) + " payload bytes");
+  // Every node needs payload: at least 1 bit in FIXED and HC (and FIXED a bit
+  // per triangle), 3 binary decisions in F&AC (one per triangle and 2 more).
+  const bool arithmetic = coder == uint8_t(ConnectivityCoder::Arithmetic);
+  const uint64_t symbol_budget = arithmetic ? detail::max_decisions(payload_size) : 8 * payload_size;
+  if ((arithmetic ? 3 : 1) * nodes > symbol_budget ||
+      (coder != uint8_t(ConnectivityCoder::Huffman) && triangles - closed > symbol_budget))
+    r.fail("node count", std::to_string(nodes) + " nodes and " + std::to_string(triangles) +
+                             " triangles cannot fit " + std::to_string(payload_size) + " payload bytes");
   layout.num_nodes = std::size_t(nodes);
   layout.num_triangles = std::size_t(triangles);
   layout.num_vertices = uint32_t(vertices);

@@ -18,6 +18,14 @@ struct BitModel {
 inline constexpr int kModelBits = 11, kAdaptShift = 5;
 inline constexpr uint32_t kTop = 1u << 24;
 
+// The adaptation stops 31/2048 short of certainty (p0 stays in [31, 2017]),
+// so every decision shrinks the range by at least 1.5%, that is by at least
+// 0.022 bits, and the decoder reads a byte per 8 bits of shrinkage: `bytes`
+// bytes of payload hold at most this many decisions. The stream header is
+// checked against it, so that a short stream cannot claim (and make the
+// decoder allocate for) millions of nodes.
+inline constexpr uint64_t max_decisions(uint64_t bytes) { return 364 * (bytes + 1); }
+
 class RangeEncoder {
  public:
   void encode(BitModel& m, bool bit) {
