@@ -171,10 +171,13 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
   // Mutated streams (bit flips, byte changes, truncation, insertion,
   // deletion) of small meshes of every kind, every coder and traversal:
   // the decoder either throws ParseError or returns an oriented manifold
-  // with the counts its header announces. Iterations: SURFVOL_FUZZ_ITERATIONS
-  // (default 50000, about a second; the million runs in a few minutes).
+  // with valid vertex indices. Iterations: SURFVOL_FUZZ_ITERATIONS (default
+  // 50000, about a second; a million take about half a minute), seed:
+  // SURFVOL_FUZZ_SEED.
   const char* env = std::getenv("SURFVOL_FUZZ_ITERATIONS");
   const long iterations = env ? std::atol(env) : 50000;
+  const char* seed_env = std::getenv("SURFVOL_FUZZ_SEED");  // vary for new mutations; fixed by default
+  const unsigned seed = seed_env ? unsigned(std::atol(seed_env)) : 12345u;
   std::vector<Mesh> meshes{test::shared_mesh("eight"), test::grid_disk(6, 7), test::shared_mesh("rotor"),
                            test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3})};
   std::vector<std::vector<uint8_t>> streams;
@@ -182,7 +185,7 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
     for (ConnectivityCoder coder : kCoders)
       for (StripTraversal order : kTraversals)
         streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, order}));
-  std::mt19937 rng(12345);
+  std::mt19937 rng(seed);
   long rejected = 0, accepted = 0;
   const auto start = std::chrono::steady_clock::now();
   for (long i = 0; i < iterations; ++i) {

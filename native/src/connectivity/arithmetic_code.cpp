@@ -37,10 +37,9 @@ class ArithmeticNodeReader final : public StripNodeReader {
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
     StripNodeSymbol s;
     s.length = 1;
-    while (bit()) {
-      if (++s.length > max_length)
-        fail_node(order_, index, "strip length above " + std::to_string(max_length) + " (triangles left)");
-    }
+    while (s.length <= max_length && bit()) ++s.length;
+    if (s.length > max_length)
+      fail_node(order_, index, "strip length above " + std::to_string(max_length) + " (triangles left)");
     if (s.length == 1) {
       const bool left = bit();
       const bool right = bit();

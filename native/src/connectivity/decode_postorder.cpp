@@ -36,8 +36,7 @@ constexpr uint32_t kNone = UINT32_MAX;
 DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeReader& nodes,
                                      const ProgressCallback& progress) {
   const StripTraversal order = StripTraversal::Postorder;
-  StripAssembler mesh;
-  mesh.reserve(layout.num_triangles);
+  StripAssembler mesh(layout.num_triangles);
   const std::size_t n = layout.num_nodes;
   std::vector<uint32_t> node_first, node_length, left_child, right_child;
   std::vector<uint8_t> node_children;
@@ -155,7 +154,7 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
       if (left_child[v] != kNone) walk.push_back(left_child[v]);
     }
   }
-  return finish_decoding(layout, mesh.twins(), output, node_first);
+  return finish_decoding(layout, mesh, output, node_first);
 }
 
 }  // namespace surfvol::detail

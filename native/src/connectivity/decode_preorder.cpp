@@ -35,8 +35,7 @@ struct Frame {
 DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeReader& nodes,
                                     const ProgressCallback& progress) {
   const StripTraversal order = StripTraversal::Preorder;
-  StripAssembler mesh;
-  mesh.reserve(layout.num_triangles);
+  StripAssembler mesh(layout.num_triangles);
   // Per node, for split targets: first triangle, length, children.
   std::vector<uint32_t> node_first, node_length;
   std::vector<uint8_t> node_children;
@@ -59,6 +58,8 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
         fail_node(order, node, "component " + std::to_string(ci) + " has " + std::to_string(component.nodes) +
                                    " nodes, but its tree needs more");
       // Strips may not outgrow the triangles the header announces.
+      if (mesh.num_triangles() >= layout.num_triangles)
+        fail_node(order, node, "more triangles than the header's " + std::to_string(layout.num_triangles));
       const StripNodeSymbol s = nodes.next(node, layout.num_triangles - mesh.num_triangles());
       if (s.children > strip_children::S) fail_node(order, node, "children code " + std::to_string(s.children));
       Frame f;
@@ -147,7 +148,7 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
                      " triangles decoded, the header says " + std::to_string(layout.num_triangles));
   std::vector<uint32_t> order_ids(mesh.num_triangles());
   for (std::size_t i = 0; i < order_ids.size(); ++i) order_ids[i] = uint32_t(i);
-  return finish_decoding(layout, mesh.twins(), order_ids, node_first);
+  return finish_decoding(layout, mesh, order_ids, node_first);
 }
 
 }  // namespace surfvol::detail

@@ -2,7 +2,6 @@
 
 #include <string>
 
-#include "common/vertex_corners.h"
 #include "surfvol/errors.h"
 
 namespace surfvol::detail {
@@ -14,57 +13,74 @@ std::string edge_name(int32_t a, int32_t b) { return "(" + std::to_string(a) + "
 
 HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1), is_used(mesh.num_vertices(), 0) {
   const auto& T = mesh.triangles;
+  const std::size_t n = mesh.num_vertices();
   if (T.size() > std::size_t(INT32_MAX))
     throw InvalidInput("too many triangles for 32-bit half-edge indices: " + std::to_string(mesh.num_triangles()));
+  // Per vertex, its corners in compressed rows, and for each corner c (where
+  // half-edge c starts) the vertex half-edge c leads to and the one the
+  // triangle's previous half-edge comes from. All searches below scan one
+  // vertex's short contiguous rows instead of chasing triangles.
+  std::vector<uint32_t> offsets(n + 1, 0);
   for (std::size_t c = 0; c < T.size(); ++c) {
-    const auto h = int32_t(c);
-    if (T[c] == T[std::size_t(next_halfedge(h))])
-      throw InvalidInput("triangle " + std::to_string(c / 3) + " uses vertex " + std::to_string(T[c]) +
+    const int32_t a = T[c], b = T[std::size_t(next_halfedge(int32_t(c)))];
+    if (a == b)
+      throw InvalidInput("triangle " + std::to_string(c / 3) + " uses vertex " + std::to_string(a) +
                          " twice (degenerate triangle)");
-    is_used[std::size_t(T[c])] = 1;
+    ++offsets[std::size_t(a) + 1];
   }
-  const VertexCorners vc(mesh);
-  // Half-edge h = a -> b: its twin is the half-edge b -> a, which starts at a
-  // corner of b. A second half-edge a -> b is an error (the one that would
-  // be found twice from b's side is caught the same way from its own start).
-  for (std::size_t c = 0; c < T.size(); ++c) {
-    const auto h = int32_t(c);
-    const int32_t a = T[c], b = T[std::size_t(next_halfedge(h))];
-    for (uint32_t i = vc.offsets[std::size_t(a)]; i < vc.offsets[std::size_t(a) + 1]; ++i) {
-      const auto d = int32_t(vc.corners[i]);
-      if (d != h && T[std::size_t(next_halfedge(d))] == b)
-        throw InvalidInput("edge " + edge_name(a, b) + " is used in the same direction by triangles " +
-                           std::to_string(c / 3) + " and " + std::to_string(d / 3) +
-                           " (non-manifold edge or inconsistently oriented triangles)");
-    }
-    for (uint32_t i = vc.offsets[std::size_t(b)]; i < vc.offsets[std::size_t(b) + 1]; ++i) {
-      const auto d = int32_t(vc.corners[i]);
-      if (T[std::size_t(next_halfedge(d))] == a) {
-        twin[c] = d;
-        break;
-      }
+  for (std::size_t v = 0; v < n; ++v) {
+    offsets[v + 1] += offsets[v];
+    is_used[v] = offsets[v + 1] > offsets[v];
+  }
+  std::vector<int32_t> corner(T.size()), to(T.size()), from(T.size());
+  {
+    std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t c = 0; c < T.size(); ++c) {
+      const uint32_t i = fill[std::size_t(T[c])]++;
+      corner[i] = int32_t(c);
+      to[i] = T[std::size_t(next_halfedge(int32_t(c)))];
+      from[i] = T[std::size_t(prev_halfedge(int32_t(c)))];
     }
   }
-  // One fan per vertex: rotating from one corner through the twins must
-  // reach every corner of the vertex (both ways where the fan is open).
-  // Around vertex v the corner after c is twin(prev(c)); before it, next(twin(c)).
-  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
-    const uint32_t begin = vc.offsets[v], end = vc.offsets[v + 1];
+  for (std::size_t a = 0; a < n; ++a) {
+    const uint32_t begin = offsets[a], end = offsets[a + 1];
+    for (uint32_t i = begin; i < end; ++i) {
+      const int32_t b = to[i];
+      // A second half-edge a -> b: a non-manifold edge, or neighbours with
+      // opposite orientations.
+      for (uint32_t j = i + 1; j < end; ++j)
+        if (to[j] == b)
+          throw InvalidInput("edge " + edge_name(int32_t(a), b) + " is used in the same direction by triangles " +
+                             std::to_string(corner[i] / 3) + " and " + std::to_string(corner[j] / 3) +
+                             " (non-manifold edge or inconsistently oriented triangles)");
+      // Its twin b -> a starts at a corner of b.
+      for (uint32_t j = offsets[std::size_t(b)]; j < offsets[std::size_t(b) + 1]; ++j)
+        if (to[j] == int32_t(a)) {
+          twin[std::size_t(corner[i])] = corner[j];
+          break;
+        }
+    }
+  }
+  // One fan per vertex. Around a, the triangle (a, x, y) of corner i is
+  // followed by the one whose half-edge from a leads to y, and preceded by
+  // the one whose previous half-edge comes from x; walking both ways from
+  // one corner must reach all of them. (Outgoing targets are distinct, so
+  // are incoming sources by the same check from the other side.)
+  for (std::size_t a = 0; a < n; ++a) {
+    const uint32_t begin = offsets[a], end = offsets[a + 1];
     if (begin == end) continue;
-    const auto start = int32_t(vc.corners[begin]);
-    std::size_t count = 0;
-    int32_t c = start;
-    do {
-      ++count;
-      c = twin[std::size_t(prev_halfedge(c))];
-    } while (c >= 0 && c != start);
-    if (c < 0)
-      for (int32_t t = twin[std::size_t(start)]; t >= 0;) {
-        ++count;
-        t = twin[std::size_t(next_halfedge(t))];
-      }
+    auto find = [&](const std::vector<int32_t>& key, int32_t value) -> int64_t {
+      for (uint32_t j = begin; j < end; ++j)
+        if (key[j] == value) return j;
+      return -1;
+    };
+    std::size_t count = 1;
+    int64_t i = begin;
+    while ((i = find(to, from[std::size_t(i)])) >= 0 && i != begin && count <= end - begin) ++count;
+    if (i < 0)  // an open fan: count the corners before the first one too
+      for (i = begin; (i = find(from, to[std::size_t(i)])) >= 0 && count <= end - begin;) ++count;
     if (count != end - begin)
-      throw InvalidInput("vertex " + std::to_string(v) +
+      throw InvalidInput("vertex " + std::to_string(a) +
                          " is non-manifold: its triangles form more than one fan (e.g. two surfaces touching at it)");
   }
 }

@@ -19,23 +19,19 @@
 #include "connectivity/strip_assembler.h"
 
 #include <algorithm>
+#include <cassert>
 
 #include "connectivity/strip_decoders.h"
 
 namespace surfvol::detail {
 
-void StripAssembler::reserve(std::size_t triangles) {
-  twin_.reserve(3 * triangles);
-  next_.reserve(3 * triangles);
-  prev_.reserve(3 * triangles);
-}
+StripAssembler::StripAssembler(std::size_t capacity)
+    : twin_(3 * capacity, -1), next_(new int32_t[3 * capacity]), prev_(new int32_t[3 * capacity]) {}
 
 uint32_t StripAssembler::create_strip(uint32_t length) {
   const auto first = uint32_t(num_triangles());
-  const std::size_t size = twin_.size() + 3 * std::size_t(length);
-  twin_.resize(size, -1);
-  next_.resize(size);
-  prev_.resize(size);
+  assert(size_ + 3 * std::size_t(length) <= twin_.size());
+  size_ += 3 * std::size_t(length);
   const auto base = int32_t(3 * first);
   // Consecutive triangles: triangle i is left across half-edge 1 for even i,
   // half-edge 2 for odd i, into the next one's half-edge 0.
@@ -68,9 +64,8 @@ uint32_t StripAssembler::create_strip(uint32_t length) {
 
 uint32_t StripAssembler::reserve_triangle() {
   const auto t = uint32_t(num_triangles());
-  twin_.resize(twin_.size() + 3, -1);
-  next_.resize(twin_.size());
-  prev_.resize(twin_.size());
+  assert(size_ + 3 <= twin_.size());
+  size_ += 3;
   return t;
 }
 
@@ -133,79 +128,81 @@ bool StripAssembler::close_with_triangle(uint32_t t, int32_t gate) {
 }
 
 VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
-                            std::vector<int32_t>& triangles) {
+                            std::vector<int32_t>& triangles, std::span<int32_t> scratch) {
   auto next = [](int32_t c) { return c % 3 == 2 ? c - 2 : c + 1; };
   auto prev = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
   // Corner c is where half-edge c starts. Around its vertex, the corner after
   // c is twin(prev(c)) and the one before it next(twin(c)); twins form an
   // involution, so both walks end (back at c, or at the boundary).
-  std::vector<int32_t> label(twins.size(), -1);
-  std::vector<int32_t> first_corner;  // per vertex
-  first_corner.reserve(twins.size() / 6 + 3);
+  //
+  // The simplicial checks ride along. Each edge around a vertex is the
+  // outgoing half-edge of one corner, except the incoming boundary edge of
+  // an open fan. Two edges between u and v show at whichever is numbered
+  // later, when the other's number is known: so each vertex, while it is
+  // numbered, marks the numbered neighbours across its edges and fails on a
+  // second mark. A corner whose triangle neighbour already carries the
+  // vertex's own number is a repeated vertex (one of the two corners is
+  // always numbered first).
+  const std::span<int32_t> label = scratch.first(twins.size());
+  std::fill(label.begin(), label.end(), -1);
+  std::vector<int32_t> seen_from;  // per vertex: the vertex that last marked it
+  seen_from.reserve(twins.size() / 6 + 3);
   triangles.resize(3 * order.size());
+  VertexLabels result;
+  int32_t id = 0;
+  auto visit = [&](int32_t x, bool incoming_boundary) {
+    label[std::size_t(x)] = id;
+    for (int side = 0; side < (incoming_boundary ? 2 : 1); ++side) {
+      const int32_t neighbour = label[std::size_t(side == 0 ? next(x) : prev(x))];
+      if (neighbour < 0) continue;  // numbered later; it will see this edge
+      if (neighbour == id || seen_from[std::size_t(neighbour)] == id) {
+        if (result.bad_triangle < 0) {
+          result.bad_triangle = x / 3;
+          result.repeated_vertex = neighbour == id;
+        }
+        continue;
+      }
+      seen_from[std::size_t(neighbour)] = id;
+    }
+  };
   for (std::size_t j = 0; j < order.size(); ++j)
     for (int k = 0; k < 3; ++k) {
       const auto c = int32_t(3 * order[j]) + k;
       if (label[std::size_t(c)] < 0) {
-        const auto id = int32_t(first_corner.size());
-        first_corner.push_back(c);
+        seen_from.push_back(-1);
         int32_t x = c;
         do {
-          label[std::size_t(x)] = id;
-          x = twins[std::size_t(prev(x))];
+          const int32_t after = twins[std::size_t(prev(x))];
+          visit(x, after < 0);
+          x = after;
         } while (x >= 0 && x != c);
         if (x < 0)
           for (int32_t t = twins[std::size_t(c)]; t >= 0; t = twins[std::size_t(x)]) {
             x = next(t);
-            label[std::size_t(x)] = id;
+            visit(x, false);
           }
+        ++id;
       }
       triangles[3 * j + std::size_t(k)] = label[std::size_t(c)];
     }
-  // Per vertex, every edge around it must lead to a different vertex (no
-  // loops, no double edges): mark the neighbour across each edge of the fan.
-  // An open fan has one edge more than corners: the incoming boundary edge
-  // at its start.
-  std::vector<int32_t> seen_from(first_corner.size(), -1);
-  std::vector<uint32_t> output_index(twins.size() / 3);
-  for (std::size_t j = 0; j < order.size(); ++j) output_index[order[j]] = uint32_t(j);
-  for (std::size_t v = 0; v < first_corner.size(); ++v) {
-    // Walk back to the fan's start so that open fans are covered from one end.
-    int32_t start = first_corner[v];
-    for (int32_t t = twins[std::size_t(start)]; t >= 0 && next(t) != first_corner[v]; t = twins[std::size_t(start)])
-      start = next(t);
-    VertexLabels bad;
-    auto mark = [&](int32_t neighbour, int32_t corner) {
-      if (neighbour != int32_t(v) && seen_from[std::size_t(neighbour)] != int32_t(v)) {
-        seen_from[std::size_t(neighbour)] = int32_t(v);
-        return true;
-      }
-      bad.bad_triangle = int64_t(output_index[std::size_t(corner / 3)]);
-      bad.repeated_vertex = neighbour == int32_t(v);
-      return false;
-    };
-    int32_t c = start;
-    if (twins[std::size_t(c)] < 0 && !mark(label[std::size_t(next(c))], c)) return bad;
-    do {
-      if (!mark(label[std::size_t(prev(c))], c)) return bad;
-      c = twins[std::size_t(prev(c))];
-    } while (c >= 0 && c != start);
-  }
-  VertexLabels good;
-  good.vertices = first_corner.size();
-  return good;
+  // The walk marks a vertex's own triangle neighbours too, but a neighbour
+  // appears across two edges of the fan only if the edges differ: the two
+  // corners of one triangle at v lead to its other two vertices, which
+  // differ unless the triangle repeats a vertex (caught above).
+  result.vertices = std::size_t(id);
+  return result;
 }
 
-DecodedConnectivity finish_decoding(const StripStreamLayout& layout, std::span<const int32_t> twins,
+DecodedConnectivity finish_decoding(const StripStreamLayout& layout, StripAssembler& mesh,
                                     std::span<const uint32_t> order, std::span<const uint32_t> node_first) {
   DecodedConnectivity out;
-  const VertexLabels labels = label_vertices(twins, order, out.triangles);
+  const VertexLabels labels = label_vertices(mesh.twins(), order, out.triangles, mesh.scratch());
   if (labels.bad_triangle >= 0) {
-    const uint32_t t = order[std::size_t(labels.bad_triangle)];
+    const auto t = uint32_t(labels.bad_triangle);
     const auto node = std::size_t(std::upper_bound(node_first.begin(), node_first.end(), t) - node_first.begin());
     fail_node(layout.traversal, node == 0 ? 0 : node - 1,
-              "decoded triangle " + std::to_string(labels.bad_triangle) +
-                  (labels.repeated_vertex ? " repeats a vertex" : " has an edge between two vertices that another edge already joins") +
+              std::string("a triangle of this strip ") +
+                  (labels.repeated_vertex ? "repeats a vertex" : "has an edge between two vertices that another edge already joins") +
                   " (not a simplicial mesh)");
   }
   if (uint64_t(labels.vertices) + layout.isolated_vertices != layout.num_vertices)

@@ -11,6 +11,7 @@
 // boundary are O(1).
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -22,8 +23,10 @@ inline int32_t strip_right_leading(uint32_t first, uint32_t length) { return int
 
 class StripAssembler {
  public:
-  void reserve(std::size_t triangles);
-  std::size_t num_triangles() const { return twin_.size() / 3; }
+  // Room for `capacity` triangles, allocated at once (the decoders know the
+  // count from the stream header); creating more is a caller error.
+  explicit StripAssembler(std::size_t capacity);
+  std::size_t num_triangles() const { return size_ / 3; }
 
   // create-strip: `length` new triangles joined into a zig-zag strip, its
   // boundary one loop (gate, left side, right side). Returns its first triangle.
@@ -58,10 +61,16 @@ class StripAssembler {
   // Boundary half-edges left (all loops).
   std::size_t boundary_halfedges() const { return boundary_; }
 
-  std::span<const int32_t> twins() const { return twin_; }
+  std::span<const int32_t> twins() const { return {twin_.data(), size_}; }
+  // The loop storage, free once assembly is done: scratch for label_vertices.
+  std::span<int32_t> scratch() { return {next_.get(), size_}; }
 
  private:
-  std::vector<int32_t> twin_, next_, prev_;  // next_/prev_: boundary loops, valid while twin_ < 0
+  std::vector<int32_t> twin_;
+  // Boundary loops, valid while twin_ < 0; left uninitialised (written when
+  // a triangle is created), which saves a pass over memory.
+  std::unique_ptr<int32_t[]> next_, prev_;
+  std::size_t size_ = 0;  // half-edges in use
   std::size_t boundary_ = 0;
 
   void link(int32_t a, int32_t b) {
@@ -79,10 +88,11 @@ class StripAssembler {
 // latter (see docs/connectivity.md), so this check is part of validation.
 struct VertexLabels {
   std::size_t vertices = 0;
-  int64_t bad_triangle = -1;  // output index of the first triangle that is not simplicial, or -1
+  int64_t bad_triangle = -1;  // a triangle (id) that is not simplicial, or -1
   bool repeated_vertex = false;  // what is wrong with it: a repeated vertex, else a double edge
 };
+// `scratch`: twins.size() integers of working memory.
 VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
-                            std::vector<int32_t>& triangles);
+                            std::vector<int32_t>& triangles, std::span<int32_t> scratch);
 
 }  // namespace surfvol::detail

@@ -80,7 +80,8 @@ inline const char* traversal_name(StripTraversal t) { return t == StripTraversal
 // in output order), checks that the result is simplicial and has the
 // header's vertex count. node_first: first triangle of each node (stream
 // order, increasing), to name the node of an offending triangle.
-DecodedConnectivity finish_decoding(const StripStreamLayout& layout, std::span<const int32_t> twins,
+class StripAssembler;
+DecodedConnectivity finish_decoding(const StripStreamLayout& layout, StripAssembler& mesh,
                                     std::span<const uint32_t> order, std::span<const uint32_t> node_first);
 
 [[noreturn]] inline void fail_node(StripTraversal traversal, std::size_t node, const std::string& what) {
