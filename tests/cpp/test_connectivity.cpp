@@ -152,8 +152,9 @@ TEST(StripCodec, SyntheticTopologies) {
 }
 
 TEST(StripCodec, SeveralComponentsAndIsolatedVertices) {
-  // A disk, a torus and a tetrahedron in one mesh, with two unused vertices
-  // between them; the torus' triangles come first.
+  // A torus, a disk and a tetrahedron in one mesh, with two unused vertices
+  // between them. Components with boundary are encoded first, then the
+  // closed ones in order of their lowest triangle.
   const Mesh torus = test::torus(1.0, 0.3, 12, 8).mesh, disk = test::grid_disk(3, 4);
   std::vector<int32_t> T = torus.triangles;
   const auto disk_base = int32_t(torus.view().num_vertices()) + 1;  // vertex disk_base - 1 is unused
@@ -163,9 +164,10 @@ TEST(StripCodec, SeveralComponentsAndIsolatedVertices) {
   const Mesh m = test::mesh_of(T, tet + 4);
   const StripTreeEncoding e = encode_strip_tree(m.view());
   ASSERT_EQ(e.tree.components.size(), 3u);
-  EXPECT_TRUE(e.tree.components[0].closed);
-  EXPECT_FALSE(e.tree.components[1].closed);
+  EXPECT_FALSE(e.tree.components[0].closed);
+  EXPECT_TRUE(e.tree.components[1].closed);
   EXPECT_TRUE(e.tree.components[2].closed);
+  EXPECT_EQ(e.face_order[0], int32_t(torus.view().num_triangles()));  // the disk's first triangle
   EXPECT_EQ(e.tree.isolated_vertices, 2u);
   // The unused vertices are numbered last, in input order.
   EXPECT_EQ(e.vertex_order[e.vertex_order.size() - 2], disk_base - 1);

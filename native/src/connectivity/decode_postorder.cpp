@@ -81,8 +81,8 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
         left = stack.back();
         stack.pop_back();
       }
-      const std::string problem = check_node(s.length, s.children, left.counts, right.counts, split != nullptr);
-      if (!problem.empty()) fail_node(order, node, problem);
+      if (!node_is_valid(s.length, s.children, left.counts, right.counts, split != nullptr))
+        fail_node(order, node, node_problem(s.length, s.children, left.counts, right.counts, split != nullptr));
       const uint32_t first = mesh.create_strip(s.length);
       node_first.push_back(first);
       node_length.push_back(s.length);

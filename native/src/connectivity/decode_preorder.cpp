@@ -105,8 +105,8 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
         }
       }
       // glue-meshes for both sides, then zip.
-      const std::string problem = check_node(f.length, f.children, f.left, f.right, f.split != nullptr);
-      if (!problem.empty()) fail_node(order, f.node, problem);
+      if (!node_is_valid(f.length, f.children, f.left, f.right, f.split != nullptr))
+        fail_node(order, f.node, node_problem(f.length, f.children, f.left, f.right, f.split != nullptr));
       if ((f.children & strip_children::left_bit) &&
           !mesh.glue(strip_left_leading(f.first, f.length), strip_gate(f.left_first)))
         fail_node(order, f.node, "cannot glue the left submesh");

@@ -32,9 +32,11 @@
 // edge), identified by the node and the side instead of the thesis'
 // triangle serial number and edge index.
 //
-// Output order: triangles in preorder of the nodes and in strip order
-// within each (a closed component's removed triangle first), each starting
-// at its entry edge; vertices in order of first appearance in that list.
+// Output order: components with boundary first, from the lowest boundary
+// half-edge, then closed ones, from the lowest triangle; within each the
+// triangles in preorder of the nodes and in strip order (a closed
+// component's removed triangle first), each starting at its entry edge;
+// vertices in order of first appearance in that list, unused ones last.
 // Both decoders produce exactly this order.
 #include <algorithm>
 #include <cassert>
@@ -71,6 +73,8 @@ class StripEncoder {
     face_conquered_.assign(m, 0);
     face_node_.assign(m, 0);
     vertex_conquered_.assign(mesh.num_vertices(), 0);
+    label_.assign(mesh.num_vertices(), -1);
+    out_.vertex_order.reserve(mesh.num_vertices());
     for (std::size_t h = 0; h < T_.size(); ++h)
       if (he_.twin[h] < 0) vertex_conquered_[std::size_t(T_[h])] = 1;  // boundary vertex
     out_.face_order.reserve(m);
@@ -79,31 +83,20 @@ class StripEncoder {
   }
 
   StripTreeEncoding run() {
-    std::vector<uint8_t> visited(face_conquered_.size(), 0);
-    std::vector<int32_t> flood;
-    for (std::size_t f0 = 0; f0 < face_conquered_.size(); ++f0) {
-      if (visited[f0]) continue;
-      // The component of f0 (its lowest-numbered triangle): is it closed,
-      // and which is its lowest boundary half-edge?
-      int32_t lowest_boundary = -1;
-      flood.assign(1, int32_t(f0));
-      visited[f0] = 1;
-      while (!flood.empty()) {
-        const int32_t f = flood.back();
-        flood.pop_back();
-        for (int k = 0; k < 3; ++k) {
-          const int32_t h = 3 * f + k, t = he_.twin[std::size_t(h)];
-          if (t < 0) {
-            if (lowest_boundary < 0 || h < lowest_boundary) lowest_boundary = h;
-          } else if (!visited[std::size_t(t / 3)]) {
-            visited[std::size_t(t / 3)] = 1;
-            flood.push_back(t / 3);
-          }
-        }
+    // Components with boundary first, each from its lowest boundary
+    // half-edge (the first one met whose triangle is not yet conquered);
+    // then closed ones, each from its lowest triangle.
+    for (std::size_t h = 0; h < T_.size(); ++h)
+      if (he_.twin[h] < 0 && !face_conquered_[h / 3]) encode_component(int32_t(h), false);
+    for (std::size_t f = 0; f < face_conquered_.size(); ++f)
+      if (!face_conquered_[f]) encode_component(int32_t(3 * f), true);
+    for (std::size_t v = 0; v < label_.size(); ++v)
+      if (label_[v] < 0) {
+        out_.vertex_order.push_back(int32_t(v));
+        ++out_.tree.isolated_vertices;
       }
-      encode_component(int32_t(f0), lowest_boundary);
-    }
-    label_vertices();
+    std::sort(out_.tree.splits.begin(), out_.tree.splits.end(),
+              [](const StripTree::Split& a, const StripTree::Split& b) { return a.node < b.node; });
     return std::move(out_);
   }
 
@@ -112,33 +105,45 @@ class StripEncoder {
   detail::HalfedgeTable he_;
   const ProgressCallback& progress_;
   std::vector<uint8_t> face_conquered_, vertex_conquered_;
+  std::vector<int32_t> label_;           // output number of each vertex, -1 until it appears
   std::vector<uint32_t> face_node_;      // node that conquered the triangle
   std::vector<int32_t> leading_entry_;   // per node: entry half-edge of its leading triangle
   std::vector<PendingGate> stack_;
   StripTreeEncoding out_;
 
-  void conquer_face(int32_t h) {
+  // Appends triangle h / 3 to the output, entered through half-edge h, and
+  // numbers its vertices that appear for the first time.
+  void emit_face(int32_t h) {
     const auto f = std::size_t(h / 3);
     face_conquered_[f] = 1;
-    face_node_[f] = uint32_t(out_.tree.lengths.size());
     out_.face_order.push_back(int32_t(f));
     out_.face_rotation.push_back(uint8_t(h % 3));
+    for (int32_t k = 0, c = h; k < 3; ++k, c = next_halfedge(c)) {
+      const auto v = std::size_t(T_[std::size_t(c)]);
+      if (label_[v] < 0) {
+        label_[v] = int32_t(out_.vertex_order.size());
+        out_.vertex_order.push_back(int32_t(v));
+      }
+    }
   }
 
-  void encode_component(int32_t lowest_face, int32_t lowest_boundary) {
+  void conquer_face(int32_t h) {
+    emit_face(h);
+    face_node_[std::size_t(h / 3)] = uint32_t(out_.tree.lengths.size());
+  }
+
+  // From gate h (a boundary half-edge), or for a closed component from the
+  // triangle of h, which is removed: it leads the component's output,
+  // entered through h, and the gate is across h.
+  void encode_component(int32_t h, bool closed) {
     StripTree::Component component;
+    component.closed = closed;
     const auto first_node = uint32_t(out_.tree.lengths.size());
-    int32_t gate = lowest_boundary;
-    if (gate < 0) {
-      // Closed: remove the lowest triangle (it leads the component's output,
-      // entered through its corner 0), gate into it across its edge 0.
-      component.closed = true;
-      const int32_t h0 = 3 * lowest_face;
-      face_conquered_[std::size_t(lowest_face)] = 1;
-      out_.face_order.push_back(lowest_face);
-      out_.face_rotation.push_back(0);
-      for (int k = 0; k < 3; ++k) vertex_conquered_[std::size_t(T_[std::size_t(h0 + k)])] = 1;
-      gate = he_.twin[std::size_t(h0)];
+    int32_t gate = h;
+    if (closed) {
+      emit_face(h);
+      for (int32_t k = 0, c = h; k < 3; ++k, c = next_halfedge(c)) vertex_conquered_[std::size_t(T_[std::size_t(c)])] = 1;
+      gate = he_.twin[std::size_t(h)];
     }
     stack_.push_back({gate, 0, false});
     while (!stack_.empty()) {
@@ -195,29 +200,6 @@ class StripEncoder {
     const int32_t entry = leading_entry_[target];
     assert(pending.gate == next_halfedge(entry) || pending.gate == prev_halfedge(entry));
     out_.tree.splits.push_back({pending.parent, target, uint8_t(pending.gate == next_halfedge(entry) ? 0 : 1)});
-  }
-
-  // Vertices in order of first appearance in the output triangles, then
-  // the isolated ones in input order.
-  void label_vertices() {
-    const std::size_t n = vertex_conquered_.size();
-    std::vector<int32_t> label(n, -1);
-    out_.vertex_order.reserve(n);
-    for (std::size_t j = 0; j < out_.face_order.size(); ++j)
-      for (int k = 0; k < 3; ++k) {
-        const auto v = std::size_t(T_[3 * std::size_t(out_.face_order[j]) + (k + out_.face_rotation[j]) % 3]);
-        if (label[v] < 0) {
-          label[v] = int32_t(out_.vertex_order.size());
-          out_.vertex_order.push_back(int32_t(v));
-        }
-      }
-    for (std::size_t v = 0; v < n; ++v)
-      if (label[v] < 0) {
-        out_.vertex_order.push_back(int32_t(v));
-        ++out_.tree.isolated_vertices;
-      }
-    std::sort(out_.tree.splits.begin(), out_.tree.splits.end(),
-              [](const StripTree::Split& a, const StripTree::Split& b) { return a.node < b.node; });
   }
 };
 

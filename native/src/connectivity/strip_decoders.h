@@ -54,9 +54,24 @@ struct SubtreeCounts {
 
 // Theorem 4.2 at one node, with the sizes of its subtrees: (ii) the parity of
 // nodes with one child, and (i) that the subtree keeps at least 3 boundary
-// edges. Returns what is wrong, or an empty string.
-inline std::string check_node(uint32_t length, uint8_t children, const SubtreeCounts& left,
-                              const SubtreeCounts& right, bool right_is_split) {
+// edges: b = b_left + b_right - length >= 3. A split glues the right leading
+// edge to an edge of the left subtree, which takes the 2 boundary edges a
+// right subtree's gate would have taken and brings none: b_right = 0.
+inline int64_t boundary_after(uint32_t length, const SubtreeCounts& left, const SubtreeCounts& right, bool right_is_split) {
+  return left.boundary() + (right_is_split ? 0 : right.boundary()) - int64_t(length);
+}
+
+inline bool node_is_valid(uint32_t length, uint8_t children, const SubtreeCounts& left, const SubtreeCounts& right,
+                          bool right_is_split) {
+  const bool parity = children == strip_children::L   ? length % 2 == 1
+                      : children == strip_children::R ? length == 1 || length % 2 == 0
+                                                      : true;
+  return length > 0 && parity && boundary_after(length, left, right, right_is_split) >= 3;
+}
+
+// What node_is_valid found wrong.
+inline std::string node_problem(uint32_t length, uint8_t children, const SubtreeCounts& left,
+                                const SubtreeCounts& right, bool right_is_split) {
   if (length == 0) return "strip length 0";
   if (children == strip_children::L && length % 2 == 0)
     return "only a left submesh, but even strip length " + std::to_string(length) +
@@ -64,14 +79,9 @@ inline std::string check_node(uint32_t length, uint8_t children, const SubtreeCo
   if (children == strip_children::R && length != 1 && length % 2 == 1)
     return "only a right submesh, but odd strip length " + std::to_string(length) +
            " (Theorem 4.2 (ii): it would need a valence-2 vertex)";
-  // b = b_left + b_right - length; a split glues the right leading edge to
-  // an edge of the left subtree, which takes the 2 boundary edges a right
-  // subtree's gate would have taken and brings none: b_right = 0.
-  const int64_t b = left.boundary() + (right_is_split ? 0 : right.boundary()) - int64_t(length);
-  if (b < 3)
-    return "strip length " + std::to_string(length) + " too long for its subtrees (Theorem 4.2 (i): " +
-           std::to_string(b) + " boundary edges would be left, at least 3 are needed)";
-  return {};
+  return "strip length " + std::to_string(length) + " too long for its subtrees (Theorem 4.2 (i): " +
+         std::to_string(boundary_after(length, left, right, right_is_split)) +
+         " boundary edges would be left, at least 3 are needed)";
 }
 
 inline const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }

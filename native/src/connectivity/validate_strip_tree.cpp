@@ -59,8 +59,8 @@ void validate_strip_tree(const StripTree& tree) {
         }
       }
       const uint32_t length = tree.lengths[f.node];
-      const std::string problem = detail::check_node(length, c, f.left, f.right, f.split != nullptr);
-      if (!problem.empty()) detail::fail_node(order, f.node, problem);
+      if (!detail::node_is_valid(length, c, f.left, f.right, f.split != nullptr))
+        detail::fail_node(order, f.node, detail::node_problem(length, c, f.left, f.right, f.split != nullptr));
       if (f.split) {
         const StripTree::Split& s = *f.split;
         if (c != strip_children::S) detail::fail_node(order, f.node, "split at a node without a left submesh");
