@@ -215,3 +215,72 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
   std::printf("[ fuzz     ] %ld streams: %ld rejected, %ld decoded to manifolds, %.1f s\n", iterations, rejected, accepted, seconds);
   EXPECT_GT(rejected, iterations / 2);
 }
+
+TEST(SvcFile, RoundTripWithQuantizedPositions) {
+  const Mesh& m = test::shared_mesh("elk");  // coordinates span about -100 .. 100
+  for (int bits : {8, 16, 24}) {
+    SvcOptions options;
+    options.position_bits = bits;
+    EncodedConnectivity e;
+    const std::vector<uint8_t> file = write_svc(m.view(), options, &e);
+    const SvcContents c = read_svc(file);
+    EXPECT_TRUE(same_connectivity(m.view(), e.encoding, c.connectivity));
+    EXPECT_EQ(c.position_bits, bits);
+    ASSERT_EQ(c.positions.size(), m.positions.size());
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], m.positions[i]);
+      hi[i % 3] = std::max(hi[i % 3], m.positions[i]);
+    }
+    for (std::size_t i = 0; i < e.encoding.vertex_order.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const double bound = (hi[k] - lo[k]) / (2.0 * double((1u << bits) - 1)) * (1 + 1e-9);
+        ASSERT_NEAR(c.positions[3 * i + k], m.positions[3 * std::size_t(e.encoding.vertex_order[i]) + k], bound);
+      }
+  }
+}
+
+TEST(SvcFile, ConnectivityOnlyAndEveryCoder) {
+  const Mesh& m = test::shared_mesh("eight");
+  for (ConnectivityCoder coder : kCoders) {
+    SvcOptions options;
+    options.position_bits = 0;
+    options.stream.coder = coder;
+    EncodedConnectivity e;
+    const SvcContents c = read_svc(write_svc(m.view(), options, &e));
+    EXPECT_TRUE(c.positions.empty());
+    EXPECT_EQ(c.coder, coder);
+    EXPECT_TRUE(same_connectivity(m.view(), e.encoding, c.connectivity));
+  }
+}
+
+TEST(SvcFile, DamageIsDetected) {
+  const std::vector<uint8_t> file = write_svc(test::shared_mesh("rotor").view());
+  auto error = [](const std::vector<uint8_t>& bytes) {
+    try {
+      read_svc(bytes);
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  for (std::size_t at : {std::size_t(5), file.size() / 2, file.size() - 1}) {
+    std::vector<uint8_t> bad = file;
+    bad[at] ^= 0x10;
+    EXPECT_NE(error(bad).find("checksum mismatch"), std::string::npos) << at;
+  }
+  EXPECT_NE(error(std::vector<uint8_t>(file.begin(), file.end() - 7)).find("checksum mismatch"), std::string::npos);
+  std::vector<uint8_t> text(file);
+  text[0] = 'O';
+  EXPECT_NE(error(text).find("not a .svc file"), std::string::npos);
+  EXPECT_NE(error({}).find("not a .svc file"), std::string::npos);
+}
+
+TEST(SvcFile, FilesOnDisk) {
+  const std::string path = ::testing::TempDir() + "surfvol_test.svc";
+  const std::vector<uint8_t> file = write_svc(test::shared_mesh("cow").view());
+  save_svc(path, file);
+  EXPECT_EQ(load_file(path), file);
+  EXPECT_THROW(load_file(path + ".missing"), ParseError);
+  EXPECT_THROW(save_svc("/nonexistent-dir/x.svc", file), ParseError);
+}

@@ -18,6 +18,7 @@
 #pragma once
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "surfvol/mesh.h"
@@ -158,5 +159,81 @@ struct EncodedConnectivity {
 };
 
 EncodedConnectivity encode_connectivity(MeshView mesh, const ConnectivityEncodeOptions& options = {});
+
+// The .svc file: a connectivity stream with optional quantized positions
+// and a checksum (layout in docs/connectivity.md).
+struct SvcOptions {
+  ConnectivityStreamOptions stream;
+  // Bits per coordinate (1..31) of positions quantized on a uniform grid
+  // over the bounding box (max error per axis: extent / (2 (2^bits - 1)));
+  // 0 stores no positions.
+  int position_bits = 16;
+  ProgressCallback progress;
+};
+
+struct SvcContents {
+  DecodedConnectivity connectivity;
+  std::vector<double> positions;  // 3 per vertex, decoded vertex order; empty if the file has none
+  int position_bits = 0;
+  ConnectivityCoder coder = ConnectivityCoder::Arithmetic;
+  StripTraversal traversal = StripTraversal::Postorder;
+};
+
+// Encodes `mesh` into .svc bytes; `encoded`, if given, receives the
+// encoding (permutations, stream sizes).
+std::vector<uint8_t> write_svc(MeshView mesh, const SvcOptions& options = {}, EncodedConnectivity* encoded = nullptr);
+// Throws ParseError for anything but an intact .svc file (magic, version,
+// checksum, sizes), naming what is wrong.
+SvcContents read_svc(std::span<const uint8_t> bytes, const ConnectivityDecodeOptions& options = {});
+// Files: throw ParseError if the file cannot be read or written.
+void save_svc(const std::string& path, std::span<const uint8_t> bytes);
+std::vector<uint8_t> load_file(const std::string& path);
+
+// Stripification (thesis 4.4): the strips of the encoding, each extended
+// through one child in the tree, as OpenGL triangle strips. A strip lists
+// vertices; triangle k of a strip is (s_k, s_k+1, s_k+2), with the first two
+// swapped for odd k, so the input's orientation is kept. Where the strip must
+// turn the same way twice (a "swap"), the second-to-last vertex is sent
+// again, which costs one vertex and adds a triangle with a repeated vertex.
+struct Stripification {
+  static constexpr int32_t restart_index = -1;
+  // All strips, input vertex numbers, separated by restart_index (for
+  // primitive restart; none after the last).
+  std::vector<int32_t> indices;
+  // Per input triangle: its strip, and its place among the strip's
+  // triangles (degenerate ones not counted).
+  std::vector<int32_t> face_strip, face_strip_index;
+  std::size_t strips = 0;
+  std::size_t swaps = 0;
+  // Vertices sent (the thesis' cost): indices without the restarts,
+  // triangles + 2 * strips + swaps. Against 3 per triangle: 1 - cost / 3t saved.
+  std::size_t cost = 0;
+};
+
+enum class StripExtension {
+  // Section 4.4: in preorder, every strip continues into the child that
+  // costs fewer swaps (the thesis' "natural" child: for even lengths the
+  // right one, free; for odd lengths both cost one swap, the left is taken),
+  // the other child starts a new strip.
+  Greedy,
+  // The cheapest choice at every node (continue into the left child, the
+  // right one or neither) over the whole tree, by dynamic programming over
+  // the turn each node is entered with. Beyond the thesis; never worse.
+  Optimal,
+};
+
+// A closed component's removed triangle leads its root's strip. Same input
+// requirements as encode_strip_tree.
+Stripification stripify(MeshView mesh, StripExtension extension = StripExtension::Optimal,
+                        const ProgressCallback& progress = {});
+// The same from an existing encoding of `mesh`.
+Stripification stripify(MeshView mesh, const StripTreeEncoding& encoding,
+                        StripExtension extension = StripExtension::Optimal);
+
+// The strips joined into one strip by degenerate triangles (for drawing
+// without primitive restart): between two strips the last vertex and the
+// next strip's first vertex are repeated, plus one more where the next
+// strip would otherwise start at an odd triangle and flip its orientation.
+std::vector<int32_t> join_strips(const Stripification& strips);
 
 }  // namespace surfvol
