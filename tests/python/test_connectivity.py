@@ -1,0 +1,95 @@
+import numpy as np
+import pytest
+
+import surfvol
+
+
+def oriented(F):
+    """Triangles as rows starting at their smallest vertex (same orientation)."""
+    F = np.asarray(F)
+    k = F.argmin(axis=1)
+    rows = np.arange(len(F))
+    return np.stack([F[rows, k], F[rows, (k + 1) % 3], F[rows, (k + 2) % 3]], axis=1)
+
+
+@pytest.mark.parametrize("name", ["fandisk", "eight", "blade", "knot2"])
+@pytest.mark.parametrize("coder", ["fixed", "huffman", "arithmetic"])
+@pytest.mark.parametrize("traversal", ["preorder", "postorder"])
+def test_round_trip_up_to_the_permutations(meshes, name, coder, traversal):
+    V, F = surfvol.read_mesh(str(meshes / f"{name}.off"))
+    e = surfvol.encode_connectivity(V, F, coder=coder, traversal=traversal)
+    assert isinstance(e.stream, bytes) and e.bits_per_vertex == 8 * len(e.stream) / len(V)
+    T, n = surfvol.decode_connectivity(e.stream)
+    assert n == len(V) and T.shape == F.shape and T.dtype == np.int32
+    # Decoded triangle j is input triangle face_order[j], rotated by face_rotation[j].
+    rows = F[e.face_order]
+    k = e.face_rotation.astype(np.int64)
+    r = np.arange(len(F))
+    rotated = np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], axis=1)
+    np.testing.assert_array_equal(e.vertex_order[T], rotated)
+    # Positions follow vertex_order.
+    V2 = V[e.vertex_order]
+    np.testing.assert_array_equal(V2[T], V[rotated])
+
+
+def test_stream_sizes_and_topology_counts(meshes):
+    V, F = surfvol.read_mesh(str(meshes / "turbine.off"))  # genus 11
+    e = surfvol.encode_connectivity(V, F, coder="fixed")
+    assert e.splits == 22 and e.components == 1
+    assert e.nodes == len(V) - 2 + 2 * e.splits
+    assert (e.header_bits + e.table_bits + e.payload_bits + 7) // 8 == len(e.stream)
+
+
+def test_bad_input_and_corrupt_streams():
+    V = np.zeros((5, 3))
+    with pytest.raises(surfvol.InvalidInput, match="non-manifold"):
+        surfvol.encode_connectivity(V, np.array([[0, 1, 2], [0, 3, 4]]))
+    with pytest.raises(ValueError, match="coder"):
+        surfvol.encode_connectivity(V, np.array([[0, 1, 2]]), coder="lzma")
+    stream = surfvol.encode_connectivity(V, np.array([[0, 1, 2], [0, 2, 3]])).stream
+    with pytest.raises(surfvol.ParseError, match="byte 0"):
+        surfvol.decode_connectivity(b"\x07" + stream[1:])
+    with pytest.raises(surfvol.ParseError):
+        surfvol.decode_connectivity(stream[:-1])
+    with pytest.raises(surfvol.ParseError, match="limit"):
+        surfvol.decode_connectivity(stream, max_triangles=1)
+
+
+def test_stripify_draws_every_triangle(meshes):
+    V, F = surfvol.read_mesh(str(meshes / "cow.off"))
+    s = surfvol.stripify(V, F)
+    drawn = []
+    for strip in np.split(s.indices, np.flatnonzero(s.indices == -1)):
+        strip = strip[strip >= 0]
+        for k in range(len(strip) - 2):
+            a, b, c = strip[k : k + 3]
+            if k % 2:
+                a, b = b, a
+            if len({a, b, c}) == 3:
+                drawn.append((a, b, c))
+    expected = np.unique(oriented(F), axis=0)
+    np.testing.assert_array_equal(np.unique(oriented(drawn), axis=0), expected)
+    assert len(drawn) == len(F)
+    assert s.cost == len(F) + 2 * s.strips + s.swaps and 0.55 < s.saving < 0.7
+    assert s.face_strip.shape == (len(F),) and s.face_strip.max() == s.strips - 1
+    assert surfvol.stripify(V, F, extension="greedy").cost >= s.cost
+    with pytest.raises(ValueError, match="extension"):
+        surfvol.stripify(V, F, extension="best")
+
+
+def test_svc_files(meshes, tmp_path):
+    V, F = surfvol.read_mesh(str(meshes / "elephant.off"))
+    path = str(tmp_path / "elephant.svc")
+    e = surfvol.write_svc(path, V, F, coder="huffman", position_bits=20)
+    V2, T, info = surfvol.read_svc(path)
+    assert info == {"coder": "huffman", "traversal": "postorder", "position_bits": 20, "num_vertices": len(V)}
+    extent = V.max(axis=0) - V.min(axis=0)
+    assert (np.abs(V2 - V[e.vertex_order]) <= extent / (2 * (2**20 - 1)) * (1 + 1e-9)).all()
+    np.testing.assert_array_equal(np.unique(oriented(e.vertex_order[T]), axis=0), np.unique(oriented(F), axis=0))
+    surfvol.write_svc(path, V, F, position_bits=0)
+    assert surfvol.read_svc(path)[0] is None
+    data = bytearray(open(path, "rb").read())
+    data[len(data) // 2] ^= 1
+    open(path, "wb").write(bytes(data))
+    with pytest.raises(surfvol.ParseError, match="checksum"):
+        surfvol.read_svc(path)
