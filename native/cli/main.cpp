@@ -2,6 +2,10 @@
 //
 //   surfvol curvature IN.(off|obj|ply|stl) [-o OUT.ply] [--json]
 //                     [--normals area|angle] [--weights uniform|area] [--threads N]
+//   surfvol conn encode IN OUT.svc [--coder fixed|huffman|arithmetic]
+//                     [--traversal preorder|postorder] [--position-bits N] [--json]
+//   surfvol conn decode IN.svc OUT.ply [--json]
+//   surfvol conn strips IN [--extension greedy|optimal] [--json]
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "surfvol/connectivity.h"
 #include "surfvol/curvature.h"
 #include "surfvol/errors.h"
 #include "surfvol/mesh.h"
@@ -29,6 +34,14 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
+    "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic] [--traversal preorder|postorder]\n"
+    "                         [--position-bits N] [--json]\n"
+    "      lossless connectivity code with zig-zag strips (thesis 4) and positions quantized to N\n"
+    "      bits per coordinate (default 16, 0: none) in a .svc file; reports bits per vertex.\n"
+    "  conn decode IN.svc OUT.ply [--json]\n"
+    "      decodes a .svc file to a binary PLY (positions 0 if the file has none).\n"
+    "  conn strips IN [--extension greedy|optimal] [--json]\n"
+    "      triangle strips from the strip tree (thesis 4.4): strips, swaps, vertices sent, saving.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -155,6 +168,196 @@ int run_curvature(const std::vector<std::string>& args) {
   return 0;
 }
 
+// Value of the option at args[i], advancing i.
+const std::string& option_value(const std::vector<std::string>& args, std::size_t& i) {
+  if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+  return args[++i];
+}
+
+surfvol::ConnectivityCoder parse_coder(const std::string& v) {
+  if (v == "fixed") return surfvol::ConnectivityCoder::Fixed;
+  if (v == "huffman") return surfvol::ConnectivityCoder::Huffman;
+  if (v == "arithmetic") return surfvol::ConnectivityCoder::Arithmetic;
+  throw UsageError("--coder must be fixed, huffman or arithmetic, got '" + v + "'");
+}
+
+const char* coder_name(surfvol::ConnectivityCoder c) {
+  return c == surfvol::ConnectivityCoder::Fixed ? "fixed" : c == surfvol::ConnectivityCoder::Huffman ? "huffman" : "arithmetic";
+}
+
+const char* traversal_name(surfvol::StripTraversal t) {
+  return t == surfvol::StripTraversal::Preorder ? "preorder" : "postorder";
+}
+
+// Positional arguments and the flags every conn command takes.
+struct ConnArgs {
+  std::vector<std::string> files;
+  bool as_json = false;
+};
+
+int run_conn_encode(const std::vector<std::string>& args) {
+  ConnArgs a;
+  surfvol::SvcOptions options;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& x = args[i];
+    if (x == "--json") {
+      a.as_json = true;
+    } else if (x == "--coder") {
+      options.stream.coder = parse_coder(option_value(args, i));
+    } else if (x == "--traversal") {
+      const std::string& v = option_value(args, i);
+      if (v == "preorder") options.stream.traversal = surfvol::StripTraversal::Preorder;
+      else if (v == "postorder") options.stream.traversal = surfvol::StripTraversal::Postorder;
+      else throw UsageError("--traversal must be preorder or postorder, got '" + v + "'");
+    } else if (x == "--position-bits") {
+      const std::string& v = option_value(args, i);
+      std::size_t used = 0;
+      try {
+        options.position_bits = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || options.position_bits < 0 || options.position_bits > 31)
+        throw UsageError("--position-bits must be a whole number in 0..31, got '" + v + "'");
+    } else if (!x.empty() && x[0] == '-') {
+      throw UsageError("unknown option '" + x + "'");
+    } else {
+      a.files.push_back(x);
+    }
+  }
+  if (a.files.size() != 2) throw UsageError("conn encode needs an input mesh and an output .svc file");
+  options.progress = progress_bar();
+  auto t0 = Clock::now();
+  const surfvol::Mesh mesh = surfvol::read_mesh(a.files[0]);
+  const double t_read = seconds_since(t0);
+  t0 = Clock::now();
+  surfvol::EncodedConnectivity e;
+  const std::vector<uint8_t> file = surfvol::write_svc(mesh.view(), options, &e);
+  const double t_encode = seconds_since(t0);
+  t0 = Clock::now();
+  surfvol::save_svc(a.files[1], file);
+  const double t_write = seconds_since(t0);
+  const double v = double(mesh.view().num_vertices());
+  const std::size_t connectivity_bits = 8 * e.stream.size();
+  json out = {{"command", "conn encode"},
+              {"input", a.files[0]},
+              {"output", a.files[1]},
+              {"vertices", mesh.view().num_vertices()},
+              {"triangles", mesh.view().num_triangles()},
+              {"components", e.encoding.tree.components.size()},
+              {"nodes", e.encoding.tree.num_nodes()},
+              {"splits", e.encoding.tree.splits.size()},
+              {"coder", coder_name(options.stream.coder)},
+              {"traversal", traversal_name(options.stream.traversal)},
+              {"position_bits", options.position_bits},
+              {"bits",
+               {{"header", e.sizes.header_bits},
+                {"table", e.sizes.table_bits},
+                {"payload", e.sizes.payload_bits},
+                {"connectivity", connectivity_bits},
+                {"file", 8 * file.size()}}},
+              {"bits_per_vertex",
+               {{"payload", double(e.sizes.payload_bits) / v},
+                {"connectivity", double(connectivity_bits) / v},
+                {"file", 8.0 * double(file.size()) / v}}},
+              {"seconds", {{"read", t_read}, {"encode", t_encode}, {"write", t_write}}}};
+  if (a.as_json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << a.files[0] << ": " << out["vertices"] << " vertices, " << out["triangles"] << " triangles -> "
+              << a.files[1] << " (" << file.size() << " bytes)\n  connectivity " << out["bits_per_vertex"]["connectivity"]
+              << " bits per vertex (" << out["coder"].get<std::string>() << ", " << out["nodes"] << " strips, "
+              << out["splits"] << " splits), encoded in " << t_encode << " s\n";
+  }
+  return 0;
+}
+
+int run_conn_decode(const std::vector<std::string>& args) {
+  ConnArgs a;
+  for (const std::string& x : args) {
+    if (x == "--json") a.as_json = true;
+    else if (!x.empty() && x[0] == '-') throw UsageError("unknown option '" + x + "'");
+    else a.files.push_back(x);
+  }
+  if (a.files.size() != 2) throw UsageError("conn decode needs an input .svc file and an output .ply file");
+  auto t0 = Clock::now();
+  const std::vector<uint8_t> file = surfvol::load_file(a.files[0]);
+  surfvol::SvcContents c = surfvol::read_svc(file);
+  const double t_decode = seconds_since(t0);
+  if (c.positions.empty()) c.positions.assign(3 * c.connectivity.num_vertices, 0.0);
+  t0 = Clock::now();
+  surfvol::write_ply(a.files[1], {c.positions, c.connectivity.triangles}, {});
+  const double t_write = seconds_since(t0);
+  json out = {{"command", "conn decode"},
+              {"input", a.files[0]},
+              {"output", a.files[1]},
+              {"vertices", c.connectivity.num_vertices},
+              {"triangles", c.connectivity.triangles.size() / 3},
+              {"coder", coder_name(c.coder)},
+              {"traversal", traversal_name(c.traversal)},
+              {"position_bits", c.position_bits},
+              {"seconds", {{"decode", t_decode}, {"write", t_write}}}};
+  if (a.as_json)
+    std::cout << out.dump(2) << "\n";
+  else
+    std::cout << a.files[0] << ": " << out["vertices"] << " vertices, " << out["triangles"] << " triangles decoded in "
+              << t_decode << " s -> " << a.files[1] << "\n";
+  return 0;
+}
+
+int run_conn_strips(const std::vector<std::string>& args) {
+  ConnArgs a;
+  surfvol::StripExtension extension = surfvol::StripExtension::Optimal;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& x = args[i];
+    if (x == "--json") {
+      a.as_json = true;
+    } else if (x == "--extension") {
+      const std::string& v = option_value(args, i);
+      if (v == "greedy") extension = surfvol::StripExtension::Greedy;
+      else if (v == "optimal") extension = surfvol::StripExtension::Optimal;
+      else throw UsageError("--extension must be greedy or optimal, got '" + v + "'");
+    } else if (!x.empty() && x[0] == '-') {
+      throw UsageError("unknown option '" + x + "'");
+    } else {
+      a.files.push_back(x);
+    }
+  }
+  if (a.files.size() != 1) throw UsageError("conn strips needs an input mesh");
+  const surfvol::Mesh mesh = surfvol::read_mesh(a.files[0]);
+  auto t0 = Clock::now();
+  const surfvol::Stripification s = surfvol::stripify(mesh.view(), extension, progress_bar());
+  const double t_strips = seconds_since(t0);
+  const std::size_t t = mesh.view().num_triangles();
+  json out = {{"command", "conn strips"},
+              {"input", a.files[0]},
+              {"extension", extension == surfvol::StripExtension::Greedy ? "greedy" : "optimal"},
+              {"triangles", t},
+              {"strips", s.strips},
+              {"swaps", s.swaps},
+              {"cost", s.cost},
+              {"saving", 1.0 - double(s.cost) / double(3 * t)},
+              {"restart_indices", s.indices.size()},
+              {"joined_indices", surfvol::join_strips(s).size()},
+              {"seconds", t_strips}};
+  if (a.as_json)
+    std::cout << out.dump(2) << "\n";
+  else
+    std::cout << a.files[0] << ": " << t << " triangles in " << s.strips << " strips with " << s.swaps << " swaps, "
+              << s.cost << " vertices sent (" << 100 * out["saving"].get<double>() << "% saved against 3 per triangle)\n";
+  return 0;
+}
+
+int run_conn(std::vector<std::string> args) {
+  if (args.empty()) throw UsageError("conn needs a subcommand: encode, decode or strips");
+  const std::string sub = args[0];
+  args.erase(args.begin());
+  if (sub == "encode") return run_conn_encode(args);
+  if (sub == "decode") return run_conn_decode(args);
+  if (sub == "strips") return run_conn_strips(args);
+  throw UsageError("unknown conn subcommand '" + sub + "'");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,6 +375,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (command == "curvature") return run_curvature(args);
+    if (command == "conn") return run_conn(args);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& e) {
     std::cerr << "surfvol: " << e.what() << "\n\n" << kUsage;

@@ -93,3 +93,42 @@ def test_svc_files(meshes, tmp_path):
     open(path, "wb").write(bytes(data))
     with pytest.raises(surfvol.ParseError, match="checksum"):
         surfvol.read_svc(path)
+
+
+def test_cli_conn_encode_decode_strips(cli, meshes, tmp_path):
+    import json
+    import subprocess
+
+    src = meshes / "mech-holes-shark.off"
+    svc, ply = tmp_path / "shark.svc", tmp_path / "shark.ply"
+    p = subprocess.run([cli, "conn", "encode", str(src), str(svc), "--coder", "huffman", "--position-bits", "18",
+                        "--json"], capture_output=True, text=True, check=True)
+    report = json.loads(p.stdout)
+    assert report["vertices"] == 5246 and report["triangles"] == 10192 and report["splits"] == 3
+    assert report["bits"]["file"] == 8 * svc.stat().st_size
+    assert report["bits_per_vertex"]["connectivity"] == pytest.approx(report["bits"]["connectivity"] / 5246)
+    p = subprocess.run([cli, "conn", "decode", str(svc), str(ply), "--json"], capture_output=True, text=True, check=True)
+    assert json.loads(p.stdout)["coder"] == "huffman"
+    V, F = surfvol.read_mesh(str(src))
+    V2, F2 = surfvol.read_mesh(str(ply))
+    e = surfvol.encode_connectivity(V, F)
+    np.testing.assert_array_equal(np.unique(oriented(e.vertex_order[F2]), axis=0), np.unique(oriented(F), axis=0))
+    # PLY stores float32: quantization error plus float rounding.
+    assert np.abs(V2 - V[e.vertex_order]).max() < 1e-3 * np.abs(V).max()
+    p = subprocess.run([cli, "conn", "strips", str(src), "--json"], capture_output=True, text=True, check=True)
+    strips = json.loads(p.stdout)
+    s = surfvol.stripify(V, F)
+    assert strips["cost"] == s.cost and strips["strips"] == s.strips and strips["saving"] == pytest.approx(s.saving)
+
+
+def test_cli_conn_errors(cli, tmp_path):
+    import subprocess
+
+    bad = tmp_path / "bad.svc"
+    bad.write_bytes(b"SVC\x1a" + b"\x00" * 20)
+    p = subprocess.run([cli, "conn", "decode", str(bad), str(tmp_path / "o.ply")], capture_output=True, text=True)
+    assert p.returncode == 1 and "checksum" in p.stderr
+    p = subprocess.run([cli, "conn", "encode", "in.off", "out.svc", "--coder", "zip"], capture_output=True, text=True)
+    assert p.returncode == 2 and "--coder" in p.stderr
+    p = subprocess.run([cli, "conn", "frobnicate"], capture_output=True, text=True)
+    assert p.returncode == 2 and "subcommand" in p.stderr
