@@ -41,15 +41,9 @@ detail::CodedNodes code_nodes(ConnectivityCoder coder, const detail::StripSequen
   throw InvalidInput("unknown connectivity coder " + std::to_string(int(coder)));
 }
 
-}  // namespace
-
-std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const ConnectivityStreamOptions& options,
-                                               ConnectivityStreamSizes* sizes) {
-  try {
-    validate_strip_tree(tree);
-  } catch (const ParseError& e) {
-    throw InvalidInput(std::string("cannot write an invalid strip tree: ") + e.what());
-  }
+// A tree known to be valid (validate_strip_tree) as a stream.
+std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityStreamOptions& options,
+                                      ConnectivityStreamSizes* sizes) {
   if (options.traversal != StripTraversal::Preorder && options.traversal != StripTraversal::Postorder)
     throw InvalidInput("unknown strip traversal " + std::to_string(int(options.traversal)));
   const detail::StripSequence sequence = detail::strip_sequence(tree, options.traversal);
@@ -83,6 +77,20 @@ std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const Conn
   }
   return std::move(w.bytes);
 }
+
+
+}  // namespace
+
+std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const ConnectivityStreamOptions& options,
+                                               ConnectivityStreamSizes* sizes) {
+  try {
+    validate_strip_tree(tree);
+  } catch (const ParseError& e) {
+    throw InvalidInput(std::string("cannot write an invalid strip tree: ") + e.what());
+  }
+  return write_valid_tree(tree, options, sizes);
+}
+
 
 DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, const ConnectivityDecodeOptions& options) {
   detail::ByteReader r(stream);
@@ -165,7 +173,8 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
 EncodedConnectivity encode_connectivity(MeshView mesh, const ConnectivityEncodeOptions& options) {
   EncodedConnectivity out;
   out.encoding = encode_strip_tree(mesh, options.progress);
-  out.stream = write_connectivity_stream(out.encoding.tree, options.stream, &out.sizes);
+  // The encoder's trees are valid (Theorem 4.2 holds for every mesh it accepts).
+  out.stream = write_valid_tree(out.encoding.tree, options.stream, &out.sizes);
   return out;
 }
 

@@ -53,10 +53,13 @@ HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1), i
           throw InvalidInput("edge " + edge_name(int32_t(a), b) + " is used in the same direction by triangles " +
                              std::to_string(corner[i] / 3) + " and " + std::to_string(corner[j] / 3) +
                              " (non-manifold edge or inconsistently oriented triangles)");
-      // Its twin b -> a starts at a corner of b.
+      // Its twin b -> a starts at a corner of b; each pair is found once,
+      // from its lower vertex (half the random accesses).
+      if (b < int32_t(a)) continue;
       for (uint32_t j = offsets[std::size_t(b)]; j < offsets[std::size_t(b) + 1]; ++j)
         if (to[j] == int32_t(a)) {
           twin[std::size_t(corner[i])] = corner[j];
+          twin[std::size_t(corner[j])] = corner[i];
           break;
         }
     }
