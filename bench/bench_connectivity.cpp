@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
     std::sort(paths.begin(), paths.end());
   }
   std::printf("Measured %s, best of %d runs (CPU time).\n\n", machine().c_str(), repeat);
-  std::printf("| mesh | V | T | splits | FIXED | HC | F&AC | F&AC stream | Draco valence | meshopt codec | "
+  std::printf("| mesh | V | T | splits | FIXED | HC | F&AC | best stream | Draco valence | meshopt codec | "
               "encode M tri/s | decode M tri/s | Draco enc / dec M tri/s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   struct StripRow {
@@ -181,17 +181,17 @@ int main(int argc, char** argv) {
     const Mesh m = read_mesh(path);
     const MeshView view = m.view();
     const double v = double(view.num_vertices()), t = double(view.num_triangles());
-    StripTreeEncoding e;
-    const double encode_tree_s = best_of(repeat, [&] { e = encode_strip_tree(view); });
-    double payload[3];
-    std::vector<uint8_t> stream;
-    double write_s = 0;
+    // Encoding as a caller does it: encode_connectivity, F&AC, postorder.
+    EncodedConnectivity encoded;
+    const double encode_s = best_of(repeat, [&] { encoded = encode_connectivity(view); });
+    const StripTreeEncoding& e = encoded.encoding;
+    const std::vector<uint8_t>& stream = encoded.stream;
+    double payload[3], best_stream = 1e300;
     for (int c = 0; c < 3; ++c) {
       ConnectivityStreamSizes sizes;
-      const ConnectivityStreamOptions options{ConnectivityCoder(c), StripTraversal::Postorder};
-      const double s = best_of(repeat, [&] { stream = write_connectivity_stream(e.tree, options, &sizes); });
+      const std::vector<uint8_t> s = write_connectivity_stream(e.tree, {ConnectivityCoder(c), StripTraversal::Postorder}, &sizes);
       payload[c] = double(sizes.payload_bits) / v;
-      if (c == 2) write_s = s;
+      best_stream = std::min(best_stream, 8.0 * double(s.size()) / v);
     }
     DecodedConnectivity d;
     const double decode_s = best_of(repeat, [&] { d = decode_connectivity_stream(stream); });
@@ -201,8 +201,8 @@ int main(int argc, char** argv) {
     const std::string name = std::filesystem::path(path).stem().string();
     std::printf("| %s | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f / %.1f |\n",
                 name.c_str(), view.num_vertices(), view.num_triangles(), e.tree.splits.size(), payload[0], payload[1],
-                payload[2], 8.0 * double(stream.size()) / v, 8.0 * double(draco.connectivity_bytes) / v,
-                8.0 * double(meshopt.index_codec_bytes) / v, t / (encode_tree_s + write_s) / 1e6, t / decode_s / 1e6,
+                payload[2], best_stream, 8.0 * double(draco.connectivity_bytes) / v,
+                8.0 * double(meshopt.index_codec_bytes) / v, t / encode_s / 1e6, t / decode_s / 1e6,
                 t / draco.encode_s / 1e6, t / draco.decode_s / 1e6);
     const Stripification greedy = stripify(view, e, StripExtension::Greedy);
     const Stripification optimal = stripify(view, e, StripExtension::Optimal);

@@ -32,34 +32,35 @@ HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1), i
     offsets[v + 1] += offsets[v];
     is_used[v] = offsets[v + 1] > offsets[v];
   }
-  std::vector<int32_t> corner(T.size()), to(T.size()), from(T.size());
+  // One record per corner (a cache line per scattered write and per row).
+  struct Corner {
+    int32_t corner, to, from;
+  };
+  std::vector<Corner> rows(T.size());
   {
     std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (std::size_t c = 0; c < T.size(); ++c) {
-      const uint32_t i = fill[std::size_t(T[c])]++;
-      corner[i] = int32_t(c);
-      to[i] = T[std::size_t(next_halfedge(int32_t(c)))];
-      from[i] = T[std::size_t(prev_halfedge(int32_t(c)))];
-    }
+    for (std::size_t c = 0; c < T.size(); ++c)
+      rows[fill[std::size_t(T[c])]++] = {int32_t(c), T[std::size_t(next_halfedge(int32_t(c)))],
+                                         T[std::size_t(prev_halfedge(int32_t(c)))]};
   }
   for (std::size_t a = 0; a < n; ++a) {
     const uint32_t begin = offsets[a], end = offsets[a + 1];
     for (uint32_t i = begin; i < end; ++i) {
-      const int32_t b = to[i];
+      const int32_t b = rows[i].to;
       // A second half-edge a -> b: a non-manifold edge, or neighbours with
       // opposite orientations.
       for (uint32_t j = i + 1; j < end; ++j)
-        if (to[j] == b)
+        if (rows[j].to == b)
           throw InvalidInput("edge " + edge_name(int32_t(a), b) + " is used in the same direction by triangles " +
-                             std::to_string(corner[i] / 3) + " and " + std::to_string(corner[j] / 3) +
+                             std::to_string(rows[i].corner / 3) + " and " + std::to_string(rows[j].corner / 3) +
                              " (non-manifold edge or inconsistently oriented triangles)");
       // Its twin b -> a starts at a corner of b; each pair is found once,
       // from its lower vertex (half the random accesses).
       if (b < int32_t(a)) continue;
       for (uint32_t j = offsets[std::size_t(b)]; j < offsets[std::size_t(b) + 1]; ++j)
-        if (to[j] == int32_t(a)) {
-          twin[std::size_t(corner[i])] = corner[j];
-          twin[std::size_t(corner[j])] = corner[i];
+        if (rows[j].to == int32_t(a)) {
+          twin[std::size_t(rows[i].corner)] = rows[j].corner;
+          twin[std::size_t(rows[j].corner)] = rows[i].corner;
           break;
         }
     }
@@ -72,16 +73,16 @@ HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1), i
   for (std::size_t a = 0; a < n; ++a) {
     const uint32_t begin = offsets[a], end = offsets[a + 1];
     if (begin == end) continue;
-    auto find = [&](const std::vector<int32_t>& key, int32_t value) -> int64_t {
+    auto find = [&](int32_t Corner::*key, int32_t value) -> int64_t {
       for (uint32_t j = begin; j < end; ++j)
-        if (key[j] == value) return j;
+        if (rows[j].*key == value) return j;
       return -1;
     };
     std::size_t count = 1;
     int64_t i = begin;
-    while ((i = find(to, from[std::size_t(i)])) >= 0 && i != begin && count <= end - begin) ++count;
+    while ((i = find(&Corner::to, rows[std::size_t(i)].from)) >= 0 && i != begin && count <= end - begin) ++count;
     if (i < 0)  // an open fan: count the corners before the first one too
-      for (i = begin; (i = find(from, to[std::size_t(i)])) >= 0 && count <= end - begin;) ++count;
+      for (i = begin; (i = find(&Corner::from, rows[std::size_t(i)].to)) >= 0 && count <= end - begin;) ++count;
     if (count != end - begin)
       throw InvalidInput("vertex " + std::to_string(a) +
                          " is non-manifold: its triangles form more than one fan (e.g. two surfaces touching at it)");
