@@ -84,6 +84,37 @@ TEST(StripCodec, Figure43TreeDecodesAndReencodesToTheThesisOutput) {
   }
 }
 
+TEST(StripCodec, ClosedComponentsMustEndInTheRemovedTriangle) {
+  // Figure 4.3's tree leaves a 5-edge boundary: a disk, not a sphere minus
+  // a triangle. Flagged closed, it is rejected; a tree leaving 3 edges is
+  // accepted and closed up (the tetrahedron's tree).
+  StripTree t;
+  t.lengths = {2, 1, 1, 1};
+  t.children = {strip_children::S, strip_children::L, strip_children::E, strip_children::E};
+  t.components = {{4, true}};
+  t.num_vertices = 6;
+  EXPECT_THROW(validate_strip_tree(t), ParseError);
+  for (StripTraversal order : kBothDecoders) {
+    try {
+      decode_strip_tree(t, order);
+      ADD_FAILURE() << "decoded";
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("single 3-edge boundary"), std::string::npos) << e.what();
+    }
+  }
+  StripTree tet;
+  tet.lengths = {2, 1};
+  tet.children = {strip_children::R, strip_children::E};
+  tet.components = {{2, true}};
+  tet.num_vertices = 4;
+  validate_strip_tree(tet);
+  const DecodedConnectivity d = decode_strip_tree(tet, StripTraversal::Postorder);
+  const test::Topology top = test::topology(d.triangles, d.num_vertices);
+  EXPECT_TRUE(top.manifold);
+  EXPECT_EQ(top.boundary_loops, 0u);
+  EXPECT_EQ(top.component_euler, std::vector<int64_t>{2});
+}
+
 TEST(StripCodec, RoundTripOnEverySharedMeshWithBothDecoders) {
   const auto paths = test::shared_mesh_paths();
   ASSERT_EQ(paths.size(), 17u) << "shared meshes missing: " << SURFVOL_SHARED_DATA;

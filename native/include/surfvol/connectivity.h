@@ -98,7 +98,9 @@ struct DecodedConnectivity {
 // binary tree; (i) length sum + 1 <= 2 * nodes for every subtree (with two
 // less boundary edges per split inside it); (ii) nodes with only a left child
 // have odd lengths, nodes with only a right child length 1 or even; splits
-// sit at S-nodes and name an empty leading edge in the left subtree. Throws
+// sit at S-nodes and name an empty leading edge in the left subtree; a
+// closed component's tree leaves exactly the 3 edges of the removed
+// triangle. Throws
 // ParseError naming the first offending node (preorder index). Decoding
 // checks all of this too, and more (it builds the mesh).
 void validate_strip_tree(const StripTree& tree);

@@ -98,7 +98,6 @@ class BitReader {
   }
   // True once more bits were consumed than the buffer holds.
   bool exhausted() const { return position_ > total_; }
-  std::size_t position() const { return position_; }
 
  private:
   const uint8_t* p_;
@@ -155,7 +154,6 @@ class ByteReader {
     pos_ += n;
     return out;
   }
-  std::size_t position() const { return pos_; }
   std::size_t remaining() const { return b_.size() - pos_; }
   // Names the byte where the field read last starts.
   [[noreturn]] void fail(const char* what, const std::string& problem) const {

@@ -53,6 +53,7 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
   for (std::size_t ci = 0; ci < layout.components.size(); ++ci) {
     const StripTree::Component& component = layout.components[ci];
     const std::size_t end_node = node + component.nodes;
+    const std::size_t boundary_before = mesh.boundary_halfedges();
     for (; node < end_node; ++node) {
       if (mesh.num_triangles() >= layout.num_triangles)
         fail_node(order, node, "more triangles than the header's " + std::to_string(layout.num_triangles));
@@ -126,8 +127,10 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
       if (mesh.num_triangles() >= layout.num_triangles)
         fail_node(order, root.node, "more triangles than the header's " + std::to_string(layout.num_triangles));
       t0 = mesh.reserve_triangle();
-      if (!mesh.close_with_triangle(t0, strip_gate(node_first[root.node])))
-        fail_node(order, root.node, "closed component " + std::to_string(ci) + " does not end in a 3-edge boundary");
+      // A closed component must leave exactly the removed triangle's loop.
+      if (mesh.boundary_halfedges() != boundary_before + 3 || !mesh.close_with_triangle(t0, strip_gate(node_first[root.node])))
+        fail_node(order, root.node,
+                  "closed component " + std::to_string(ci) + " does not end in a single 3-edge boundary");
     }
     removed.push_back(t0);
   }

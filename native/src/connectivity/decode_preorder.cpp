@@ -52,6 +52,7 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
     if (component.closed && mesh.num_triangles() >= layout.num_triangles)
       fail_node(order, node, "more triangles than the header's " + std::to_string(layout.num_triangles));
     const uint32_t removed = component.closed ? mesh.reserve_triangle() : 0;
+    const std::size_t boundary_before = mesh.boundary_halfedges();
     // Reads the next node of this component and creates its strip.
     auto read_node = [&]() {
       if (node >= end_node)
@@ -136,9 +137,11 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
       fail_node(order, node, "component " + std::to_string(ci) + "'s tree ends after " +
                                  std::to_string(node - (end_node - component.nodes)) + " nodes, but it has " +
                                  std::to_string(component.nodes));
-    if (component.closed && !mesh.close_with_triangle(removed, strip_gate(root_first)))
+    // A closed component must leave exactly the removed triangle's loop.
+    if (component.closed && (mesh.boundary_halfedges() != boundary_before + 3 ||
+                             !mesh.close_with_triangle(removed, strip_gate(root_first))))
       fail_node(order, end_node - component.nodes,
-                "closed component " + std::to_string(ci) + " does not end in a 3-edge boundary");
+                "closed component " + std::to_string(ci) + " does not end in a single 3-edge boundary");
   }
   if (splits_used != layout.splits.size())
     throw ParseError("invalid connectivity code: " + std::to_string(layout.splits.size() - splits_used) +

@@ -11,7 +11,7 @@ std::string edge_name(int32_t a, int32_t b) { return "(" + std::to_string(a) + "
 
 }  // namespace
 
-HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1), is_used(mesh.num_vertices(), 0) {
+HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1) {
   const auto& T = mesh.triangles;
   const std::size_t n = mesh.num_vertices();
   if (T.size() > std::size_t(INT32_MAX))
@@ -28,10 +28,7 @@ HalfedgeTable::HalfedgeTable(MeshView mesh) : twin(mesh.triangles.size(), -1), i
                          " twice (degenerate triangle)");
     ++offsets[std::size_t(a) + 1];
   }
-  for (std::size_t v = 0; v < n; ++v) {
-    offsets[v + 1] += offsets[v];
-    is_used[v] = offsets[v + 1] > offsets[v];
-  }
+  for (std::size_t v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
   // One record per corner (a cache line per scattered write and per row).
   struct Corner {
     int32_t corner, to, from;

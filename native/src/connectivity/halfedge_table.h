@@ -21,7 +21,6 @@ inline int32_t prev_halfedge(int32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
 struct HalfedgeTable {
   std::vector<int32_t> twin;     // 3m, -1 on the boundary
-  std::vector<uint8_t> is_used;  // n: 1 if a triangle references the vertex
 
   // Throws InvalidInput unless the mesh is an oriented manifold: no triangle
   // with a repeated vertex, no edge used twice in the same direction (a

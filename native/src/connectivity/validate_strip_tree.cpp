@@ -7,7 +7,8 @@
 // right child. With handles and holes every split inside a subtree glues
 // two more boundary edges, so (i) becomes w_j + 1 <= 2 n_j - 2 splits_j.
 // Splits must sit at S-nodes and name an empty leading edge in the left
-// subtree. Finally the vertex count must be what the tree implies: a
+// subtree; a closed component's root leaves exactly 3 boundary edges (the
+// removed triangle's). Finally the vertex count must be what the tree implies: a
 // component's n nodes conquer t - n interior vertices and leave
 // 2n - t + 2 - 2 splits boundary vertices, n + 2 - 2 splits in all
 // (Theorem 4.1: n = v - 2 for a disk).
@@ -79,6 +80,11 @@ void validate_strip_tree(const StripTree& tree) {
       else
         (stack.back().state == 1 ? stack.back().left : stack.back().right) = counts;
     }
+    // A closed component's root must leave exactly the removed triangle's edges.
+    if (tree.components[ci].closed && root.boundary() != 3)
+      detail::fail_node(order, next - root.nodes,
+                        "closed component " + std::to_string(ci) + " leaves " + std::to_string(root.boundary()) +
+                            " boundary edges, not the 3 of the removed triangle");
     vertices += root.nodes + 2 - 2 * root.splits;  // >= 3: the root keeps >= 3 boundary edges
   }
   if (vertices != tree.num_vertices)
