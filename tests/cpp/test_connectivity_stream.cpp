@@ -284,3 +284,34 @@ TEST(SvcFile, FilesOnDisk) {
   EXPECT_THROW(load_file(path + ".missing"), ParseError);
   EXPECT_THROW(save_svc("/nonexistent-dir/x.svc", file), ParseError);
 }
+
+TEST(ConnectivityStream, ProgressAndCancellation) {
+  const Mesh big = test::grid_disk(300, 300);  // 180,000 triangles, about 90,000 nodes
+  std::vector<double> seen;
+  ConnectivityEncodeOptions options;
+  options.progress = [&](double f) {
+    seen.push_back(f);
+    return true;
+  };
+  const EncodedConnectivity e = encode_connectivity(big.view(), options);
+  ASSERT_GE(seen.size(), 2u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_GT(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  options.progress = [](double) { return false; };
+  EXPECT_THROW(encode_connectivity(big.view(), options), Cancelled);
+  for (StripTraversal order : kTraversals) {
+    const std::vector<uint8_t> stream = write_connectivity_stream(e.encoding.tree, {ConnectivityCoder::Fixed, order});
+    ConnectivityDecodeOptions decode;
+    int calls = 0;
+    decode.progress = [&](double f) {
+      EXPECT_TRUE(f > 0 && f <= 1);
+      ++calls;
+      return true;
+    };
+    EXPECT_TRUE(same_connectivity(big.view(), e.encoding, decode_connectivity_stream(stream, decode)));
+    EXPECT_GE(calls, 1);
+    decode.progress = [](double) { return false; };
+    EXPECT_THROW(decode_connectivity_stream(stream, decode), Cancelled);
+  }
+}
