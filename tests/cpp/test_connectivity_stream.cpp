@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "connectivity_support.h"
 #include "surfvol/connectivity.h"
@@ -314,4 +315,38 @@ TEST(ConnectivityStream, ProgressAndCancellation) {
     decode.progress = [](double) { return false; };
     EXPECT_THROW(decode_connectivity_stream(stream, decode), Cancelled);
   }
+}
+
+TEST(ConnectivityStream, InvalidTreesAndOptionsAreRefusedWhenWriting) {
+  StripTree t = encode_strip_tree(test::shared_mesh("cow").view()).tree;
+  t.lengths[0] += 1000;  // far beyond Theorem 4.2 (i)
+  try {
+    write_connectivity_stream(t);
+    ADD_FAILURE() << "written";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("node 0 (preorder)"), std::string::npos) << e.what();
+  }
+  SvcOptions bad;
+  bad.position_bits = 32;
+  EXPECT_THROW(write_svc(test::shared_mesh("cow").view(), bad), InvalidInput);
+}
+
+TEST(ConnectivityStream, ConcurrentCallsAreIndependent) {
+  // No shared state: encoding and decoding on several threads at once give
+  // the single-threaded results.
+  std::vector<const Mesh*> meshes{&test::shared_mesh("cow"), &test::shared_mesh("eight"), &test::shared_mesh("knot2"),
+                                  &test::shared_mesh("fandisk")};
+  std::vector<std::vector<uint8_t>> expected;
+  for (const Mesh* m : meshes) expected.push_back(encode_connectivity(m->view()).stream);
+  std::vector<std::thread> threads;
+  std::vector<int> ok(meshes.size() * 4, 0);
+  for (std::size_t i = 0; i < ok.size(); ++i)
+    threads.emplace_back([&, i] {
+      const std::size_t k = i % meshes.size();
+      const EncodedConnectivity e = encode_connectivity(meshes[k]->view());
+      const DecodedConnectivity d = decode_connectivity_stream(e.stream);
+      ok[i] = e.stream == expected[k] && d.triangles.size() == meshes[k]->triangles.size();
+    });
+  for (std::thread& t : threads) t.join();
+  for (int v : ok) EXPECT_TRUE(v);
 }
