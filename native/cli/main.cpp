@@ -16,6 +16,14 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
+    "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic] [--traversal preorder|postorder]\n"
+    "                         [--position-bits N] [--json]\n"
+    "      lossless connectivity code with zig-zag strips (thesis 4) and positions quantized to N\n"
+    "      bits per coordinate (default 16, 0: none) in a .svc file; reports bits per vertex.\n"
+    "  conn decode IN.svc OUT.ply [--json]\n"
+    "      decodes a .svc file to a binary PLY (positions 0 if the file has none).\n"
+    "  conn strips IN [--extension greedy|optimal] [--json]\n"
+    "      triangle strips from the strip tree (thesis 4.4): strips, swaps, vertices sent, saving.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -26,6 +34,7 @@ int main(int argc, char** argv) {
   using namespace surfvol::cli;
   const std::map<std::string, int (*)(Args)> commands = {
       {"curvature", run_curvature},
+      {"conn", run_conn},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
