@@ -1,0 +1,96 @@
+// Gridded scalar volumes and their file formats (thesis Chapter 8 works on
+// such data): NRRD, raw, and VTK legacy STRUCTURED_POINTS.
+//
+// The related headers of the volume capability:
+//   surfvol/bernstein_bezier.h  trivariate polynomials in Bernstein–Bézier form (7.1)
+//   surfvol/type6_partition.h   the type-6 tetrahedral partition of a box of cubes (7.2, 7.4)
+//   surfvol/super_spline.h      quadratic super spline reconstruction (8.3) and the comparison models
+//   surfvol/isosurface.h        iso-surface meshes from a reconstruction model
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace surfvol {
+
+using Vec3 = std::array<double, 3>;
+
+// A volume of dims[0] x dims[1] x dims[2] samples; sample (i, j, k) lies at
+// origin + (i * spacing[0], j * spacing[1], k * spacing[2]). Values are
+// stored x fastest, then y, then z (the order of NRRD, raw and VTK files).
+// Samples are converted to float when read, whatever their type on disk.
+struct Volume {
+  std::array<std::size_t, 3> dims{0, 0, 0};
+  Vec3 spacing{1, 1, 1};  // > 0 on every axis
+  Vec3 origin{0, 0, 0};
+  std::vector<float> values;  // dims[0] * dims[1] * dims[2]
+
+  std::size_t num_samples() const { return dims[0] * dims[1] * dims[2]; }
+  std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return i + dims[0] * (j + dims[1] * k); }
+  float at(std::size_t i, std::size_t j, std::size_t k) const { return values[index(i, j, k)]; }
+  Vec3 position(double i, double j, double k) const {
+    return {origin[0] + i * spacing[0], origin[1] + j * spacing[1], origin[2] + k * spacing[2]};
+  }
+};
+
+// Throws InvalidInput unless every dimension is >= 1, values has
+// num_samples() entries, spacing is finite and > 0 and origin is finite.
+// With require_finite_values it also rejects NaN/inf samples and names the
+// first one as (i, j, k).
+void validate_volume(const Volume& volume, bool require_finite_values);
+
+// Sample types on disk.
+enum class VoxelType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
+
+std::size_t voxel_size(VoxelType type);
+// "int8", "uint8", ..., "float32", "float64".
+std::string voxel_type_name(VoxelType type);
+// Accepts the names above plus the usual aliases (uchar, short, float,
+// double, ...); throws InvalidInput otherwise.
+VoxelType parse_voxel_type(const std::string& name);
+
+enum class ByteOrder { Little, Big };
+
+// How a headerless raw file is laid out.
+struct RawLayout {
+  std::array<std::size_t, 3> dims{0, 0, 0};
+  VoxelType type = VoxelType::UInt8;
+  ByteOrder byte_order = ByteOrder::Little;
+  std::size_t header_bytes = 0;  // bytes to skip before the samples
+  Vec3 spacing{1, 1, 1};
+  Vec3 origin{0, 0, 0};
+};
+
+// Reads a raw file. Its size must be exactly header_bytes + samples x
+// voxel_size: a shorter file is "truncated", a longer one means the layout
+// is wrong; both are ParseErrors that state the byte counts.
+Volume read_raw(const std::string& path, const RawLayout& layout);
+
+// Reads NRRD (NRRD0001..NRRD0005) with attached or detached data ("data
+// file", "line skip", "byte skip", including byte skip -1). Supported:
+// dimension 3, every scalar type, encodings raw and ascii, endian little
+// and big, spacing from "space directions" (which must be diagonal with
+// positive entries: axis-aligned volumes only) or "spacings", origin from
+// "space origin". Fields that do not affect the samples (kinds, centers,
+// units, labels, comments, key:=value pairs) are ignored. Any other problem
+// is a ParseError naming the line and field, or the byte offset where data
+// is missing.
+Volume read_nrrd(const std::string& path);
+
+// Reads VTK legacy files (any version) with DATASET STRUCTURED_POINTS,
+// ASCII or BINARY (big-endian, as VTK writes it), DIMENSIONS, SPACING or
+// ASPECT_RATIO, ORIGIN and the first POINT_DATA SCALARS array with one
+// component. Errors name the line or byte offset.
+Volume read_vtk(const std::string& path);
+
+// Picks the reader by extension: .nrrd/.nhdr -> read_nrrd, .vtk -> read_vtk.
+// Raw files need a RawLayout (read_raw).
+Volume read_volume(const std::string& path);
+
+// Writes a single-file NRRD0004: float32, raw, little endian, diagonal
+// space directions from the spacing, space origin.
+void write_nrrd(const std::string& path, const Volume& volume);
+
+}  // namespace surfvol
