@@ -157,6 +157,23 @@ constexpr std::array<int8_t, 64> make_location_table() {
 // Plane-sign code -> tetrahedron; -1 for the 40 codes no cell of Q0 has.
 inline constexpr std::array<int8_t, 64> kLocationTable = make_location_table();
 
+// ∇λ_ν of each tetrahedron in local coordinates (entries 0, ±1, ±2).
+constexpr std::array<std::array<std::array<int8_t, 3>, 4>, kTetrahedraPerCube> make_gradient_table() {
+  std::array<std::array<std::array<int8_t, 3>, 4>, kTetrahedraPerCube> g{};
+  for (int t = 0; t < kTetrahedraPerCube; ++t) {
+    const IntTet& T = kTets[t];
+    const int det = dot(T.v[1], cross(T.v[2], T.v[3]));
+    for (int nu = 1; nu < 4; ++nu) {
+      const auto num = doubled_gradient_numerator(T, nu);
+      for (int d = 0; d < 3; ++d) g[t][nu][d] = int8_t(2 * num[d] / det);
+    }
+    for (int d = 0; d < 3; ++d) g[t][0][d] = int8_t(-(g[t][1][d] + g[t][2][d] + g[t][3][d]));
+  }
+  return g;
+}
+inline constexpr std::array<std::array<std::array<int8_t, 3>, 4>, kTetrahedraPerCube> kBarycentricGradients =
+    make_gradient_table();
+
 }  // namespace detail
 
 // The tetrahedron of Q0 that contains the local point u: six additions, six

@@ -37,6 +37,18 @@ constexpr bool coefficient_map_complete() {
       if (c >= q2::kCoefficientsPerCube) return false;
   return true;
 }
+constexpr bool gradients_are_exact_integers() {
+  for (int t = 0; t < kTetrahedraPerCube; ++t) {
+    const auto& T = detail::kTets[t];
+    const int det = detail::dot(T.v[1], detail::cross(T.v[2], T.v[3]));
+    for (int nu = 1; nu < 4; ++nu)
+      for (int c : detail::doubled_gradient_numerator(T, nu))
+        if ((2 * c) % det != 0) return false;
+  }
+  return true;
+}
+static_assert(gradients_are_exact_integers(), "∇λ must be integer vectors in local coordinates");
+
 static_assert(coefficient_map_complete(), "every domain point of a tetrahedron must be one of the cube's 65");
 
 }  // namespace
@@ -90,14 +102,9 @@ std::array<Vec3, 4> tetrahedron_vertices(int t) {
 
 std::array<Vec3, 4> barycentric_gradients(int t) {
   if (t < 0 || t >= kTetrahedraPerCube) throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
-  const auto& T = detail::kTets[t];
-  const int det = detail::dot(T.v[1], detail::cross(T.v[2], T.v[3]));
   std::array<Vec3, 4> g{};
-  for (int nu = 1; nu < 4; ++nu) {
-    const auto num = detail::doubled_gradient_numerator(T, nu);
-    for (int d = 0; d < 3; ++d) g[nu][d] = 2.0 * num[d] / det;
-  }
-  for (int d = 0; d < 3; ++d) g[0][d] = -(g[1][d] + g[2][d] + g[3][d]);
+  for (int nu = 0; nu < 4; ++nu)
+    for (int d = 0; d < 3; ++d) g[nu][d] = detail::kBarycentricGradients[t][nu][d];
   return g;
 }
 

@@ -1,0 +1,116 @@
+// Quadratic super spline reconstruction of gridded volume data (thesis
+// Section 8.3; Rössl, Zeilfelder, Nürnberger, Seidel 2003/2004): a
+// piecewise quadratic, C0 spline on the type-6 partition Δ whose 65
+// Bernstein–Bézier coefficients per cube come from the 27 samples around the
+// cube by repeated averaging, C1 on every plane through cube faces
+// (Theorem 8.1), reproducing 1, x, y, z, xy, xz, yz exactly and x², y², z²
+// up to the constant h²/4 (Theorem 8.3).
+//
+// Geometry. The samples are the cube centres: the cube of sample (i, j, k)
+// is [i - 1/2, i + 1/2] x [j - 1/2, j + 1/2] x [k - 1/2, k + 1/2] in index
+// space (scaled by the spacing, shifted by the origin in world space), the
+// thesis' data points ((2i+1)/2 h, ...). Anisotropic spacing is an affine
+// map of the thesis' uniform grid: every statement holds per axis with h
+// the spacing of that axis.
+#pragma once
+#include <array>
+#include <span>
+#include <vector>
+
+#include "surfvol/bernstein_bezier.h"
+#include "surfvol/progress.h"
+#include "surfvol/type6_partition.h"
+#include "surfvol/volume.h"
+
+namespace surfvol {
+
+// A cube's 27-sample stencil reaches one sample beyond the cube in every
+// direction; this says what happens at the border of the grid.
+enum class VolumeBoundary {
+  // The thesis' setting: only cubes whose stencil lies in the grid, i.e.
+  // the cubes of the inner samples 1 .. n-2 per axis (needs n >= 3). The
+  // domain is the sample box shrunk by half a spacing on every side.
+  Interior,
+  // A ghost layer that repeats the border samples: one cube per sample, the
+  // domain is the sample box grown by half a spacing. A constant background
+  // stays constant up to the border, but near the border only constants
+  // are reproduced.
+  Clamp,
+  // A ghost layer extrapolated linearly per axis (f_{-1} = 2 f_0 - f_1, x
+  // first, then y, then z; needs n >= 2): same domain as Clamp. Multilinear
+  // data (1, x, y, z, xy, xz, yz, xyz) is reproduced up to the border.
+  Linear,
+};
+
+struct SuperSplineOptions {
+  VolumeBoundary boundary = VolumeBoundary::Clamp;
+};
+
+// The 65 coefficients (numbered as in type6::q2) of the spline on one cube
+// from the samples stencil[(x+1) + 3 (y+1) + 9 (z+1)] at offsets x, y, z in
+// {-1, 0, 1} from the cube's own sample (stencil[13]).
+void super_spline_cube_coefficients(std::span<const double, 27> stencil, std::span<double, 65> coefficients);
+
+class SuperSpline {
+ public:
+  // Throws InvalidInput for invalid volumes (see validate_volume; samples
+  // must be finite) and grids too small for the boundary mode.
+  explicit SuperSpline(const Volume& volume, const SuperSplineOptions& options = {});
+
+  const std::array<int, 3>& num_cubes() const { return cubes_; }
+  const Vec3& spacing() const { return spacing_; }
+  VolumeBoundary boundary() const { return boundary_; }
+  // The closed box covered by the cubes, in world coordinates.
+  Vec3 domain_min() const;
+  Vec3 domain_max() const;
+  Vec3 cube_centre(int i, int j, int k) const;
+
+  // The 65 coefficients of cube (i, j, k), 0 <= i < num_cubes()[0], ...
+  void cube_coefficients(int i, int j, int k, std::span<double, 65> coefficients) const;
+
+  // Coefficients of the whole row of cubes (., j, k), structure of arrays:
+  // coefficient c of cube i goes to out[c * stride + i]; stride >= num_cubes()[0].
+  // The bulk path (about 4 ns per cube per core): what iso-surface
+  // extraction and the benchmark use.
+  void row_coefficients(int j, int k, double* out, std::size_t stride) const;
+
+  // s(p) and ∇s(p) at a world point. Outside the closed domain (or for
+  // non-finite p) value and gradient are NaN. On the shared faces of
+  // tetrahedra the piece chosen by type6::locate_tetrahedron is used; the
+  // value is the same from every side (C0), the gradient too on cube faces.
+  bb::ValueGradient evaluate(const Vec3& p) const;
+
+  // The polynomial piece of tetrahedron t of cube (i, j, k) at cube-local
+  // coordinates in [-1/2, 1/2]^3 (evaluated as a polynomial, also outside
+  // its tetrahedron): to compare neighbouring pieces. Gradient in world units.
+  bb::ValueGradient evaluate_piece(const std::array<int, 3>& cube, int t, const Vec3& local) const;
+
+  // Second derivatives (constant on each tetrahedron) at a world point:
+  // dxx, dyy, dzz, dxy, dxz, dyz; NaN outside the domain.
+  std::array<double, 6> hessian(const Vec3& p) const;
+
+ private:
+  struct Located {
+    std::array<int, 3> cube;
+    Vec3 local;
+    bool inside;
+  };
+  Located locate(const Vec3& p) const;
+  void gather_tetrahedron(const std::array<int, 3>& cube, int t, double out[10]) const;
+
+  std::array<int, 3> cubes_{};
+  std::array<std::size_t, 3> dims_{};  // of data_: cubes_ + 2 per axis
+  std::vector<float> data_;            // samples with the ghost layer; cube c is centred at data index c + 1
+  Vec3 spacing_{}, first_centre_{};    // world position of the centre of cube (0, 0, 0)
+  VolumeBoundary boundary_ = VolumeBoundary::Clamp;
+};
+
+// s and ∇s at many points (3n coordinates): values (n) and gradients (3n),
+// NaN outside the domain. `threads` = 0 uses all cores.
+struct SplineSamples {
+  std::vector<double> values, gradients;
+};
+SplineSamples evaluate_super_spline(const SuperSpline& spline, std::span<const double> points, int threads = 0,
+                                    const ProgressCallback& progress = {});
+
+}  // namespace surfvol

@@ -1,0 +1,117 @@
+// Internal: the 65 Bernstein–Bézier coefficients of the quadratic super
+// spline on one cube from its 27 data values, thesis Section 8.3, rules
+// (8.1)-(8.5) in the order a_e, a_v, a_m, a_d, a_c, a_g, a_vQ.
+//
+// The data values are the samples at the centres of the cube and its 26
+// neighbours; stencil(x, y, z) with x, y, z in {-1, 0, 1} is the sample of
+// the neighbour at that offset. Coefficients go to a[c * stride] with c
+// numbered as in type6::q2, so one call can fill a row of cubes in
+// structure-of-arrays layout (stride = row length), which vectorises.
+//
+// Bit-identical shared coefficients. A coefficient on a cube face (a_e, a_v,
+// a_m, a_d) is also computed by the neighbouring cubes. Floating-point sums
+// of more than two terms depend on their order, so every sum that reaches a
+// face coefficient is formed in one global order: pairs along z first, then
+// along y, then along x, each pair as (lower, upper) sample. Two-term sums
+// are order-free (IEEE addition commutes), and a_d uses the face diagonal
+// through the corners with both in-face bits 0 and 1 in every cube. The
+// spline is then C0 across cube faces exactly, not only up to rounding, and
+// iso-surface extraction sees one sign per shared vertex (watertight).
+//
+// Operation count: 52 additions for the partial sums behind the 12 a_e and
+// 8 a_v, then 85 more additions; 66 multiplications by constants (the
+// thesis: 66 and 121).
+#pragma once
+#include <cstddef>
+
+#include "surfvol/type6_partition.h"
+
+namespace surfvol::detail {
+
+template <class T, class Stencil>
+inline void super_spline_coefficients(const Stencil& stencil, T* a, std::size_t stride) {
+  namespace q2 = type6::q2;
+  // pz[x][y][h]: the pair of samples along z at offsets (h-1, h), h = 0, 1.
+  T pz[3][3][2];
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int h = 0; h < 2; ++h) pz[x][y][h] = stencil(x - 1, y - 1, h - 1) + stencil(x - 1, y - 1, h);
+  // pyz[x][hy][hz]: pairs of pz along y.
+  T pyz[3][2][2];
+  for (int x = 0; x < 3; ++x)
+    for (int hy = 0; hy < 2; ++hy)
+      for (int hz = 0; hz < 2; ++hz) pyz[x][hy][hz] = pz[x][hy][hz] + pz[x][hy + 1][hz];
+  // (8.1) a_e: mean of the four samples around the edge.
+  T edge[3][2][2];  // edge[axis][bit of o1][bit of o2]
+  const T quarter = T(0.25), half = T(0.5), eighth = T(0.125);
+  for (int b1 = 0; b1 < 2; ++b1)
+    for (int b2 = 0; b2 < 2; ++b2) {
+      // Along x: the cube's own column (x = 0), four samples in y and z.
+      edge[0][b1][b2] = quarter * pyz[1][b1][b2];
+      // Along y: samples at y = 0, pairs along z, then along x.
+      edge[1][b1][b2] = quarter * (pz[b1][1][b2] + pz[b1 + 1][1][b2]);
+      // Along z: samples at z = 0, pairs along y, then along x.
+      const T lower_x = stencil(b1 - 1, b2 - 1, 0) + stencil(b1 - 1, b2, 0);
+      const T upper_x = stencil(b1, b2 - 1, 0) + stencil(b1, b2, 0);
+      edge[2][b1][b2] = quarter * (lower_x + upper_x);
+    }
+  for (int axis = 0; axis < 3; ++axis)
+    for (int b1 = 0; b1 < 2; ++b1)
+      for (int b2 = 0; b2 < 2; ++b2) a[q2::edge(axis, b1, b2) * stride] = edge[axis][b1][b2];
+  // (8.2) a_v: mean of the eight samples around the corner.
+  T vertex[8];
+  for (int c = 0; c < 8; ++c) {
+    const int bx = c & 1, by = (c >> 1) & 1, bz = c >> 2;
+    vertex[c] = eighth * (pyz[bx][by][bz] + pyz[bx + 1][by][bz]);
+    a[q2::vertex(c) * stride] = vertex[c];
+  }
+  // The cube edge along `axis` through corner bits (bx, by, bz), in edge[][][] terms.
+  auto edge_at = [&](int axis, const int bits[3]) {
+    const int o1 = axis == 0 ? 1 : 0, o2 = axis == 2 ? 1 : 2;
+    return edge[axis][bits[o1]][bits[o2]];
+  };
+  // (8.3) a_m = (a_e1 + a_e2) / 2 over the face's two edges at the nearest corner,
+  // then a_d = (a_m1 + a_m2) / 2 along the diagonal through in-face bits (0,0), (1,1).
+  for (int f = 0; f < 6; ++f) {
+    const int axis = f / 2, side = f % 2;
+    const int o1 = axis == 0 ? 1 : 0, o2 = axis == 2 ? 1 : 2;
+    T m[2][2];
+    for (int b1 = 0; b1 < 2; ++b1)
+      for (int b2 = 0; b2 < 2; ++b2) {
+        int bits[3];
+        bits[axis] = side;
+        bits[o1] = b1;
+        bits[o2] = b2;
+        m[b1][b2] = half * (edge_at(o1, bits) + edge_at(o2, bits));
+        a[q2::face_point(f, b1, b2) * stride] = m[b1][b2];
+      }
+    a[q2::face_centre(f) * stride] = half * (m[0][0] + m[1][1]);
+  }
+  // (8.4) a_c = (a_m1 + a_m1*) - (a_v + a_e)/2, which for any choice of the two
+  // faces at corner v equals (a_ex + a_ey + a_ez - a_v) / 2 with the cube's
+  // three edges at v: the form used here.
+  T centre_corner[8];
+  for (int c = 0; c < 8; ++c) {
+    const int bits[3] = {c & 1, (c >> 1) & 1, c >> 2};
+    centre_corner[c] = half * (edge_at(0, bits) + edge_at(1, bits) + edge_at(2, bits) - vertex[c]);
+    a[q2::centre_corner(c) * stride] = centre_corner[c];
+  }
+  // a_g: mean of the a_c at the four corners of the face (the average of two
+  // intra-pyramid C1 conditions, Section 8.4).
+  T g_sum = 0;
+  for (int f = 0; f < 6; ++f) {
+    const int axis = f / 2, side = f % 2;
+    T sum = 0;
+    for (int c = 0; c < 8; ++c)
+      if (((c >> axis) & 1) == side) sum += centre_corner[c];
+    const T g = quarter * sum;
+    a[q2::centre_face(f) * stride] = g;
+    g_sum += g;
+  }
+  // (8.5) a_vQ = (1/3) Σ a_g - (1/8) Σ a_c (the average of twelve inter-pyramid conditions).
+  T c_sum = 0;
+  for (int c = 0; c < 8; ++c) c_sum += centre_corner[c];
+  a[q2::centre() * stride] = T(1.0 / 3.0) * g_sum - eighth * c_sum;
+}
+
+}  // namespace surfvol::detail
