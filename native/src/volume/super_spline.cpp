@@ -119,20 +119,6 @@ void SuperSpline::cube_coefficients(int i, int j, int k, std::span<double, 65> o
                                             out.data(), 1);
 }
 
-void SuperSpline::row_coefficients(int j, int k, double* out, std::size_t stride) const {
-  // Nine sample rows around the row of cubes; rows[(y+1) + 3 (z+1)][i + x] is
-  // the sample at offset (x, y, z) from cube i (the ghost layer shifts by one).
-  const float* rows[9];
-  for (int z = -1; z <= 1; ++z)
-    for (int y = -1; y <= 1; ++y)
-      rows[(y + 1) + 3 * (z + 1)] =
-          data_.data() + 1 + dims_[0] * (std::size_t(j + 1 + y) + dims_[1] * std::size_t(k + 1 + z));
-  const int n = cubes_[0];
-  for (int i = 0; i < n; ++i)
-    detail::super_spline_coefficients<double>(
-        [&](int x, int y, int z) { return double(rows[(y + 1) + 3 * (z + 1)][i + x]); }, out + i, stride);
-}
-
 SuperSpline::Located SuperSpline::locate(const Vec3& p) const {
   Located r{};
   r.inside = true;

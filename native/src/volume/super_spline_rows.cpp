@@ -1,0 +1,153 @@
+// The quadratic super spline coefficients (thesis Section 8.3) of a whole row
+// of cubes: the bulk path behind min-max structures, iso-surface extraction
+// and the ≥ 20 million cubes per second target.
+//
+// Along a row of cubes (fixed j, k) the partial sums of the stencil are
+// shared: cube i+1's lower corners are cube i's upper corners, and the
+// pairs along y and z of a sample column serve three cubes. So the row is
+// done in three sweeps over arrays, each a plain vectorisable loop:
+//   A  per sample column: pairs along z, then along y (the canonical order
+//      of super_spline_kernel.h, so results are bit-identical to the
+//      per-cube path);
+//   B  per corner column: the pairs along x, scaled: a_v, and a_e along y, z;
+//   C  per cube, 4 cubes per step in SIMD lanes: the other 45 coefficients
+//      by cube_coefficients_from_nodal, the same code as the per-cube path.
+// The row function is compiled twice (AVX2 and baseline x86-64) and picked
+// at load time; neither clone uses FMA, so both give the same doubles.
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "surfvol/errors.h"
+#include "surfvol/super_spline.h"
+#include "volume/super_spline_kernel.h"
+
+namespace surfvol {
+namespace {
+
+using Lanes = double __attribute__((vector_size(32)));
+constexpr int kLanes = 4;
+
+// Sweep arrays, each n + 2 long (sample columns 0 .. n+1; corner column V
+// lies between sample columns V and V+1, cube i between corner columns i, i+1).
+struct RowSweeps {
+  double* ex[2][2];    // a_e along x, by sample column: [bit y][bit z]
+  double* ey[2];       // a_e along y, by corner column: [bit z]
+  double* ez[2];       // a_e along z, by corner column: [bit y]
+  double* vert[2][2];  // a_v, by corner column: [bit y][bit z]
+  double* pz1[2];      // sweep A scratch: pairs along z at y offset 0
+  double* py0[2];      // pairs along y at z offset 0
+};
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void super_spline_row(const float* const rows[9], int n, double* out, std::size_t stride, double* scratch) {
+  const std::size_t len = std::size_t(n) + 2;
+  RowSweeps w;
+  double* next = scratch;
+  auto take = [&] {
+    double* p = next;
+    next += len;
+    return p;
+  };
+  for (auto& a : w.ex) for (auto& b : a) b = take();
+  for (auto& a : w.vert) for (auto& b : a) b = take();
+  for (auto& a : w.ey) a = take();
+  for (auto& a : w.ez) a = take();
+  for (auto& a : w.pz1) a = take();
+  for (auto& a : w.py0) a = take();
+  // r(y, z)[X]: the sample at y offset y-1, z offset z-1 in sample column X.
+  auto r = [&](int y, int z) { return rows[y + 3 * z]; };
+
+  // A: pairs along z, then y (pyz is stored as a_e along x, scaled below).
+  double* pyz[2][2] = {{w.ex[0][0], w.ex[0][1]}, {w.ex[1][0], w.ex[1][1]}};
+  for (int hz = 0; hz < 2; ++hz) {
+    const float *z0[3] = {r(0, hz), r(1, hz), r(2, hz)}, *z1[3] = {r(0, hz + 1), r(1, hz + 1), r(2, hz + 1)};
+    double *p00 = pyz[0][hz], *p10 = pyz[1][hz], *mid = w.pz1[hz];
+    for (std::size_t X = 0; X < len; ++X) {
+      const double a = double(z0[0][X]) + double(z1[0][X]);  // pz at y offset -1
+      const double b = double(z0[1][X]) + double(z1[1][X]);  // pz at y offset  0
+      const double c = double(z0[2][X]) + double(z1[2][X]);  // pz at y offset +1
+      p00[X] = a + b;
+      p10[X] = b + c;
+      mid[X] = b;
+    }
+  }
+  for (int hy = 0; hy < 2; ++hy) {
+    const float *lo = r(hy, 1), *hi = r(hy + 1, 1);
+    double* p = w.py0[hy];
+    for (std::size_t X = 0; X < len; ++X) p[X] = double(lo[X]) + double(hi[X]);
+  }
+  // B: pairs along x per corner column, and the scaling of (8.1), (8.2).
+  for (int by = 0; by < 2; ++by)
+    for (int bz = 0; bz < 2; ++bz) {
+      const double* p = pyz[by][bz];
+      double* v = w.vert[by][bz];
+      for (std::size_t V = 0; V + 1 < len; ++V) v[V] = 0.125 * (p[V] + p[V + 1]);
+    }
+  for (int b = 0; b < 2; ++b) {
+    const double *y = w.pz1[b], *z = w.py0[b];
+    double *ey = w.ey[b], *ez = w.ez[b];
+    for (std::size_t V = 0; V + 1 < len; ++V) {
+      ey[V] = 0.25 * (y[V] + y[V + 1]);
+      ez[V] = 0.25 * (z[V] + z[V + 1]);
+    }
+  }
+  for (int by = 0; by < 2; ++by)
+    for (int bz = 0; bz < 2; ++bz) {
+      double* e = w.ex[by][bz];  // in place: pyz -> a_e along x
+      for (std::size_t X = 0; X < len; ++X) e[X] = 0.25 * e[X];
+    }
+
+  // C: the remaining coefficients per cube, kLanes cubes per step.
+  auto nodal_at = [&]<class T>(std::size_t i, auto load) {
+    detail::NodalCoefficients<T> nc;
+    for (int b1 = 0; b1 < 2; ++b1)
+      for (int b2 = 0; b2 < 2; ++b2) {
+        nc.edge[0][b1][b2] = load(w.ex[b1][b2] + i + 1);  // the cube's own sample column
+        nc.edge[1][b1][b2] = load(w.ey[b2] + i + std::size_t(b1));
+        nc.edge[2][b1][b2] = load(w.ez[b2] + i + std::size_t(b1));
+      }
+    for (int c = 0; c < 8; ++c) nc.vertex[c] = load(w.vert[(c >> 1) & 1][c >> 2] + i + std::size_t(c & 1));
+    return nc;
+  };
+  std::size_t i = 0;
+  for (; i + kLanes <= std::size_t(n); i += kLanes) {
+    const auto nc = nodal_at.template operator()<Lanes>(i, [](const double* p) {
+      Lanes v;
+      std::memcpy(&v, p, sizeof v);
+      return v;
+    });
+    detail::cube_coefficients_from_nodal<Lanes>(
+        nc, [&](int c, const Lanes& v) { std::memcpy(out + std::size_t(c) * stride + i, &v, sizeof v); });
+  }
+  for (; i < std::size_t(n); ++i) {
+    const auto nc = nodal_at.template operator()<double>(i, [](const double* p) { return *p; });
+    detail::cube_coefficients_from_nodal<double>(nc, [&](int c, double v) { out[std::size_t(c) * stride + i] = v; });
+  }
+}
+
+}  // namespace
+
+void SuperSpline::row_coefficients(int j, int k, double* out, std::size_t stride) const {
+  if (j < 0 || k < 0 || j >= cubes_[1] || k >= cubes_[2])
+    throw InvalidInput("row (" + std::to_string(j) + ", " + std::to_string(k) + ") is outside the " +
+                       std::to_string(cubes_[1]) + " x " + std::to_string(cubes_[2]) + " rows of cubes");
+  if (stride < std::size_t(cubes_[0]))
+    throw InvalidInput("row_coefficients: stride " + std::to_string(stride) + " is shorter than the row (" +
+                       std::to_string(cubes_[0]) + " cubes)");
+  // The nine sample rows around the row of cubes, from sample column 0 (the
+  // ghost column left of cube 0).
+  const float* rows[9];
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 3; ++y)
+      rows[y + 3 * z] = data_.data() + dims_[0] * (std::size_t(j + y) + dims_[1] * std::size_t(k + z));
+  // Per-thread sweep arrays, grown once: no allocation per row or cube.
+  thread_local std::vector<double> scratch;
+  const std::size_t need = 16 * (std::size_t(cubes_[0]) + 2);
+  if (scratch.size() < need) scratch.resize(need);
+  super_spline_row(rows, cubes_[0], out, stride, scratch.data());
+}
+
+}  // namespace surfvol
