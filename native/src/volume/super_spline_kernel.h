@@ -25,7 +25,6 @@
 // (super_spline_rows.cpp).
 #pragma once
 #include <cstddef>
-#include <type_traits>
 
 #include "surfvol/type6_partition.h"
 
@@ -35,14 +34,8 @@
 
 namespace surfvol::detail {
 
-// A constant of type T: T is double, or a GCC vector of doubles (lanes = cubes).
-template <class T>
-inline T splat(double x) {
-  if constexpr (std::is_floating_point_v<T>)
-    return T(x);
-  else
-    return T{} + x;
-}
+// T is double, or a GCC vector of doubles (one lane per cube); constants are
+// written T{} + c, which is c for double and c in every lane for vectors.
 
 // The coefficients everything else is averaged from: a_e of the 12 edges
 // (edge[axis][bit of o1][bit of o2], o1 < o2 the other axes) and a_v of the
@@ -73,7 +66,7 @@ inline NodalCoefficients<T> nodal_from_stencil(const Stencil& stencil) {
     for (int hy = 0; hy < 2; ++hy)
       SURFVOL_UNROLL
       for (int hz = 0; hz < 2; ++hz) pyz[x][hy][hz] = pz[x][hy][hz] + pz[x][hy + 1][hz];
-  const T quarter = splat<T>(0.25), eighth = splat<T>(0.125);
+  const T quarter = T{} + 0.25, eighth = T{} + 0.125;
   SURFVOL_UNROLL
   for (int b1 = 0; b1 < 2; ++b1)
     SURFVOL_UNROLL
@@ -100,7 +93,7 @@ inline NodalCoefficients<T> nodal_from_stencil(const Stencil& stencil) {
 template <class T, class Store>
 inline void cube_coefficients_from_nodal(const NodalCoefficients<T>& n, const Store& store) {
   namespace q2 = type6::q2;
-  const T quarter = splat<T>(0.25), half = splat<T>(0.5), eighth = splat<T>(0.125), third = splat<T>(1.0 / 3.0);
+  const T quarter = T{} + 0.25, half = T{} + 0.5, eighth = T{} + 0.125, third = T{} + 1.0 / 3.0;
   SURFVOL_UNROLL
   for (int axis = 0; axis < 3; ++axis)
     SURFVOL_UNROLL
@@ -146,11 +139,11 @@ inline void cube_coefficients_from_nodal(const NodalCoefficients<T>& n, const St
   }
   // a_g: mean of the a_c at the four corners of the face (the average of two
   // intra-pyramid C1 conditions, Section 8.4).
-  T g_sum = splat<T>(0.0);
+  T g_sum = T{};
   SURFVOL_UNROLL
   for (int f = 0; f < 6; ++f) {
     const int axis = f / 2, side = f % 2;
-    T sum = splat<T>(0.0);
+    T sum = T{};
     SURFVOL_UNROLL
     for (int c = 0; c < 8; ++c)
       if (((c >> axis) & 1) == side) sum += centre_corner[c];
@@ -159,7 +152,7 @@ inline void cube_coefficients_from_nodal(const NodalCoefficients<T>& n, const St
     g_sum += g;
   }
   // (8.5) a_vQ = (1/3) Σ a_g - (1/8) Σ a_c (the average of twelve inter-pyramid conditions).
-  T c_sum = splat<T>(0.0);
+  T c_sum = T{};
   SURFVOL_UNROLL
   for (int c = 0; c < 8; ++c) c_sum += centre_corner[c];
   store(q2::centre(), third * g_sum - eighth * c_sum);

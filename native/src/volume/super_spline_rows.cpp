@@ -101,29 +101,26 @@ void super_spline_row(const float* const rows[9], int n, double* out, std::size_
     }
 
   // C: the remaining coefficients per cube, kLanes cubes per step.
-  auto nodal_at = [&]<class T>(std::size_t i, auto load) {
-    detail::NodalCoefficients<T> nc;
+  // load(dst, p) reads one value (or kLanes consecutive values) at p.
+  auto nodal_at = [&](auto& nc, std::size_t i, auto load) {
     for (int b1 = 0; b1 < 2; ++b1)
       for (int b2 = 0; b2 < 2; ++b2) {
-        nc.edge[0][b1][b2] = load(w.ex[b1][b2] + i + 1);  // the cube's own sample column
-        nc.edge[1][b1][b2] = load(w.ey[b2] + i + std::size_t(b1));
-        nc.edge[2][b1][b2] = load(w.ez[b2] + i + std::size_t(b1));
+        load(nc.edge[0][b1][b2], w.ex[b1][b2] + i + 1);  // the cube's own sample column
+        load(nc.edge[1][b1][b2], w.ey[b2] + i + std::size_t(b1));
+        load(nc.edge[2][b1][b2], w.ez[b2] + i + std::size_t(b1));
       }
-    for (int c = 0; c < 8; ++c) nc.vertex[c] = load(w.vert[(c >> 1) & 1][c >> 2] + i + std::size_t(c & 1));
-    return nc;
+    for (int c = 0; c < 8; ++c) load(nc.vertex[c], w.vert[(c >> 1) & 1][c >> 2] + i + std::size_t(c & 1));
   };
   std::size_t i = 0;
   for (; i + kLanes <= std::size_t(n); i += kLanes) {
-    const auto nc = nodal_at.template operator()<Lanes>(i, [](const double* p) {
-      Lanes v;
-      std::memcpy(&v, p, sizeof v);
-      return v;
-    });
+    detail::NodalCoefficients<Lanes> nc;
+    nodal_at(nc, i, [](Lanes& v, const double* p) { std::memcpy(&v, p, sizeof v); });
     detail::cube_coefficients_from_nodal<Lanes>(
         nc, [&](int c, const Lanes& v) { std::memcpy(out + std::size_t(c) * stride + i, &v, sizeof v); });
   }
   for (; i < std::size_t(n); ++i) {
-    const auto nc = nodal_at.template operator()<double>(i, [](const double* p) { return *p; });
+    detail::NodalCoefficients<double> nc;
+    nodal_at(nc, i, [](double& v, const double* p) { v = *p; });
     detail::cube_coefficients_from_nodal<double>(nc, [&](int c, double v) { out[std::size_t(c) * stride + i] = v; });
   }
 }
