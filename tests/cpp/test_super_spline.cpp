@@ -410,3 +410,37 @@ TEST(SuperSpline, BatchEvaluationMatchesSingle) {
   }
   EXPECT_TRUE(std::isnan(r.values.back()));
 }
+
+TEST(SuperSpline, CoefficientRangesBoundTheSpline) {
+  const Volume v = random_volume({13, 6, 5}, {1, 0.5, 1}, 18);
+  const SuperSpline s(v, {VolumeBoundary::Clamp});
+  const CubeRanges r = coefficient_ranges(s, 2);
+  ASSERT_EQ(r.min.size(), 13u * 6u * 5u);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 13; ++i) {
+        double a[65];
+        s.cube_coefficients(i, j, k, a);
+        const double lo = *std::min_element(a, a + 65), hi = *std::max_element(a, a + 65);
+        const std::size_t c = std::size_t(i + 13 * (j + 6 * k));
+        EXPECT_LE(double(r.min[c]), lo);
+        EXPECT_GE(double(r.max[c]), hi);
+        EXPECT_NEAR(double(r.min[c]), lo, 1e-6);
+        EXPECT_NEAR(double(r.max[c]), hi, 1e-6);
+      }
+  // Convex hull property: s stays within its cube's range.
+  std::mt19937 rng(19);
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3 p = random_point(s, rng);
+    Vec3 t;
+    for (int a = 0; a < 3; ++a) t[a] = (p[a] - s.cube_centre(0, 0, 0)[a]) / s.spacing()[a];
+    const int i = std::min(12, int(std::floor(t[0] + 0.5))), j = std::min(5, int(std::floor(t[1] + 0.5))),
+              k = std::min(4, int(std::floor(t[2] + 0.5)));
+    const double value = s.evaluate(p).value;
+    const std::size_t c = std::size_t(i + 13 * (j + 6 * k));
+    EXPECT_GE(value, double(r.min[c]) - 1e-12);
+    EXPECT_LE(value, double(r.max[c]) + 1e-12);
+  }
+  EXPECT_GE(row_buffer_stride(256), 256u);
+  EXPECT_NE(row_buffer_stride(256) % 64, 0u);
+}

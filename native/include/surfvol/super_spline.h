@@ -74,6 +74,10 @@ class SuperSpline {
   // extraction and the benchmark use.
   void row_coefficients(int j, int k, double* out, std::size_t stride) const;
 
+  // The least and largest of the 65 coefficients of every cube of row
+  // (., j, k): lo[i], hi[i] (num_cubes()[0] each), without storing them.
+  void row_ranges(int j, int k, double* lo, double* hi) const;
+
   // s(p) and ∇s(p) at a world point. Outside the closed domain (or for
   // non-finite p) value and gradient are NaN. On the shared faces of
   // tetrahedra the piece chosen by type6::locate_tetrahedron is used; the
@@ -96,6 +100,7 @@ class SuperSpline {
     bool inside;
   };
   Located locate(const Vec3& p) const;
+  void sample_rows(int j, int k, const float* rows[9]) const;
   void gather_tetrahedron(const std::array<int, 3>& cube, int t, double out[10]) const;
 
   std::array<int, 3> cubes_{};
@@ -104,6 +109,22 @@ class SuperSpline {
   Vec3 spacing_{}, first_centre_{};    // world position of the centre of cube (0, 0, 0)
   VolumeBoundary boundary_ = VolumeBoundary::Clamp;
 };
+
+// A row buffer stride for row_coefficients: at least n, and not a multiple
+// of a power of two large enough to make the 65 coefficient streams share
+// cache sets (a stride of 256 doubles runs ~3x slower than 264).
+std::size_t row_buffer_stride(int cubes_per_row);
+
+// The range of each cube's 65 coefficients. By the convex hull property of
+// the Bernstein–Bézier form (Section 8.5), min <= s <= max on the cube, so a
+// cube whose range excludes an iso-value holds no part of that iso-surface:
+// a min-max structure for empty-space skipping that works for every
+// iso-value. Stored as float, rounded outwards (min down, max up).
+struct CubeRanges {
+  std::array<int, 3> cubes{};
+  std::vector<float> min, max;  // cube (i, j, k) at i + cubes[0] * (j + cubes[1] * k)
+};
+CubeRanges coefficient_ranges(const SuperSpline& spline, int threads = 0, const ProgressCallback& progress = {});
 
 // s and ∇s at many points (3n coordinates): values (n) and gradients (3n),
 // NaN outside the domain. `threads` = 0 uses all cores.

@@ -48,7 +48,7 @@ struct NodalCoefficients {
 
 // (8.1) and (8.2) from the 27-sample stencil, with the canonical sums.
 template <class T, class Stencil>
-inline NodalCoefficients<T> nodal_from_stencil(const Stencil& stencil) {
+[[gnu::always_inline]] inline NodalCoefficients<T> nodal_from_stencil(const Stencil& stencil) {
   NodalCoefficients<T> n;
   // pz[x][y][h]: the pair of samples along z at offsets (h-1, h), h = 0, 1.
   T pz[3][3][2];
@@ -91,7 +91,7 @@ inline NodalCoefficients<T> nodal_from_stencil(const Stencil& stencil) {
 // All 65 coefficients from the nodal ones: a_e, a_v as given, then (8.3),
 // (8.4), a_g and (8.5). store(c, value) receives coefficient c.
 template <class T, class Store>
-inline void cube_coefficients_from_nodal(const NodalCoefficients<T>& n, const Store& store) {
+[[gnu::always_inline]] inline void cube_coefficients_from_nodal(const NodalCoefficients<T>& n, const Store& store) {
   namespace q2 = type6::q2;
   const T quarter = T{} + 0.25, half = T{} + 0.5, eighth = T{} + 0.125, third = T{} + 1.0 / 3.0;
   SURFVOL_UNROLL

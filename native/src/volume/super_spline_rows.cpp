@@ -12,12 +12,18 @@
 //   B  per corner column: the pairs along x, scaled: a_v, and a_e along y, z;
 //   C  per cube, 4 cubes per step in SIMD lanes: the other 45 coefficients
 //      by cube_coefficients_from_nodal, the same code as the per-cube path.
+// coefficient_ranges (the min-max structure) consumes the rows.
 // The row function is compiled twice (AVX2 and baseline x86-64) and picked
 // at load time; neither clone uses FMA, so both give the same doubles.
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <limits>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "common/parallel.h"
 #include "surfvol/errors.h"
 #include "surfvol/super_spline.h"
 #include "volume/super_spline_kernel.h"
@@ -39,10 +45,8 @@ struct RowSweeps {
   double* py0[2];      // pairs along y at z offset 0
 };
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void super_spline_row(const float* const rows[9], int n, double* out, std::size_t stride, double* scratch) {
+// Sweeps A and B into the scratch arrays (16 x (n + 2) doubles).
+[[gnu::always_inline]] inline RowSweeps row_sweeps(const float* const rows[9], int n, double* scratch) {
   const std::size_t len = std::size_t(n) + 2;
   RowSweeps w;
   double* next = scratch;
@@ -99,8 +103,14 @@ void super_spline_row(const float* const rows[9], int n, double* out, std::size_
       double* e = w.ex[by][bz];  // in place: pyz -> a_e along x
       for (std::size_t X = 0; X < len; ++X) e[X] = 0.25 * e[X];
     }
+  return w;
+}
 
-  // C: the remaining coefficients per cube, kLanes cubes per step.
+// Sweep C: consume(i, nodal) for every cube i of the row, with
+// NodalCoefficients<Lanes> for kLanes cubes i .. i+3 at a time, then
+// NodalCoefficients<double> for the rest.
+template <class Consume>
+[[gnu::always_inline]] inline void for_each_cube(const RowSweeps& w, int n, const Consume& consume) {
   // load(dst, p) reads one value (or kLanes consecutive values) at p.
   auto nodal_at = [&](auto& nc, std::size_t i, auto load) {
     for (int b1 = 0; b1 < 2; ++b1)
@@ -115,36 +125,134 @@ void super_spline_row(const float* const rows[9], int n, double* out, std::size_
   for (; i + kLanes <= std::size_t(n); i += kLanes) {
     detail::NodalCoefficients<Lanes> nc;
     nodal_at(nc, i, [](Lanes& v, const double* p) { std::memcpy(&v, p, sizeof v); });
-    detail::cube_coefficients_from_nodal<Lanes>(
-        nc, [&](int c, const Lanes& v) { std::memcpy(out + std::size_t(c) * stride + i, &v, sizeof v); });
+    consume(i, nc);
   }
   for (; i < std::size_t(n); ++i) {
     detail::NodalCoefficients<double> nc;
     nodal_at(nc, i, [](double& v, const double* p) { v = *p; });
-    detail::cube_coefficients_from_nodal<double>(nc, [&](int c, double v) { out[std::size_t(c) * stride + i] = v; });
+    consume(i, nc);
   }
 }
+
+// The row functions are compiled for AVX2 and for baseline x86-64; the
+// helpers above are forced inline so that they are compiled into each clone.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SURFVOL_ROW_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SURFVOL_ROW_CLONES
+#endif
+
+// All 65 coefficients of the row into out[c * stride + i].
+SURFVOL_ROW_CLONES
+void super_spline_row(const float* const rows[9], int n, double* out, std::size_t stride, double* scratch) {
+  const RowSweeps w = row_sweeps(rows, n, scratch);
+  for_each_cube(w, n, [&]<class T>(std::size_t i, const detail::NodalCoefficients<T>& nc) {
+    detail::cube_coefficients_from_nodal<T>(nc, [&](int c, const T& v) {
+      std::memcpy(out + std::size_t(c) * stride + i, &v, sizeof v);
+    });
+  });
+}
+
+// Per cube the least and the largest of its 65 coefficients, kept in
+// registers (no coefficient reaches memory).
+SURFVOL_ROW_CLONES
+void super_spline_row_ranges(const float* const rows[9], int n, double* lo, double* hi, double* scratch) {
+  const RowSweeps w = row_sweeps(rows, n, scratch);
+  for_each_cube(w, n, [&]<class T>(std::size_t i, const detail::NodalCoefficients<T>& nc) {
+    T least = nc.vertex[0], largest = nc.vertex[0];
+    detail::cube_coefficients_from_nodal<T>(nc, [&](int, const T& v) {
+      least = v < least ? v : least;
+      largest = v > largest ? v : largest;
+    });
+    std::memcpy(lo + i, &least, sizeof least);
+    std::memcpy(hi + i, &largest, sizeof largest);
+  });
+}
+
+#undef SURFVOL_ROW_CLONES
 
 }  // namespace
 
 void SuperSpline::row_coefficients(int j, int k, double* out, std::size_t stride) const {
-  if (j < 0 || k < 0 || j >= cubes_[1] || k >= cubes_[2])
-    throw InvalidInput("row (" + std::to_string(j) + ", " + std::to_string(k) + ") is outside the " +
-                       std::to_string(cubes_[1]) + " x " + std::to_string(cubes_[2]) + " rows of cubes");
   if (stride < std::size_t(cubes_[0]))
     throw InvalidInput("row_coefficients: stride " + std::to_string(stride) + " is shorter than the row (" +
                        std::to_string(cubes_[0]) + " cubes)");
+  const float* rows[9];
+  sample_rows(j, k, rows);
+  // Per-thread sweep arrays, grown once: no allocation per row or cube.
+  thread_local std::vector<double> scratch;
+  scratch.resize(std::max(scratch.size(), 16 * (std::size_t(cubes_[0]) + 2)));
+  super_spline_row(rows, cubes_[0], out, stride, scratch.data());
+}
+
+void SuperSpline::row_ranges(int j, int k, double* lo, double* hi) const {
+  const float* rows[9];
+  sample_rows(j, k, rows);
+  thread_local std::vector<double> scratch;
+  scratch.resize(std::max(scratch.size(), 16 * (std::size_t(cubes_[0]) + 2)));
+  super_spline_row_ranges(rows, cubes_[0], lo, hi, scratch.data());
+}
+
+void SuperSpline::sample_rows(int j, int k, const float* rows[9]) const {
+  if (j < 0 || k < 0 || j >= cubes_[1] || k >= cubes_[2])
+    throw InvalidInput("row (" + std::to_string(j) + ", " + std::to_string(k) + ") is outside the " +
+                       std::to_string(cubes_[1]) + " x " + std::to_string(cubes_[2]) + " rows of cubes");
   // The nine sample rows around the row of cubes, from sample column 0 (the
   // ghost column left of cube 0).
-  const float* rows[9];
   for (int z = 0; z < 3; ++z)
     for (int y = 0; y < 3; ++y)
       rows[y + 3 * z] = data_.data() + dims_[0] * (std::size_t(j + y) + dims_[1] * std::size_t(k + z));
-  // Per-thread sweep arrays, grown once: no allocation per row or cube.
-  thread_local std::vector<double> scratch;
-  const std::size_t need = 16 * (std::size_t(cubes_[0]) + 2);
-  if (scratch.size() < need) scratch.resize(need);
-  super_spline_row(rows, cubes_[0], out, stride, scratch.data());
+}
+
+}  // namespace surfvol
+
+namespace surfvol {
+
+namespace {
+
+// The largest float <= x, for finite x: the float range then still contains
+// every coefficient. One ulp step down is one step of the bit pattern.
+float float_at_most(double x) {
+  const float f = float(x);
+  if (double(f) <= x) return f;
+  if (f == 0) return -std::numeric_limits<float>::denorm_min();
+  const uint32_t bits = std::bit_cast<uint32_t>(f);
+  return std::bit_cast<float>(f > 0 ? bits - 1 : bits + 1);
+}
+
+}  // namespace
+
+std::size_t row_buffer_stride(int cubes_per_row) {
+  // A multiple of 4 (whole SIMD steps) that is 8 more than a multiple of 8:
+  // consecutive coefficient rows then start in different cache sets.
+  return (std::size_t(std::max(cubes_per_row, 1)) + 7) / 8 * 8 + 8;
+}
+
+CubeRanges coefficient_ranges(const SuperSpline& spline, int threads, const ProgressCallback& progress) {
+  const auto n = spline.num_cubes();
+  CubeRanges r;
+  r.cubes = n;
+  const std::size_t count = std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]);
+  r.min.resize(count);
+  r.max.resize(count);
+  detail::parallel_for(
+      std::size_t(n[1]) * std::size_t(n[2]), threads,
+      [&](std::size_t begin, std::size_t end) {
+        thread_local std::vector<double> lo, hi;
+        lo.resize(std::size_t(n[0]));
+        hi.resize(std::size_t(n[0]));
+        for (std::size_t jk = begin; jk < end; ++jk) {
+          spline.row_ranges(int(jk % std::size_t(n[1])), int(jk / std::size_t(n[1])), lo.data(), hi.data());
+          float* out_lo = r.min.data() + jk * std::size_t(n[0]);
+          float* out_hi = r.max.data() + jk * std::size_t(n[0]);
+          for (int i = 0; i < n[0]; ++i) {
+            out_lo[i] = float_at_most(lo[std::size_t(i)]);
+            out_hi[i] = -float_at_most(-hi[std::size_t(i)]);
+          }
+        }
+      },
+      progress);
+  return r;
 }
 
 }  // namespace surfvol
