@@ -1,0 +1,52 @@
+// Iso-surface meshes of the quadratic super spline (thesis Chapter 8): marching
+// tetrahedra on the type-6 partition Δ, with each crossing at the exact root
+// of the spline's quadratic along the tetrahedron edge and the normal from ∇s.
+//
+// The restriction of s to an edge of Δ is a univariate quadratic whose
+// Bernstein coefficients are the three spline coefficients on that edge
+// (the two endpoints and the midpoint), the same from every tetrahedron and
+// cube that shares the edge; so crossings are shared exactly and the mesh is
+// watertight and manifold wherever it does not leave the domain.
+//
+// Conventions. The region s >= iso is "inside" (a value equal to iso counts
+// as inside, which is a consistent symbolic perturbation of iso). Triangles
+// are oriented counter-clockwise seen from outside, and normals are
+// -∇s/|∇s|: both point out of the region s >= iso, as for density data.
+// Where an edge's quadratic has two roots (the surface dips in and out
+// between two inside endpoints), marching tetrahedra sees no crossing:
+// features smaller than a tetrahedron of Δ (1/24 of a cube) can be missed.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "surfvol/mesh.h"
+#include "surfvol/progress.h"
+#include "surfvol/super_spline.h"
+
+namespace surfvol {
+
+struct IsosurfaceOptions {
+  double iso = 0;
+  // Close the surface where it leaves the domain with caps on the domain's
+  // faces (the parts of the faces inside the region s >= iso), so that the
+  // mesh is watertight. Cap-only vertices get the face's outward normal.
+  bool close_boundary = false;
+  int threads = 0;            // 0: all cores
+  ProgressCallback progress;  // optional
+};
+
+struct IsosurfaceMesh {
+  std::vector<double> positions;   // 3 per vertex, world coordinates
+  std::vector<int32_t> triangles;  // 3 per triangle
+  std::vector<double> normals;     // 3 per vertex, unit (zero where ∇s = 0 at a surface vertex)
+  std::size_t active_cubes = 0;    // cubes whose coefficient range contains iso (the others are skipped)
+  std::size_t cap_triangles = 0;   // triangles on the domain faces (close_boundary)
+
+  MeshView view() const { return {positions, triangles}; }
+};
+
+// Throws InvalidInput for a non-finite iso-value; Cancelled if progress says so.
+IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& options = {});
+
+}  // namespace surfvol

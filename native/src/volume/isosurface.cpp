@@ -1,0 +1,355 @@
+// Iso-surface meshes of the quadratic super spline: marching tetrahedra on
+// the type-6 partition (thesis 7.2) with crossings at the exact roots of the
+// spline's quadratics along the edges (as ray casting does along rays,
+// Section 8.5, (8.7)-(8.8)), empty-space skipping by the coefficient ranges
+// (the convex hull test of Section 8.5) and normals from ∇s (7.6).
+//
+// Three passes:
+//   1. the min-max structure: which cubes can hold the surface;
+//   2. per row of cubes in parallel, marching tetrahedra over the active
+//      cubes; triangles are emitted as keys of the Δ edges their corners lie
+//      on (an edge is identified by its midpoint on the lattice of quarter
+//      cube steps, which no other edge or vertex of Δ shares);
+//   3. the distinct keys become vertices; each vertex is computed once from
+//      its key: the edge's three coefficients, the root, ∇s there.
+// Sign decisions and roots only use coefficients that neighbouring cubes
+// compute bit-identically (super_spline_kernel.h), and each root is solved
+// in a canonical edge direction, so every tetrahedron that shares an edge
+// agrees on it: the output is watertight by construction.
+#include "surfvol/isosurface.h"
+
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "common/parallel.h"
+#include "surfvol/errors.h"
+
+namespace surfvol {
+namespace {
+
+namespace q2 = type6::q2;
+using type6::detail::kTets;
+using Lattice = std::array<int64_t, 3>;  // global quarter-cube lattice, 0 at domain_min
+
+// Position of the tet-vertex pair (u, w) in a tetrahedron's 10 coefficients:
+// vertices on the diagonal, edge midpoints off it (bernstein_bezier.h order).
+constexpr int kPairIndex[4][4] = {{0, 1, 2, 3}, {1, 4, 5, 6}, {2, 5, 7, 8}, {3, 6, 8, 9}};
+
+// Marching tetrahedra cases by inside mask (bit v: vertex v has s >= iso):
+// up to two triangles, each corner on the tet edge (u, w).
+struct TetCase {
+  int triangles = 0;
+  std::array<std::array<std::array<int, 2>, 3>, 2> corners{};
+};
+
+constexpr bool even_permutation(const std::array<int, 4>& p) {
+  int inversions = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) inversions += p[i] > p[j];
+  return inversions % 2 == 0;
+}
+
+constexpr std::array<TetCase, 16> make_tet_cases() {
+  std::array<TetCase, 16> cases{};
+  for (int mask = 1; mask < 15; ++mask) {
+    int inside[4]{}, outside[4]{}, ni = 0, no = 0;
+    for (int v = 0; v < 4; ++v) (mask >> v & 1 ? inside[ni++] : outside[no++]) = v;
+    TetCase& c = cases[mask];
+    if (ni == 1 || ni == 3) {
+      // The odd vertex a and the others (b, c, d) as an even permutation of
+      // the positively oriented tetrahedron: the triangle (ab, ac, ad) then
+      // faces away from a, i.e. outwards when a is the inside one.
+      const int a = ni == 1 ? inside[0] : outside[0];
+      std::array<int, 4> p{a, 0, 0, 0};
+      int k = 1;
+      for (int v = 0; v < 4; ++v)
+        if (v != a) p[k++] = v;
+      if (!even_permutation(p)) std::swap(p[2], p[3]);
+      if (ni == 3) std::swap(p[2], p[3]);  // a is outside: face the other way
+      c.triangles = 1;
+      c.corners[0] = {{{p[0], p[1]}, {p[0], p[2]}, {p[0], p[3]}}};
+    } else {
+      // Inside (a, b), outside (c, d), even: the quad (ac, ad, bd, bc) faces c, d.
+      std::array<int, 4> p{inside[0], inside[1], outside[0], outside[1]};
+      if (!even_permutation(p)) std::swap(p[2], p[3]);
+      const int a = p[0], b = p[1], cc = p[2], d = p[3];
+      c.triangles = 2;
+      c.corners[0] = {{{a, cc}, {a, d}, {b, d}}};
+      c.corners[1] = {{{a, cc}, {b, d}, {b, cc}}};
+    }
+  }
+  return cases;
+}
+constexpr std::array<TetCase, 16> kTetCases = make_tet_cases();
+
+// Coefficient index of a local domain point given in quarter units (-2..2).
+constexpr std::array<int8_t, 125> make_point_index() {
+  std::array<int8_t, 125> index{};
+  for (auto& x : index) x = -1;
+  for (int c = 0; c < q2::kCoefficientsPerCube; ++c) {
+    const auto& p = q2::kDomainPoints[c];
+    index[(p[0] + 2) + 5 * (p[1] + 2) + 25 * (p[2] + 2)] = int8_t(c);
+  }
+  return index;
+}
+constexpr std::array<int8_t, 125> kPointIndex = make_point_index();
+
+// The crossing parameter on an edge whose quadratic has Bernstein
+// coefficients g0, g1, g2 (values minus iso; endpoint 0, midpoint, endpoint
+// 1) with g0, g2 on different sides (>= 0 is inside). The crossing is the root
+// next to the outside endpoint, so that the segment from there to the
+// crossing is outside. Power form α t² + β t + γ as in (8.7); the roots by
+// the cancellation-free pair q/α, γ/q (the "numerically stable" switch of 8.5).
+double edge_root(double g0, double g1, double g2) {
+  const bool inside_first = g0 >= 0;
+  const double linear = g0 / (g0 - g2);  // the root if the quadratic term vanished
+  const double alpha = g0 - 2 * g1 + g2, beta = 2 * (g1 - g0), gamma = g0;
+  if (std::abs(alpha) <= 1e-12 * (std::abs(g0) + std::abs(g1) + std::abs(g2))) return std::clamp(linear, 0.0, 1.0);
+  const double disc = std::max(beta * beta - 4 * alpha * gamma, 0.0);
+  const double q = -0.5 * (beta + std::copysign(std::sqrt(disc), beta));
+  const double roots[2] = {q / alpha, q != 0 ? gamma / q : q / alpha};
+  double best = inside_first ? -1 : 2;
+  for (double r : roots) {
+    if (!(r >= -1e-9 && r <= 1 + 1e-9)) continue;
+    r = std::clamp(r, 0.0, 1.0);
+    best = inside_first ? std::max(best, r) : std::min(best, r);
+  }
+  return best >= 0 && best <= 1 ? best : std::clamp(linear, 0.0, 1.0);
+}
+
+class Extractor {
+ public:
+  Extractor(const SuperSpline& s, const IsosurfaceOptions& o) : s_(s), o_(o), n_(s.num_cubes()) {
+    for (int a = 0; a < 3; ++a) {
+      size_[a] = 4 * int64_t(n_[a]) + 1;
+      lo_[a] = s.domain_min()[a];
+      quarter_[a] = 0.25 * s.spacing()[a];
+    }
+  }
+
+  uint64_t key(const Lattice& L) const { return uint64_t(L[0] + size_[0] * (L[1] + size_[1] * L[2])); }
+  Lattice decode(uint64_t k) const {
+    return {int64_t(k % uint64_t(size_[0])), int64_t(k / uint64_t(size_[0]) % uint64_t(size_[1])),
+            int64_t(k / uint64_t(size_[0] * size_[1]))};
+  }
+  Vec3 position(const Lattice& L) const {
+    return {lo_[0] + double(L[0]) * quarter_[0], lo_[1] + double(L[1]) * quarter_[1], lo_[2] + double(L[2]) * quarter_[2]};
+  }
+
+  // Pass 2 for the cubes of row (., j, k): triangle corner keys appended to `out`.
+  void extract_row(int j, int k, const std::vector<float>& lo, const std::vector<float>& hi, std::vector<uint64_t>& out,
+                   std::size_t& active, std::size_t& caps) const {
+    double a[65];
+    for (int i = 0; i < n_[0]; ++i) {
+      const std::size_t c = std::size_t(i) + std::size_t(n_[0]) * (std::size_t(j) + std::size_t(n_[1]) * std::size_t(k));
+      const bool all_inside = double(lo[c]) > o_.iso, all_outside = double(hi[c]) < o_.iso;
+      const bool boundary = o_.close_boundary && (i == 0 || j == 0 || k == 0 || i == n_[0] - 1 ||
+                                                  j == n_[1] - 1 || k == n_[2] - 1);
+      if (all_outside || (all_inside && !boundary)) continue;
+      const Lattice centre{4 * int64_t(i) + 2, 4 * int64_t(j) + 2, 4 * int64_t(k) + 2};
+      if (!all_inside) {
+        ++active;
+        s_.cube_coefficients(i, j, k, a);
+        for (int t = 0; t < type6::kTetrahedraPerCube; ++t) march(t, centre, a, out);
+      }
+      if (boundary) caps += cap(i, j, k, centre, all_inside, a, out);
+    }
+  }
+
+  // Pass 3: the vertex of key k, its unit normal.
+  void vertex(uint64_t k, double* p, double* normal) const {
+    const Lattice M = decode(k);
+    int r[3], zeros = 0, odd = 0;
+    for (int d = 0; d < 3; ++d) {
+      r[d] = int(M[d] % 4);
+      zeros += r[d] == 0;
+      odd += r[d] % 2;
+    }
+    const bool is_vertex_of_delta = (zeros == 3) || (zeros == 1 && odd == 0);  // a cube corner or face centre
+    if (is_vertex_of_delta) {  // a cap corner: on the domain boundary
+      const Vec3 x = position(M);
+      Vec3 nrm{};
+      for (int d = 0; d < 3; ++d) nrm[d] = M[d] == 0 ? -1.0 : M[d] == size_[d] - 1 ? 1.0 : 0.0;
+      const double len = std::hypot(nrm[0], nrm[1], nrm[2]);
+      for (int d = 0; d < 3; ++d) {
+        p[d] = x[d];
+        normal[d] = len > 0 ? nrm[d] / len : 0.0;
+      }
+      return;
+    }
+    // An edge midpoint: find the endpoints (each coordinate to its vertex lattice value).
+    Lattice A = M, B = M;
+    if (zeros == 2) {  // a cube edge: ± 2 along the axis with residue 2
+      for (int d = 0; d < 3; ++d)
+        if (r[d] == 2) {
+          A[d] -= 2;
+          B[d] += 2;
+        }
+    } else {  // corner–face centre, corner–cube centre, face centre–cube centre: odd residues move
+      for (int d = 0; d < 3; ++d)
+        if (r[d] % 2) {
+          // The endpoint nearer a multiple of 4 (a corner or face-centre plane) and the opposite one.
+          const int64_t toward_plane = r[d] == 1 ? -1 : 1;
+          A[d] += toward_plane;
+          B[d] -= toward_plane;
+        }
+    }
+    if (key(A) > key(B)) std::swap(A, B);
+    // The cube holding the edge: the one containing its midpoint (the upper
+    // domain face belongs to the last cube).
+    std::array<int, 3> cube;
+    for (int d = 0; d < 3; ++d) cube[d] = std::min(int(M[d] / 4), n_[d] - 1);
+    double a[65];
+    s_.cube_coefficients(cube[0], cube[1], cube[2], a);
+    auto coefficient = [&](const Lattice& L) {
+      int idx = 0, scale = 1;
+      for (int d = 0; d < 3; ++d, scale *= 5) idx += int(L[d] - (4 * int64_t(cube[d]) + 2) + 2) * scale;
+      return a[kPointIndex[std::size_t(idx)]];
+    };
+    const double t = edge_root(coefficient(A) - o_.iso, coefficient(M) - o_.iso, coefficient(B) - o_.iso);
+    const Vec3 pa = position(A), pb = position(B);
+    Vec3 x;
+    for (int d = 0; d < 3; ++d) x[d] = p[d] = pa[d] + t * (pb[d] - pa[d]);
+    const bb::ValueGradient g = s_.evaluate(x);
+    const double len = std::hypot(g.gradient[0], g.gradient[1], g.gradient[2]);
+    for (int d = 0; d < 3; ++d) normal[d] = len > 0 && std::isfinite(len) ? -g.gradient[d] / len : 0.0;
+  }
+
+ private:
+  static Lattice offset(const Lattice& c, const std::array<int, 3>& doubled, int times) {
+    return {c[0] + times * doubled[0], c[1] + times * doubled[1], c[2] + times * doubled[2]};
+  }
+  // Key of the Δ vertex v of tetrahedron t, and of the midpoint of its edge (u, w).
+  uint64_t vertex_key(const Lattice& c, int t, int v) const { return key(offset(c, kTets[t].v[v], 2)); }
+  uint64_t edge_key(const Lattice& c, int t, int u, int w) const {
+    const auto& V = kTets[t].v;
+    return key({c[0] + V[u][0] + V[w][0], c[1] + V[u][1] + V[w][1], c[2] + V[u][2] + V[w][2]});
+  }
+  double value(const double* a, int t, int v) const {
+    return a[q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(kPairIndex[v][v])]];
+  }
+
+  void march(int t, const Lattice& centre, const double* a, std::vector<uint64_t>& out) const {
+    int mask = 0;
+    for (int v = 0; v < 4; ++v) mask |= int(value(a, t, v) >= o_.iso) << v;
+    const TetCase& c = kTetCases[std::size_t(mask)];
+    for (int tri = 0; tri < c.triangles; ++tri)
+      for (const auto& e : c.corners[std::size_t(tri)]) out.push_back(edge_key(centre, t, e[0], e[1]));
+  }
+
+  // Caps on the domain faces of a boundary cube: per face triangle (v1, v2, v3)
+  // of the tetrahedra over that face, counter-clockwise seen from outside, the
+  // part inside the region s >= iso.
+  std::size_t cap(int i, int j, int k, const Lattice& centre, bool all_inside, const double* a,
+                  std::vector<uint64_t>& out) const {
+    const int index[3] = {i, j, k};
+    std::size_t emitted = 0;
+    for (int f = 0; f < 6; ++f) {
+      const int axis = f / 2, side = f % 2;
+      if (index[axis] != (side ? n_[axis] - 1 : 0)) continue;
+      for (int e = 0; e < 4; ++e) {
+        const int t = 4 * f + e;
+        const int ring[3] = {1, 2, 3};  // (v1, v2, v3) faces away from v0, the cube centre
+        bool in[3];
+        int count = 0;
+        for (int m = 0; m < 3; ++m) count += in[m] = all_inside || value(a, t, ring[m]) >= o_.iso;
+        if (count == 0) continue;
+        auto corner = [&](int m) { return vertex_key(centre, t, ring[m]); };
+        auto crossing = [&](int m, int n) { return edge_key(centre, t, ring[m], ring[n]); };
+        if (count == 3) {
+          out.insert(out.end(), {corner(0), corner(1), corner(2)});
+          ++emitted;
+          continue;
+        }
+        // Rotate so that m0 is the odd one out (inside alone, or outside alone).
+        int m0 = 0;
+        for (int m = 0; m < 3; ++m)
+          if (in[m] == (count == 1)) m0 = m;
+        const int m1 = (m0 + 1) % 3, m2 = (m0 + 2) % 3;
+        if (count == 1) {
+          out.insert(out.end(), {corner(m0), crossing(m0, m1), crossing(m2, m0)});
+          ++emitted;
+        } else {  // m0 outside: the quad (m1, m2, crossing m2-m0, crossing m0-m1)
+          out.insert(out.end(), {corner(m1), corner(m2), crossing(m2, m0)});
+          out.insert(out.end(), {corner(m1), crossing(m2, m0), crossing(m0, m1)});
+          emitted += 2;
+        }
+      }
+    }
+    return emitted;
+  }
+
+  const SuperSpline& s_;
+  const IsosurfaceOptions& o_;
+  std::array<int, 3> n_;
+  int64_t size_[3];
+  double lo_[3], quarter_[3];
+};
+
+}  // namespace
+
+IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& options) {
+  if (!std::isfinite(options.iso)) throw InvalidInput("iso-value must be finite");
+  const auto n = spline.num_cubes();
+  auto stage = [&](double from, double to) {
+    if (!options.progress) return ProgressCallback();
+    return ProgressCallback([&, from, to](double f) { return options.progress(from + (to - from) * f); });
+  };
+  const CubeRanges ranges = coefficient_ranges(spline, options.threads, stage(0.0, 0.25));
+  const Extractor x(spline, options);
+
+  // Pass 2: per row of cubes, each into its own buffer, so that the output
+  // order does not depend on the threads.
+  const std::size_t num_rows = std::size_t(n[1]) * std::size_t(n[2]);
+  std::vector<std::vector<uint64_t>> slabs(num_rows);
+  std::vector<std::size_t> active(num_rows, 0), caps(num_rows, 0);
+  detail::parallel_for(
+      num_rows, options.threads,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t r = begin; r < end; ++r)
+          x.extract_row(int(r % std::size_t(n[1])), int(r / std::size_t(n[1])), ranges.min, ranges.max, slabs[r],
+                        active[r], caps[r]);
+      },
+      stage(0.25, 0.7));
+
+  IsosurfaceMesh mesh;
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < slabs.size(); ++k) {
+    total += slabs[k].size();
+    mesh.active_cubes += active[k];
+    mesh.cap_triangles += caps[k];
+  }
+  std::vector<uint64_t> corners;
+  corners.reserve(total);
+  for (auto& s : slabs) {
+    corners.insert(corners.end(), s.begin(), s.end());
+    std::vector<uint64_t>().swap(s);
+  }
+  // Pass 3: distinct keys are the vertices.
+  std::vector<uint64_t> keys(corners);
+  tbb::parallel_sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  if (keys.size() > std::size_t(std::numeric_limits<int32_t>::max()))
+    throw InvalidInput("iso-surface has " + std::to_string(keys.size()) + " vertices, more than int32 indices allow");
+  mesh.triangles.resize(corners.size());
+  mesh.positions.resize(3 * keys.size());
+  mesh.normals.resize(3 * keys.size());
+  detail::parallel_for(corners.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c)
+      mesh.triangles[c] = int32_t(std::lower_bound(keys.begin(), keys.end(), corners[c]) - keys.begin());
+  });
+  detail::parallel_for(
+      keys.size(), options.threads,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) x.vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v]);
+      },
+      stage(0.7, 1.0));
+  return mesh;
+}
+
+}  // namespace surfvol

@@ -1,0 +1,278 @@
+// Iso-surfaces of the super spline by marching tetrahedra on Δ with exact
+// edge roots: exactness on quadrics (Theorem 8.3 makes the spline of a
+// quadric a quadric), watertight and manifold output, caps at the domain
+// boundary, orientation, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+
+#include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
+
+using namespace surfvol;
+
+namespace {
+
+using Fn = std::function<double(double, double, double)>;
+
+Volume sample(std::array<std::size_t, 3> dims, Vec3 spacing, Vec3 origin, const Fn& f) {
+  Volume v;
+  v.dims = dims;
+  v.spacing = spacing;
+  v.origin = origin;
+  v.values.resize(v.num_samples());
+  for (std::size_t k = 0; k < dims[2]; ++k)
+    for (std::size_t j = 0; j < dims[1]; ++j)
+      for (std::size_t i = 0; i < dims[0]; ++i) {
+        const Vec3 p = v.position(double(i), double(j), double(k));
+        v.values[v.index(i, j, k)] = float(f(p[0], p[1], p[2]));
+      }
+  return v;
+}
+
+Vec3 vertex(const IsosurfaceMesh& m, int32_t v) {
+  return {m.positions[3 * std::size_t(v)], m.positions[3 * std::size_t(v) + 1], m.positions[3 * std::size_t(v) + 2]};
+}
+
+struct Topology {
+  std::size_t vertices = 0, edges = 0, faces = 0;
+  std::size_t boundary_edges = 0;     // used by one triangle
+  std::size_t overused_edges = 0;     // used by more than two triangles
+  std::size_t misoriented_edges = 0;  // two triangles traversing it the same way
+  std::size_t non_manifold_vertices = 0;
+  std::size_t unreferenced_vertices = 0;
+  long euler() const { return long(vertices) - long(edges) + long(faces); }
+  bool closed_manifold() const {
+    return boundary_edges == 0 && overused_edges == 0 && misoriented_edges == 0 && non_manifold_vertices == 0 &&
+           unreferenced_vertices == 0;
+  }
+};
+
+Topology topology(const IsosurfaceMesh& m) {
+  Topology t;
+  t.vertices = m.positions.size() / 3;
+  t.faces = m.triangles.size() / 3;
+  std::map<std::pair<int32_t, int32_t>, int> directed;
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> link(t.vertices);  // per vertex: (next, previous) of its triangles
+  for (std::size_t f = 0; f < t.faces; ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int32_t a = m.triangles[3 * f + std::size_t(c)], b = m.triangles[3 * f + std::size_t((c + 1) % 3)],
+                    p = m.triangles[3 * f + std::size_t((c + 2) % 3)];
+      ++directed[{a, b}];
+      link[std::size_t(a)].push_back({b, p});
+    }
+  std::set<std::pair<int32_t, int32_t>> undirected;
+  for (const auto& [e, n] : directed) {
+    undirected.insert({std::min(e.first, e.second), std::max(e.first, e.second)});
+    if (n > 1) ++t.misoriented_edges;
+  }
+  t.edges = undirected.size();
+  for (const auto& e : undirected) {
+    const int forward = directed.count(e) ? directed[e] : 0, backward = directed.count({e.second, e.first}) ? directed[{e.second, e.first}] : 0;
+    if (forward + backward == 1) ++t.boundary_edges;
+    if (forward + backward > 2) ++t.overused_edges;
+  }
+  // A manifold vertex: its triangles chain into one fan (a cycle when closed).
+  for (std::size_t v = 0; v < t.vertices; ++v) {
+    const auto& l = link[v];
+    if (l.empty()) {
+      ++t.unreferenced_vertices;
+      continue;
+    }
+    std::map<int32_t, int32_t> next;
+    std::set<int32_t> has_previous;
+    for (const auto& [n, p] : l) next[p] = n;  // around v: p -> n
+    for (const auto& [n, p] : l) has_previous.insert(n);
+    int32_t start = l[0].second;
+    for (const auto& [n, p] : l)
+      if (!has_previous.count(p)) start = p;  // the start of an open fan
+    std::size_t steps = 0;
+    int32_t cur = start;
+    while (next.count(cur) && steps <= l.size()) {
+      cur = next[cur];
+      ++steps;
+      if (cur == start) break;
+    }
+    if (steps != l.size()) ++t.non_manifold_vertices;
+  }
+  return t;
+}
+
+double enclosed_volume(const IsosurfaceMesh& m) {
+  double vol = 0;
+  for (std::size_t f = 0; f < m.triangles.size() / 3; ++f) {
+    const Vec3 a = vertex(m, m.triangles[3 * f]), b = vertex(m, m.triangles[3 * f + 1]), c = vertex(m, m.triangles[3 * f + 2]);
+    vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+  }
+  return vol;
+}
+
+}  // namespace
+
+TEST(Isosurface, SphereIsExactAndClosed) {
+  // s of f = -|x|^2 is f - 3h^2/4 (Theorem 8.3), so the iso-surface
+  // s = -(R^2 + 3h^2/4) is the sphere |x| = R, and every crossing, an exact
+  // root, lies on it.
+  const double h = 0.0625, R = 0.7;
+  const Volume v = sample({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
+                          [](double x, double y, double z) { return -(x * x + y * y + z * z); });
+  const SuperSpline s(v, {VolumeBoundary::Interior});
+  IsosurfaceOptions o;
+  o.iso = -(R * R + 0.75 * h * h);
+  const IsosurfaceMesh m = isosurface(s, o);
+  ASSERT_GT(m.triangles.size(), 3000u);
+  double worst_radius = 0, worst_normal = 0;
+  for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
+    const Vec3 p = vertex(m, int32_t(i));
+    const double r = std::hypot(p[0], p[1], p[2]);
+    worst_radius = std::max(worst_radius, std::abs(r - R));
+    // -∇s / |∇s| is the outward radial direction.
+    worst_normal = std::max(worst_normal, std::hypot(m.normals[3 * i] - p[0] / r, m.normals[3 * i + 1] - p[1] / r,
+                                                     m.normals[3 * i + 2] - p[2] / r));
+  }
+  EXPECT_LT(worst_radius, 1e-12);
+  EXPECT_LT(worst_normal, 1e-9);
+  const Topology t = topology(m);
+  EXPECT_TRUE(t.closed_manifold()) << t.boundary_edges << " boundary, " << t.overused_edges << " overused, "
+                                   << t.misoriented_edges << " misoriented edges, " << t.non_manifold_vertices
+                                   << " non-manifold vertices";
+  EXPECT_EQ(t.euler(), 2);
+  // Outward orientation: positive enclosed volume, close to the ball's (the
+  // inscribed polyhedron loses O(h^2)).
+  const double ball = 4.0 / 3.0 * M_PI * R * R * R, vol = enclosed_volume(m);
+  EXPECT_GT(vol, 0.98 * ball);
+  EXPECT_LT(vol, ball);
+  EXPECT_EQ(m.cap_triangles, 0u);
+  EXPECT_LT(m.active_cubes, 34u * 34u * 34u / 2);  // the min-max structure skipped most cubes
+}
+
+TEST(Isosurface, AnisotropicEllipsoidIsExact) {
+  const Vec3 h{0.125, 0.0625, 0.25}, axes{1.0, 0.5, 2.0};  // powers of two: the samples are exact floats
+  const Volume v = sample({20, 22, 20}, h, {-1.25, -0.6875, -2.5}, [&](double x, double y, double z) {
+    return x * x / (axes[0] * axes[0]) + y * y / (axes[1] * axes[1]) + z * z / (axes[2] * axes[2]);
+  });
+  const SuperSpline s(v, {VolumeBoundary::Interior});
+  IsosurfaceOptions o;
+  double shift = 0;  // s = f + Σ h_i^2 / (4 a_i^2)
+  for (int a = 0; a < 3; ++a) shift += h[a] * h[a] / (4 * axes[a] * axes[a]);
+  o.iso = 0.64 + shift;  // the ellipsoid scaled by 0.8; inside (s >= iso) is its outside
+  const IsosurfaceMesh m = isosurface(s, o);
+  ASSERT_GT(m.triangles.size(), 500u);
+  double worst = 0;
+  for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
+    const Vec3 p = vertex(m, int32_t(i));
+    worst = std::max(worst, std::abs(p[0] * p[0] / (axes[0] * axes[0]) + p[1] * p[1] / (axes[1] * axes[1]) +
+                                     p[2] * p[2] / (axes[2] * axes[2]) - 0.64));
+  }
+  EXPECT_LT(worst, 1e-12);
+  const Topology t = topology(m);
+  EXPECT_TRUE(t.closed_manifold());
+  EXPECT_EQ(t.euler(), 2);
+  EXPECT_LT(enclosed_volume(m), 0);  // normals point out of s >= iso: into the ellipsoid
+}
+
+TEST(Isosurface, CapsCloseTheDomain) {
+  // A plane z = c cuts the domain: open without caps (a disk), a closed box with them.
+  const Volume v = sample({9, 7, 8}, {0.25, 0.5, 0.25}, {0, 0, 0}, [](double, double, double z) { return z; });
+  const SuperSpline s(v, {VolumeBoundary::Linear});
+  IsosurfaceOptions o;
+  o.iso = 0.8;
+  IsosurfaceMesh open = isosurface(s, o);
+  Topology t = topology(open);
+  EXPECT_GT(t.boundary_edges, 0u);
+  EXPECT_EQ(t.overused_edges + t.misoriented_edges + t.non_manifold_vertices, 0u);
+  EXPECT_EQ(t.euler(), 1);
+  for (std::size_t i = 0; i < open.positions.size() / 3; ++i) EXPECT_NEAR(open.positions[3 * i + 2], 0.8, 1e-13);
+  o.close_boundary = true;
+  const IsosurfaceMesh closed = isosurface(s, o);
+  t = topology(closed);
+  EXPECT_TRUE(t.closed_manifold());
+  EXPECT_EQ(t.euler(), 2);
+  EXPECT_GT(closed.cap_triangles, 0u);
+  // The region z >= 0.8 of the domain box.
+  const Vec3 lo = s.domain_min(), hi = s.domain_max();
+  EXPECT_NEAR(enclosed_volume(closed), (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - 0.8), 1e-12);
+  // Iso below everything: the whole domain box; above everything: nothing.
+  o.iso = -10;
+  const IsosurfaceMesh box = isosurface(s, o);
+  EXPECT_TRUE(topology(box).closed_manifold());
+  EXPECT_NEAR(enclosed_volume(box), (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]), 1e-12);
+  EXPECT_EQ(box.active_cubes, 0u);
+  o.iso = 10;
+  EXPECT_TRUE(isosurface(s, o).triangles.empty());
+}
+
+TEST(Isosurface, RandomDataIsWatertightAndManifold) {
+  // Noise is the hard case: many sign patterns, tiny triangles. With integer
+  // samples and an integer iso-value many vertex values equal iso exactly.
+  std::mt19937 rng(20);
+  for (int trial = 0; trial < 4; ++trial) {
+    Volume v;
+    v.dims = {11, 9, 10};
+    v.spacing = {1, 0.75, 1.5};
+    v.values.resize(v.num_samples());
+    for (float& x : v.values) x = trial < 2 ? float(rng() % 5) : std::uniform_real_distribution<float>(0, 1)(rng);
+    const SuperSpline s(v, {trial % 2 ? VolumeBoundary::Linear : VolumeBoundary::Clamp});
+    IsosurfaceOptions o;
+    o.iso = trial < 2 ? 2.0 : 0.5;
+    o.close_boundary = true;
+    const IsosurfaceMesh m = isosurface(s, o);
+    ASSERT_GT(m.triangles.size(), 1000u);
+    const Topology t = topology(m);
+    EXPECT_TRUE(t.closed_manifold()) << "trial " << trial << ": " << t.boundary_edges << " boundary, "
+                                     << t.overused_edges << " overused, " << t.misoriented_edges << " misoriented, "
+                                     << t.non_manifold_vertices << " non-manifold vertices";
+    EXPECT_EQ(t.euler() % 2, 0);
+    // Every surface vertex is on the iso-surface of s (cap corners are on the boundary, inside).
+    for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
+      const bb::ValueGradient g = s.evaluate(vertex(m, int32_t(i)));
+      EXPECT_TRUE(std::abs(g.value - o.iso) < 1e-9 || g.value >= o.iso) << "vertex " << i;
+    }
+  }
+}
+
+TEST(Isosurface, SharedVolumeWatertightAndDeterministic) {
+  const auto path = std::filesystem::path(SURFVOL_SHARED_DATA) / "volumes" / "neghip.nrrd";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "test data missing: " << path;
+  const SuperSpline s(read_nrrd(path.string()), {VolumeBoundary::Clamp});
+  IsosurfaceOptions o;
+  o.iso = 64.5;
+  o.close_boundary = true;
+  o.threads = 1;
+  const IsosurfaceMesh a = isosurface(s, o);
+  o.threads = 2;
+  const IsosurfaceMesh b = isosurface(s, o);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.positions, b.positions);
+  const Topology t = topology(a);
+  EXPECT_TRUE(t.closed_manifold());
+  EXPECT_GT(a.triangles.size() / 3, 10000u);
+  // Normals agree with the winding: triangle normal · vertex normals > 0 nearly everywhere.
+  std::size_t agree = 0;
+  for (std::size_t f = 0; f < a.triangles.size() / 3; ++f) {
+    const Vec3 p = vertex(a, a.triangles[3 * f]), q = vertex(a, a.triangles[3 * f + 1]), r = vertex(a, a.triangles[3 * f + 2]);
+    const Vec3 u{q[0] - p[0], q[1] - p[1], q[2] - p[2]}, w{r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+    const Vec3 n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    double d = 0;
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k) d += n[k] * a.normals[3 * std::size_t(a.triangles[3 * f + std::size_t(c)]) + std::size_t(k)];
+    agree += d > 0;
+  }
+  EXPECT_GT(double(agree), 0.99 * double(a.triangles.size() / 3));
+}
+
+TEST(Isosurface, BadInputAndCancel) {
+  const Volume v = sample({5, 5, 5}, {1, 1, 1}, {0, 0, 0}, [](double x, double, double) { return x; });
+  const SuperSpline s(v, {});
+  IsosurfaceOptions o;
+  o.iso = NAN;
+  EXPECT_THROW(isosurface(s, o), InvalidInput);
+  o.iso = 2;
+  o.progress = [](double f) { return f < 0.5; };
+  EXPECT_THROW(isosurface(s, o), Cancelled);
+}
