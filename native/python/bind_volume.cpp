@@ -1,0 +1,227 @@
+// Bindings of the volume capability: surfvol/volume.h, super_spline.h, isosurface.h.
+#include "bind_common.h"
+#include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
+#include "surfvol/super_spline.h"
+#include "surfvol/volume.h"
+
+namespace surfvol::bind {
+namespace {
+
+using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+Vec3 as_vec3(const py::object& obj, const char* what) {
+  const Doubles a = Doubles::ensure(obj);
+  if (!a || a.ndim() != 1 || a.shape(0) != 3) throw InvalidInput(std::string(what) + " must be 3 numbers");
+  return {a.data()[0], a.data()[1], a.data()[2]};
+}
+
+py::tuple to_tuple(const Vec3& v) { return py::make_tuple(v[0], v[1], v[2]); }
+
+Volume make_volume(const py::object& values, const py::object& spacing, const py::object& origin) {
+  const Floats a = Floats::ensure(values);
+  if (!a || a.ndim() != 3) throw InvalidInput("values must be a 3-d numeric array of shape (nz, ny, nx)");
+  Volume v;
+  v.dims = {std::size_t(a.shape(2)), std::size_t(a.shape(1)), std::size_t(a.shape(0))};
+  v.spacing = as_vec3(spacing, "spacing");
+  v.origin = as_vec3(origin, "origin");
+  v.values.assign(a.data(), a.data() + a.size());
+  validate_volume(v, false);
+  return v;
+}
+
+VolumeBoundary parse_boundary(const std::string& s) {
+  if (s == "interior") return VolumeBoundary::Interior;
+  if (s == "clamp") return VolumeBoundary::Clamp;
+  if (s == "linear") return VolumeBoundary::Linear;
+  throw InvalidInput("boundary must be 'interior', 'clamp' or 'linear', got '" + s + "'");
+}
+
+const char* boundary_name(VolumeBoundary b) {
+  return b == VolumeBoundary::Interior ? "interior" : b == VolumeBoundary::Clamp ? "clamp" : "linear";
+}
+
+struct PyIsosurface {
+  py::array vertices, triangles, normals;
+  std::size_t active_cubes, cap_triangles;
+};
+
+}  // namespace
+
+void bind_volume(py::module_& m) {
+  py::class_<Volume>(m, "Volume", R"(A scalar volume: sample (i, j, k) at origin + (i, j, k) * spacing.
+
+Volume(values, spacing=(1, 1, 1), origin=(0, 0, 0)) with values of shape
+(nz, ny, nx) (x fastest in memory, as in NRRD/VTK files), stored as float32.)")
+      .def(py::init(&make_volume), py::arg("values"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
+           py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0))
+      .def_property_readonly("dims", [](const Volume& v) { return py::make_tuple(v.dims[0], v.dims[1], v.dims[2]); },
+                             "(nx, ny, nz)")
+      .def_property_readonly("spacing", [](const Volume& v) { return to_tuple(v.spacing); })
+      .def_property_readonly("origin", [](const Volume& v) { return to_tuple(v.origin); })
+      .def_property_readonly(
+          "values",
+          [](py::object self) {
+            Volume& v = self.cast<Volume&>();
+            return py::array_t<float>({py::ssize_t(v.dims[2]), py::ssize_t(v.dims[1]), py::ssize_t(v.dims[0])},
+                                      v.values.data(), self);
+          },
+          "(nz, ny, nx) float32 view of the samples")
+      .def("__repr__", [](const Volume& v) {
+        return "<Volume " + std::to_string(v.dims[0]) + " x " + std::to_string(v.dims[1]) + " x " +
+               std::to_string(v.dims[2]) + ">";
+      });
+
+  m.def("read_volume", &read_volume, py::arg("path"),
+        "Reads a NRRD (.nrrd, .nhdr) or VTK legacy STRUCTURED_POINTS (.vtk) volume; ParseError if it cannot.");
+  m.def(
+      "read_raw",
+      [](const std::string& path, const py::object& dims, const std::string& dtype, const py::object& spacing,
+         const py::object& origin, const std::string& byte_order, std::size_t header_bytes) {
+        RawLayout layout;
+        const Vec3 d = as_vec3(dims, "dims");
+        for (int a = 0; a < 3; ++a) {
+          if (!(d[a] >= 1) || d[a] != std::floor(d[a])) throw InvalidInput("dims must be 3 positive whole numbers");
+          layout.dims[a] = std::size_t(d[a]);
+        }
+        layout.type = parse_voxel_type(dtype);
+        if (byte_order != "little" && byte_order != "big") throw InvalidInput("byte_order must be 'little' or 'big'");
+        layout.byte_order = byte_order == "little" ? ByteOrder::Little : ByteOrder::Big;
+        layout.header_bytes = header_bytes;
+        layout.spacing = as_vec3(spacing, "spacing");
+        layout.origin = as_vec3(origin, "origin");
+        return read_raw(path, layout);
+      },
+      py::arg("path"), py::arg("dims"), py::arg("dtype"), py::kw_only(),
+      py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0), py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
+      py::arg("byte_order") = "little", py::arg("header_bytes") = 0,
+      "Reads a headerless raw volume: dims (nx, ny, nz), dtype 'uint8', 'int16', 'float32', ...");
+  m.def("write_nrrd", &write_nrrd, py::arg("path"), py::arg("volume"), "Writes a float32 NRRD0004 file.");
+
+  py::class_<SuperSpline>(m, "SuperSpline", R"(Quadratic super spline reconstruction of a volume (thesis 8.3).
+
+The cube of sample (i, j, k) is centred at that sample. boundary: 'interior'
+(the thesis' setting, cubes of the inner samples only), 'clamp' (ghost layer
+repeating the border, one cube per sample) or 'linear' (ghost layer
+extrapolated linearly).)")
+      .def(py::init([](const Volume& v, const std::string& boundary) {
+             const SuperSplineOptions o{parse_boundary(boundary)};
+             py::gil_scoped_release release;
+             return SuperSpline(v, o);
+           }),
+           py::arg("volume"), py::arg("boundary") = "clamp")
+      .def_property_readonly("num_cubes", [](const SuperSpline& s) {
+        return py::make_tuple(s.num_cubes()[0], s.num_cubes()[1], s.num_cubes()[2]);
+      })
+      .def_property_readonly("domain_min", [](const SuperSpline& s) { return to_tuple(s.domain_min()); })
+      .def_property_readonly("domain_max", [](const SuperSpline& s) { return to_tuple(s.domain_max()); })
+      .def_property_readonly("spacing", [](const SuperSpline& s) { return to_tuple(s.spacing()); })
+      .def_property_readonly("boundary", [](const SuperSpline& s) { return boundary_name(s.boundary()); })
+      .def(
+          "evaluate",
+          [](const SuperSpline& s, const py::object& points, int threads) {
+            const Doubles P = as_rows(points, "points");
+            if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+            SplineSamples r;
+            {
+              py::gil_scoped_release release;
+              r = evaluate_super_spline(s, span_of(P), threads);
+            }
+            const auto n = P.shape(0);
+            return py::make_tuple(to_numpy(std::move(r.values), {n}), to_numpy(std::move(r.gradients), {n, 3}));
+          },
+          py::arg("points"), py::arg("threads") = 0,
+          "(values (n,), gradients (n, 3)) of s at points (n, 3); NaN outside the domain.")
+      .def(
+          "hessian",
+          [](const SuperSpline& s, const py::object& points) {
+            const Doubles P = as_rows(points, "points");
+            std::vector<double> out(std::size_t(P.size() / 3) * 6);
+            for (std::size_t i = 0; i < std::size_t(P.shape(0)); ++i) {
+              const auto h = s.hessian({P.data()[3 * i], P.data()[3 * i + 1], P.data()[3 * i + 2]});
+              std::copy(h.begin(), h.end(), out.begin() + std::ptrdiff_t(6 * i));
+            }
+            return to_numpy(std::move(out), {P.shape(0), 6});
+          },
+          py::arg("points"), "Second derivatives (n, 6): dxx dyy dzz dxy dxz dyz, constant per tetrahedron.")
+      .def(
+          "cube_coefficients",
+          [](const SuperSpline& s, int i, int j, int k) {
+            std::vector<double> a(65);
+            s.cube_coefficients(i, j, k, std::span<double, 65>(a.data(), 65));
+            return to_numpy(std::move(a), {65});
+          },
+          py::arg("i"), py::arg("j"), py::arg("k"),
+          "The 65 Bernstein-Bezier coefficients of cube (i, j, k), in the order of Section 8.3 "
+          "(a_e 12, a_v 8, a_m 24, a_d 6, a_c 8, a_g 6, a_vQ 1).")
+      .def(
+          "coefficient_ranges",
+          [](const SuperSpline& s, int threads) {
+            CubeRanges r;
+            {
+              py::gil_scoped_release release;
+              r = coefficient_ranges(s, threads);
+            }
+            const std::vector<py::ssize_t> shape{r.cubes[2], r.cubes[1], r.cubes[0]};
+            return py::make_tuple(to_numpy(std::move(r.min), shape), to_numpy(std::move(r.max), shape));
+          },
+          py::arg("threads") = 0, "(min, max) of each cube's coefficients, float32 arrays (nz, ny, nx) of cubes.")
+      .def("__repr__", [](const SuperSpline& s) {
+        return "<SuperSpline " + std::to_string(s.num_cubes()[0]) + " x " + std::to_string(s.num_cubes()[1]) + " x " +
+               std::to_string(s.num_cubes()[2]) + " cubes, boundary '" + boundary_name(s.boundary()) + "'>";
+      });
+
+  m.def(
+      "super_spline",
+      [](const Volume& v, const std::string& boundary) {
+        const SuperSplineOptions o{parse_boundary(boundary)};
+        py::gil_scoped_release release;
+        return SuperSpline(v, o);
+      },
+      py::arg("volume"), py::arg("boundary") = "clamp", "The quadratic super spline of a volume (see SuperSpline).");
+
+  py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
+      .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")
+      .def_readonly("triangles", &PyIsosurface::triangles, "(m, 3) int32, counter-clockwise seen from outside")
+      .def_readonly("normals", &PyIsosurface::normals, "(n, 3) unit normals -grad s/|grad s| (out of s >= iso)")
+      .def_readonly("active_cubes", &PyIsosurface::active_cubes)
+      .def_readonly("cap_triangles", &PyIsosurface::cap_triangles)
+      .def("__repr__", [](const PyIsosurface& r) {
+        return "<IsosurfaceResult " + std::to_string(r.vertices.shape(0)) + " vertices, " +
+               std::to_string(r.triangles.shape(0)) + " triangles>";
+      });
+
+  m.def(
+      "isosurface",
+      [](const py::object& model, double iso, bool close_boundary, int threads, const py::object& progress) {
+        if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+        IsosurfaceOptions o;
+        o.iso = iso;
+        o.close_boundary = close_boundary;
+        o.threads = threads;
+        o.progress = wrap_progress(progress);
+        IsosurfaceMesh mesh;
+        if (py::isinstance<SuperSpline>(model)) {
+          const SuperSpline& s = model.cast<const SuperSpline&>();
+          py::gil_scoped_release release;
+          mesh = isosurface(s, o);
+        } else if (py::isinstance<Volume>(model)) {
+          const Volume& v = model.cast<const Volume&>();
+          py::gil_scoped_release release;
+          mesh = isosurface(SuperSpline(v, {}), o);
+        } else {
+          throw InvalidInput("isosurface needs a SuperSpline or a Volume");
+        }
+        const auto n = py::ssize_t(mesh.positions.size() / 3), t = py::ssize_t(mesh.triangles.size() / 3);
+        return PyIsosurface{to_numpy(std::move(mesh.positions), {n, 3}), to_numpy(std::move(mesh.triangles), {t, 3}),
+                            to_numpy(std::move(mesh.normals), {n, 3}), mesh.active_cubes, mesh.cap_triangles};
+      },
+      py::arg("model"), py::arg("iso"), py::kw_only(), py::arg("close_boundary") = false, py::arg("threads") = 0,
+      py::arg("progress") = py::none(),
+      R"(Iso-surface s = iso of a SuperSpline (or of a Volume's clamp super spline):
+marching tetrahedra on the type-6 partition with exact quadratic roots on
+the edges; watertight and manifold inside the domain, closed at the domain
+faces with close_boundary=True. progress(fraction) may return False to cancel.)");
+}
+
+}  // namespace surfvol::bind

@@ -1,0 +1,100 @@
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import surfvol
+
+
+@pytest.fixture
+def volumes(meshes):
+    d = meshes.parent / "volumes"
+    assert d.is_dir(), f"test data missing: {d} (see ../shared/data/README.md)"
+    return d
+
+
+def sampled(f, n=24, h=0.0625):
+    """f sampled at origin + i*h on an n^3 grid around 0 (exact floats for low-degree polynomials)."""
+    x = -(n // 2) * h + h * np.arange(n)
+    Z, Y, X = np.meshgrid(x, x, x, indexing="ij")
+    return surfvol.Volume(f(X, Y, Z), spacing=(h, h, h), origin=(x[0], x[0], x[0]))
+
+
+def closed_manifold(F):
+    e = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    directed = {tuple(x) for x in e}
+    assert len(directed) == len(e), "an edge is traversed twice in the same direction"
+    return all((b, a) in directed for a, b in directed)
+
+
+def test_shared_volumes(volumes):
+    for name, n, dtype_max in [("ironProt.nrrd", 68, 255), ("neghip.nrrd", 66, 255), ("hydrogen.nrrd", 64, 1)]:
+        v = surfvol.read_volume(str(volumes / name))
+        assert v.dims == (n, n, n) and v.spacing == (1, 1, 1) and v.origin == (0, 0, 0)
+        assert v.values.shape == (n, n, n) and v.values.dtype == np.float32
+        assert v.values.max() == dtype_max
+
+
+def test_volume_arrays_and_files(tmp_path):
+    a = np.random.default_rng(1).random((3, 4, 5)).astype(np.float32)
+    v = surfvol.Volume(a, spacing=(0.5, 1, 2), origin=(1, 2, 3))
+    assert v.dims == (5, 4, 3)
+    np.testing.assert_array_equal(v.values, a)
+    surfvol.write_nrrd(str(tmp_path / "v.nrrd"), v)
+    w = surfvol.read_volume(str(tmp_path / "v.nrrd"))
+    np.testing.assert_array_equal(w.values, a)
+    assert w.spacing == (0.5, 1, 2) and w.origin == (1, 2, 3)
+    a.astype(">i2").tofile(tmp_path / "v.raw")
+    r = surfvol.read_raw(str(tmp_path / "v.raw"), (5, 4, 3), "int16", byte_order="big", spacing=(1, 1, 4))
+    np.testing.assert_array_equal(r.values, a.astype(np.int16))
+    with pytest.raises(surfvol.ParseError, match="truncated"):
+        surfvol.read_raw(str(tmp_path / "v.raw"), (5, 4, 4), "int16")
+    (tmp_path / "cut.nrrd").write_bytes((tmp_path / "v.nrrd").read_bytes()[:-7])
+    with pytest.raises(surfvol.ParseError, match="truncated.*ends at byte"):
+        surfvol.read_volume(str(tmp_path / "cut.nrrd"))
+    with pytest.raises(surfvol.InvalidInput, match="3-d"):
+        surfvol.Volume(np.zeros((3, 4)))
+    with pytest.raises(ValueError, match="spacing"):
+        surfvol.Volume(a, spacing=(1, 0, 1))
+
+
+def test_super_spline_reproduces_bilinear_and_shifts_squares():
+    rng = np.random.default_rng(2)
+    P = rng.uniform(-0.6, 0.6, (500, 3))
+    s = surfvol.super_spline(sampled(lambda x, y, z: x * y - 2 * z + y * z), boundary="interior")
+    vals, grads = s.evaluate(P)
+    x, y, z = P.T
+    np.testing.assert_allclose(vals, x * y - 2 * z + y * z, atol=1e-13)
+    np.testing.assert_allclose(grads, np.stack([y, x + z, y - 2], axis=1), atol=1e-12)
+    s = surfvol.super_spline(sampled(lambda x, y, z: x * x), boundary="interior")
+    np.testing.assert_allclose(s.evaluate(P)[0], x * x + 0.0625**2 / 4, atol=1e-13)
+    np.testing.assert_allclose(s.hessian(P)[:, 0], 2, atol=1e-9)
+    assert s.cube_coefficients(0, 0, 0).shape == (65,)
+    lo, hi = s.coefficient_ranges()
+    assert lo.shape == (22, 22, 22) and (lo <= hi).all()
+    assert np.isnan(s.evaluate([[5.0, 0, 0]])[0][0])
+    with pytest.raises(ValueError, match="boundary"):
+        surfvol.super_spline(sampled(lambda x, y, z: x), boundary="mirror")
+
+
+def test_isosurface_sphere_exact_and_closed():
+    h, R = 0.0625, 0.5
+    s = surfvol.super_spline(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24), boundary="interior")
+    res = surfvol.isosurface(s, -(R * R + 0.75 * h * h))
+    V, F, N = res.vertices, res.triangles, res.normals
+    assert F.dtype == np.int32 and len(F) > 1000
+    np.testing.assert_allclose(np.linalg.norm(V, axis=1), R, atol=1e-12)
+    np.testing.assert_allclose(N, V / R, atol=1e-9)
+    assert closed_manifold(F)
+    assert len(V) - len(F) * 3 // 2 + len(F) == 2  # Euler characteristic of a sphere
+
+
+def test_isosurface_from_volume_caps_and_cancel(volumes):
+    v = surfvol.read_volume(str(volumes / "hydrogen.nrrd"))
+    res = surfvol.isosurface(v, 0.05, close_boundary=True, threads=2)
+    assert closed_manifold(res.triangles)
+    with pytest.raises(surfvol.Cancelled):
+        surfvol.isosurface(v, 0.05, progress=lambda f: f < 0.3)
+    with pytest.raises(ValueError, match="SuperSpline or a Volume"):
+        surfvol.isosurface(np.zeros((3, 3, 3)), 0.5)
