@@ -2,6 +2,8 @@
 //
 //   surfvol curvature IN.(off|obj|ply|stl) [-o OUT.ply] [--json]
 //                     [--normals area|angle] [--weights uniform|area] [--threads N]
+//   surfvol volume iso IN.(nrrd|nhdr|vtk) --iso V [-o OUT.ply] [--json] [--close]
+//                     [--boundary interior|clamp|linear] [--threads N]
 #include <unistd.h>
 
 #include <chrono>
@@ -14,7 +16,10 @@
 
 #include "surfvol/curvature.h"
 #include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
 #include "surfvol/mesh.h"
+#include "surfvol/super_spline.h"
+#include "surfvol/volume.h"
 
 namespace {
 
@@ -29,6 +34,11 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
+    "  volume iso IN --iso V [-o OUT.ply] [--json] [--close] [--boundary interior|clamp|linear] [--threads N]\n"
+    "      iso-surface s = V of the quadratic super spline (thesis 8.3) of a volume\n"
+    "      (NRRD, VTK legacy STRUCTURED_POINTS): marching tetrahedra on the type-6\n"
+    "      partition with exact roots; --close caps it at the domain faces (watertight).\n"
+    "      -o writes a binary PLY with vertex normals nx ny nz = -grad s / |grad s|.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -66,6 +76,18 @@ surfvol::ProgressCallback progress_bar() {
   };
 }
 
+// A whole number >= 0 for --threads.
+int parse_threads(const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const int t = std::stoi(v, &used);
+    if (used != v.size() || t < 0) throw std::invalid_argument(v);
+    return t;
+  } catch (const std::exception&) {
+    throw UsageError("--threads must be a whole number >= 0, got '" + v + "'");
+  }
+}
+
 int run_curvature(const std::vector<std::string>& args) {
   std::string input, output;
   bool as_json = false;
@@ -91,14 +113,7 @@ int run_curvature(const std::vector<std::string>& args) {
       else if (v == "area") options.vertex_weighting = surfvol::VertexWeighting::Area;
       else throw UsageError("--weights must be uniform or area, got '" + v + "'");
     } else if (a == "--threads") {
-      const std::string& v = value();
-      try {
-        std::size_t used = 0;
-        options.threads = std::stoi(v, &used);
-        if (used != v.size() || options.threads < 0) throw std::invalid_argument(v);
-      } catch (const std::exception&) {
-        throw UsageError("--threads must be a whole number >= 0, got '" + v + "'");
-      }
+      options.threads = parse_threads(value());
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("unknown option '" + a + "'");
     } else if (input.empty()) {
@@ -155,6 +170,104 @@ int run_curvature(const std::vector<std::string>& args) {
   return 0;
 }
 
+int run_volume_iso(const std::vector<std::string>& args) {
+  std::string input, output;
+  bool as_json = false, have_iso = false;
+  surfvol::SuperSplineOptions spline_options;
+  surfvol::IsosurfaceOptions options;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "-o" || a == "--output") {
+      output = value();
+    } else if (a == "--json") {
+      as_json = true;
+    } else if (a == "--close") {
+      options.close_boundary = true;
+    } else if (a == "--iso") {
+      const std::string& v = value();
+      try {
+        std::size_t used = 0;
+        options.iso = std::stod(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        throw UsageError("--iso must be a number, got '" + v + "'");
+      }
+      have_iso = true;
+    } else if (a == "--boundary") {
+      const std::string& v = value();
+      if (v == "interior") spline_options.boundary = surfvol::VolumeBoundary::Interior;
+      else if (v == "clamp") spline_options.boundary = surfvol::VolumeBoundary::Clamp;
+      else if (v == "linear") spline_options.boundary = surfvol::VolumeBoundary::Linear;
+      else throw UsageError("--boundary must be interior, clamp or linear, got '" + v + "'");
+    } else if (a == "--threads") {
+      options.threads = parse_threads(value());
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (input.empty()) {
+      input = a;
+    } else {
+      throw UsageError("unexpected argument '" + a + "'");
+    }
+  }
+  if (input.empty()) throw UsageError("volume iso needs an input volume");
+  if (!have_iso) throw UsageError("volume iso needs --iso V");
+  options.progress = progress_bar();
+
+  auto t0 = Clock::now();
+  const surfvol::Volume volume = surfvol::read_volume(input);
+  const double t_read = seconds_since(t0);
+  t0 = Clock::now();
+  const surfvol::SuperSpline spline(volume, spline_options);
+  const double t_spline = seconds_since(t0);
+  t0 = Clock::now();
+  const surfvol::IsosurfaceMesh mesh = surfvol::isosurface(spline, options);
+  const double t_iso = seconds_since(t0);
+  double t_write = 0;
+  if (!output.empty()) {
+    t0 = Clock::now();
+    const std::size_t n = mesh.positions.size() / 3;
+    std::vector<double> nx(n), ny(n), nz(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      nx[v] = mesh.normals[3 * v];
+      ny[v] = mesh.normals[3 * v + 1];
+      nz[v] = mesh.normals[3 * v + 2];
+    }
+    surfvol::write_ply(output, mesh.view(), {{"nx", nx, 1}, {"ny", ny, 1}, {"nz", nz, 1}});
+    t_write = seconds_since(t0);
+  }
+  const char* boundary = spline_options.boundary == surfvol::VolumeBoundary::Interior ? "interior"
+                         : spline_options.boundary == surfvol::VolumeBoundary::Clamp  ? "clamp"
+                                                                                       : "linear";
+  const auto cubes = spline.num_cubes();
+  json out = {{"command", "volume iso"},
+              {"input", input},
+              {"output", output.empty() ? json(nullptr) : json(output)},
+              {"dims", {volume.dims[0], volume.dims[1], volume.dims[2]}},
+              {"spacing", {volume.spacing[0], volume.spacing[1], volume.spacing[2]}},
+              {"origin", {volume.origin[0], volume.origin[1], volume.origin[2]}},
+              {"iso", options.iso},
+              {"boundary", boundary},
+              {"closed", options.close_boundary},
+              {"cubes", {cubes[0], cubes[1], cubes[2]}},
+              {"active_cubes", mesh.active_cubes},
+              {"vertices", mesh.positions.size() / 3},
+              {"triangles", mesh.triangles.size() / 3},
+              {"cap_triangles", mesh.cap_triangles},
+              {"seconds", {{"read", t_read}, {"spline", t_spline}, {"isosurface", t_iso}, {"write", t_write}}}};
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << input << ": iso-surface " << options.iso << ": " << out["vertices"] << " vertices, "
+              << out["triangles"] << " triangles (" << mesh.active_cubes << " active cubes) in " << t_iso << " s\n";
+    if (!output.empty()) std::cout << "  written to " << output << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,6 +285,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (command == "curvature") return run_curvature(args);
+    if (command == "volume") {
+      if (args.empty() || args[0] != "iso") throw UsageError("volume needs a subcommand: iso");
+      return run_volume_iso(std::vector<std::string>(args.begin() + 1, args.end()));
+    }
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& e) {
     std::cerr << "surfvol: " << e.what() << "\n\n" << kUsage;

@@ -98,3 +98,31 @@ def test_isosurface_from_volume_caps_and_cancel(volumes):
         surfvol.isosurface(v, 0.05, progress=lambda f: f < 0.3)
     with pytest.raises(ValueError, match="SuperSpline or a Volume"):
         surfvol.isosurface(np.zeros((3, 3, 3)), 0.5)
+
+
+def test_cli_volume_iso(cli, volumes, tmp_path):
+    out = tmp_path / "iron.ply"
+    p = subprocess.run([cli, "volume", "iso", str(volumes / "ironProt.nrrd"), "--iso", "128.5", "-o", str(out),
+                        "--json", "--close", "--threads", "2"], capture_output=True, text=True, check=True)
+    report = json.loads(p.stdout)
+    assert report["dims"] == [68, 68, 68] and report["boundary"] == "clamp" and report["closed"]
+    assert report["triangles"] > 1000 and report["active_cubes"] > 0
+    V, F = surfvol.read_mesh(str(out))
+    assert len(V) == report["vertices"] and len(F) == report["triangles"]
+    assert closed_manifold(F)
+    header = out.read_bytes().split(b"end_header")[0].decode()
+    assert "property float nx" in header and "property float nz" in header
+    # The same mesh as the module makes.
+    res = surfvol.isosurface(surfvol.read_volume(str(volumes / "ironProt.nrrd")), 128.5, close_boundary=True)
+    np.testing.assert_array_equal(F, res.triangles)
+    np.testing.assert_allclose(V, res.vertices, atol=1e-4)  # PLY stores float32
+
+
+def test_cli_volume_errors(cli, tmp_path):
+    p = subprocess.run([cli, "volume", "iso", "x.nrrd"], capture_output=True, text=True)
+    assert p.returncode == 2 and "--iso" in p.stderr
+    p = subprocess.run([cli, "volume", "render"], capture_output=True, text=True)
+    assert p.returncode == 2 and "subcommand" in p.stderr
+    (tmp_path / "bad.nrrd").write_text("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n123")
+    p = subprocess.run([cli, "volume", "iso", str(tmp_path / "bad.nrrd"), "--iso", "1"], capture_output=True, text=True)
+    assert p.returncode == 1 and "truncated" in p.stderr
