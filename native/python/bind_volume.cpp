@@ -3,6 +3,7 @@
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/trilinear.h"
 #include "surfvol/volume.h"
 
 namespace surfvol::bind {
@@ -179,6 +180,36 @@ extrapolated linearly).)")
         return SuperSpline(v, o);
       },
       py::arg("volume"), py::arg("boundary") = "clamp", "The quadratic super spline of a volume (see SuperSpline).");
+
+  py::class_<Trilinear>(m, "Trilinear", R"(The trilinear comparison model: samples at the grid nodes.
+
+gradient: 'central' (central differences at the samples, interpolated
+trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)")
+      .def(py::init([](const Volume& v, const std::string& gradient) {
+             if (gradient != "central" && gradient != "analytic")
+               throw InvalidInput("gradient must be 'central' or 'analytic', got '" + gradient + "'");
+             return Trilinear(v, gradient == "central" ? TrilinearGradient::CentralDifferences : TrilinearGradient::Analytic);
+           }),
+           py::arg("volume"), py::arg("gradient") = "central")
+      .def_property_readonly("domain_min", [](const Trilinear& t) { return to_tuple(t.domain_min()); })
+      .def_property_readonly("domain_max", [](const Trilinear& t) { return to_tuple(t.domain_max()); })
+      .def(
+          "evaluate",
+          [](const Trilinear& t, const py::object& points) {
+            const Doubles P = as_rows(points, "points");
+            const auto n = P.shape(0);
+            std::vector<double> values(std::size_t(n)), gradients(3 * std::size_t(n));
+            {
+              py::gil_scoped_release release;
+              for (std::size_t i = 0; i < std::size_t(n); ++i) {
+                const bb::ValueGradient r = t.evaluate({P.data()[3 * i], P.data()[3 * i + 1], P.data()[3 * i + 2]});
+                values[i] = r.value;
+                for (int d = 0; d < 3; ++d) gradients[3 * i + std::size_t(d)] = r.gradient[std::size_t(d)];
+              }
+            }
+            return py::make_tuple(to_numpy(std::move(values), {n}), to_numpy(std::move(gradients), {n, 3}));
+          },
+          py::arg("points"), "(values (n,), gradients (n, 3)) at points (n, 3); NaN outside the sample box.");
 
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")

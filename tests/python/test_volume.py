@@ -126,3 +126,16 @@ def test_cli_volume_errors(cli, tmp_path):
     (tmp_path / "bad.nrrd").write_text("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n123")
     p = subprocess.run([cli, "volume", "iso", str(tmp_path / "bad.nrrd"), "--iso", "1"], capture_output=True, text=True)
     assert p.returncode == 1 and "truncated" in p.stderr
+
+
+def test_trilinear_model():
+    v = sampled(lambda x, y, z: x * y * z + x)
+    t = surfvol.Trilinear(v, gradient="analytic")
+    P = np.random.default_rng(3).uniform(-0.7, 0.6, (200, 3))
+    vals, grads = t.evaluate(P)
+    x, y, z = P.T
+    np.testing.assert_allclose(vals, x * y * z + x, atol=1e-12)
+    np.testing.assert_allclose(grads[:, 0], y * z + 1, atol=1e-11)
+    assert np.isnan(t.evaluate([[9.0, 0, 0]])[0][0])
+    with pytest.raises(ValueError, match="gradient"):
+        surfvol.Trilinear(v, gradient="sobel")

@@ -14,6 +14,7 @@ from ._surfvol import (  # noqa: F401
     ParseError,
     SuperSpline,
     TriangleSamples,
+    Trilinear,
     Volume,
     __version__,
     curvature,

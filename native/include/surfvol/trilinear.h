@@ -1,0 +1,44 @@
+// The trilinear model of gridded volume data, the standard the thesis
+// compares the super spline with (Section 8.1, 8.6.3; Marschner & Lobb
+// 1994): the samples are the grid nodes, each cell between 8 samples holds
+// the trilinear interpolant, C0 across cells.
+//
+// Gradients, as volume renderers use them:
+//  - Analytic: the derivative of the trilinear interpolant (discontinuous
+//    across cell faces; it is what the model itself says);
+//  - CentralDifferences: central differences at the samples (one-sided at
+//    the border), interpolated trilinearly (continuous; the usual shading
+//    gradient, "high-quality, non-local gradients" in Section 8.6.4).
+#pragma once
+#include <vector>
+
+#include "surfvol/bernstein_bezier.h"
+#include "surfvol/volume.h"
+
+namespace surfvol {
+
+enum class TrilinearGradient { Analytic, CentralDifferences };
+
+class Trilinear {
+ public:
+  // Throws InvalidInput for invalid volumes (finite samples) and for fewer
+  // than 2 samples on an axis.
+  explicit Trilinear(const Volume& volume, TrilinearGradient gradient = TrilinearGradient::CentralDifferences);
+
+  // The sample box [origin, origin + (dims - 1) * spacing].
+  Vec3 domain_min() const { return origin_; }
+  Vec3 domain_max() const;
+  TrilinearGradient gradient_mode() const { return mode_; }
+
+  // Value and gradient at a world point; NaN outside the domain.
+  bb::ValueGradient evaluate(const Vec3& p) const;
+
+ private:
+  std::array<std::size_t, 3> dims_{};
+  Vec3 spacing_{}, origin_{};
+  std::vector<float> values_;
+  std::vector<float> differences_;  // 3 per sample (CentralDifferences only), world units
+  TrilinearGradient mode_;
+};
+
+}  // namespace surfvol
