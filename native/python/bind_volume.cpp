@@ -198,10 +198,11 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)")
           [](const Trilinear& t, const py::object& points) {
             const Doubles P = as_rows(points, "points");
             const auto n = P.shape(0);
-            std::vector<double> values(std::size_t(n)), gradients(3 * std::size_t(n));
+            const std::size_t count = std::size_t(n);
+            std::vector<double> values(count), gradients(3 * count);
             {
               py::gil_scoped_release release;
-              for (std::size_t i = 0; i < std::size_t(n); ++i) {
+              for (std::size_t i = 0; i < count; ++i) {
                 const bb::ValueGradient r = t.evaluate({P.data()[3 * i], P.data()[3 * i + 1], P.data()[3 * i + 2]});
                 values[i] = r.value;
                 for (int d = 0; d < 3; ++d) gradients[3 * i + std::size_t(d)] = r.gradient[std::size_t(d)];
