@@ -1,7 +1,9 @@
 // Benchmark: construction of the quadratic super spline's 65 coefficients
 // per cube (thesis Section 8.3; the thesis reports 0.27 µs per cube on a
-// 2.8 GHz Xeon, the project's target is >= 20 million cubes per second) and
-// the min-max structure built from them (Section 8.5).
+// 2.8 GHz Xeon, the project's target is >= 20 million cubes per second), the
+// min-max structure built from them (Section 8.5), and iso-surface
+// extraction (surfvol::isosurface) on the shared volumes and on the
+// Marschner–Lobb function sampled at N^3.
 //
 // Timed, each as the best of --runs runs:
 //   single cube   super_spline_cube_coefficients on a 27-sample stencil
@@ -10,11 +12,16 @@
 //                 volume of random samples (the bulk path), on 1 and on all threads
 //   ranges        coefficient_ranges: rows plus the min/max of each cube's 65
 //                 coefficients (the min-max structure)
+//   isosurface    surfvol::isosurface (min-max structure, marching
+//                 tetrahedra, vertices and normals), without caps
 // Not timed: making the volume and the ghost layer (SuperSpline's constructor).
+// The header line gives /proc/loadavg: other work on the machine slows the
+// multi-threaded rows down first.
 //
 // Usage: bench_volume [--size N] [--runs R]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -26,6 +33,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
 #include "surfvol/super_spline.h"
 
 namespace {
@@ -43,6 +52,19 @@ double best_of(int runs, Fn&& fn) {
     best = std::min(best, seconds_since(t0));
   }
   return best;
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+// The Marschner–Lobb test function (8.9) on [-1, 1]^3.
+double marschner_lobb(double x, double y, double z) {
+  const double alpha = 0.25, fm = 6.0, r = std::sqrt(x * x + y * y);
+  return (1 - std::sin(M_PI * z / 2) + alpha * (1 + std::cos(2 * M_PI * fm * std::cos(M_PI * r / 2)))) / (2 * (1 + alpha));
 }
 
 std::string cpu_model() {
@@ -71,8 +93,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("# bench_volume: super spline coefficients\n\n%s, %d hardware threads, %s, %s\n\n", cpu_model().c_str(), hw,
-              __VERSION__, BENCH_BUILD);
+  std::printf("# bench_volume: super spline coefficients and iso-surfaces\n\n%s, %d hardware threads, %s, %s, "
+              "load average %s\n\n",
+              cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, load_average().c_str());
 
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0, 255);
@@ -124,6 +147,52 @@ int main(int argc, char** argv) {
   row("rows of a volume", hw, cubes, t_rowsN);
   row("min-max structure", 1, cubes, t_ranges1);
   row("min-max structure", hw, cubes, t_rangesN);
-  std::printf("\nvolume %d^3 (clamp boundary: %d^3 cubes), best of %d runs (checksum %g)\n", size, n[0], runs, sink);
+  std::printf("\nvolume %d^3 (clamp boundary: %d^3 cubes), best of %d runs (checksum %g)\n\n", size, n[0], runs, sink);
+
+  // Iso-surfaces.
+  struct Case {
+    std::string name;
+    surfvol::Volume volume;
+    double iso;
+  };
+  std::vector<Case> cases;
+  for (const auto& [file, iso] : {std::pair<const char*, double>{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5},
+                                  {"hydrogen.nrrd", 0.05}}) {
+    const std::string path = std::string(SURFVOL_SHARED_DATA) + "/volumes/" + file;
+    try {
+      cases.push_back({file, surfvol::read_volume(path), iso});
+    } catch (const surfvol::Error& e) {
+      std::fprintf(stderr, "bench_volume: %s\n", e.what());
+      return 1;
+    }
+  }
+  surfvol::Volume ml;
+  ml.dims = {std::size_t(size), std::size_t(size), std::size_t(size)};
+  ml.spacing = {2.0 / size, 2.0 / size, 2.0 / size};
+  ml.origin = {-1 + 1.0 / size, -1 + 1.0 / size, -1 + 1.0 / size};
+  ml.values.resize(ml.num_samples());
+  for (std::size_t k = 0; k < ml.dims[2]; ++k)
+    for (std::size_t j = 0; j < ml.dims[1]; ++j)
+      for (std::size_t i = 0; i < ml.dims[0]; ++i) {
+        const surfvol::Vec3 p = ml.position(double(i), double(j), double(k));
+        ml.values[ml.index(i, j, k)] = float(marschner_lobb(p[0], p[1], p[2]));
+      }
+  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", std::move(ml), 0.5});
+  std::printf("| volume | iso | threads | best time (s) | triangles | vertices | active cubes |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const Case& c : cases) {
+    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    for (int threads : {1, hw}) {
+      surfvol::IsosurfaceOptions o;
+      o.iso = c.iso;
+      o.threads = threads;
+      surfvol::IsosurfaceMesh mesh;
+      const double t = best_of(runs, [&] { mesh = surfvol::isosurface(s, o); });
+      std::printf("| %s (%zu x %zu x %zu) | %g | %d | %.4f | %zu | %zu | %zu |\n", c.name.c_str(), c.volume.dims[0],
+                  c.volume.dims[1], c.volume.dims[2], c.iso, threads, t, mesh.triangles.size() / 3,
+                  mesh.positions.size() / 3, mesh.active_cubes);
+      if (threads == hw) break;
+    }
+  }
   return 0;
 }

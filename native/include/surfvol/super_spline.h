@@ -51,6 +51,11 @@ struct SuperSplineOptions {
 // {-1, 0, 1} from the cube's own sample (stencil[13]).
 void super_spline_cube_coefficients(std::span<const double, 27> stencil, std::span<double, 65> coefficients);
 
+// The piece on tetrahedron t of a cube with coefficients a at cube-local
+// coordinates (7.4-7.6): value, and gradient in world units for the given
+// spacing. For callers that already hold a cube's coefficients.
+bb::ValueGradient evaluate_cube_piece(std::span<const double, 65> a, int t, const Vec3& local, const Vec3& spacing);
+
 class SuperSpline {
  public:
   // Throws InvalidInput for invalid volumes (see validate_volume; samples

@@ -10,18 +10,18 @@
 //      cubes; triangles are emitted as keys of the Δ edges their corners lie
 //      on (an edge is identified by its midpoint on the lattice of quarter
 //      cube steps, which no other edge or vertex of Δ shares);
-//   3. the distinct keys become vertices; each vertex is computed once from
-//      its key: the edge's three coefficients, the root, ∇s there.
+//   3. the distinct keys become vertices, numbered by the row that owns
+//      them (hash tables per row, no global sort); each vertex is computed
+//      once from its key: the edge's three coefficients, the root, ∇s there.
 // Sign decisions and roots only use coefficients that neighbouring cubes
 // compute bit-identically (super_spline_kernel.h), and each root is solved
 // in a canonical edge direction, so every tetrahedron that shares an edge
 // agrees on it: the output is watertight by construction.
 #include "surfvol/isosurface.h"
 
-#include <tbb/parallel_sort.h>
-
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -122,6 +122,55 @@ double edge_root(double g0, double g1, double g2) {
   return best >= 0 && best <= 1 ? best : std::clamp(linear, 0.0, 1.0);
 }
 
+// Key -> number in order of first insertion: open addressing with linear
+// probing, grown at half load.
+class KeyTable {
+ public:
+  uint32_t find_or_insert(uint64_t key) {
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
+    for (std::size_t s = slot(key);; s = (s + 1) & (slots_.size() - 1)) {
+      if (slots_[s] == kEmpty) {
+        slots_[s] = key;
+        ids_[s] = uint32_t(keys_.size());
+        keys_.push_back(key);
+        return ids_[s];
+      }
+      if (slots_[s] == key) return ids_[s];
+    }
+  }
+  // The number of a key, or kMissing.
+  static constexpr std::size_t kMissing = ~std::size_t(0);
+  std::size_t find(uint64_t key) const {
+    if (slots_.empty()) return kMissing;
+    for (std::size_t s = slot(key);; s = (s + 1) & (slots_.size() - 1)) {
+      if (slots_[s] == key) return ids_[s];
+      if (slots_[s] == kEmpty) return kMissing;
+    }
+  }
+  std::size_t size() const { return keys_.size(); }
+  const std::vector<uint64_t>& keys() const { return keys_; }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t(0);
+  std::size_t slot(uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift_); }
+  void grow() {
+    const std::size_t capacity = std::max<std::size_t>(64, 2 * slots_.size());
+    shift_ = 64 - std::countr_zero(capacity);
+    slots_.assign(capacity, kEmpty);
+    ids_.assign(capacity, 0);
+    for (std::size_t i = 0; i < keys_.size(); ++i) {
+      std::size_t s = slot(keys_[i]);
+      while (slots_[s] != kEmpty) s = (s + 1) & (capacity - 1);
+      slots_[s] = keys_[i];
+      ids_[s] = uint32_t(i);
+    }
+  }
+  std::vector<uint64_t> slots_;
+  std::vector<uint32_t> ids_;
+  std::vector<uint64_t> keys_;
+  int shift_ = 64;
+};
+
 class Extractor {
  public:
   Extractor(const SuperSpline& s, const IsosurfaceOptions& o) : s_(s), o_(o), n_(s.num_cubes()) {
@@ -139,6 +188,21 @@ class Extractor {
   }
   Vec3 position(const Lattice& L) const {
     return {lo_[0] + double(L[0]) * quarter_[0], lo_[1] + double(L[1]) * quarter_[1], lo_[2] + double(L[2]) * quarter_[2]};
+  }
+
+  // The cube that holds the edge (or vertex) of a key: the one containing
+  // its midpoint, the upper domain faces belonging to the last cubes.
+  std::array<int, 3> owner_cube(const Lattice& M) const {
+    std::array<int, 3> c;
+    for (int d = 0; d < 3; ++d) c[d] = std::min(int(M[d] / 4), n_[d] - 1);
+    return c;
+  }
+  // Its row: it emits every key it owns, since its cube is active for a
+  // crossing edge (its coefficient range contains the endpoint values) and
+  // holds the boundary faces of a cap corner.
+  std::size_t owner_row(uint64_t k) const {
+    const auto c = owner_cube(decode(k));
+    return std::size_t(c[1]) + std::size_t(n_[1]) * std::size_t(c[2]);
   }
 
   // Pass 2 for the cubes of row (., j, k): triangle corner keys appended to `out`.
@@ -161,8 +225,15 @@ class Extractor {
     }
   }
 
+  // The coefficients of the last cube pass 3 needed: consecutive vertices of
+  // a row mostly share their cube.
+  struct CubeCache {
+    std::array<int, 3> cube{-1, -1, -1};
+    double a[65];
+  };
+
   // Pass 3: the vertex of key k, its unit normal.
-  void vertex(uint64_t k, double* p, double* normal) const {
+  void vertex(uint64_t k, double* p, double* normal, CubeCache& cache) const {
     const Lattice M = decode(k);
     int r[3], zeros = 0, odd = 0;
     for (int d = 0; d < 3; ++d) {
@@ -200,12 +271,12 @@ class Extractor {
         }
     }
     if (key(A) > key(B)) std::swap(A, B);
-    // The cube holding the edge: the one containing its midpoint (the upper
-    // domain face belongs to the last cube).
-    std::array<int, 3> cube;
-    for (int d = 0; d < 3; ++d) cube[d] = std::min(int(M[d] / 4), n_[d] - 1);
-    double a[65];
-    s_.cube_coefficients(cube[0], cube[1], cube[2], a);
+    const std::array<int, 3> cube = owner_cube(M);
+    if (cache.cube != cube) {
+      s_.cube_coefficients(cube[0], cube[1], cube[2], cache.a);
+      cache.cube = cube;
+    }
+    const double* a = cache.a;
     auto coefficient = [&](const Lattice& L) {
       int idx = 0, scale = 1;
       for (int d = 0; d < 3; ++d, scale *= 5) idx += int(L[d] - (4 * int64_t(cube[d]) + 2) + 2) * scale;
@@ -215,7 +286,13 @@ class Extractor {
     const Vec3 pa = position(A), pb = position(B);
     Vec3 x;
     for (int d = 0; d < 3; ++d) x[d] = p[d] = pa[d] + t * (pb[d] - pa[d]);
-    const bb::ValueGradient g = s_.evaluate(x);
+    // ∇s from the piece of the same cube that contains the vertex.
+    const Vec3 centre = s_.cube_centre(cube[0], cube[1], cube[2]);
+    Vec3 local;
+    for (int d = 0; d < 3; ++d) local[d] = (x[d] - centre[d]) / s_.spacing()[d];
+    const bb::ValueGradient g =
+        evaluate_cube_piece(std::span<const double, 65>(a, 65), type6::locate_tetrahedron(local[0], local[1], local[2]),
+                            local, s_.spacing());
     const double len = std::hypot(g.gradient[0], g.gradient[1], g.gradient[2]);
     for (int d = 0; d < 3; ++d) normal[d] = len > 0 && std::isfinite(len) ? -g.gradient[d] / len : 0.0;
   }
@@ -304,49 +381,77 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
   const Extractor x(spline, options);
 
   // Pass 2: per row of cubes, each into its own buffer, so that the output
-  // order does not depend on the threads.
+  // order does not depend on the threads. Every key has an owner row (the
+  // row of the cube holding its edge, Extractor::owner_row), which is
+  // certain to emit it too; a row numbers the keys it owns in order of first
+  // use and leaves the others for pass 3.
+  struct RowOutput {
+    KeyTable owned;
+    std::vector<uint64_t> corners;  // 3 per triangle: owned id (high bit clear) or foreign key (high bit set)
+    std::size_t active = 0, caps = 0;
+  };
+  constexpr uint64_t kForeign = uint64_t(1) << 63;
   const std::size_t num_rows = std::size_t(n[1]) * std::size_t(n[2]);
-  std::vector<std::vector<uint64_t>> slabs(num_rows);
-  std::vector<std::size_t> active(num_rows, 0), caps(num_rows, 0);
+  std::vector<RowOutput> rows(num_rows);
   detail::parallel_for(
       num_rows, options.threads,
       [&](std::size_t begin, std::size_t end) {
-        for (std::size_t r = begin; r < end; ++r)
-          x.extract_row(int(r % std::size_t(n[1])), int(r / std::size_t(n[1])), ranges.min, ranges.max, slabs[r],
-                        active[r], caps[r]);
+        std::vector<uint64_t> corner_keys;
+        for (std::size_t r = begin; r < end; ++r) {
+          RowOutput& out = rows[r];
+          corner_keys.clear();
+          x.extract_row(int(r % std::size_t(n[1])), int(r / std::size_t(n[1])), ranges.min, ranges.max, corner_keys,
+                        out.active, out.caps);
+          out.corners.resize(corner_keys.size());
+          for (std::size_t c = 0; c < corner_keys.size(); ++c) {
+            const uint64_t k = corner_keys[c];
+            out.corners[c] = x.owner_row(k) == r ? out.owned.find_or_insert(k) : (k | kForeign);
+          }
+        }
       },
       stage(0.25, 0.7));
 
+  // Pass 3: vertices numbered row by row; foreign corners looked up in their owner's table.
   IsosurfaceMesh mesh;
-  std::size_t total = 0;
-  for (std::size_t k = 0; k < slabs.size(); ++k) {
-    total += slabs[k].size();
-    mesh.active_cubes += active[k];
-    mesh.cap_triangles += caps[k];
+  std::vector<std::size_t> first_vertex(num_rows + 1, 0), first_corner(num_rows + 1, 0);
+  for (std::size_t r = 0; r < num_rows; ++r) {
+    first_vertex[r + 1] = first_vertex[r] + rows[r].owned.size();
+    first_corner[r + 1] = first_corner[r] + rows[r].corners.size();
+    mesh.active_cubes += rows[r].active;
+    mesh.cap_triangles += rows[r].caps;
   }
-  std::vector<uint64_t> corners;
-  corners.reserve(total);
-  for (auto& s : slabs) {
-    corners.insert(corners.end(), s.begin(), s.end());
-    std::vector<uint64_t>().swap(s);
-  }
-  // Pass 3: distinct keys are the vertices.
-  std::vector<uint64_t> keys(corners);
-  tbb::parallel_sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  if (keys.size() > std::size_t(std::numeric_limits<int32_t>::max()))
-    throw InvalidInput("iso-surface has " + std::to_string(keys.size()) + " vertices, more than int32 indices allow");
-  mesh.triangles.resize(corners.size());
-  mesh.positions.resize(3 * keys.size());
-  mesh.normals.resize(3 * keys.size());
-  detail::parallel_for(corners.size(), options.threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c)
-      mesh.triangles[c] = int32_t(std::lower_bound(keys.begin(), keys.end(), corners[c]) - keys.begin());
+  const std::size_t num_vertices = first_vertex[num_rows];
+  if (num_vertices > std::size_t(std::numeric_limits<int32_t>::max()))
+    throw InvalidInput("iso-surface has " + std::to_string(num_vertices) + " vertices, more than int32 indices allow");
+  mesh.triangles.resize(first_corner[num_rows]);
+  mesh.positions.resize(3 * num_vertices);
+  mesh.normals.resize(3 * num_vertices);
+  std::vector<uint64_t> keys(num_vertices);
+  detail::parallel_for(num_rows, options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      const RowOutput& row = rows[r];
+      std::copy(row.owned.keys().begin(), row.owned.keys().end(), keys.begin() + std::ptrdiff_t(first_vertex[r]));
+      for (std::size_t c = 0; c < row.corners.size(); ++c) {
+        const uint64_t v = row.corners[c];
+        std::size_t id;
+        if (v & kForeign) {
+          const uint64_t k = v & ~kForeign;
+          const std::size_t owner = x.owner_row(k), owned = rows[owner].owned.find(k);
+          // Not reached: the owner row emits every key it owns (owner_row).
+          if (owned == KeyTable::kMissing) throw Error("isosurface: internal error: key without owner");
+          id = first_vertex[owner] + owned;
+        } else {
+          id = first_vertex[r] + std::size_t(v);
+        }
+        mesh.triangles[first_corner[r] + c] = int32_t(id);
+      }
+    }
   });
   detail::parallel_for(
       keys.size(), options.threads,
       [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) x.vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v]);
+        Extractor::CubeCache cache;
+        for (std::size_t v = begin; v < end; ++v) x.vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v], cache);
       },
       stage(0.7, 1.0));
   return mesh;

@@ -142,10 +142,9 @@ void SuperSpline::gather_tetrahedron(const std::array<int, 3>& cube, int t, doub
   for (int p = 0; p < 10; ++p) out[p] = a[type6::q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(p)]];
 }
 
-bb::ValueGradient SuperSpline::evaluate_piece(const std::array<int, 3>& cube, int t, const Vec3& local) const {
-  if (t < 0 || t >= type6::kTetrahedraPerCube) throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
+bb::ValueGradient evaluate_cube_piece(std::span<const double, 65> cube, int t, const Vec3& local, const Vec3& spacing) {
   double a[10];
-  gather_tetrahedron(cube, t, a);
+  for (int p = 0; p < 10; ++p) a[p] = cube[type6::q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(p)]];
   const auto lambda = type6::barycentric_in_cube(t, local[0], local[1], local[2]);
   const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a, lambda.data());
   // (7.5): ∇ = Σ_ν dp/dς_ν ∇λ_{ν+1} in local units, then the chain rule of local = (p - centre) / spacing.
@@ -155,8 +154,15 @@ bb::ValueGradient SuperSpline::evaluate_piece(const std::array<int, 3>& cube, in
   for (int d = 0; d < 3; ++d)
     out.gradient[d] =
         (r.edge_derivatives[0] * G[1][d] + r.edge_derivatives[1] * G[2][d] + r.edge_derivatives[2] * G[3][d]) /
-        spacing_[d];
+        spacing[d];
   return out;
+}
+
+bb::ValueGradient SuperSpline::evaluate_piece(const std::array<int, 3>& cube, int t, const Vec3& local) const {
+  if (t < 0 || t >= type6::kTetrahedraPerCube) throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
+  double a[65];
+  cube_coefficients(cube[0], cube[1], cube[2], a);
+  return evaluate_cube_piece(a, t, local, spacing_);
 }
 
 bb::ValueGradient SuperSpline::evaluate(const Vec3& p) const {
