@@ -1,6 +1,9 @@
 // Tables 8.1-8.3 of the thesis: approximation of the Marschner–Lobb function
 // (8.9) and of its derivatives by the quadratic super spline, h = 1/16 ...
-// 1/128, with the orders 2 (s), 2 (Dx s) and 1 (Dxx s).
+// 1/128, with the orders 2 (s), 2 (Dx s) and 1 (Dxx s); and the analogous
+// tables for a smooth test function (the thesis' f_test, (8.10), is lost in
+// its text; we use f(v) = exp(-8 |v|^2) / 2 on [-1/2, 1/2]^3, a Gaussian
+// bump of the "exponential type" the thesis names).
 //
 // Setting, as the thesis' numbers show: ml on [-1, 1]^3 is the thesis' unit
 // cube Ω, n = 1/h cubes per axis (spacing 2h), data at the cube centres
@@ -13,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "surfvol/super_spline.h"
@@ -54,12 +58,30 @@ struct Row {
   Errors value, dx, dxx;
 };
 
-Row measure(int n) {
-  const double h = 2.0 / n;  // spacing in x; the thesis' h is 1/n
+// A test function on the cube [c - side/2, c + side/2]^3 with its x derivatives.
+struct TestFunction {
+  double (*f)(double, double, double);
+  double (*fx)(double, double, double);
+  double (*fxx)(double, double, double);
+  double side;  // the thesis' Ω, scaled: derivatives are reported in Ω's unit coordinates
+};
+
+double gauss(double x, double y, double z) { return 0.5 * std::exp(-8 * (x * x + y * y + z * z)); }
+double gauss_x(double x, double y, double z) { return -16 * x * gauss(x, y, z); }
+double gauss_xx(double x, double y, double z) { return (256 * x * x - 16) * gauss(x, y, z); }
+
+const TestFunction kMarschnerLobb{ml, ml_x, ml_xx, 2.0};
+const TestFunction kGauss{gauss, gauss_x, gauss_xx, 1.0};
+
+Row measure(int n, const TestFunction& fn = kMarschnerLobb) {
+  const double side = fn.side, h = side / n;  // spacing in x; the thesis' h is 1/n
+  auto ml = fn.f;
+  auto ml_x = fn.fx;
+  auto ml_xx = fn.fxx;
   Volume v;
   v.dims = {std::size_t(n) + 2, std::size_t(n) + 2, std::size_t(n) + 2};
   v.spacing = {h, h, h};
-  v.origin = {-1 - h / 2, -1 - h / 2, -1 - h / 2};
+  v.origin = {-side / 2 - h / 2, -side / 2 - h / 2, -side / 2 - h / 2};
   v.values.resize(v.num_samples());
   for (std::size_t k = 0; k < v.dims[2]; ++k)
     for (std::size_t j = 0; j < v.dims[1]; ++j)
@@ -69,22 +91,23 @@ Row measure(int n) {
       }
   const SuperSpline s(v, {VolumeBoundary::Interior});
   Row row;
-  // Derivatives in Ω's coordinates: D_u = 2 D_x, D_uu = 4 D_xx.
+  // Derivatives in Ω's coordinates: D_u = side D_x, D_uu = side^2 D_xx.
+  const double d1 = side, d2 = side * side;
   auto add = [](Errors& e, double err, double& sq) {
     e.mean += err;
     sq += err * err;
     e.max = std::max(e.max, err);
   };
   std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_real_distribution<double> u(-side / 2, side / 2);
   const int samples = 200000;
   double sq[3] = {0, 0, 0};
   for (int m = 0; m < samples; ++m) {
     const Vec3 p{u(rng), u(rng), u(rng)};
     const bb::ValueGradient r = s.evaluate(p);
     add(row.value, std::abs(r.value - ml(p[0], p[1], p[2])), sq[0]);
-    add(row.dx, std::abs(2 * (r.gradient[0] - ml_x(p[0], p[1], p[2]))), sq[1]);
-    add(row.dxx, std::abs(4 * (s.hessian(p)[0] - ml_xx(p[0], p[1], p[2]))), sq[2]);
+    add(row.dx, std::abs(d1 * (r.gradient[0] - ml_x(p[0], p[1], p[2]))), sq[1]);
+    add(row.dxx, std::abs(d2 * (s.hessian(p)[0] - ml_xx(p[0], p[1], p[2]))), sq[2]);
   }
   Errors* all[3] = {&row.value, &row.dx, &row.dxx};
   for (int q = 0; q < 3; ++q) {
@@ -127,10 +150,16 @@ Row measure(int n) {
         const Vec3 p = s.cube_centre(i, j, k);
         const bb::ValueGradient r = s.evaluate(p);
         row.value.data = std::max(row.value.data, std::abs(r.value - ml(p[0], p[1], p[2])));
-        row.dx.data = std::max(row.dx.data, std::abs(2 * (r.gradient[0] - ml_x(p[0], p[1], p[2]))));
-        row.dxx.data = std::max(row.dxx.data, std::abs(4 * (s.hessian(p)[0] - ml_xx(p[0], p[1], p[2]))));
+        row.dx.data = std::max(row.dx.data, std::abs(d1 * (r.gradient[0] - ml_x(p[0], p[1], p[2]))));
+        row.dxx.data = std::max(row.dxx.data, std::abs(d2 * (s.hessian(p)[0] - ml_xx(p[0], p[1], p[2]))));
       }
   return row;
+}
+
+void print_row(const char* name, int n, const Row& r) {
+  std::printf("TABLE %s 1/%d | s: %.7f %.7f %.7f %.7f | Dx: %.7f %.7f %.7f %.7f | Dxx: %.4f %.4f %.4f %.4f\n", name, n,
+              r.value.mean, r.value.rms, r.value.max, r.value.data, r.dx.mean, r.dx.rms, r.dx.max, r.dx.data, r.dxx.mean,
+              r.dxx.rms, r.dxx.max, r.dxx.data);
 }
 
 void expect_within(double ours, double thesis, double tolerance, const char* what, int n) {
@@ -159,6 +188,7 @@ TEST(MarschnerLobb, Tables81To83) {
   for (const Thesis& t : thesis) {
     if (t.n == 128) break;  // measured below for the orders only (the per-tetrahedron max would take too long)
     const Row r = measure(t.n);
+    print_row("ml", t.n, r);
     rows.push_back(r);
     // Averages and data errors within 10% at every h (the issue asks for h >= 1/64).
     expect_within(r.value.mean, t.value.mean, 0.10, "err_mean", t.n);
@@ -176,6 +206,7 @@ TEST(MarschnerLobb, Tables81To83) {
   }
   // Orders between h = 1/64 and 1/128: 2 for s and Dx s, 1 for Dxx s (Theorem 8.2).
   const Row fine = measure(128);
+  print_row("ml", 128, fine);
   expect_within(fine.value.mean, thesis[3].value.mean, 0.10, "err_mean", 128);
   expect_within(fine.value.data, thesis[3].value.data, 0.10, "err_data", 128);
   expect_within(fine.dx.mean, thesis[3].dx.mean, 0.10, "err_Dx mean", 128);
@@ -190,4 +221,22 @@ TEST(MarschnerLobb, Tables81To83) {
   EXPECT_LT(order_dx, 2.3);
   EXPECT_GT(order_dxx, 0.8);
   EXPECT_LT(order_dxx, 1.3);
+}
+
+TEST(MarschnerLobb, SmoothFunctionOrders) {
+  // Theorem 8.2 on a smooth function: orders 2 for s and Dx s, 1 for Dxx s,
+  // already between the coarse grids.
+  Row rows[3];
+  for (int level = 0; level < 3; ++level) {
+    rows[level] = measure(16 << level, kGauss);
+    print_row("gauss", 16 << level, rows[level]);
+  }
+  for (int level = 0; level < 2; ++level) {
+    const Row &a = rows[level], &b = rows[level + 1];
+    EXPECT_NEAR(std::log2(a.value.mean / b.value.mean), 2.0, 0.1);
+    EXPECT_NEAR(std::log2(a.value.data / b.value.data), 2.0, 0.1);
+    EXPECT_NEAR(std::log2(a.dx.mean / b.dx.mean), 2.0, 0.15);
+    EXPECT_NEAR(std::log2(a.dx.rms / b.dx.rms), 2.0, 0.15);
+    EXPECT_NEAR(std::log2(a.dxx.mean / b.dxx.mean), 1.0, 0.15);
+  }
 }
