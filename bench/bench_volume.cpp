@@ -16,7 +16,8 @@
 //                 tetrahedra, vertices and normals), without caps
 // Not timed: making the volume and the ghost layer (SuperSpline's constructor).
 // The header line gives /proc/loadavg: other work on the machine slows the
-// multi-threaded rows down first.
+// multi-threaded rows down first. The CPU columns (process CPU time of the
+// best run, all threads) are less sensitive to such load.
 //
 // Usage: bench_volume [--size N] [--runs R]
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <string>
@@ -43,13 +45,26 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Best wall time of `runs` runs, and the CPU time (all threads) of that run.
+struct Timing {
+  double wall = 1e300, cpu = 0;
+};
+
 template <class Fn>
-double best_of(int runs, Fn&& fn) {
-  double best = 1e300;
+Timing best_of(int runs, Fn&& fn) {
+  Timing best;
   for (int r = 0; r < runs; ++r) {
     const auto t0 = Clock::now();
+    const double c0 = process_cpu_seconds();
     fn();
-    best = std::min(best, seconds_since(t0));
+    const double wall = seconds_since(t0), cpu = process_cpu_seconds() - c0;
+    if (wall < best.wall) best = {wall, cpu};
   }
   return best;
 }
@@ -105,7 +120,7 @@ int main(int argc, char** argv) {
   for (double& x : stencils) x = u(rng);
   const std::size_t single_count = 20'000'000;
   double sink = 0;
-  const double t_single = best_of(runs, [&] {
+  const Timing t_single = best_of(runs, [&] {
     std::array<double, 65> a;
     for (std::size_t n = 0; n < single_count; ++n) {
       surfvol::super_spline_cube_coefficients(std::span<const double, 27>(stencils.data() + 27 * (n & 4095), 27), a);
@@ -132,15 +147,16 @@ int main(int argc, char** argv) {
       });
     });
   };
-  const double t_rows1 = best_of(runs, [&] { all_rows(1); });
-  const double t_rowsN = best_of(runs, [&] { all_rows(hw); });
-  const double t_ranges1 = best_of(runs, [&] { sink += surfvol::coefficient_ranges(spline, 1).max[0]; });
-  const double t_rangesN = best_of(runs, [&] { sink += surfvol::coefficient_ranges(spline, hw).max[0]; });
+  const Timing t_rows1 = best_of(runs, [&] { all_rows(1); });
+  const Timing t_rowsN = best_of(runs, [&] { all_rows(hw); });
+  const Timing t_ranges1 = best_of(runs, [&] { sink += surfvol::coefficient_ranges(spline, 1).max[0]; });
+  const Timing t_rangesN = best_of(runs, [&] { sink += surfvol::coefficient_ranges(spline, hw).max[0]; });
 
-  std::printf("| what | threads | cubes | best time (s) | ns per cube | million cubes/s |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|\n");
-  auto row = [&](const char* what, int threads, double count, double t) {
-    std::printf("| %s | %d | %.0f | %.4f | %.2f | %.1f |\n", what, threads, count, t, 1e9 * t / count, count / t / 1e6);
+  std::printf("| what | threads | cubes | best time (s) | ns per cube | million cubes/s | CPU ns per cube |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  auto row = [&](const char* what, int threads, double count, const Timing& t) {
+    std::printf("| %s | %d | %.0f | %.4f | %.2f | %.1f | %.2f |\n", what, threads, count, t.wall, 1e9 * t.wall / count,
+                count / t.wall / 1e6, 1e9 * t.cpu / count);
   };
   row("single cube from 27 samples", 1, double(single_count), t_single);
   row("rows of a volume", 1, cubes, t_rows1);
@@ -178,8 +194,8 @@ int main(int argc, char** argv) {
         ml.values[ml.index(i, j, k)] = float(marschner_lobb(p[0], p[1], p[2]));
       }
   cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", std::move(ml), 0.5});
-  std::printf("| volume | iso | threads | best time (s) | triangles | vertices | active cubes |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| volume | iso | threads | best time (s) | CPU time (s) | triangles | vertices | active cubes |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Case& c : cases) {
     const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
     for (int threads : {1, hw}) {
@@ -187,9 +203,10 @@ int main(int argc, char** argv) {
       o.iso = c.iso;
       o.threads = threads;
       surfvol::IsosurfaceMesh mesh;
-      const double t = best_of(runs, [&] { mesh = surfvol::isosurface(s, o); });
-      std::printf("| %s (%zu x %zu x %zu) | %g | %d | %.4f | %zu | %zu | %zu |\n", c.name.c_str(), c.volume.dims[0],
-                  c.volume.dims[1], c.volume.dims[2], c.iso, threads, t, mesh.triangles.size() / 3,
+      const Timing t = best_of(runs, [&] { mesh = surfvol::isosurface(s, o); });
+      std::printf("| %s (%zu x %zu x %zu) | %g | %d | %.4f | %.4f | %zu | %zu | %zu |\n", c.name.c_str(),
+                  c.volume.dims[0], c.volume.dims[1], c.volume.dims[2], c.iso, threads, t.wall, t.cpu,
+                  mesh.triangles.size() / 3,
                   mesh.positions.size() / 3, mesh.active_cubes);
       if (threads == hw) break;
     }
