@@ -35,6 +35,26 @@ struct Volume {
   }
 };
 
+// Cube-centred reconstructions (the super spline, the triquadratic B-spline)
+// put one cube around every sample and read the 3 x 3 x 3 samples around it;
+// this says what happens at the border of the grid, where that stencil
+// would leave it.
+enum class VolumeBoundary {
+  // The thesis' setting: only cubes whose stencil lies in the grid, i.e.
+  // the cubes of the inner samples 1 .. n-2 per axis (needs n >= 3). The
+  // domain is the sample box shrunk by half a spacing on every side.
+  Interior,
+  // A ghost layer that repeats the border samples: one cube per sample, the
+  // domain is the sample box grown by half a spacing. A constant background
+  // stays constant up to the border, but near the border only constants
+  // are reproduced.
+  Clamp,
+  // A ghost layer extrapolated linearly per axis (f_{-1} = 2 f_0 - f_1, x
+  // first, then y, then z; needs n >= 2): same domain as Clamp. Multilinear
+  // data (1, x, y, z, xy, xz, yz, xyz) is reproduced up to the border.
+  Linear,
+};
+
 // Throws InvalidInput unless every dimension is >= 1, values has
 // num_samples() entries, spacing is finite and > 0 and origin is finite.
 // With require_finite_values it also rejects NaN/inf samples and names the

@@ -1,7 +1,7 @@
 // Quadratic super spline on the type-6 partition (thesis Sections 8.3 and
-// 7.4): the ghost layer for the chosen boundary mode, point location, the
-// piece's coefficients by the averaging rules (super_spline_kernel.h), and
-// evaluation with the de Casteljau algorithm.
+// 7.4): point location, the piece's coefficients by the averaging rules
+// (super_spline_kernel.h; the ghost layer comes from cube_centred_samples.cpp),
+// and evaluation with the de Casteljau algorithm.
 #include "surfvol/super_spline.h"
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include "common/parallel.h"
 #include "surfvol/errors.h"
+#include "volume/cube_centred_samples.h"
 #include "volume/super_spline_kernel.h"
 
 namespace surfvol {
@@ -21,15 +22,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kQuadraticPairs[10][2] = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 1},
                                         {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}};
 
-const char* boundary_name(VolumeBoundary b) {
-  switch (b) {
-    case VolumeBoundary::Interior: return "interior";
-    case VolumeBoundary::Clamp: return "clamp";
-    case VolumeBoundary::Linear: return "linear";
-  }
-  return "?";
-}
-
 }  // namespace
 
 void super_spline_cube_coefficients(std::span<const double, 27> stencil, std::span<double, 65> coefficients) {
@@ -39,58 +31,12 @@ void super_spline_cube_coefficients(std::span<const double, 27> stencil, std::sp
 }
 
 SuperSpline::SuperSpline(const Volume& volume, const SuperSplineOptions& options) : boundary_(options.boundary) {
-  validate_volume(volume, true);
-  const std::size_t min_samples = boundary_ == VolumeBoundary::Interior ? 3 : boundary_ == VolumeBoundary::Linear ? 2 : 1;
-  for (int a = 0; a < 3; ++a) {
-    if (volume.dims[a] < min_samples)
-      throw InvalidInput("super spline with boundary '" + std::string(boundary_name(boundary_)) + "' needs at least " +
-                         std::to_string(min_samples) + " samples per axis, axis " + std::to_string(a) + " has " +
-                         std::to_string(volume.dims[a]));
-    if (volume.dims[a] > std::size_t(std::numeric_limits<int>::max() / 2))
-      throw InvalidInput("volume axis " + std::to_string(a) + " is too long");
-  }
+  detail::CubeCentredSamples samples = detail::cube_centred_samples(volume, boundary_, "super spline");
+  cubes_ = samples.cubes;
+  dims_ = samples.dims;
+  data_ = std::move(samples.data);
+  first_centre_ = samples.first_centre;
   spacing_ = volume.spacing;
-  if (boundary_ == VolumeBoundary::Interior) {
-    // Cubes of the inner samples; the grid itself holds every stencil.
-    dims_ = volume.dims;
-    data_ = volume.values;
-    for (int a = 0; a < 3; ++a) {
-      cubes_[a] = int(volume.dims[a]) - 2;
-      first_centre_[a] = volume.origin[a] + spacing_[a];
-    }
-    return;
-  }
-  for (int a = 0; a < 3; ++a) {
-    cubes_[a] = int(volume.dims[a]);
-    dims_[a] = volume.dims[a] + 2;
-    first_centre_[a] = volume.origin[a];
-  }
-  data_.assign(dims_[0] * dims_[1] * dims_[2], 0.0f);
-  const std::size_t D0 = dims_[0], D1 = dims_[1];
-  auto at = [&](std::size_t x, std::size_t y, std::size_t z) -> float& { return data_[x + D0 * (y + D1 * z)]; };
-  for (std::size_t z = 0; z < volume.dims[2]; ++z)
-    for (std::size_t y = 0; y < volume.dims[1]; ++y)
-      for (std::size_t x = 0; x < volume.dims[0]; ++x) at(x + 1, y + 1, z + 1) = volume.at(x, y, z);
-  // Ghost layer, axis by axis, so that edges and corners of the layer are
-  // extrapolated from already extended values (x first, then y, then z).
-  const bool linear = boundary_ == VolumeBoundary::Linear;
-  auto ghost = [&](float border, float inner) { return linear ? 2.0f * border - inner : border; };
-  const std::size_t n0 = volume.dims[0], n1 = volume.dims[1], n2 = volume.dims[2];
-  for (std::size_t z = 1; z <= n2; ++z)
-    for (std::size_t y = 1; y <= n1; ++y) {
-      at(0, y, z) = ghost(at(1, y, z), at(std::min<std::size_t>(2, n0), y, z));
-      at(n0 + 1, y, z) = ghost(at(n0, y, z), at(n0 > 1 ? n0 - 1 : 1, y, z));
-    }
-  for (std::size_t z = 1; z <= n2; ++z)
-    for (std::size_t x = 0; x < D0; ++x) {
-      at(x, 0, z) = ghost(at(x, 1, z), at(x, std::min<std::size_t>(2, n1), z));
-      at(x, n1 + 1, z) = ghost(at(x, n1, z), at(x, n1 > 1 ? n1 - 1 : 1, z));
-    }
-  for (std::size_t y = 0; y < D1; ++y)
-    for (std::size_t x = 0; x < D0; ++x) {
-      at(x, y, 0) = ghost(at(x, y, 1), at(x, y, std::min<std::size_t>(2, n2)));
-      at(x, y, n2 + 1) = ghost(at(x, y, n2), at(x, y, n2 > 1 ? n2 - 1 : 1));
-    }
 }
 
 Vec3 SuperSpline::domain_min() const {
