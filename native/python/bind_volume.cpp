@@ -1,9 +1,11 @@
 // Bindings of the volume capability: surfvol/volume.h, super_spline.h, isosurface.h.
 #include "bind_common.h"
 #include "surfvol/errors.h"
+#include "surfvol/freudenthal_quadratic.h"
 #include "surfvol/isosurface.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
+#include "surfvol/triquadratic_bspline.h"
 #include "surfvol/volume.h"
 
 namespace surfvol::bind {
@@ -40,6 +42,31 @@ VolumeBoundary parse_boundary(const std::string& s) {
 
 const char* boundary_name(VolumeBoundary b) {
   return b == VolumeBoundary::Interior ? "interior" : b == VolumeBoundary::Clamp ? "clamp" : "linear";
+}
+
+// domain_min, domain_max and evaluate(points) of a comparison model.
+template <class Model>
+void bind_model_methods(py::class_<Model>& c) {
+  c.def_property_readonly("domain_min", [](const Model& m) { return to_tuple(m.domain_min()); })
+      .def_property_readonly("domain_max", [](const Model& m) { return to_tuple(m.domain_max()); })
+      .def(
+          "evaluate",
+          [](const Model& m, const py::object& points) {
+            const Doubles P = as_rows(points, "points");
+            const std::size_t count = std::size_t(P.shape(0));
+            std::vector<double> values(count), gradients(3 * count);
+            {
+              py::gil_scoped_release release;
+              for (std::size_t i = 0; i < count; ++i) {
+                const bb::ValueGradient r = m.evaluate({P.data()[3 * i], P.data()[3 * i + 1], P.data()[3 * i + 2]});
+                values[i] = r.value;
+                for (int d = 0; d < 3; ++d) gradients[3 * i + std::size_t(d)] = r.gradient[std::size_t(d)];
+              }
+            }
+            return py::make_tuple(to_numpy(std::move(values), {P.shape(0)}),
+                                  to_numpy(std::move(gradients), {P.shape(0), 3}));
+          },
+          py::arg("points"), "(values (n,), gradients (n, 3)) at points (n, 3); NaN outside the domain.");
 }
 
 struct PyIsosurface {
@@ -181,36 +208,34 @@ extrapolated linearly).)")
       },
       py::arg("volume"), py::arg("boundary") = "clamp", "The quadratic super spline of a volume (see SuperSpline).");
 
-  py::class_<Trilinear>(m, "Trilinear", R"(The trilinear comparison model: samples at the grid nodes.
+  py::class_<Trilinear> trilinear(m, "Trilinear", R"(The trilinear comparison model: samples at the grid nodes.
 
 gradient: 'central' (central differences at the samples, interpolated
-trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)")
-      .def(py::init([](const Volume& v, const std::string& gradient) {
-             if (gradient != "central" && gradient != "analytic")
-               throw InvalidInput("gradient must be 'central' or 'analytic', got '" + gradient + "'");
-             return Trilinear(v, gradient == "central" ? TrilinearGradient::CentralDifferences : TrilinearGradient::Analytic);
-           }),
-           py::arg("volume"), py::arg("gradient") = "central")
-      .def_property_readonly("domain_min", [](const Trilinear& t) { return to_tuple(t.domain_min()); })
-      .def_property_readonly("domain_max", [](const Trilinear& t) { return to_tuple(t.domain_max()); })
-      .def(
-          "evaluate",
-          [](const Trilinear& t, const py::object& points) {
-            const Doubles P = as_rows(points, "points");
-            const auto n = P.shape(0);
-            const std::size_t count = std::size_t(n);
-            std::vector<double> values(count), gradients(3 * count);
-            {
-              py::gil_scoped_release release;
-              for (std::size_t i = 0; i < count; ++i) {
-                const bb::ValueGradient r = t.evaluate({P.data()[3 * i], P.data()[3 * i + 1], P.data()[3 * i + 2]});
-                values[i] = r.value;
-                for (int d = 0; d < 3; ++d) gradients[3 * i + std::size_t(d)] = r.gradient[std::size_t(d)];
-              }
-            }
-            return py::make_tuple(to_numpy(std::move(values), {n}), to_numpy(std::move(gradients), {n, 3}));
-          },
-          py::arg("points"), "(values (n,), gradients (n, 3)) at points (n, 3); NaN outside the sample box.");
+trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
+  trilinear.def(py::init([](const Volume& v, const std::string& gradient) {
+                  if (gradient != "central" && gradient != "analytic")
+                    throw InvalidInput("gradient must be 'central' or 'analytic', got '" + gradient + "'");
+                  return Trilinear(v, gradient == "central" ? TrilinearGradient::CentralDifferences
+                                                            : TrilinearGradient::Analytic);
+                }),
+                py::arg("volume"), py::arg("gradient") = "central");
+  bind_model_methods(trilinear);
+
+  py::class_<TriquadraticBSpline> triquadratic(
+      m, "TriquadraticBSpline",
+      "Triquadratic tensor B-spline with the samples as coefficients (comparison model, C1); "
+      "cubes and boundary modes as SuperSpline.");
+  triquadratic.def(py::init([](const Volume& v, const std::string& boundary) {
+                     return TriquadraticBSpline(v, parse_boundary(boundary));
+                   }),
+                   py::arg("volume"), py::arg("boundary") = "clamp");
+  bind_model_methods(triquadratic);
+
+  py::class_<FreudenthalQuadratic> freudenthal(
+      m, "FreudenthalQuadratic",
+      "Quadratic C0 interpolation on the Freudenthal partition of 2 x 2 x 2-sample cubes (comparison model).");
+  freudenthal.def(py::init<const Volume&>(), py::arg("volume"));
+  bind_model_methods(freudenthal);
 
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")

@@ -139,3 +139,13 @@ def test_trilinear_model():
     assert np.isnan(t.evaluate([[9.0, 0, 0]])[0][0])
     with pytest.raises(ValueError, match="gradient"):
         surfvol.Trilinear(v, gradient="sobel")
+
+
+def test_quadratic_comparison_models():
+    P = np.random.default_rng(4).uniform(-0.6, 0.6, (300, 3))
+    x, y, z = P.T
+    q = surfvol.FreudenthalQuadratic(sampled(lambda x, y, z: x * x - y * z + z))
+    np.testing.assert_allclose(q.evaluate(P)[0], x * x - y * z + z, atol=1e-12)  # quadratics exactly
+    b = surfvol.TriquadraticBSpline(sampled(lambda x, y, z: x * y * z), boundary="interior")
+    np.testing.assert_allclose(b.evaluate(P)[0], x * y * z, atol=1e-13)
+    assert b.domain_min == surfvol.super_spline(sampled(lambda x, y, z: x), boundary="interior").domain_min

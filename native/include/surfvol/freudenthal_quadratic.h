@@ -1,0 +1,38 @@
+// Piecewise quadratic, continuous interpolation on the Freudenthal partition
+// ∆F, one of the thesis' comparison models (Section 8.6.3; Carr et al.
+// 2001): cubes of 2 x 2 x 2 sample cells (edge 2h, corners at even sample
+// indices), each cut into 6 tetrahedra along its main diagonal from the
+// lowest to the highest corner; on each tetrahedron the quadratic that
+// interpolates the samples at its 10 domain points (its vertices and edge
+// midpoints are samples). Reproduces every quadratic exactly; C0 only, and
+// not symmetric (the diagonal is a choice), as the thesis remarks.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "surfvol/bernstein_bezier.h"
+#include "surfvol/volume.h"
+
+namespace surfvol {
+
+class FreudenthalQuadratic {
+ public:
+  // Needs at least 3 samples per axis (one cube); with an even count the
+  // last sample layer of that axis is not used. Throws InvalidInput.
+  explicit FreudenthalQuadratic(const Volume& volume);
+
+  // [origin, origin + 2 m spacing] with m = (dims - 1) / 2 cubes per axis.
+  Vec3 domain_min() const { return origin_; }
+  Vec3 domain_max() const;
+
+  // Value and gradient at a world point; NaN outside the domain.
+  bb::ValueGradient evaluate(const Vec3& p) const;
+
+ private:
+  std::array<std::size_t, 3> dims_{};
+  std::array<int, 3> cubes_{};
+  Vec3 spacing_{}, origin_{};
+  std::vector<float> values_;
+};
+
+}  // namespace surfvol

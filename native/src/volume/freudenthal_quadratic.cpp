@@ -1,0 +1,70 @@
+// Quadratic C0 interpolation on the Freudenthal partition (thesis 8.6.3).
+#include "surfvol/freudenthal_quadratic.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "surfvol/errors.h"
+
+namespace surfvol {
+
+FreudenthalQuadratic::FreudenthalQuadratic(const Volume& volume)
+    : dims_(volume.dims), spacing_(volume.spacing), origin_(volume.origin), values_(volume.values) {
+  validate_volume(volume, true);
+  for (int a = 0; a < 3; ++a) {
+    if (dims_[a] < 3)
+      throw InvalidInput("the Freudenthal quadratic model needs at least 3 samples per axis, axis " + std::to_string(a) +
+                         " has " + std::to_string(dims_[a]));
+    cubes_[a] = int((dims_[a] - 1) / 2);
+  }
+}
+
+Vec3 FreudenthalQuadratic::domain_max() const {
+  return {origin_[0] + 2.0 * cubes_[0] * spacing_[0], origin_[1] + 2.0 * cubes_[1] * spacing_[1],
+          origin_[2] + 2.0 * cubes_[2] * spacing_[2]};
+}
+
+bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::size_t base[3];
+  double u[3];
+  for (int a = 0; a < 3; ++a) {
+    const double t = (p[a] - origin_[a]) / (2 * spacing_[a]);  // in cube units
+    if (!(t >= 0 && t <= cubes_[a])) return {kNaN, {kNaN, kNaN, kNaN}};
+    const int c = std::min(int(t), cubes_[a] - 1);
+    base[a] = 2 * std::size_t(c);
+    u[a] = t - c;
+  }
+  // The tetrahedron {u_s0 >= u_s1 >= u_s2}: vertices 0, e_s0, e_s0 + e_s1, (1,1,1).
+  int s[3] = {0, 1, 2};
+  std::sort(s, s + 3, [&](int a, int b) { return u[a] > u[b] || (u[a] == u[b] && a < b); });
+  int V[4][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1}};
+  V[1][s[0]] = 1;
+  V[2][s[0]] = V[2][s[1]] = 1;
+  const double lambda[4] = {1 - u[s[0]], u[s[0]] - u[s[1]], u[s[1]] - u[s[2]], u[s[2]]};
+  // Samples at doubled local coordinates D in {0, 1, 2}^3.
+  auto sample = [&](int dx, int dy, int dz) {
+    return double(values_[(base[0] + std::size_t(dx)) + dims_[0] * ((base[1] + std::size_t(dy)) + dims_[1] * (base[2] + std::size_t(dz)))]);
+  };
+  double f_vertex[4];
+  for (int v = 0; v < 4; ++v) f_vertex[v] = sample(2 * V[v][0], 2 * V[v][1], 2 * V[v][2]);
+  // Quadratic interpolation at the domain points: a_vertex = f, a_edge = 2 f(mid) - (f(a) + f(b)) / 2.
+  constexpr int pairs[10][2] = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 1}, {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}};
+  double a[10];
+  for (int q = 0; q < 10; ++q) {
+    const int i = pairs[q][0], j = pairs[q][1];
+    a[q] = i == j ? f_vertex[i]
+                  : 2 * sample(V[i][0] + V[j][0], V[i][1] + V[j][1], V[i][2] + V[j][2]) - 0.5 * (f_vertex[i] + f_vertex[j]);
+  }
+  const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a, lambda);
+  // ∇λ1 = e_s0 - e_s1, ∇λ2 = e_s1 - e_s2, ∇λ3 = e_s2 in cube units (7.5); cubes are 2 spacings wide.
+  double g[3] = {0, 0, 0};
+  g[s[0]] += r.edge_derivatives[0];
+  g[s[1]] += r.edge_derivatives[1] - r.edge_derivatives[0];
+  g[s[2]] += r.edge_derivatives[2] - r.edge_derivatives[1];
+  return {r.value, {g[0] / (2 * spacing_[0]), g[1] / (2 * spacing_[1]), g[2] / (2 * spacing_[2])}};
+}
+
+}  // namespace surfvol
