@@ -3,6 +3,7 @@
 #include "surfvol/errors.h"
 #include "surfvol/freudenthal_quadratic.h"
 #include "surfvol/isosurface.h"
+#include "surfvol/linear_type6.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
 #include "surfvol/triquadratic_bspline.h"
@@ -236,6 +237,12 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
       "Quadratic C0 interpolation on the Freudenthal partition of 2 x 2 x 2-sample cubes (comparison model).");
   freudenthal.def(py::init<const Volume&>(), py::arg("volume"));
   bind_model_methods(freudenthal);
+
+  py::class_<LinearType6> linear(m, "LinearType6",
+                                 "Linear interpolation on the type-6 partition of the cells between samples "
+                                 "(comparison model; face and cell centres get the mean of their corners).");
+  linear.def(py::init<const Volume&>(), py::arg("volume"));
+  bind_model_methods(linear);
 
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")

@@ -10,6 +10,7 @@
 
 #include "surfvol/errors.h"
 #include "surfvol/freudenthal_quadratic.h"
+#include "surfvol/linear_type6.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
 #include "surfvol/triquadratic_bspline.h"
@@ -152,6 +153,36 @@ TEST(FreudenthalQuadratic, ReproducesQuadraticsAndInterpolates) {
   EXPECT_THROW(FreudenthalQuadratic{small}, InvalidInput);
 }
 
+TEST(LinearType6, ReproducesLinearFunctionsAndInterpolates) {
+  const Fn linear = [](double x, double y, double z) { return 0.5 - x + 2 * y + 0.25 * z; };
+  const Volume v = sample({5, 4, 6}, {0.5, 0.25, 1.0}, {-1, 0.5, -2}, linear);
+  const LinearType6 m(v);
+  std::mt19937 rng(5);
+  for (int n = 0; n < 1000; ++n) {
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(m.domain_min()[a], m.domain_max()[a])(rng);
+    const bb::ValueGradient r = m.evaluate(p);
+    EXPECT_NEAR(r.value, linear(p[0], p[1], p[2]), 1e-12);
+    EXPECT_NEAR(r.gradient[0], -1, 1e-11);
+    EXPECT_NEAR(r.gradient[1], 2, 1e-11);
+    EXPECT_NEAR(r.gradient[2], 0.25, 1e-11);
+  }
+  // Random data: interpolation at the samples, continuity across a diagonal plane x = y of a cell.
+  Volume noise = v;
+  for (float& x : noise.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
+  const LinearType6 g(noise);
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(g.evaluate(noise.position(double(i), 2, double(k))).value, double(noise.at(i, 2, k)), 1e-12);
+  for (int n = 0; n < 500; ++n) {
+    const double u = std::uniform_real_distribution<double>(0.05, 0.95)(rng), e = 1e-9;
+    const Vec3 p = noise.position(1 + u, 1 + u, 2.3);
+    const double a = g.evaluate({p[0] + e * noise.spacing[0], p[1], p[2]}).value;
+    const double b = g.evaluate({p[0], p[1] + e * noise.spacing[1], p[2]}).value;
+    EXPECT_NEAR(a, b, 1e-7);
+  }
+  EXPECT_TRUE(std::isnan(g.evaluate({-5, 1, 0}).value));
+}
+
 TEST(ComparisonModels, Figure86GradientAngles) {
   // f = |x| on [-1/2, 1/2]^3 from n^3 data points at the cube centres plus
   // the thesis' outer ring (Section 8.3: i = -1 .. n), the same samples for
@@ -174,7 +205,7 @@ TEST(ComparisonModels, Figure86GradientAngles) {
     }
     return a;
   };
-  Angles spline[2], central[2], analytic[2], triquadratic[2], freudenthal[2];
+  Angles spline[2], central[2], analytic[2], triquadratic[2], freudenthal[2], linear[2];
   for (int level = 0; level < 2; ++level) {
     const std::size_t n = level == 0 ? 8 : 16;
     const double h = 1.0 / double(n);
@@ -184,17 +215,19 @@ TEST(ComparisonModels, Figure86GradientAngles) {
     const Trilinear tc(v, TrilinearGradient::CentralDifferences), ta(v, TrilinearGradient::Analytic);
     const TriquadraticBSpline tq(v, VolumeBoundary::Interior);
     const FreudenthalQuadratic fq(v);
+    const LinearType6 lt(v);
     spline[level] = angles([&](const Vec3& p) { return s.evaluate(p).gradient; });
     central[level] = angles([&](const Vec3& p) { return tc.evaluate(p).gradient; });
     analytic[level] = angles([&](const Vec3& p) { return ta.evaluate(p).gradient; });
     triquadratic[level] = angles([&](const Vec3& p) { return tq.evaluate(p).gradient; });
     freudenthal[level] = angles([&](const Vec3& p) { return fq.evaluate(p).gradient; });
+    linear[level] = angles([&](const Vec3& p) { return lt.evaluate(p).gradient; });
     std::printf("Figure 8.6, %zu^3 samples, mean / max angle (degrees): super spline %.3f / %.3f | trilinear, central "
                 "differences %.3f / %.3f | trilinear, analytic %.3f / %.3f | triquadratic B-spline %.3f / %.3f | "
-                "Freudenthal quadratic %.3f / %.3f\n",
+                "Freudenthal quadratic %.3f / %.3f | linear on type-6 %.3f / %.3f\n",
                 n, spline[level].mean, spline[level].max, central[level].mean, central[level].max,
                 analytic[level].mean, analytic[level].max, triquadratic[level].mean, triquadratic[level].max,
-                freudenthal[level].mean, freudenthal[level].max);
+                freudenthal[level].mean, freudenthal[level].max, linear[level].mean, linear[level].max);
   }
   // The super spline's own gradient beats the trilinear model's and even the
   // central differences on both grids, and stays below 1° (the top of
@@ -218,4 +251,6 @@ TEST(ComparisonModels, Figure86GradientAngles) {
   EXPECT_NEAR(std::log2(triquadratic[0].mean / triquadratic[1].mean), 2.0, 0.3);
   EXPECT_NEAR(std::log2(freudenthal[0].mean / freudenthal[1].mean), 2.0, 0.3);
   EXPECT_NEAR(std::log2(analytic[0].mean / analytic[1].mean), 1.0, 0.2);
+  EXPECT_NEAR(std::log2(linear[0].mean / linear[1].mean), 1.0, 0.2);
+  EXPECT_GT(linear[1].mean, 5 * spline[1].mean);
 }

@@ -149,3 +149,7 @@ def test_quadratic_comparison_models():
     b = surfvol.TriquadraticBSpline(sampled(lambda x, y, z: x * y * z), boundary="interior")
     np.testing.assert_allclose(b.evaluate(P)[0], x * y * z, atol=1e-13)
     assert b.domain_min == surfvol.super_spline(sampled(lambda x, y, z: x), boundary="interior").domain_min
+    lin = surfvol.LinearType6(sampled(lambda x, y, z: 2 * x - z))
+    vals, grads = lin.evaluate(P)
+    np.testing.assert_allclose(vals, 2 * x - z, atol=1e-12)
+    np.testing.assert_allclose(grads, np.tile([2.0, 0, -1], (len(P), 1)), atol=1e-11)

@@ -12,6 +12,7 @@ from ._surfvol import (  # noqa: F401
     FreudenthalQuadratic,
     InvalidInput,
     IsosurfaceResult,
+    LinearType6,
     ParseError,
     SuperSpline,
     TriangleSamples,

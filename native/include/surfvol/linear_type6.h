@@ -1,0 +1,37 @@
+// Piecewise linear, continuous interpolation on the type-6 partition Δ, one
+// of the thesis' comparison models (Sections 8.1, 8.6.3; Carr et al. 2001).
+//
+// Choice (the thesis does not say where the values of Δ's vertices come
+// from): the cells between 2 x 2 x 2 samples (as for the trilinear model)
+// are split into 24 tetrahedra; the samples are the values at the cells'
+// corners, a face centre gets the mean of its face's 4 corners, a cell
+// centre the mean of its 8. On each tetrahedron the model is the linear
+// interpolant; its gradient is constant per tetrahedron.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "surfvol/bernstein_bezier.h"
+#include "surfvol/volume.h"
+
+namespace surfvol {
+
+class LinearType6 {
+ public:
+  // Needs at least 2 samples per axis. Throws InvalidInput.
+  explicit LinearType6(const Volume& volume);
+
+  // The sample box [origin, origin + (dims - 1) * spacing].
+  Vec3 domain_min() const { return origin_; }
+  Vec3 domain_max() const;
+
+  // Value and gradient at a world point; NaN outside the domain.
+  bb::ValueGradient evaluate(const Vec3& p) const;
+
+ private:
+  std::array<std::size_t, 3> dims_{};
+  Vec3 spacing_{}, origin_{};
+  std::vector<float> values_;
+};
+
+}  // namespace surfvol
