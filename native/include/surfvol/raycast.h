@@ -1,0 +1,85 @@
+// Exact iso-surface ray casting of the quadratic super spline (thesis Section
+// 8.5; Rössl, Zeilfelder, Nürnberger, Seidel 2004).
+//
+// Along a ray the spline is a univariate quadratic spline: inside each
+// tetrahedron of Δ it is the quadratic through the values w1, w, w2 at the
+// entry point, midpoint and exit point ((8.7)), whose first root in the
+// tetrahedron is solved in closed form ((8.8), in the cancellation-free
+// form). Tetrahedra whose 10 coefficients all lie on one side of the
+// iso-value are skipped (convex hull property), and so are cubes and blocks
+// of 8 x 8 x 8 cubes whose coefficient range excludes it (a two-level
+// min-max structure that works for every iso-value). The hit's normal is
+// -∇s/|∇s| from the same polynomial piece (7.6), shaded with Phong's model.
+#pragma once
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "surfvol/progress.h"
+#include "surfvol/super_spline.h"
+
+namespace surfvol {
+
+// A perspective camera. Image rows go from the top (row 0) down.
+struct Camera {
+  Vec3 eye{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
+  double fov_y_degrees = 40;  // vertical field of view
+  int width = 512, height = 512;
+};
+
+// Phong shading with a headlight (light at the eye), two-sided.
+struct Shading {
+  Vec3 colour{0.9, 0.75, 0.55};
+  Vec3 background{0, 0, 0};
+  double ambient = 0.12, diffuse = 0.75, specular = 0.35, shininess = 40;
+};
+
+struct RaycastOptions {
+  double iso = 0;
+  Camera camera;
+  Shading shading;
+  bool skip_empty_space = true;  // the min-max structure; off only to measure or check it
+  int threads = 0;               // 0: all cores
+  ProgressCallback progress;     // optional
+};
+
+struct RayHit {
+  bool hit = false;
+  double t = std::numeric_limits<double>::infinity();  // origin + t * direction
+  Vec3 point{}, normal{};                              // normal = -∇s/|∇s| (out of s >= iso), zero if ∇s = 0
+};
+
+struct RaycastImage {
+  int width = 0, height = 0;
+  std::vector<float> rgb;      // 3 per pixel, linear [0, 1], row 0 at the top
+  std::vector<float> depth;    // distance from the eye along the ray; +inf where the ray misses
+  std::vector<float> normals;  // 3 per pixel (zero where the ray misses)
+  std::size_t hits = 0;
+};
+
+class SuperSplineRaycaster {
+ public:
+  // Builds the min-max structure (cube ranges and 8^3-cube blocks). Keeps a
+  // reference to the spline, which must outlive the ray caster.
+  explicit SuperSplineRaycaster(const SuperSpline& spline, int threads = 0);
+
+  // The first point t in [0, t_max] where s = iso along origin + t * direction
+  // (direction need not be unit; t is in its units). Thread-safe.
+  RayHit cast(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space = true,
+              double t_max = std::numeric_limits<double>::infinity()) const;
+
+  // A shaded image of the iso-surface, in parallel over 8 x 8 pixel tiles.
+  // Throws InvalidInput for a bad camera or a non-finite iso-value.
+  RaycastImage render(const RaycastOptions& options) const;
+
+ private:
+  bool cube_may_hit(std::size_t cube, double iso) const;
+  bool block_may_hit(std::size_t block, double iso) const;
+
+  const SuperSpline& spline_;
+  CubeRanges ranges_;
+  std::array<int, 3> blocks_{};
+  std::vector<float> block_min_, block_max_;
+};
+
+}  // namespace surfvol

@@ -1,0 +1,203 @@
+// Exact ray casting of the super spline (thesis 8.5): hits on a quadric
+// iso-surface at the analytic ray parameters, agreement with brute-force
+// marching on random data, empty-space skipping that changes nothing, and
+// rendered images.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "surfvol/errors.h"
+#include "surfvol/raycast.h"
+
+using namespace surfvol;
+
+namespace {
+
+// s of f = -|x|^2 is f - 3h^2/4 (Theorem 8.3), so s = -(R^2 + 3h^2/4) is the sphere |x| = R.
+struct SphereCase {
+  double h = 0.0625, R = 0.7;
+  Volume volume;
+  SphereCase() {
+    volume.dims = {36, 36, 36};
+    volume.spacing = {h, h, h};
+    volume.origin = {-17 * h, -17 * h, -17 * h};
+    volume.values.resize(volume.num_samples());
+    for (std::size_t k = 0; k < 36; ++k)
+      for (std::size_t j = 0; j < 36; ++j)
+        for (std::size_t i = 0; i < 36; ++i) {
+          const Vec3 p = volume.position(double(i), double(j), double(k));
+          volume.values[volume.index(i, j, k)] = float(-(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
+        }
+  }
+  double iso() const { return -(R * R + 0.75 * h * h); }
+};
+
+// The ray parameters where o + t d meets |x| = R (d unit), or none.
+bool sphere_hits(const Vec3& o, const Vec3& d, double R, double& t_near, double& t_far, double& disc) {
+  const double b = o[0] * d[0] + o[1] * d[1] + o[2] * d[2], c = o[0] * o[0] + o[1] * o[1] + o[2] * o[2] - R * R;
+  disc = b * b - c;
+  if (disc < 0) return false;
+  t_near = -b - std::sqrt(disc);
+  t_far = -b + std::sqrt(disc);
+  return true;
+}
+
+Vec3 unit(const Vec3& v) {
+  const double l = std::hypot(v[0], v[1], v[2]);
+  return {v[0] / l, v[1] / l, v[2] / l};
+}
+
+}  // namespace
+
+TEST(Raycast, SphereHitsAreExact) {
+  const SphereCase sc;
+  const SuperSpline s(sc.volume, {VolumeBoundary::Interior});
+  const SuperSplineRaycaster caster(s, 2);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-0.8, 0.8);
+  int hits = 0, misses = 0, inside = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const bool from_inside = n % 5 == 0;
+    const Vec3 o = from_inside ? Vec3{0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)} : [&] {
+      const Vec3 d = unit({g(rng), g(rng), g(rng)});
+      return Vec3{3 * d[0], 3 * d[1], 3 * d[2]};
+    }();
+    const Vec3 aim{u(rng), u(rng), u(rng)};
+    const Vec3 d = unit({aim[0] - o[0], aim[1] - o[1], aim[2] - o[2]});
+    double t_near, t_far, disc;
+    const bool analytic = sphere_hits(o, d, sc.R, t_near, t_far, disc);
+    if (analytic && disc < 1e-6) continue;  // grazing rays: too close to call
+    const RayHit hit = caster.cast(o, d, sc.iso());
+    ASSERT_EQ(hit.hit, analytic) << "ray " << n;
+    if (!analytic) {
+      ++misses;
+      continue;
+    }
+    const double expected = from_inside ? t_far : t_near;
+    EXPECT_NEAR(hit.t, expected, 1e-11) << "ray " << n;
+    EXPECT_NEAR(std::hypot(hit.point[0], hit.point[1], hit.point[2]), sc.R, 1e-12);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(hit.normal[a], hit.point[a] / sc.R, 1e-9);  // outwards
+    ++hits;
+    inside += from_inside;
+  }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 100);
+  EXPECT_GT(inside, 300);
+}
+
+TEST(Raycast, AgreesWithBruteForceMarchingOnRandomData) {
+  Volume v;
+  v.dims = {10, 9, 11};
+  v.spacing = {1, 0.5, 1.5};
+  v.values.resize(v.num_samples());
+  std::mt19937 rng(2);
+  for (float& x : v.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
+  const SuperSpline s(v, {VolumeBoundary::Clamp});
+  const SuperSplineRaycaster caster(s);
+  const double iso = 0.55;
+  const Vec3 lo = s.domain_min(), hi = s.domain_max();
+  int compared = 0;
+  for (int n = 0; n < 300; ++n) {
+    Vec3 o, target;
+    for (int a = 0; a < 3; ++a) {
+      o[a] = std::uniform_real_distribution<double>(lo[a] - 2, hi[a] + 2)(rng);
+      target[a] = std::uniform_real_distribution<double>(lo[a], hi[a])(rng);
+    }
+    const Vec3 d = unit({target[0] - o[0], target[1] - o[1], target[2] - o[2]});
+    const RayHit hit = caster.cast(o, d, iso);
+    // Skipping empty space changes nothing.
+    const RayHit plain = caster.cast(o, d, iso, false);
+    ASSERT_EQ(hit.hit, plain.hit);
+    if (hit.hit) EXPECT_EQ(hit.t, plain.t);
+    // Brute force: the first sign change of s - iso in steps of 1e-3 along the ray.
+    const double step = 1e-3, t_end = 40;
+    double t_first = -1, previous = NAN;
+    for (double t = 0; t < t_end; t += step) {
+      const double value = s.evaluate({o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]}).value;
+      if (std::isnan(value)) continue;
+      const bool side = value >= iso;
+      if (!std::isnan(previous) && side != (previous >= iso)) {
+        t_first = t;
+        break;
+      }
+      previous = value;
+    }
+    if (t_first >= 0) {
+      ASSERT_TRUE(hit.hit) << "ray " << n << " misses a crossing at t = " << t_first;
+      EXPECT_LE(hit.t, t_first + 1e-9) << "ray " << n;
+      // Unless the ray dips in and out within one step, the hit is in the brute-force step.
+      EXPECT_GT(hit.t, t_first - step - 1e-3) << "ray " << n;
+      ++compared;
+    }
+    if (hit.hit) EXPECT_NEAR(s.evaluate(hit.point).value, iso, 1e-9) << "ray " << n;
+  }
+  EXPECT_GT(compared, 100);
+}
+
+TEST(Raycast, RenderedSphere) {
+  const SphereCase sc;
+  const SuperSpline s(sc.volume, {VolumeBoundary::Interior});
+  const SuperSplineRaycaster caster(s);
+  RaycastOptions o;
+  o.iso = sc.iso();
+  o.camera.eye = {0.3, -0.4, 3.0};
+  o.camera.target = {0.25, 0.1, 0};  // off-centre: the image is not rotationally symmetric
+  o.camera.up = {0, 1, 0};
+  o.camera.fov_y_degrees = 35;
+  o.camera.width = 64;
+  o.camera.height = 48;
+  o.threads = 1;
+  const RaycastImage a = caster.render(o);
+  o.threads = 2;
+  const RaycastImage b = caster.render(o);
+  EXPECT_EQ(a.rgb, b.rgb);
+  EXPECT_EQ(a.depth, b.depth);
+  ASSERT_EQ(a.rgb.size(), 3u * 64u * 48u);
+  // Per pixel against the analytic sphere, with the pixel rays of Camera:
+  // forward f, right = f x up, image up = right x f.
+  auto cross = [](const Vec3& a, const Vec3& b) {
+    return Vec3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  const Vec3 f = unit({0.25 - 0.3, 0.1 + 0.4, -3.0});
+  const Vec3 r = unit(cross(f, o.camera.up));
+  const Vec3 u = cross(r, f);
+  const double th = std::tan(0.5 * 35 * M_PI / 180), aspect = 64.0 / 48.0;
+  std::size_t expected_hits = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const double px = (2 * (x + 0.5) / 64 - 1) * th * aspect, py = (1 - 2 * (y + 0.5) / 48) * th;
+      const Vec3 d = unit({f[0] + px * r[0] + py * u[0], f[1] + px * r[1] + py * u[1], f[2] + px * r[2] + py * u[2]});
+      double tn, tf, disc;
+      const bool hit = sphere_hits(o.camera.eye, d, sc.R, tn, tf, disc);
+      const std::size_t p = std::size_t(y) * 64 + std::size_t(x);
+      expected_hits += hit;
+      if (hit && disc < 1e-6) continue;
+      EXPECT_EQ(std::isfinite(a.depth[p]), hit) << "pixel " << x << ", " << y;
+      if (hit) EXPECT_NEAR(a.depth[p], tn, 1e-5);
+      if (!hit) EXPECT_EQ(a.rgb[3 * p], 0.0f);  // background
+    }
+  EXPECT_EQ(a.hits, expected_hits);
+  // Headlight shading: the pixel facing the eye is the brightest.
+  float brightest = 0;
+  for (std::size_t p = 0; p < 64 * 48; ++p) brightest = std::max(brightest, a.rgb[3 * p]);
+  EXPECT_GT(brightest, 0.9f * float(o.shading.colour[0] * (o.shading.ambient + o.shading.diffuse)));
+}
+
+TEST(Raycast, BadInput) {
+  const SphereCase sc;
+  const SuperSpline s(sc.volume, {VolumeBoundary::Interior});
+  const SuperSplineRaycaster caster(s);
+  RaycastOptions o;
+  o.camera.width = 0;
+  EXPECT_THROW(caster.render(o), InvalidInput);
+  o.camera.width = 8;
+  o.camera.up = {0, 0, 1};  // parallel to the view from (0, 0, 5) to the origin
+  EXPECT_THROW(caster.render(o), InvalidInput);
+  o.camera.up = {0, 1, 0};
+  o.iso = NAN;
+  EXPECT_THROW(caster.render(o), InvalidInput);
+  EXPECT_THROW(caster.cast({0, 0, 5}, {0, 0, -1}, NAN), InvalidInput);
+  EXPECT_FALSE(caster.cast({5, 5, 5}, {1, 0, 0}, sc.iso()).hit);  // leaves the domain
+}
