@@ -4,6 +4,8 @@
 //                     [--normals area|angle] [--weights uniform|area] [--threads N]
 //   surfvol volume iso IN.(nrrd|nhdr|vtk) --iso V [-o OUT.ply] [--json] [--close]
 //                     [--boundary interior|clamp|linear] [--threads N]
+//   surfvol volume render IN --iso V [-o OUT.png] [--json] [--eye X,Y,Z] [--target X,Y,Z]
+//                     [--up X,Y,Z] [--fov DEG] [--size WxH] [--boundary ...] [--threads N]
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +20,7 @@
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
 #include "surfvol/mesh.h"
+#include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/volume.h"
 
@@ -39,6 +42,11 @@ constexpr const char* kUsage =
     "      (NRRD, VTK legacy STRUCTURED_POINTS): marching tetrahedra on the type-6\n"
     "      partition with exact roots; --close caps it at the domain faces (watertight).\n"
     "      -o writes a binary PLY with vertex normals nx ny nz = -grad s / |grad s|.\n"
+    "  volume render IN --iso V [-o OUT.png] [--json] [--eye X,Y,Z] [--target X,Y,Z] [--up X,Y,Z]\n"
+    "                [--fov DEG] [--size WxH] [--boundary interior|clamp|linear] [--threads N]\n"
+    "      exact ray casting of the iso-surface s = V (thesis 8.5), perspective camera\n"
+    "      (default: looking at the volume's centre from direction (1, -1.5, 1)), Phong\n"
+    "      headlight; -o writes an 8-bit sRGB PNG.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -170,6 +178,44 @@ int run_curvature(const std::vector<std::string>& args) {
   return 0;
 }
 
+// "x,y,z" for --eye, --target, --up.
+surfvol::Vec3 parse_vec3(const std::string& option, const std::string& v) {
+  surfvol::Vec3 out{};
+  std::size_t at = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t comma = v.find(',', at);
+    const std::string part = v.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    try {
+      std::size_t used = 0;
+      out[a] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(out[a])) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError(option + " must be three numbers x,y,z, got '" + v + "'");
+    }
+    if ((a < 2) != (comma != std::string::npos)) throw UsageError(option + " must be three numbers x,y,z, got '" + v + "'");
+    at = comma + 1;
+  }
+  return out;
+}
+
+double parse_number(const std::string& option, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument(v);
+    return x;
+  } catch (const std::exception&) {
+    throw UsageError(option + " must be a number, got '" + v + "'");
+  }
+}
+
+surfvol::VolumeBoundary parse_boundary(const std::string& v) {
+  if (v == "interior") return surfvol::VolumeBoundary::Interior;
+  if (v == "clamp") return surfvol::VolumeBoundary::Clamp;
+  if (v == "linear") return surfvol::VolumeBoundary::Linear;
+  throw UsageError("--boundary must be interior, clamp or linear, got '" + v + "'");
+}
+
 int run_volume_iso(const std::vector<std::string>& args) {
   std::string input, output;
   bool as_json = false, have_iso = false;
@@ -188,21 +234,10 @@ int run_volume_iso(const std::vector<std::string>& args) {
     } else if (a == "--close") {
       options.close_boundary = true;
     } else if (a == "--iso") {
-      const std::string& v = value();
-      try {
-        std::size_t used = 0;
-        options.iso = std::stod(v, &used);
-        if (used != v.size()) throw std::invalid_argument(v);
-      } catch (const std::exception&) {
-        throw UsageError("--iso must be a number, got '" + v + "'");
-      }
+      options.iso = parse_number(a, value());
       have_iso = true;
     } else if (a == "--boundary") {
-      const std::string& v = value();
-      if (v == "interior") spline_options.boundary = surfvol::VolumeBoundary::Interior;
-      else if (v == "clamp") spline_options.boundary = surfvol::VolumeBoundary::Clamp;
-      else if (v == "linear") spline_options.boundary = surfvol::VolumeBoundary::Linear;
-      else throw UsageError("--boundary must be interior, clamp or linear, got '" + v + "'");
+      spline_options.boundary = parse_boundary(value());
     } else if (a == "--threads") {
       options.threads = parse_threads(value());
     } else if (!a.empty() && a[0] == '-') {
@@ -268,6 +303,117 @@ int run_volume_iso(const std::vector<std::string>& args) {
   return 0;
 }
 
+int run_volume_render(const std::vector<std::string>& args) {
+  std::string input, output;
+  bool as_json = false, have_iso = false, have_eye = false, have_target = false;
+  surfvol::SuperSplineOptions spline_options;
+  surfvol::RaycastOptions options;
+  options.camera.up = {0, 0, 1};
+  options.camera.fov_y_degrees = 35;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "-o" || a == "--output") {
+      output = value();
+    } else if (a == "--json") {
+      as_json = true;
+    } else if (a == "--iso") {
+      options.iso = parse_number(a, value());
+      have_iso = true;
+    } else if (a == "--eye") {
+      options.camera.eye = parse_vec3(a, value());
+      have_eye = true;
+    } else if (a == "--target") {
+      options.camera.target = parse_vec3(a, value());
+      have_target = true;
+    } else if (a == "--up") {
+      options.camera.up = parse_vec3(a, value());
+    } else if (a == "--fov") {
+      options.camera.fov_y_degrees = parse_number(a, value());
+    } else if (a == "--size") {
+      const std::string& v = value();
+      const std::size_t x = v.find('x');
+      try {
+        std::size_t u1 = 0, u2 = 0;
+        if (x == std::string::npos) throw std::invalid_argument(v);
+        options.camera.width = std::stoi(v.substr(0, x), &u1);
+        options.camera.height = std::stoi(v.substr(x + 1), &u2);
+        if (u1 != x || u2 != v.size() - x - 1) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        throw UsageError("--size must be WxH, got '" + v + "'");
+      }
+    } else if (a == "--boundary") {
+      spline_options.boundary = parse_boundary(value());
+    } else if (a == "--threads") {
+      options.threads = parse_threads(value());
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (input.empty()) {
+      input = a;
+    } else {
+      throw UsageError("unexpected argument '" + a + "'");
+    }
+  }
+  if (input.empty()) throw UsageError("volume render needs an input volume");
+  if (!have_iso) throw UsageError("volume render needs --iso V");
+  options.progress = progress_bar();
+
+  auto t0 = Clock::now();
+  const surfvol::Volume volume = surfvol::read_volume(input);
+  const double t_read = seconds_since(t0);
+  t0 = Clock::now();
+  const surfvol::SuperSpline spline(volume, spline_options);
+  const surfvol::SuperSplineRaycaster caster(spline, options.threads);
+  const double t_prepare = seconds_since(t0);
+  // Default view: the domain's centre from direction (1, -1.5, 1), far enough to see all of it.
+  const surfvol::Vec3 lo = spline.domain_min(), hi = spline.domain_max();
+  const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  if (!have_target) options.camera.target = centre;
+  if (!have_eye) {
+    const double k = 1.4 * diagonal / std::sqrt(1 + 2.25 + 1);
+    options.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
+  }
+  t0 = Clock::now();
+  const surfvol::RaycastImage image = caster.render(options);
+  const double t_render = seconds_since(t0);
+  double t_write = 0;
+  if (!output.empty()) {
+    t0 = Clock::now();
+    surfvol::write_png(output, image);
+    t_write = seconds_since(t0);
+  }
+  const auto& c = options.camera;
+  json out = {{"command", "volume render"},
+              {"input", input},
+              {"output", output.empty() ? json(nullptr) : json(output)},
+              {"dims", {volume.dims[0], volume.dims[1], volume.dims[2]}},
+              {"iso", options.iso},
+              {"boundary", spline_options.boundary == surfvol::VolumeBoundary::Interior ? "interior"
+                           : spline_options.boundary == surfvol::VolumeBoundary::Clamp  ? "clamp"
+                                                                                         : "linear"},
+              {"camera",
+               {{"eye", {c.eye[0], c.eye[1], c.eye[2]}},
+                {"target", {c.target[0], c.target[1], c.target[2]}},
+                {"up", {c.up[0], c.up[1], c.up[2]}},
+                {"fov", c.fov_y_degrees},
+                {"width", c.width},
+                {"height", c.height}}},
+              {"hits", image.hits},
+              {"seconds", {{"read", t_read}, {"prepare", t_prepare}, {"render", t_render}, {"write", t_write}}}};
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << input << ": iso-surface " << options.iso << " rendered at " << c.width << "x" << c.height << " in "
+              << t_render << " s (" << image.hits << " pixels hit)\n";
+    if (!output.empty()) std::cout << "  written to " << output << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -286,8 +432,10 @@ int main(int argc, char** argv) {
     }
     if (command == "curvature") return run_curvature(args);
     if (command == "volume") {
-      if (args.empty() || args[0] != "iso") throw UsageError("volume needs a subcommand: iso");
-      return run_volume_iso(std::vector<std::string>(args.begin() + 1, args.end()));
+      if (args.empty() || (args[0] != "iso" && args[0] != "render"))
+        throw UsageError("volume needs a subcommand: iso or render");
+      const std::vector<std::string> rest(args.begin() + 1, args.end());
+      return args[0] == "iso" ? run_volume_iso(rest) : run_volume_render(rest);
     }
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& e) {

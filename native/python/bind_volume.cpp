@@ -4,6 +4,7 @@
 #include "surfvol/freudenthal_quadratic.h"
 #include "surfvol/isosurface.h"
 #include "surfvol/linear_type6.h"
+#include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
 #include "surfvol/triquadratic_bspline.h"
@@ -243,6 +244,93 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
                                  "(comparison model; face and cell centres get the mean of their corners).");
   linear.def(py::init<const Volume&>(), py::arg("volume"));
   bind_model_methods(linear);
+
+  py::class_<RaycastImage>(m, "RaycastResult", "A ray-cast image (see Raycaster.render).")
+      .def_property_readonly(
+          "rgb",
+          [](py::object self) {
+            const RaycastImage& r = self.cast<const RaycastImage&>();
+            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width), py::ssize_t(3)}, r.rgb.data(), self);
+          },
+          "(height, width, 3) float32 linear RGB, row 0 at the top")
+      .def_property_readonly(
+          "depth",
+          [](py::object self) {
+            const RaycastImage& r = self.cast<const RaycastImage&>();
+            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width)}, r.depth.data(), self);
+          },
+          "(height, width) distance from the eye; inf where the ray misses")
+      .def_property_readonly(
+          "normals",
+          [](py::object self) {
+            const RaycastImage& r = self.cast<const RaycastImage&>();
+            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width), py::ssize_t(3)}, r.normals.data(), self);
+          },
+          "(height, width, 3) -grad s/|grad s| at the hits")
+      .def_readonly("hits", &RaycastImage::hits)
+      .def(
+          "save_png", [](const RaycastImage& r, const std::string& path) { write_png(path, r); }, py::arg("path"),
+          "Writes an 8-bit sRGB PNG.");
+
+  py::class_<SuperSplineRaycaster>(m, "Raycaster", R"(Exact iso-surface ray casting of a SuperSpline (thesis 8.5).
+
+Raycaster(spline, threads=0) builds the min-max structure once (it works for
+every iso-value); keep it for several renders.)")
+      .def(py::init<const SuperSpline&, int>(), py::arg("spline"), py::arg("threads") = 0, py::keep_alive<1, 2>())
+      .def(
+          "render",
+          [](const SuperSplineRaycaster& rc, double iso, const py::object& eye, const py::object& target,
+             const py::object& up, double fov, int width, int height, const py::object& colour,
+             const py::object& background, bool skip_empty_space, int threads, const py::object& progress) {
+            if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+            RaycastOptions o;
+            o.iso = iso;
+            o.camera.eye = as_vec3(eye, "eye");
+            o.camera.target = as_vec3(target, "target");
+            o.camera.up = as_vec3(up, "up");
+            o.camera.fov_y_degrees = fov;
+            o.camera.width = width;
+            o.camera.height = height;
+            o.shading.colour = as_vec3(colour, "colour");
+            o.shading.background = as_vec3(background, "background");
+            o.skip_empty_space = skip_empty_space;
+            o.threads = threads;
+            o.progress = wrap_progress(progress);
+            py::gil_scoped_release release;
+            return rc.render(o);
+          },
+          py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
+          py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,
+          py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
+          py::arg("skip_empty_space") = true, py::arg("threads") = 0, py::arg("progress") = py::none(),
+          "Renders s = iso with a perspective camera (vertical fov in degrees) and a Phong headlight.")
+      .def(
+          "cast",
+          [](const SuperSplineRaycaster& rc, const py::object& origins, const py::object& directions, double iso) {
+            const Doubles O = as_rows(origins, "origins"), D = as_rows(directions, "directions");
+            if (O.shape(0) != D.shape(0)) throw InvalidInput("origins and directions need the same number of rows");
+            const std::size_t n = std::size_t(O.shape(0));
+            std::vector<uint8_t> hit(n);
+            std::vector<double> t(n), points(3 * n), normals(3 * n);
+            {
+              py::gil_scoped_release release;
+              for (std::size_t i = 0; i < n; ++i) {
+                const RayHit h = rc.cast({O.data()[3 * i], O.data()[3 * i + 1], O.data()[3 * i + 2]},
+                                         {D.data()[3 * i], D.data()[3 * i + 1], D.data()[3 * i + 2]}, iso);
+                hit[i] = h.hit;
+                t[i] = h.t;
+                for (int d = 0; d < 3; ++d) {
+                  points[3 * i + std::size_t(d)] = h.hit ? h.point[std::size_t(d)] : std::nan("");
+                  normals[3 * i + std::size_t(d)] = h.normal[std::size_t(d)];
+                }
+              }
+            }
+            const auto rows = py::ssize_t(n);
+            return py::make_tuple(to_bool_numpy(std::move(hit)), to_numpy(std::move(t), {rows}),
+                                  to_numpy(std::move(points), {rows, 3}), to_numpy(std::move(normals), {rows, 3}));
+          },
+          py::arg("origins"), py::arg("directions"), py::arg("iso"),
+          "First hits of rays origin + t direction: (hit (n,) bool, t (n,), points (n, 3), normals (n, 3)).");
 
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")

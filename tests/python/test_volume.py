@@ -153,3 +153,69 @@ def test_quadratic_comparison_models():
     vals, grads = lin.evaluate(P)
     np.testing.assert_allclose(vals, 2 * x - z, atol=1e-12)
     np.testing.assert_allclose(grads, np.tile([2.0, 0, -1], (len(P), 1)), atol=1e-11)
+
+
+def read_png(path):
+    """A minimal PNG reader (8-bit RGB, filter 0) with the standard library's zlib."""
+    import struct
+    import zlib
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, chunks = 8, b"", []
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        (crc,) = struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])
+        assert zlib.crc32(kind + body) == crc, kind
+        chunks.append(kind)
+        if kind == b"IHDR":
+            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+        if kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    assert chunks[0] == b"IHDR" and chunks[-1] == b"IEND" and (depth, colour) == (8, 2)
+    raw = np.frombuffer(zlib.decompress(idat), np.uint8).reshape(h, 1 + 3 * w)
+    assert (raw[:, 0] == 0).all()
+    return raw[:, 1:].reshape(h, w, 3)
+
+
+def test_raycaster_sphere_and_png(tmp_path):
+    h, R = 0.0625, 0.5
+    s = surfvol.super_spline(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24), boundary="interior")
+    rc = surfvol.Raycaster(s)
+    iso = -(R * R + 0.75 * h * h)
+    hit, t, P, N = rc.cast([[0, 0, 3.0], [0.1, 0.2, 3.0], [0, 5, 3]], [[0, 0, -1.0], [0, 0, -1.0], [0, 0, -1]], iso)
+    assert list(hit) == [True, True, False]
+    np.testing.assert_allclose(t[:2], [3 - R, 3 - np.sqrt(R * R - 0.05)], atol=1e-11)
+    np.testing.assert_allclose(N[0], [0, 0, 1], atol=1e-9)
+    img = rc.render(iso, eye=(0, 0, 3.0), target=(0, 0, 0), up=(0, 1, 0), fov=30, width=40, height=30)
+    assert img.rgb.shape == (30, 40, 3) and img.depth.shape == (30, 40)
+    assert img.hits == np.isfinite(img.depth).sum() > 100
+    assert np.isfinite(img.depth[15, 20]) and not np.isfinite(img.depth[0, 0])
+    img.save_png(str(tmp_path / "sphere.png"))
+    png = read_png(tmp_path / "sphere.png")
+    assert png.shape == (30, 40, 3)
+    assert png[0, 0].tolist() == [0, 0, 0] and png[15, 20, 0] > 200
+    with pytest.raises(ValueError, match="width"):
+        rc.render(iso, eye=(0, 0, 3.0), target=(0, 0, 0), width=0)
+
+
+def test_cli_volume_render(cli, volumes, tmp_path):
+    out = tmp_path / "h.png"
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64x48",
+                        "-o", str(out), "--json", "--fov", "30"], capture_output=True, text=True, check=True)
+    report = json.loads(p.stdout)
+    assert report["camera"]["width"] == 64 and report["camera"]["height"] == 48 and report["hits"] > 100
+    png = read_png(out)
+    assert png.shape == (48, 64, 3) and png.max() > 150
+    # The same image as the module renders with that camera.
+    c = report["camera"]
+    rc = surfvol.Raycaster(surfvol.super_spline(surfvol.read_volume(str(volumes / "hydrogen.nrrd"))))
+    img = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
+    assert img.hits == report["hits"]
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "WxH" in p.stderr
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "1", "--eye", "1,2"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "x,y,z" in p.stderr

@@ -13,6 +13,7 @@
 #pragma once
 #include <cstddef>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "surfvol/progress.h"
@@ -81,5 +82,11 @@ class SuperSplineRaycaster {
   std::array<int, 3> blocks_{};
   std::vector<float> block_min_, block_max_;
 };
+
+// Writes the image as an 8-bit RGB PNG: the linear rgb values are encoded
+// with the sRGB transfer curve (and an sRGB chunk says so). The zlib stream
+// uses stored (uncompressed) deflate blocks, so no compression library is
+// needed. Throws ParseError if the file cannot be written.
+void write_png(const std::string& path, const RaycastImage& image);
 
 }  // namespace surfvol

@@ -14,6 +14,8 @@ from ._surfvol import (  # noqa: F401
     IsosurfaceResult,
     LinearType6,
     ParseError,
+    RaycastResult,
+    Raycaster,
     SuperSpline,
     TriangleSamples,
     Trilinear,
