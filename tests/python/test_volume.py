@@ -121,7 +121,7 @@ def test_cli_volume_iso(cli, volumes, tmp_path):
 def test_cli_volume_errors(cli, tmp_path):
     p = subprocess.run([cli, "volume", "iso", "x.nrrd"], capture_output=True, text=True)
     assert p.returncode == 2 and "--iso" in p.stderr
-    p = subprocess.run([cli, "volume", "render"], capture_output=True, text=True)
+    p = subprocess.run([cli, "volume", "slice"], capture_output=True, text=True)
     assert p.returncode == 2 and "subcommand" in p.stderr
     (tmp_path / "bad.nrrd").write_text("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n123")
     p = subprocess.run([cli, "volume", "iso", str(tmp_path / "bad.nrrd"), "--iso", "1"], capture_output=True, text=True)
