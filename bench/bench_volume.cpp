@@ -14,6 +14,10 @@
 //                 coefficients (the min-max structure)
 //   isosurface    surfvol::isosurface (min-max structure, marching
 //                 tetrahedra, vertices and normals), without caps
+//   raycast       SuperSplineRaycaster::render of a 512 x 512 frame (the thesis:
+//                 2-12 s per frame of 256^3 volumes; target < 0.3 s), camera at
+//                 the volume's centre from direction (1, -1.5, 1) as the CLI's
+//                 default; building the min-max structure is timed separately
 // Not timed: making the volume and the ghost layer (SuperSpline's constructor).
 // The header line gives /proc/loadavg: other work on the machine slows the
 // multi-threaded rows down first. The CPU columns (process CPU time of the
@@ -37,6 +41,7 @@
 
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
+#include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
 
 namespace {
@@ -208,6 +213,32 @@ int main(int argc, char** argv) {
                   c.volume.dims[0], c.volume.dims[1], c.volume.dims[2], c.iso, threads, t.wall, t.cpu,
                   mesh.triangles.size() / 3,
                   mesh.positions.size() / 3, mesh.active_cubes);
+      if (threads == hw) break;
+    }
+  }
+
+  std::printf("\n| volume | iso | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const Case& c : cases) {
+    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    for (int threads : {1, hw}) {
+      const auto t0 = Clock::now();
+      const surfvol::SuperSplineRaycaster caster(s, threads);
+      const double t_build = seconds_since(t0);
+      surfvol::RaycastOptions o;
+      o.iso = c.iso;
+      o.threads = threads;
+      const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
+      const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+      const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
+      o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
+      o.camera.target = centre;
+      o.camera.up = {0, 0, 1};
+      o.camera.fov_y_degrees = 35;
+      surfvol::RaycastImage image;
+      const Timing t = best_of(runs, [&] { image = caster.render(o); });
+      std::printf("| %s | %g | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso, threads, t_build, t.wall, t.cpu,
+                  image.hits);
       if (threads == hw) break;
     }
   }
