@@ -1,0 +1,100 @@
+// The image loop shared by the ray casters (ray_traversal.h).
+#include <string>
+
+#include "common/parallel.h"
+#include "surfvol/errors.h"
+#include "volume/ray_traversal.h"
+
+namespace surfvol::detail {
+namespace {
+
+Vec3 normalized(const Vec3& v) {
+  const double l = std::hypot(v[0], v[1], v[2]);
+  return {v[0] / l, v[1] / l, v[2] / l};
+}
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+
+}  // namespace
+
+BlockRanges block_ranges(const std::array<int, 3>& n, const std::vector<float>& min, const std::vector<float>& max) {
+  BlockRanges r;
+  for (int a = 0; a < 3; ++a) r.blocks[a] = (n[a] + kRayBlock - 1) / kRayBlock;
+  const std::size_t count = std::size_t(r.blocks[0]) * std::size_t(r.blocks[1]) * std::size_t(r.blocks[2]);
+  r.min.assign(count, std::numeric_limits<float>::infinity());
+  r.max.assign(count, -std::numeric_limits<float>::infinity());
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j) {
+      const std::size_t row = std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
+      const std::size_t brow = std::size_t(r.blocks[0]) * (std::size_t(j / kRayBlock) + std::size_t(r.blocks[1]) * std::size_t(k / kRayBlock));
+      for (int i = 0; i < n[0]; ++i) {
+        const std::size_t b = brow + std::size_t(i / kRayBlock);
+        r.min[b] = std::min(r.min[b], min[row + std::size_t(i)]);
+        r.max[b] = std::max(r.max[b], max[row + std::size_t(i)]);
+      }
+    }
+  return r;
+}
+
+RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3&, const Vec3&)>& cast) {
+  const Camera& cam = o.camera;
+  if (cam.width < 1 || cam.height < 1) throw InvalidInput("camera width and height must be >= 1");
+  if (!(cam.fov_y_degrees > 0 && cam.fov_y_degrees < 180)) throw InvalidInput("camera fov_y_degrees must be in (0, 180)");
+  if (!std::isfinite(o.iso)) throw InvalidInput("iso-value must be finite");
+  const Vec3 view{cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1], cam.target[2] - cam.eye[2]};
+  if (!(std::hypot(view[0], view[1], view[2]) > 0)) throw InvalidInput("camera eye and target must differ");
+  const Vec3 forward = normalized(view);
+  const Vec3 side = cross(forward, cam.up);
+  if (!(std::hypot(side[0], side[1], side[2]) > 1e-12)) throw InvalidInput("camera up must not be parallel to the view");
+  const Vec3 right = normalized(side), up = cross(right, forward);
+  const double tan_half = std::tan(0.5 * cam.fov_y_degrees * M_PI / 180), aspect = double(cam.width) / cam.height;
+
+  RaycastImage img;
+  img.width = cam.width;
+  img.height = cam.height;
+  const std::size_t pixels = std::size_t(cam.width) * std::size_t(cam.height);
+  img.rgb.assign(3 * pixels, 0.0f);
+  img.depth.assign(pixels, std::numeric_limits<float>::infinity());
+  img.normals.assign(3 * pixels, 0.0f);
+  const int tiles_x = (cam.width + 7) / 8, tiles_y = (cam.height + 7) / 8;
+  detail::parallel_for(
+      std::size_t(tiles_x) * std::size_t(tiles_y), o.threads,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t tile = begin; tile < end; ++tile) {
+          const int x0 = int(tile % std::size_t(tiles_x)) * 8, y0 = int(tile / std::size_t(tiles_x)) * 8;
+          for (int y = y0; y < std::min(y0 + 8, cam.height); ++y)
+            for (int x = x0; x < std::min(x0 + 8, cam.width); ++x) {
+              const double px = (2 * (x + 0.5) / cam.width - 1) * tan_half * aspect;
+              const double py = (1 - 2 * (y + 0.5) / cam.height) * tan_half;
+              const Vec3 dir = normalized({forward[0] + px * right[0] + py * up[0], forward[1] + px * right[1] + py * up[1],
+                                           forward[2] + px * right[2] + py * up[2]});
+              const std::size_t p = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
+              const RayHit h = cast(cam.eye, dir);
+              float* rgb = &img.rgb[3 * p];
+              if (!h.hit) {
+                for (int c = 0; c < 3; ++c) rgb[c] = float(o.shading.background[c]);
+                continue;
+              }
+              img.depth[p] = float(h.t);
+              for (int c = 0; c < 3; ++c) img.normals[3 * p + std::size_t(c)] = float(h.normal[c]);
+              // Phong with a headlight, two-sided: the normal is turned towards the viewer.
+              const Vec3 to_eye{-dir[0], -dir[1], -dir[2]};
+              const double facing = dot(h.normal, to_eye);
+              const double nl = std::abs(facing);
+              const double spec = std::pow(std::max(0.0, 2 * nl * nl - 1), o.shading.shininess);  // (r·v) for l = v
+              for (int c = 0; c < 3; ++c)
+                rgb[c] = float(std::clamp(o.shading.colour[c] * (o.shading.ambient + o.shading.diffuse * nl) +
+                                              o.shading.specular * spec,
+                                          0.0, 1.0));
+            }
+        }
+      },
+      o.progress);
+  for (float d : img.depth) img.hits += std::isfinite(d);
+  return img;
+}
+
+}  // namespace surfvol::detail

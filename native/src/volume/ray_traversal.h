@@ -1,0 +1,86 @@
+// Internal: what the ray casters share: clipping to the grid box, 3-d DDA
+// over cells (Amanatides & Woo 1987), a block level of the min-max
+// structure, and the image loop with camera rays and Phong shading.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "surfvol/raycast.h"
+
+namespace surfvol::detail {
+
+constexpr int kRayBlock = 8;  // cells per block edge of the coarse min-max level
+
+// [t_in, t_out] of g0 + t gd inside [0, n]^3 (grid units), intersected with
+// the given interval; false if empty or not finite.
+inline bool clip_to_grid(const double g0[3], const double gd[3], const std::array<int, 3>& n, double& t_in,
+                         double& t_out) {
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(g0[a]) || !std::isfinite(gd[a])) return false;
+    if (gd[a] == 0) {
+      if (g0[a] < 0 || g0[a] > n[a]) return false;
+      continue;
+    }
+    double t1 = (0 - g0[a]) / gd[a], t2 = (n[a] - g0[a]) / gd[a];
+    if (t1 > t2) std::swap(t1, t2);
+    t_in = std::max(t_in, t1);
+    t_out = std::min(t_out, t2);
+  }
+  return t_in <= t_out;
+}
+
+// 3-d DDA over cells of edge `cell` (grid units) along g0 + t gd, t in
+// [t_in, t_out]: visit(cell index, t_a, t_b) in ray order; a true return stops it.
+template <class Visit>
+inline bool traverse(const double g0[3], const double gd[3], double t_in, double t_out, int cell, const std::array<int, 3>& count,
+              const Visit& visit) {
+  int idx[3], step[3];
+  double t_next[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    const double p = (g0[a] + t_in * gd[a]) / cell;
+    int i = int(std::floor(p));
+    if (gd[a] < 0 && p == double(i)) --i;  // on a boundary, moving down: the lower cell
+    idx[a] = std::clamp(i, 0, count[a] - 1);
+    step[a] = gd[a] > 0 ? 1 : -1;
+    if (gd[a] == 0) {
+      t_next[a] = std::numeric_limits<double>::infinity();
+      t_delta[a] = std::numeric_limits<double>::infinity();
+    } else {
+      const double boundary = double(idx[a] + (gd[a] > 0 ? 1 : 0)) * cell;
+      t_next[a] = (boundary - g0[a]) / gd[a];
+      t_delta[a] = cell / std::abs(gd[a]);
+    }
+  }
+  double t = t_in;
+  while (true) {
+    const int axis = t_next[0] <= t_next[1] && t_next[0] <= t_next[2] ? 0 : t_next[1] <= t_next[2] ? 1 : 2;
+    const double t_b = std::min(t_next[axis], t_out);
+    if (t_b >= t && visit(idx, t, t_b)) return true;
+    if (t_b >= t_out) return false;
+    t = t_b;
+    idx[axis] += step[axis];
+    if (idx[axis] < 0 || idx[axis] >= count[axis]) return false;
+    t_next[axis] += t_delta[axis];
+  }
+}
+
+// The block level of a min-max structure over cells with ranges [min, max].
+struct BlockRanges {
+  std::array<int, 3> blocks{};
+  std::vector<float> min, max;
+  bool may_hit(const int b[3], double iso) const {
+    const std::size_t i = std::size_t(b[0]) + std::size_t(blocks[0]) * (std::size_t(b[1]) + std::size_t(blocks[1]) * std::size_t(b[2]));
+    return double(min[i]) <= iso && iso <= double(max[i]);
+  }
+};
+BlockRanges block_ranges(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
+
+// The image loop of RaycastOptions with cast(eye, unit direction); throws
+// InvalidInput for a bad camera or iso-value.
+RaycastImage render_image(const RaycastOptions& options, const std::function<RayHit(const Vec3&, const Vec3&)>& cast);
+
+}  // namespace surfvol::detail
