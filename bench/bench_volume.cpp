@@ -17,7 +17,9 @@
 //   raycast       SuperSplineRaycaster::render of a 512 x 512 frame (the thesis:
 //                 2-12 s per frame of 256^3 volumes; target < 0.3 s), camera at
 //                 the volume's centre from direction (1, -1.5, 1) as the CLI's
-//                 default; building the min-max structure is timed separately
+//                 default; building the min-max structure is timed separately;
+//                 beside it the trilinear ray caster (same skipping, DDA, tiles,
+//                 threads; central-difference normals) on the same samples
 // Not timed: making the volume and the ghost layer (SuperSpline's constructor).
 // The header line gives /proc/loadavg: other work on the machine slows the
 // multi-threaded rows down first. The CPU columns (process CPU time of the
@@ -31,6 +33,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 #include <thread>
@@ -217,13 +220,18 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("\n| volume | iso | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("\n| volume | iso | model | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (const Case& c : cases) {
     const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
+    for (int model = 0; model < 2; ++model)
     for (int threads : {1, hw}) {
       const auto t0 = Clock::now();
-      const surfvol::SuperSplineRaycaster caster(s, threads);
+      std::unique_ptr<surfvol::SuperSplineRaycaster> spline_caster;
+      std::unique_ptr<surfvol::TrilinearRaycaster> trilinear_caster;
+      if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
+      else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
       const double t_build = seconds_since(t0);
       surfvol::RaycastOptions o;
       o.iso = c.iso;
@@ -236,9 +244,9 @@ int main(int argc, char** argv) {
       o.camera.up = {0, 0, 1};
       o.camera.fov_y_degrees = 35;
       surfvol::RaycastImage image;
-      const Timing t = best_of(runs, [&] { image = caster.render(o); });
-      std::printf("| %s | %g | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso, threads, t_build, t.wall, t.cpu,
-                  image.hits);
+      const Timing t = best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
+      std::printf("| %s | %g | %s | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso,
+                  model == 0 ? "super spline" : "trilinear", threads, t_build, t.wall, t.cpu, image.hits);
       if (threads == hw) break;
     }
   }

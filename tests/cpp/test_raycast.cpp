@@ -201,3 +201,92 @@ TEST(Raycast, BadInput) {
   EXPECT_THROW(caster.cast({0, 0, 5}, {0, 0, -1}, NAN), InvalidInput);
   EXPECT_FALSE(caster.cast({5, 5, 5}, {1, 0, 0}, sc.iso()).hit);  // leaves the domain
 }
+
+TEST(TrilinearRaycast, HyperbolicParaboloidHitsAreExact) {
+  // The trilinear model reproduces f = x y, so the hits of x y = iso are the
+  // roots of (ox + t dx)(oy + t dy) = iso.
+  Volume v;
+  v.dims = {17, 17, 9};
+  v.spacing = {0.125, 0.125, 0.25};
+  v.origin = {-1, -1, -1};
+  v.values.resize(v.num_samples());
+  for (std::size_t k = 0; k < 9; ++k)
+    for (std::size_t j = 0; j < 17; ++j)
+      for (std::size_t i = 0; i < 17; ++i) {
+        const Vec3 p = v.position(double(i), double(j), double(k));
+        v.values[v.index(i, j, k)] = float(p[0] * p[1]);
+      }
+  const Trilinear model(v, TrilinearGradient::Analytic);
+  const TrilinearRaycaster caster(model);
+  const double iso = 0.15;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  int hits = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3 o{3 * u(rng), 3 * u(rng), 4.0};
+    const Vec3 target{u(rng), u(rng), u(rng)};
+    const Vec3 d = unit({target[0] - o[0], target[1] - o[1], target[2] - o[2]});
+    // Analytic: first t >= 0 inside the box with (ox + t dx)(oy + t dy) = iso.
+    const double A = d[0] * d[1], B = o[0] * d[1] + o[1] * d[0], C = o[0] * o[1] - iso;
+    double expected = INFINITY;
+    const double disc = B * B - 4 * A * C;
+    if (disc >= 0)
+      for (double t : {(-B - std::sqrt(disc)) / (2 * A), (-B + std::sqrt(disc)) / (2 * A)}) {
+        const Vec3 p{o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
+        if (t >= 0 && std::abs(p[0]) <= 1 && std::abs(p[1]) <= 1 && std::abs(p[2]) <= 1) expected = std::min(expected, t);
+      }
+    if (disc >= 0 && disc < 1e-8) continue;  // grazing
+    const RayHit hit = caster.cast(o, d, iso);
+    ASSERT_EQ(hit.hit, std::isfinite(expected)) << "ray " << n;
+    if (!hit.hit) continue;
+    EXPECT_NEAR(hit.t, expected, 1e-10) << "ray " << n;
+    const double len = std::hypot(hit.point[0], hit.point[1]);  // ∇(xy) = (y, x, 0)
+    EXPECT_NEAR(hit.normal[0], -hit.point[1] / len, 1e-8);
+    EXPECT_NEAR(hit.normal[1], -hit.point[0] / len, 1e-8);
+    ++hits;
+  }
+  EXPECT_GT(hits, 500);
+}
+
+TEST(TrilinearRaycast, AgreesWithBruteForceMarching) {
+  Volume v;
+  v.dims = {9, 10, 8};
+  v.spacing = {1, 0.5, 1.5};
+  v.values.resize(v.num_samples());
+  std::mt19937 rng(4);
+  for (float& x : v.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
+  const Trilinear model(v);
+  const TrilinearRaycaster caster(model);
+  const double iso = 0.6;
+  int compared = 0;
+  for (int n = 0; n < 300; ++n) {
+    Vec3 o, target;
+    for (int a = 0; a < 3; ++a) {
+      o[a] = std::uniform_real_distribution<double>(model.domain_min()[a] - 2, model.domain_max()[a] + 2)(rng);
+      target[a] = std::uniform_real_distribution<double>(model.domain_min()[a], model.domain_max()[a])(rng);
+    }
+    const Vec3 d = unit({target[0] - o[0], target[1] - o[1], target[2] - o[2]});
+    const RayHit hit = caster.cast(o, d, iso), plain = caster.cast(o, d, iso, false);
+    ASSERT_EQ(hit.hit, plain.hit);
+    if (hit.hit) EXPECT_EQ(hit.t, plain.t);
+    const double step = 1e-3;
+    double t_first = -1, previous = NAN;
+    for (double t = 0; t < 40; t += step) {
+      const double value = model.evaluate({o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]}).value;
+      if (std::isnan(value)) continue;
+      if (!std::isnan(previous) && (value >= iso) != (previous >= iso)) {
+        t_first = t;
+        break;
+      }
+      previous = value;
+    }
+    if (t_first >= 0) {
+      ASSERT_TRUE(hit.hit) << "ray " << n;
+      EXPECT_LE(hit.t, t_first + 1e-9);
+      EXPECT_GT(hit.t, t_first - step - 1e-3);
+      ++compared;
+    }
+    if (hit.hit) EXPECT_NEAR(model.evaluate(hit.point).value, iso, 1e-9);
+  }
+  EXPECT_GT(compared, 100);
+}

@@ -12,12 +12,14 @@
 // -∇s/|∇s| from the same polynomial piece (7.6), shaded with Phong's model.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "surfvol/progress.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/trilinear.h"
 
 namespace surfvol {
 
@@ -74,13 +76,36 @@ class SuperSplineRaycaster {
   RaycastImage render(const RaycastOptions& options) const;
 
  private:
-  bool cube_may_hit(std::size_t cube, double iso) const;
-  bool block_may_hit(std::size_t block, double iso) const;
+  const double* cached_coefficients(const std::array<int, 3>& cube, std::size_t index) const;
 
   const SuperSpline& spline_;
   CubeRanges ranges_;
+  uint64_t id_;  // tags the per-thread coefficient cache
   std::array<int, 3> blocks_{};
   std::vector<float> block_min_, block_max_;
+};
+
+// The trilinear model ray cast with the same engineering, for a fair
+// comparison (the thesis compares its frames with a trilinear ray caster):
+// the same two-level min-max skipping (a cell's range is the range of its 8
+// samples, exact for trilinear interpolation), DDA, tiles and threads.
+// Along a ray in a cell the model is a cubic; its first root is bracketed
+// between the cubic's critical points and refined by safeguarded Newton
+// steps (no closed form is used: Section 8.5 notes that cubics need
+// Cardano's formula or iteration). Normals: -∇/|∇| of the model's gradient
+// mode (central differences or analytic).
+class TrilinearRaycaster {
+ public:
+  explicit TrilinearRaycaster(const Trilinear& model);
+
+  RayHit cast(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space = true,
+              double t_max = std::numeric_limits<double>::infinity()) const;
+  RaycastImage render(const RaycastOptions& options) const;
+
+ private:
+  const Trilinear& model_;
+  std::array<int, 3> cells_{}, blocks_{};
+  std::vector<float> cell_min_, cell_max_, block_min_, block_max_;
 };
 
 // Writes the image as an 8-bit RGB PNG: the linear rgb values are encoded

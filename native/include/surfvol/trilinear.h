@@ -33,6 +33,13 @@ class Trilinear {
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;
 
+  // Cells between 2 x 2 x 2 samples: dims - 1 per axis. Cell (i, j, k) has
+  // the samples (i + bx, j + by, k + bz) as corners, listed with
+  // b = bx + 2 by + 4 bz.
+  std::array<int, 3> num_cells() const { return {int(dims_[0]) - 1, int(dims_[1]) - 1, int(dims_[2]) - 1}; }
+  std::array<double, 8> cell_corners(int i, int j, int k) const;
+  const Vec3& spacing() const { return spacing_; }
+
  private:
   std::array<std::size_t, 3> dims_{};
   Vec3 spacing_{}, origin_{};

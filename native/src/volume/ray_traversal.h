@@ -72,10 +72,6 @@ inline bool traverse(const double g0[3], const double gd[3], double t_in, double
 struct BlockRanges {
   std::array<int, 3> blocks{};
   std::vector<float> min, max;
-  bool may_hit(const int b[3], double iso) const {
-    const std::size_t i = std::size_t(b[0]) + std::size_t(blocks[0]) * (std::size_t(b[1]) + std::size_t(blocks[1]) * std::size_t(b[2]));
-    return double(min[i]) <= iso && iso <= double(max[i]);
-  }
 };
 BlockRanges block_ranges(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
 

@@ -6,6 +6,7 @@
 #include "surfvol/raycast.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -42,22 +43,53 @@ double first_root(double b0, double b1, double b2) {
   return best <= 1 + slack ? std::clamp(best, 0.0, 1.0) : -1;
 }
 
+// A direct-mapped cache of cube coefficients per thread: neighbouring rays
+// (8 x 8 pixel tiles) cross the same cubes, and computing a cube's 65
+// coefficients costs more than the rest of its visit. Tagged with the ray
+// caster's id, so that a thread switching ray casters starts afresh.
+// An entry holds the 65 coefficients and, for the convex hull test, the
+// least and largest coefficient of each of the 24 tetrahedra.
+constexpr std::size_t kCacheSlots = 1024, kEntry = 65 + 48;  // 1024 x 113 doubles: 904 KiB per thread
+std::atomic<uint64_t> next_caster_id{1};
+struct CoefficientCache {
+  uint64_t owner = 0;
+  std::vector<std::size_t> tags;  // cube index + 1; 0: empty
+  std::vector<double> entries;
+};
+
 }  // namespace
 
 SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads)
-    : spline_(spline), ranges_(coefficient_ranges(spline, threads)) {
+    : spline_(spline), ranges_(coefficient_ranges(spline, threads)), id_(next_caster_id++) {
   detail::BlockRanges blocks = detail::block_ranges(spline.num_cubes(), ranges_.min, ranges_.max);
   blocks_ = blocks.blocks;
   block_min_ = std::move(blocks.min);
   block_max_ = std::move(blocks.max);
 }
 
-bool SuperSplineRaycaster::cube_may_hit(std::size_t c, double iso) const {
-  return double(ranges_.min[c]) <= iso && iso <= double(ranges_.max[c]);
-}
-
-bool SuperSplineRaycaster::block_may_hit(std::size_t b, double iso) const {
-  return double(block_min_[b]) <= iso && iso <= double(block_max_[b]);
+const double* SuperSplineRaycaster::cached_coefficients(const std::array<int, 3>& c, std::size_t cube) const {
+  thread_local CoefficientCache cache;
+  if (cache.owner != id_) {
+    cache.owner = id_;
+    cache.tags.assign(kCacheSlots, 0);
+    cache.entries.resize(kEntry * kCacheSlots);
+  }
+  const std::size_t slot = (cube * 0x9E3779B97F4A7C15ull >> 54) & (kCacheSlots - 1);
+  double* a = cache.entries.data() + kEntry * slot;
+  if (cache.tags[slot] != cube + 1) {
+    spline_.cube_coefficients(c[0], c[1], c[2], std::span<double, 65>(a, 65));
+    for (int t = 0; t < type6::kTetrahedraPerCube; ++t) {
+      double lo = kInf, hi = -kInf;
+      for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
+        lo = std::min(lo, a[q]);
+        hi = std::max(hi, a[q]);
+      }
+      a[65 + 2 * t] = lo;
+      a[66 + 2 * t] = hi;
+    }
+    cache.tags[slot] = cube + 1;
+  }
+  return a;
 }
 
 RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
@@ -73,55 +105,66 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   }
   if (!detail::clip_to_grid(g0, gd, n, t_in, t_out)) return hit;
 
-  double a[65];
+  const double* a = nullptr;
   auto local_at = [&](const std::array<int, 3>& c, double t) {
     return Vec3{g0[0] + t * gd[0] - (c[0] + 0.5), g0[1] + t * gd[1] - (c[1] + 0.5), g0[2] + t * gd[2] - (c[2] + 0.5)};
   };
   auto value = [&](int tet, const double* coeff, const Vec3& l) {
     const auto lambda = type6::barycentric_in_cube(tet, l[0], l[1], l[2]);
-    return bb::de_casteljau_value_and_derivatives<2>(coeff, lambda.data()).value;
+    double b[10];
+    for (int q = 0; q < 10; ++q) b[q] = coeff[q];
+    bb::de_casteljau_to_linear<2>(b, lambda.data());
+    return lambda[0] * b[0] + lambda[1] * b[1] + lambda[2] * b[2] + lambda[3] * b[3];
   };
-  // The tetrahedra of one cube along [t_a, t_b]: split at the six planes (7.11).
-  auto in_cube = [&](const std::array<int, 3>& c, double t_a, double t_b) {
-    spline_.cube_coefficients(c[0], c[1], c[2], a);
+  // The six planes (7.11) as local-coordinate pairs; their rates along the ray are fixed.
+  constexpr int planes[6][3] = {{0, 1, 1}, {0, 1, -1}, {0, 2, 1}, {0, 2, -1}, {1, 2, 1}, {1, 2, -1}};
+  double inverse_rate[6];
+  for (int p = 0; p < 6; ++p) {
+    const double rate = gd[planes[p][0]] + planes[p][2] * gd[planes[p][1]];
+    inverse_rate[p] = rate != 0 ? 1 / rate : 0;
+  }
+  // The tetrahedra of one cube along [t_a, t_b]: split at the six planes.
+  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {
+    a = cached_coefficients(c, cube);
     const Vec3 l0 = local_at(c, 0);
     double cuts[8];
     int m = 0;
     cuts[m++] = t_a;
-    constexpr int planes[6][3] = {{0, 1, 1}, {0, 1, -1}, {0, 2, 1}, {0, 2, -1}, {1, 2, 1}, {1, 2, -1}};
-    for (const auto& P : planes) {
-      const double at0 = l0[P[0]] + P[2] * l0[P[1]], rate = gd[P[0]] + P[2] * gd[P[1]];
-      if (rate == 0) continue;
-      const double t = -at0 / rate;
+    for (int p = 0; p < 6; ++p) {
+      if (inverse_rate[p] == 0) continue;
+      const double t = -(l0[planes[p][0]] + planes[p][2] * l0[planes[p][1]]) * inverse_rate[p];
       if (t > t_a && t < t_b) cuts[m++] = t;
     }
     // At most six crossings: insertion sort.
     for (int i = 2; i < m; ++i)
       for (int j = i; j > 1 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
     cuts[m++] = t_b;
+    // The value at the end of the previous piece, reused as the next piece's
+    // start (the spline is C0, and one value per point keeps roots on the
+    // shared face from being lost or counted twice).
+    double carried = NAN;
     for (int s = 0; s + 1 < m; ++s) {
       const double s0 = cuts[s], s1 = cuts[s + 1];
       if (!(s1 > s0)) continue;
       const double mid = 0.5 * (s0 + s1);
       const Vec3 lm = local_at(c, mid);
       const int tet = type6::locate_tetrahedron(lm[0], lm[1], lm[2]);
-      double coeff[10];
-      double lo_c = kInf, hi_c = -kInf;
-      for (int q = 0; q < 10; ++q) {
-        coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(tet)][std::size_t(q)]];
-        lo_c = std::min(lo_c, coeff[q]);
-        hi_c = std::max(hi_c, coeff[q]);
+      if (a[65 + 2 * tet] > iso || a[66 + 2 * tet] < iso) {  // convex hull test per tetrahedron
+        carried = NAN;
+        continue;
       }
-      if (lo_c > iso || hi_c < iso) continue;  // convex hull test per tetrahedron
+      double coeff[10];
+      for (int q = 0; q < 10; ++q) coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(tet)][std::size_t(q)]];
       // (8.7): the quadratic through w1, w, w2 at s0, mid, s1, in Bernstein form on [s0, s1].
-      const double w1 = value(tet, coeff, local_at(c, s0)) - iso, w = value(tet, coeff, lm) - iso,
-                   w2 = value(tet, coeff, local_at(c, s1)) - iso;
+      const double w1 = std::isnan(carried) ? value(tet, coeff, local_at(c, s0)) - iso : carried;
+      const double w = value(tet, coeff, lm) - iso, w2 = value(tet, coeff, local_at(c, s1)) - iso;
+      carried = w2;
       const double tau = first_root(w1, 2 * w - 0.5 * (w1 + w2), w2);
       if (tau < 0) continue;
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
-      const bb::ValueGradient g = evaluate_cube_piece(a, tet, local_at(c, hit.t), h);
+      const bb::ValueGradient g = evaluate_cube_piece(std::span<const double, 65>(a, 65), tet, local_at(c, hit.t), h);
       const double len = std::hypot(g.gradient[0], g.gradient[1], g.gradient[2]);
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g.gradient[d] / len : 0.0;
       return true;
@@ -130,11 +173,11 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   };
   detail::traverse(g0, gd, t_in, t_out, detail::kRayBlock, blocks_, [&](const int* b, double tb_a, double tb_b) {
     const std::size_t block = std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
-    if (skip && !block_may_hit(block, iso)) return false;
+    if (skip && !(double(block_min_[block]) <= iso && iso <= double(block_max_[block]))) return false;
     return detail::traverse(g0, gd, tb_a, tb_b, 1, n, [&](const int* c, double t_a, double t_b) {
       const std::size_t cube = std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
-      if (skip && !cube_may_hit(cube, iso)) return false;
-      return in_cube({c[0], c[1], c[2]}, t_a, t_b);
+      if (skip && !(double(ranges_.min[cube]) <= iso && iso <= double(ranges_.max[cube]))) return false;
+      return in_cube({c[0], c[1], c[2]}, cube, t_a, t_b);
     });
   });
   return hit;

@@ -40,6 +40,20 @@ Vec3 Trilinear::domain_max() const {
           origin_[2] + double(dims_[2] - 1) * spacing_[2]};
 }
 
+std::array<double, 8> Trilinear::cell_corners(int i, int j, int k) const {
+  const auto n = num_cells();
+  if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2])
+    throw InvalidInput("cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) +
+                       ") is outside the " + std::to_string(n[0]) + " x " + std::to_string(n[1]) + " x " +
+                       std::to_string(n[2]) + " cells");
+  std::array<double, 8> v;
+  for (int c = 0; c < 8; ++c)
+    v[std::size_t(c)] = values_[(std::size_t(i) + std::size_t(c & 1)) +
+                                dims_[0] * ((std::size_t(j) + std::size_t((c >> 1) & 1)) +
+                                            dims_[1] * (std::size_t(k) + std::size_t(c >> 2)))];
+  return v;
+}
+
 bb::ValueGradient Trilinear::evaluate(const Vec3& p) const {
   std::size_t cell[3];
   double f[3];
