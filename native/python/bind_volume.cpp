@@ -71,6 +71,65 @@ void bind_model_methods(py::class_<Model>& c) {
           py::arg("points"), "(values (n,), gradients (n, 3)) at points (n, 3); NaN outside the domain.");
 }
 
+// render(...) and cast(...) of a ray caster (SuperSplineRaycaster, TrilinearRaycaster).
+template <class Caster>
+void bind_raycaster_methods(py::class_<Caster>& c) {
+  c.def(
+       "render",
+       [](const Caster& rc, double iso, const py::object& eye, const py::object& target, const py::object& up,
+          double fov, int width, int height, const py::object& colour, const py::object& background,
+          bool skip_empty_space, int threads, const py::object& progress) {
+         if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+         RaycastOptions o;
+         o.iso = iso;
+         o.camera.eye = as_vec3(eye, "eye");
+         o.camera.target = as_vec3(target, "target");
+         o.camera.up = as_vec3(up, "up");
+         o.camera.fov_y_degrees = fov;
+         o.camera.width = width;
+         o.camera.height = height;
+         o.shading.colour = as_vec3(colour, "colour");
+         o.shading.background = as_vec3(background, "background");
+         o.skip_empty_space = skip_empty_space;
+         o.threads = threads;
+         o.progress = wrap_progress(progress);
+         py::gil_scoped_release release;
+         return rc.render(o);
+       },
+       py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
+       py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,
+       py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
+       py::arg("skip_empty_space") = true, py::arg("threads") = 0, py::arg("progress") = py::none(),
+       "Renders s = iso with a perspective camera (vertical fov in degrees) and a Phong headlight.")
+      .def(
+          "cast",
+          [](const Caster& rc, const py::object& origins, const py::object& directions, double iso) {
+            const Doubles O = as_rows(origins, "origins"), D = as_rows(directions, "directions");
+            if (O.shape(0) != D.shape(0)) throw InvalidInput("origins and directions need the same number of rows");
+            const std::size_t n = std::size_t(O.shape(0));
+            std::vector<uint8_t> hit(n);
+            std::vector<double> t(n), points(3 * n), normals(3 * n);
+            {
+              py::gil_scoped_release release;
+              for (std::size_t i = 0; i < n; ++i) {
+                const RayHit h = rc.cast({O.data()[3 * i], O.data()[3 * i + 1], O.data()[3 * i + 2]},
+                                         {D.data()[3 * i], D.data()[3 * i + 1], D.data()[3 * i + 2]}, iso);
+                hit[i] = h.hit;
+                t[i] = h.t;
+                for (int d = 0; d < 3; ++d) {
+                  points[3 * i + std::size_t(d)] = h.hit ? h.point[std::size_t(d)] : std::nan("");
+                  normals[3 * i + std::size_t(d)] = h.normal[std::size_t(d)];
+                }
+              }
+            }
+            const auto rows = py::ssize_t(n);
+            return py::make_tuple(to_bool_numpy(std::move(hit)), to_numpy(std::move(t), {rows}),
+                                  to_numpy(std::move(points), {rows, 3}), to_numpy(std::move(normals), {rows, 3}));
+          },
+          py::arg("origins"), py::arg("directions"), py::arg("iso"),
+          "First hits of rays origin + t direction: (hit (n,) bool, t (n,), points (n, 3), normals (n, 3)).");
+}
+
 struct PyIsosurface {
   py::array vertices, triangles, normals;
   std::size_t active_cubes, cap_triangles;
@@ -85,8 +144,8 @@ Volume(values, spacing=(1, 1, 1), origin=(0, 0, 0)) with values of shape
 (nz, ny, nx) (x fastest in memory, as in NRRD/VTK files), stored as float32.)")
       .def(py::init(&make_volume), py::arg("values"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
            py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0))
-      .def_property_readonly("dims", [](const Volume& v) { return py::make_tuple(v.dims[0], v.dims[1], v.dims[2]); },
-                             "(nx, ny, nz)")
+      .def_property_readonly(
+          "dims", [](const Volume& v) { return py::make_tuple(v.dims[0], v.dims[1], v.dims[2]); }, "(nx, ny, nz)")
       .def_property_readonly("spacing", [](const Volume& v) { return to_tuple(v.spacing); })
       .def_property_readonly("origin", [](const Volume& v) { return to_tuple(v.origin); })
       .def_property_readonly(
@@ -140,9 +199,9 @@ extrapolated linearly).)")
              return SuperSpline(v, o);
            }),
            py::arg("volume"), py::arg("boundary") = "clamp")
-      .def_property_readonly("num_cubes", [](const SuperSpline& s) {
-        return py::make_tuple(s.num_cubes()[0], s.num_cubes()[1], s.num_cubes()[2]);
-      })
+      .def_property_readonly(
+          "num_cubes",
+          [](const SuperSpline& s) { return py::make_tuple(s.num_cubes()[0], s.num_cubes()[1], s.num_cubes()[2]); })
       .def_property_readonly("domain_min", [](const SuperSpline& s) { return to_tuple(s.domain_min()); })
       .def_property_readonly("domain_max", [](const SuperSpline& s) { return to_tuple(s.domain_max()); })
       .def_property_readonly("spacing", [](const SuperSpline& s) { return to_tuple(s.spacing()); })
@@ -217,8 +276,8 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
   trilinear.def(py::init([](const Volume& v, const std::string& gradient) {
                   if (gradient != "central" && gradient != "analytic")
                     throw InvalidInput("gradient must be 'central' or 'analytic', got '" + gradient + "'");
-                  return Trilinear(v, gradient == "central" ? TrilinearGradient::CentralDifferences
-                                                            : TrilinearGradient::Analytic);
+                  return Trilinear(
+                      v, gradient == "central" ? TrilinearGradient::CentralDifferences : TrilinearGradient::Analytic);
                 }),
                 py::arg("volume"), py::arg("gradient") = "central");
   bind_model_methods(trilinear);
@@ -250,7 +309,8 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
           "rgb",
           [](py::object self) {
             const RaycastImage& r = self.cast<const RaycastImage&>();
-            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width), py::ssize_t(3)}, r.rgb.data(), self);
+            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width), py::ssize_t(3)}, r.rgb.data(),
+                                      self);
           },
           "(height, width, 3) float32 linear RGB, row 0 at the top")
       .def_property_readonly(
@@ -264,7 +324,8 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
           "normals",
           [](py::object self) {
             const RaycastImage& r = self.cast<const RaycastImage&>();
-            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width), py::ssize_t(3)}, r.normals.data(), self);
+            return py::array_t<float>({py::ssize_t(r.height), py::ssize_t(r.width), py::ssize_t(3)}, r.normals.data(),
+                                      self);
           },
           "(height, width, 3) -grad s/|grad s| at the hits")
       .def_readonly("hits", &RaycastImage::hits)
@@ -272,65 +333,20 @@ trilinearly) or 'analytic' (the derivative of the trilinear interpolant).)");
           "save_png", [](const RaycastImage& r, const std::string& path) { write_png(path, r); }, py::arg("path"),
           "Writes an 8-bit sRGB PNG.");
 
-  py::class_<SuperSplineRaycaster>(m, "Raycaster", R"(Exact iso-surface ray casting of a SuperSpline (thesis 8.5).
+  py::class_<SuperSplineRaycaster> raycaster(m, "Raycaster",
+                                             R"(Exact iso-surface ray casting of a SuperSpline (thesis 8.5).
 
 Raycaster(spline, threads=0) builds the min-max structure once (it works for
-every iso-value); keep it for several renders.)")
-      .def(py::init<const SuperSpline&, int>(), py::arg("spline"), py::arg("threads") = 0, py::keep_alive<1, 2>())
-      .def(
-          "render",
-          [](const SuperSplineRaycaster& rc, double iso, const py::object& eye, const py::object& target,
-             const py::object& up, double fov, int width, int height, const py::object& colour,
-             const py::object& background, bool skip_empty_space, int threads, const py::object& progress) {
-            if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
-            RaycastOptions o;
-            o.iso = iso;
-            o.camera.eye = as_vec3(eye, "eye");
-            o.camera.target = as_vec3(target, "target");
-            o.camera.up = as_vec3(up, "up");
-            o.camera.fov_y_degrees = fov;
-            o.camera.width = width;
-            o.camera.height = height;
-            o.shading.colour = as_vec3(colour, "colour");
-            o.shading.background = as_vec3(background, "background");
-            o.skip_empty_space = skip_empty_space;
-            o.threads = threads;
-            o.progress = wrap_progress(progress);
-            py::gil_scoped_release release;
-            return rc.render(o);
-          },
-          py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
-          py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,
-          py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
-          py::arg("skip_empty_space") = true, py::arg("threads") = 0, py::arg("progress") = py::none(),
-          "Renders s = iso with a perspective camera (vertical fov in degrees) and a Phong headlight.")
-      .def(
-          "cast",
-          [](const SuperSplineRaycaster& rc, const py::object& origins, const py::object& directions, double iso) {
-            const Doubles O = as_rows(origins, "origins"), D = as_rows(directions, "directions");
-            if (O.shape(0) != D.shape(0)) throw InvalidInput("origins and directions need the same number of rows");
-            const std::size_t n = std::size_t(O.shape(0));
-            std::vector<uint8_t> hit(n);
-            std::vector<double> t(n), points(3 * n), normals(3 * n);
-            {
-              py::gil_scoped_release release;
-              for (std::size_t i = 0; i < n; ++i) {
-                const RayHit h = rc.cast({O.data()[3 * i], O.data()[3 * i + 1], O.data()[3 * i + 2]},
-                                         {D.data()[3 * i], D.data()[3 * i + 1], D.data()[3 * i + 2]}, iso);
-                hit[i] = h.hit;
-                t[i] = h.t;
-                for (int d = 0; d < 3; ++d) {
-                  points[3 * i + std::size_t(d)] = h.hit ? h.point[std::size_t(d)] : std::nan("");
-                  normals[3 * i + std::size_t(d)] = h.normal[std::size_t(d)];
-                }
-              }
-            }
-            const auto rows = py::ssize_t(n);
-            return py::make_tuple(to_bool_numpy(std::move(hit)), to_numpy(std::move(t), {rows}),
-                                  to_numpy(std::move(points), {rows, 3}), to_numpy(std::move(normals), {rows, 3}));
-          },
-          py::arg("origins"), py::arg("directions"), py::arg("iso"),
-          "First hits of rays origin + t direction: (hit (n,) bool, t (n,), points (n, 3), normals (n, 3)).");
+every iso-value); keep it for several renders.)");
+  raycaster.def(py::init<const SuperSpline&, int>(), py::arg("spline"), py::arg("threads") = 0, py::keep_alive<1, 2>());
+  bind_raycaster_methods(raycaster);
+
+  py::class_<TrilinearRaycaster> trilinear_raycaster(m, "TrilinearRaycaster",
+                                                     R"(Ray casting of a Trilinear model with the
+same traversal, empty-space skipping, tiles and threads as Raycaster (for comparisons); normals from the model's
+gradient mode.)");
+  trilinear_raycaster.def(py::init<const Trilinear&>(), py::arg("model"), py::keep_alive<1, 2>());
+  bind_raycaster_methods(trilinear_raycaster);
 
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")

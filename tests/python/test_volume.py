@@ -198,6 +198,10 @@ def test_raycaster_sphere_and_png(tmp_path):
     assert png[0, 0].tolist() == [0, 0, 0] and png[15, 20, 0] > 200
     with pytest.raises(ValueError, match="width"):
         rc.render(iso, eye=(0, 0, 3.0), target=(0, 0, 0), width=0)
+    # The trilinear caster on the same samples sees the same sphere, up to the model's error.
+    tri = surfvol.TrilinearRaycaster(surfvol.Trilinear(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24)))
+    hit, t, _, N = tri.cast([[0, 0, 3.0]], [[0, 0, -1.0]], -R * R)
+    assert hit[0] and abs(t[0] - (3 - R)) < 1e-3 and N[0, 2] > 0.999
 
 
 def test_cli_volume_render(cli, volumes, tmp_path):

@@ -19,6 +19,7 @@ from ._surfvol import (  # noqa: F401
     SuperSpline,
     TriangleSamples,
     Trilinear,
+    TrilinearRaycaster,
     TriquadraticBSpline,
     Volume,
     __version__,
