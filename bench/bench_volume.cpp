@@ -87,7 +87,8 @@ std::string load_average() {
 // The Marschner–Lobb test function (8.9) on [-1, 1]^3.
 double marschner_lobb(double x, double y, double z) {
   const double alpha = 0.25, fm = 6.0, r = std::sqrt(x * x + y * y);
-  return (1 - std::sin(M_PI * z / 2) + alpha * (1 + std::cos(2 * M_PI * fm * std::cos(M_PI * r / 2)))) / (2 * (1 + alpha));
+  return (1 - std::sin(M_PI * z / 2) + alpha * (1 + std::cos(2 * M_PI * fm * std::cos(M_PI * r / 2)))) /
+         (2 * (1 + alpha));
 }
 
 std::string cpu_model() {
@@ -220,7 +221,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("\n| volume | iso | model | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit |\n");
+  std::printf(
+      "\n| volume | iso | model | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit "
+      "|\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (const Case& c : cases) {
     const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
@@ -244,7 +247,8 @@ int main(int argc, char** argv) {
       o.camera.up = {0, 0, 1};
       o.camera.fov_y_degrees = 35;
       surfvol::RaycastImage image;
-      const Timing t = best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
+      const Timing t =
+          best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
       std::printf("| %s | %g | %s | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso,
                   model == 0 ? "super spline" : "trilinear", threads, t_build, t.wall, t.cpu, image.hits);
       if (threads == hw) break;

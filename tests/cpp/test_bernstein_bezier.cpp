@@ -235,7 +235,8 @@ TEST(BernsteinBezier, DerivativeCoefficientsMatchEdgeDerivatives) {
         EXPECT_NEAR(from_73, e.edge_derivatives[std::size_t(nu)], 1e-12);
         double along = 0;
         for (int c = 0; c < 3; ++c)
-          along += g.gradient[std::size_t(c)] * (T.vertices()[std::size_t(nu + 1)][std::size_t(c)] - T.vertices()[0][std::size_t(c)]);
+          along += g.gradient[std::size_t(c)] *
+                   (T.vertices()[std::size_t(nu + 1)][std::size_t(c)] - T.vertices()[0][std::size_t(c)]);
         EXPECT_NEAR(along, from_73, 1e-11);
       }
     }
@@ -260,7 +261,8 @@ TEST(BernsteinBezier, DegreeRaisingKeepsThePolynomial) {
       for (std::size_t p = 0; p < raised.size(); ++p) EXPECT_NEAR(stepwise[p], raised[p], 1e-14);
       // Raising keeps the vertex coefficients (the values at the vertices).
       EXPECT_DOUBLE_EQ(raised[0], a[0]);
-      EXPECT_DOUBLE_EQ(raised[std::size_t(coefficient_index(0, 0, q + nu))], a[std::size_t(coefficient_index(0, 0, q))]);
+      EXPECT_DOUBLE_EQ(raised[std::size_t(coefficient_index(0, 0, q + nu))],
+                       a[std::size_t(coefficient_index(0, 0, q))]);
     }
   // Raising degree 0 gives constant coefficients.
   const auto c = raise_degree(0, std::vector<double>{2.5}, 2);

@@ -45,7 +45,8 @@ TEST(Trilinear, ReproducesTrilinearFunctionsAndInterpolates) {
   std::mt19937 rng(1);
   for (int n = 0; n < 1000; ++n) {
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(t.domain_min()[a], t.domain_max()[a])(rng);
+    for (int a = 0; a < 3; ++a)
+      p[a] = std::uniform_real_distribution<double>(t.domain_min()[a], t.domain_max()[a])(rng);
     const bb::ValueGradient r = t.evaluate(p);
     EXPECT_NEAR(r.value, f(p[0], p[1], p[2]), 1e-12);
     EXPECT_NEAR(r.gradient[0], -1 + 0.5 * p[1] * p[2], 1e-11);
@@ -61,7 +62,8 @@ TEST(Trilinear, ReproducesTrilinearFunctionsAndInterpolates) {
 TEST(Trilinear, CentralDifferenceGradients) {
   // Central differences are exact for quadratics at inner samples, and their
   // trilinear interpolation reproduces linear gradients.
-  const Volume v = sample({6, 6, 6}, {0.5, 0.5, 0.5}, {0, 0, 0}, [](double x, double y, double z) { return x * x + y - z; });
+  const Volume v =
+      sample({6, 6, 6}, {0.5, 0.5, 0.5}, {0, 0, 0}, [](double x, double y, double z) { return x * x + y - z; });
   const Trilinear t(v, TrilinearGradient::CentralDifferences);
   EXPECT_EQ(t.gradient_mode(), TrilinearGradient::CentralDifferences);
   std::mt19937 rng(2);
@@ -86,12 +88,14 @@ TEST(TriquadraticBSpline, ReproductionAndSmoothness) {
   const Vec3 h{0.125, 0.25, 0.0625};
   const Fn multilinear = [](double x, double y, double z) { return 1 - x + 2 * y * z + 0.5 * x * y * z; };
   const Fn square = [](double x, double, double) { return x * x; };
-  const Volume v1 = sample({9, 8, 10}, h, {-0.5, -1, 0.25}, multilinear), v2 = sample({9, 8, 10}, h, {-0.5, -1, 0.25}, square);
+  const Volume v1 = sample({9, 8, 10}, h, {-0.5, -1, 0.25}, multilinear),
+               v2 = sample({9, 8, 10}, h, {-0.5, -1, 0.25}, square);
   const TriquadraticBSpline s1(v1, VolumeBoundary::Interior), s2(v2, VolumeBoundary::Interior);
   std::mt19937 rng(3);
   for (int n = 0; n < 1000; ++n) {
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(s1.domain_min()[a], s1.domain_max()[a])(rng);
+    for (int a = 0; a < 3; ++a)
+      p[a] = std::uniform_real_distribution<double>(s1.domain_min()[a], s1.domain_max()[a])(rng);
     const bb::ValueGradient r = s1.evaluate(p);
     EXPECT_NEAR(r.value, multilinear(p[0], p[1], p[2]), 1e-13);
     EXPECT_NEAR(r.gradient[1], 2 * p[2] + 0.5 * p[0] * p[2], 1e-11);
@@ -104,7 +108,8 @@ TEST(TriquadraticBSpline, ReproductionAndSmoothness) {
   for (float& x : noise.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
   const TriquadraticBSpline s(noise, VolumeBoundary::Clamp);
   for (int n = 0; n < 200; ++n) {
-    const double face = noise.origin[0] + (2 + n % 5 + 0.5) * h[0], y = std::uniform_real_distribution<double>(-0.9, 0.7)(rng),
+    const double face = noise.origin[0] + (2 + n % 5 + 0.5) * h[0],
+                 y = std::uniform_real_distribution<double>(-0.9, 0.7)(rng),
                  z = std::uniform_real_distribution<double>(0.3, 0.8)(rng), e = 1e-9;
     const bb::ValueGradient lo = s.evaluate({face - e, y, z}), hi = s.evaluate({face + e, y, z});
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(lo.gradient[a], hi.gradient[a], 1e-5);
@@ -123,7 +128,8 @@ TEST(FreudenthalQuadratic, ReproducesQuadraticsAndInterpolates) {
   std::mt19937 rng(4);
   for (int n = 0; n < 2000; ++n) {
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(f.domain_min()[a], f.domain_max()[a])(rng);
+    for (int a = 0; a < 3; ++a)
+      p[a] = std::uniform_real_distribution<double>(f.domain_min()[a], f.domain_max()[a])(rng);
     const bb::ValueGradient r = f.evaluate(p);
     EXPECT_NEAR(r.value, quadratic(p[0], p[1], p[2]), 1e-12);
     EXPECT_NEAR(r.gradient[0], -1 + 2 * p[0] + p[1] - 2 * p[2], 1e-10);
@@ -137,10 +143,12 @@ TEST(FreudenthalQuadratic, ReproducesQuadraticsAndInterpolates) {
   for (std::size_t k = 0; k < 9; ++k)
     for (std::size_t j = 0; j < 7; ++j)
       for (std::size_t i = 0; i < 9; ++i)
-        EXPECT_NEAR(g.evaluate(noise.position(double(i), double(j), double(k))).value, double(noise.at(i, j, k)), 1e-12);
+        EXPECT_NEAR(g.evaluate(noise.position(double(i), double(j), double(k))).value, double(noise.at(i, j, k)),
+                    1e-12);
   for (int n = 0; n < 2000; ++n) {
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(g.domain_min()[a], g.domain_max()[a] - 1e-6)(rng);
+    for (int a = 0; a < 3; ++a)
+      p[a] = std::uniform_real_distribution<double>(g.domain_min()[a], g.domain_max()[a] - 1e-6)(rng);
     // Onto a diagonal plane u_x = u_y of its cube (a tetrahedron face), then both sides.
     const double cube = 2 * noise.spacing[0], cy = 2 * noise.spacing[1];
     const double ux = std::fmod(p[0] - noise.origin[0], cube) / cube;
@@ -160,7 +168,8 @@ TEST(LinearType6, ReproducesLinearFunctionsAndInterpolates) {
   std::mt19937 rng(5);
   for (int n = 0; n < 1000; ++n) {
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(m.domain_min()[a], m.domain_max()[a])(rng);
+    for (int a = 0; a < 3; ++a)
+      p[a] = std::uniform_real_distribution<double>(m.domain_min()[a], m.domain_max()[a])(rng);
     const bb::ValueGradient r = m.evaluate(p);
     EXPECT_NEAR(r.value, linear(p[0], p[1], p[2]), 1e-12);
     EXPECT_NEAR(r.gradient[0], -1, 1e-11);
@@ -172,7 +181,8 @@ TEST(LinearType6, ReproducesLinearFunctionsAndInterpolates) {
   for (float& x : noise.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
   const LinearType6 g(noise);
   for (std::size_t k = 0; k < 6; ++k)
-    for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR(g.evaluate(noise.position(double(i), 2, double(k))).value, double(noise.at(i, 2, k)), 1e-12);
+    for (std::size_t i = 0; i < 5; ++i)
+      EXPECT_NEAR(g.evaluate(noise.position(double(i), 2, double(k))).value, double(noise.at(i, 2, k)), 1e-12);
   for (int n = 0; n < 500; ++n) {
     const double u = std::uniform_real_distribution<double>(0.05, 0.95)(rng), e = 1e-9;
     const Vec3 p = noise.position(1 + u, 1 + u, 2.3);

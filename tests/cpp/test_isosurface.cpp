@@ -58,7 +58,8 @@ Topology topology(const IsosurfaceMesh& m) {
   t.vertices = m.positions.size() / 3;
   t.faces = m.triangles.size() / 3;
   std::map<std::pair<int32_t, int32_t>, int> directed;
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> link(t.vertices);  // per vertex: (next, previous) of its triangles
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> link(
+      t.vertices);  // per vertex: (next, previous) of its triangles
   for (std::size_t f = 0; f < t.faces; ++f)
     for (int c = 0; c < 3; ++c) {
       const int32_t a = m.triangles[3 * f + std::size_t(c)], b = m.triangles[3 * f + std::size_t((c + 1) % 3)],
@@ -73,7 +74,8 @@ Topology topology(const IsosurfaceMesh& m) {
   }
   t.edges = undirected.size();
   for (const auto& e : undirected) {
-    const int forward = directed.count(e) ? directed[e] : 0, backward = directed.count({e.second, e.first}) ? directed[{e.second, e.first}] : 0;
+    const int forward = directed.count(e) ? directed[e] : 0,
+              backward = directed.count({e.second, e.first}) ? directed[{e.second, e.first}] : 0;
     if (forward + backward == 1) ++t.boundary_edges;
     if (forward + backward > 2) ++t.overused_edges;
   }
@@ -106,8 +108,11 @@ Topology topology(const IsosurfaceMesh& m) {
 double enclosed_volume(const IsosurfaceMesh& m) {
   double vol = 0;
   for (std::size_t f = 0; f < m.triangles.size() / 3; ++f) {
-    const Vec3 a = vertex(m, m.triangles[3 * f]), b = vertex(m, m.triangles[3 * f + 1]), c = vertex(m, m.triangles[3 * f + 2]);
-    vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+    const Vec3 a = vertex(m, m.triangles[3 * f]), b = vertex(m, m.triangles[3 * f + 1]),
+               c = vertex(m, m.triangles[3 * f + 2]);
+    vol +=
+        (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) /
+        6;
   }
   return vol;
 }
@@ -255,12 +260,14 @@ TEST(Isosurface, SharedVolumeWatertightAndDeterministic) {
   // Normals agree with the winding: triangle normal · vertex normals > 0 nearly everywhere.
   std::size_t agree = 0;
   for (std::size_t f = 0; f < a.triangles.size() / 3; ++f) {
-    const Vec3 p = vertex(a, a.triangles[3 * f]), q = vertex(a, a.triangles[3 * f + 1]), r = vertex(a, a.triangles[3 * f + 2]);
+    const Vec3 p = vertex(a, a.triangles[3 * f]), q = vertex(a, a.triangles[3 * f + 1]),
+               r = vertex(a, a.triangles[3 * f + 2]);
     const Vec3 u{q[0] - p[0], q[1] - p[1], q[2] - p[2]}, w{r[0] - p[0], r[1] - p[1], r[2] - p[2]};
     const Vec3 n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
     double d = 0;
     for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 3; ++k) d += n[k] * a.normals[3 * std::size_t(a.triangles[3 * f + std::size_t(c)]) + std::size_t(k)];
+      for (int k = 0; k < 3; ++k)
+        d += n[k] * a.normals[3 * std::size_t(a.triangles[3 * f + std::size_t(c)]) + std::size_t(k)];
     agree += d > 0;
   }
   EXPECT_GT(double(agree), 0.99 * double(a.triangles.size() / 3));

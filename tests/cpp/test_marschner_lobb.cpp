@@ -29,7 +29,8 @@ constexpr double kAlpha = 0.25, kFM = 6.0;
 
 double ml(double x, double y, double z) {
   const double r = std::sqrt(x * x + y * y);
-  return (1 - std::sin(M_PI * z / 2) + kAlpha * (1 + std::cos(2 * M_PI * kFM * std::cos(M_PI * r / 2)))) / (2 * (1 + kAlpha));
+  return (1 - std::sin(M_PI * z / 2) + kAlpha * (1 + std::cos(2 * M_PI * kFM * std::cos(M_PI * r / 2)))) /
+         (2 * (1 + kAlpha));
 }
 
 // d/dx and d²/dx² of ml (analytic).
@@ -46,7 +47,8 @@ double ml_xx(double x, double y, double) {
   const double A = 2 * M_PI * kFM * std::cos(M_PI * r / 2), S = std::sin(M_PI * r / 2);
   // g(r) = sin(A) sin(πr/2); ml_x = c g(r) x/r, so ml_xx = c (g'(r) x²/r² + g(r) (1/r - x²/r³)).
   const double g = std::sin(A) * S;
-  const double dg = std::cos(A) * (-2 * M_PI * kFM * S * M_PI / 2) * S + std::sin(A) * std::cos(M_PI * r / 2) * M_PI / 2;
+  const double dg =
+      std::cos(A) * (-2 * M_PI * kFM * S * M_PI / 2) * S + std::sin(A) * std::cos(M_PI * r / 2) * M_PI / 2;
   return c * (dg * x * x / (r * r) + g * (1 / r - x * x / (r * r * r)));
 }
 
@@ -126,7 +128,8 @@ Row measure(int n, const TestFunction& fn = kMarschnerLobb) {
         for (int t = 0; t < type6::kTetrahedraPerCube; ++t) {
           const auto V = type6::tetrahedron_vertices(t);
           double coeff[10];
-          for (int q = 0; q < 10; ++q) coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(q)]];
+          for (int q = 0; q < 10; ++q)
+            coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(q)]];
           for (int m = 0; m < per_tet; ++m) {
             // Uniform in the tetrahedron: sorted uniforms give barycentric coordinates.
             double e[3] = {unit(rng), unit(rng), unit(rng)};
@@ -158,12 +161,13 @@ Row measure(int n, const TestFunction& fn = kMarschnerLobb) {
 
 void print_row(const char* name, int n, const Row& r) {
   std::printf("TABLE %s 1/%d | s: %.7f %.7f %.7f %.7f | Dx: %.7f %.7f %.7f %.7f | Dxx: %.4f %.4f %.4f %.4f\n", name, n,
-              r.value.mean, r.value.rms, r.value.max, r.value.data, r.dx.mean, r.dx.rms, r.dx.max, r.dx.data, r.dxx.mean,
-              r.dxx.rms, r.dxx.max, r.dxx.data);
+              r.value.mean, r.value.rms, r.value.max, r.value.data, r.dx.mean, r.dx.rms, r.dx.max, r.dx.data,
+              r.dxx.mean, r.dxx.rms, r.dxx.max, r.dxx.data);
 }
 
 void expect_within(double ours, double thesis, double tolerance, const char* what, int n) {
-  EXPECT_NEAR(ours / thesis, 1.0, tolerance) << what << " at h = 1/" << n << ": " << ours << " vs the thesis' " << thesis;
+  EXPECT_NEAR(ours / thesis, 1.0, tolerance)
+      << what << " at h = 1/" << n << ": " << ours << " vs the thesis' " << thesis;
 }
 
 }  // namespace

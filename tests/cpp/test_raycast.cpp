@@ -233,7 +233,8 @@ TEST(TrilinearRaycast, HyperbolicParaboloidHitsAreExact) {
     if (disc >= 0)
       for (double t : {(-B - std::sqrt(disc)) / (2 * A), (-B + std::sqrt(disc)) / (2 * A)}) {
         const Vec3 p{o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-        if (t >= 0 && std::abs(p[0]) <= 1 && std::abs(p[1]) <= 1 && std::abs(p[2]) <= 1) expected = std::min(expected, t);
+        if (t >= 0 && std::abs(p[0]) <= 1 && std::abs(p[1]) <= 1 && std::abs(p[2]) <= 1)
+          expected = std::min(expected, t);
       }
     if (disc >= 0 && disc < 1e-8) continue;  // grazing
     const RayHit hit = caster.cast(o, d, iso);

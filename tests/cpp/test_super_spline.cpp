@@ -99,7 +99,8 @@ TEST(SuperSpline, Theorem83ReproducesBilinearPolynomials) {
       {"xy", [](double x, double y, double) { return x * y; }},
       {"xz", [](double x, double, double z) { return x * z; }},
       {"yz", [](double, double y, double z) { return y * z; }},
-      {"mix", [](double x, double y, double z) { return 0.5 - x + 2 * y + 0.75 * z + 3 * x * y - x * z + 0.5 * y * z; }},
+      {"mix",
+       [](double x, double y, double z) { return 0.5 - x + 2 * y + 0.75 * z + 3 * x * y - x * z + 0.5 * y * z; }},
   };
   std::mt19937 rng(1);
   for (auto boundary : {VolumeBoundary::Interior, VolumeBoundary::Linear}) {
@@ -161,7 +162,8 @@ TEST(SuperSpline, Theorem83SquaresGainQuarterHSquared) {
         Vec3 u = p, d = p;
         u[a] += e;
         d[a] -= e;
-        worst_grad = std::max(worst_grad, std::abs(r.gradient[a] - (c.f(u[0], u[1], u[2]) - c.f(d[0], d[1], d[2])) / (2 * e)));
+        worst_grad =
+            std::max(worst_grad, std::abs(r.gradient[a] - (c.f(u[0], u[1], u[2]) - c.f(d[0], d[1], d[2])) / (2 * e)));
       }
       const auto H = s.hessian(p);
       for (int m = 0; m < 6; ++m) worst_hessian = std::max(worst_hessian, std::abs(H[m] - c.hessian[m]));
@@ -171,7 +173,8 @@ TEST(SuperSpline, Theorem83SquaresGainQuarterHSquared) {
     EXPECT_LT(worst_hessian, 1e-9) << c.name;
   }
   // Without the h^2/4 the error is exactly that constant: the test tells them apart.
-  const Volume v = sample({6, 6, 6}, {0.5, 0.5, 0.5}, {-1.25, -1.25, -1.25}, [](double x, double, double) { return x * x; });
+  const Volume v =
+      sample({6, 6, 6}, {0.5, 0.5, 0.5}, {-1.25, -1.25, -1.25}, [](double x, double, double) { return x * x; });
   const SuperSpline s(v, {VolumeBoundary::Interior});
   EXPECT_NEAR(s.evaluate({0.1, 0.2, 0.3}).value - 0.01, 0.0625, 1e-14);
 }
@@ -267,7 +270,8 @@ TEST(SuperSpline, Theorem81SmoothAcrossCubeFaces) {
       ASSERT_GE(pieces.size(), 2u);
       const Vec3 g0 = s.evaluate_piece(pieces[0].cube, pieces[0].tet, pieces[0].local).gradient;
       scale = std::max(scale, std::hypot(g0[0], g0[1], g0[2]));
-      for (const Piece& q : pieces) worst = std::max(worst, norm_diff(s.evaluate_piece(q.cube, q.tet, q.local).gradient, g0));
+      for (const Piece& q : pieces)
+        worst = std::max(worst, norm_diff(s.evaluate_piece(q.cube, q.tet, q.local).gradient, g0));
     }
     EXPECT_LT(worst, 1e-10);
     EXPECT_GT(scale, 0.1);  // the data is not flat: gradients are O(1)
@@ -288,8 +292,9 @@ TEST(SuperSpline, NotSmoothInsideCubes) {
     const Vec3 c = s.cube_centre(2, 2, 2);
     const auto pieces = pieces_at(s, {c[0] + a, c[1] + a, c[2] + z});
     ASSERT_EQ(pieces.size(), 2u);
-    largest_jump = std::max(largest_jump, norm_diff(s.evaluate_piece(pieces[0].cube, pieces[0].tet, pieces[0].local).gradient,
-                                                    s.evaluate_piece(pieces[1].cube, pieces[1].tet, pieces[1].local).gradient));
+    largest_jump =
+        std::max(largest_jump, norm_diff(s.evaluate_piece(pieces[0].cube, pieces[0].tet, pieces[0].local).gradient,
+                                         s.evaluate_piece(pieces[1].cube, pieces[1].tet, pieces[1].local).gradient));
   }
   EXPECT_GT(largest_jump, 1e-3);
 }
@@ -339,7 +344,8 @@ TEST(SuperSpline, RowCoefficientsEqualCubeCoefficients) {
   for (int z = -1; z <= 1; ++z)
     for (int y = -1; y <= 1; ++y)
       for (int x = -1; x <= 1; ++x)
-        stencil[std::size_t((x + 1) + 3 * (y + 1) + 9 * (z + 1))] = v.at(std::size_t(3 + x), std::size_t(1 + y), std::size_t(2 + z));
+        stencil[std::size_t((x + 1) + 3 * (y + 1) + 9 * (z + 1))] =
+            v.at(std::size_t(3 + x), std::size_t(1 + y), std::size_t(2 + z));
   std::array<double, 65> direct, own;
   super_spline_cube_coefficients(stencil, direct);
   s.cube_coefficients(2, 0, 1, own);
@@ -347,7 +353,8 @@ TEST(SuperSpline, RowCoefficientsEqualCubeCoefficients) {
 }
 
 TEST(SuperSpline, BoundaryModesAndDomain) {
-  const Volume v = sample({4, 5, 6}, {0.5, 1, 2}, {1, 2, 3}, [](double x, double y, double z) { return x - 2 * y + z; });
+  const Volume v =
+      sample({4, 5, 6}, {0.5, 1, 2}, {1, 2, 3}, [](double x, double y, double z) { return x - 2 * y + z; });
   const SuperSpline interior(v, {VolumeBoundary::Interior}), clamp(v, {VolumeBoundary::Clamp}),
       linear(v, {VolumeBoundary::Linear});
   EXPECT_EQ(interior.num_cubes(), (std::array<int, 3>{2, 3, 4}));

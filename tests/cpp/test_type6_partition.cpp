@@ -22,7 +22,8 @@ using Key = std::array<int64_t, 3>;
 
 // A point as integer coordinates in units of 1/(2q): exact keys for domain points.
 Key key_of(const Vec3& p, int scale) {
-  return {int64_t(std::llround(p[0] * scale)), int64_t(std::llround(p[1] * scale)), int64_t(std::llround(p[2] * scale))};
+  return {int64_t(std::llround(p[0] * scale)), int64_t(std::llround(p[1] * scale)),
+          int64_t(std::llround(p[2] * scale))};
 }
 
 Vec3 vertex(const TetrahedralMesh& m, int32_t v) {
@@ -32,7 +33,9 @@ Vec3 vertex(const TetrahedralMesh& m, int32_t v) {
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
                w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6;
+  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+          u[2] * (v[0] * w[1] - v[1] * w[0])) /
+         6;
 }
 
 struct Counted {
@@ -135,7 +138,8 @@ TEST(Type6Partition, LocationAndLTableBarycentrics) {
     ++hits[std::size_t(t)];
   };
   for (int s = 0; s < 20000; ++s) check_point(u(rng), u(rng), u(rng));
-  EXPECT_TRUE(std::all_of(hits.begin(), hits.end(), [](int h) { return h > 500; }));  // every cell is reached (1/24 each)
+  EXPECT_TRUE(
+      std::all_of(hits.begin(), hits.end(), [](int h) { return h > 500; }));  // every cell is reached (1/24 each)
   // Points on the planes, edges, corners and faces of Q0: every sign pattern with zeros.
   const double grid[] = {-0.5, -0.25, 0.0, 0.25, 0.5};
   for (double x : grid)

@@ -142,9 +142,10 @@ TEST(VolumeIO, NrrdDetachedAsciiBigEndianAndSkips) {
     data.push_back(char(uint16_t(s) & 0xff));
   }
   write_bytes(tmp.file("v.raw"), data);
-  write_bytes(tmp.file("v.nhdr"),
-              "NRRD0005\n# detached\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 nan 2\n"
-              "endian: big\nencoding: raw\nline skip: 1\nbyte skip: 3\ndata file: v.raw\nkinds: domain domain domain\n");
+  write_bytes(
+      tmp.file("v.nhdr"),
+      "NRRD0005\n# detached\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 nan 2\n"
+      "endian: big\nencoding: raw\nline skip: 1\nbyte skip: 3\ndata file: v.raw\nkinds: domain domain domain\n");
   Volume v = read_volume(tmp.file("v.nhdr"));
   EXPECT_EQ(v.values, (std::vector<float>{-300, 2, 3, 4, 5, 6, 7, 32000}));
   EXPECT_EQ(v.spacing, (Vec3{0.5, 1, 2}));
@@ -190,10 +191,13 @@ TEST(VolumeIO, NrrdErrorsNameFieldOrByte) {
            {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 0 2\nencoding: raw\n", "line 4: sizes: '0'"},
            {"NRRD0004\ntype: quaternion\n", "line 2: type: unknown sample type 'quaternion'"},
            {"NRRD0004\ntype: uchar\ndimension: 4\n", "line 3: dimension: 4 is not supported"},
-           {"NRRD0004\n" + base + "space directions: (1,0.5,0) (0,1,0) (0,0,1)\n", "line 6: space directions: only axis-aligned"},
-           {"NRRD0004\n" + base + "space directions: (1,0,0) (0,-1,0) (0,0,1)\n", "spacing of axis 1 must be finite and > 0"},
+           {"NRRD0004\n" + base + "space directions: (1,0.5,0) (0,1,0) (0,0,1)\n",
+            "line 6: space directions: only axis-aligned"},
+           {"NRRD0004\n" + base + "space directions: (1,0,0) (0,-1,0) (0,0,1)\n",
+            "spacing of axis 1 must be finite and > 0"},
            {"NRRD0004\n" + base + "space origin: (1,x,0)\n", "line 6: space origin: 'x'"},
-           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n", "line 5: encoding: 'gzip' is not supported"},
+           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n",
+            "line 5: encoding: 'gzip' is not supported"},
            {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n\n12345678", "lacks the required field 'encoding'"},
            {"NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n", "lacks the field 'endian'"},
            {"NRRD0004\ntype uchar\n", "line 2: expected 'field: value'"},
@@ -230,8 +234,9 @@ TEST(VolumeIO, VtkStructuredPointsMatchesNrrd) {
 
   // Big-endian float32 with spacing and origin, and the same as ASCII.
   const Volume v = small_random_volume(3, 2, 2, 7);
-  std::string header = "# vtk DataFile Version 3.0\nrandom\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 3 2 2\n"
-                       "SPACING 0.5 1.25 2\nORIGIN -1 3.5 0.25\nPOINT_DATA 12\nSCALARS f float 1\nLOOKUP_TABLE default\n";
+  std::string header =
+      "# vtk DataFile Version 3.0\nrandom\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 3 2 2\n"
+      "SPACING 0.5 1.25 2\nORIGIN -1 3.5 0.25\nPOINT_DATA 12\nSCALARS f float 1\nLOOKUP_TABLE default\n";
   std::string be;
   for (float x : v.values) {
     uint32_t bits;
@@ -264,7 +269,8 @@ TEST(VolumeIO, VtkStructuredPointsMatchesNrrd) {
     std::string text, expect;
   };
   for (const Case& c : std::vector<Case>{
-           {"# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_GRID\n", "line 4: only DATASET STRUCTURED_POINTS"},
+           {"# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_GRID\n",
+            "line 4: only DATASET STRUCTURED_POINTS"},
            {"# vtk DataFile Version 3.0\nt\nUTF8\n", "line 3: expected ASCII or BINARY"},
            {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2\n", "line 5: DIMENSIONS"},
            {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nSPACING 1 0 1\n",
@@ -281,7 +287,8 @@ TEST(VolumeIO, VtkStructuredPointsMatchesNrrd) {
            {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\n"
             "SCALARS s bit\n",
             "SCALARS type 'bit' is not supported"},
-           {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n", "truncated VTK header"},
+           {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n",
+            "truncated VTK header"},
            {"hello\n", "not a VTK legacy file"},
        }) {
     write_bytes(tmp.file("bad.vtk"), c.text);

@@ -15,8 +15,8 @@ FreudenthalQuadratic::FreudenthalQuadratic(const Volume& volume)
   validate_volume(volume, true);
   for (int a = 0; a < 3; ++a) {
     if (dims_[a] < 3)
-      throw InvalidInput("the Freudenthal quadratic model needs at least 3 samples per axis, axis " + std::to_string(a) +
-                         " has " + std::to_string(dims_[a]));
+      throw InvalidInput("the Freudenthal quadratic model needs at least 3 samples per axis, axis " +
+                         std::to_string(a) + " has " + std::to_string(dims_[a]));
     cubes_[a] = int((dims_[a] - 1) / 2);
   }
 }
@@ -46,7 +46,8 @@ bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
   const double lambda[4] = {1 - u[s[0]], u[s[0]] - u[s[1]], u[s[1]] - u[s[2]], u[s[2]]};
   // Samples at doubled local coordinates D in {0, 1, 2}^3.
   auto sample = [&](int dx, int dy, int dz) {
-    return double(values_[(base[0] + std::size_t(dx)) + dims_[0] * ((base[1] + std::size_t(dy)) + dims_[1] * (base[2] + std::size_t(dz)))]);
+    return double(values_[(base[0] + std::size_t(dx)) +
+                          dims_[0] * ((base[1] + std::size_t(dy)) + dims_[1] * (base[2] + std::size_t(dz)))]);
   };
   double f_vertex[4];
   for (int v = 0; v < 4; ++v) f_vertex[v] = sample(2 * V[v][0], 2 * V[v][1], 2 * V[v][2]);
@@ -56,7 +57,8 @@ bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
   for (int q = 0; q < 10; ++q) {
     const int i = pairs[q][0], j = pairs[q][1];
     a[q] = i == j ? f_vertex[i]
-                  : 2 * sample(V[i][0] + V[j][0], V[i][1] + V[j][1], V[i][2] + V[j][2]) - 0.5 * (f_vertex[i] + f_vertex[j]);
+                  : 2 * sample(V[i][0] + V[j][0], V[i][1] + V[j][1], V[i][2] + V[j][2]) -
+                        0.5 * (f_vertex[i] + f_vertex[j]);
   }
   const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a, lambda);
   // ∇λ1 = e_s0 - e_s1, ∇λ2 = e_s1 - e_s2, ∇λ3 = e_s2 in cube units (7.5); cubes are 2 spacings wide.

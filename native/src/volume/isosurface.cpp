@@ -187,7 +187,8 @@ class Extractor {
             int64_t(k / uint64_t(size_[0] * size_[1]))};
   }
   Vec3 position(const Lattice& L) const {
-    return {lo_[0] + double(L[0]) * quarter_[0], lo_[1] + double(L[1]) * quarter_[1], lo_[2] + double(L[2]) * quarter_[2]};
+    return {lo_[0] + double(L[0]) * quarter_[0], lo_[1] + double(L[1]) * quarter_[1],
+            lo_[2] + double(L[2]) * quarter_[2]};
   }
 
   // The cube that holds the edge (or vertex) of a key: the one containing
@@ -210,7 +211,8 @@ class Extractor {
                    std::size_t& active, std::size_t& caps) const {
     double a[65];
     for (int i = 0; i < n_[0]; ++i) {
-      const std::size_t c = std::size_t(i) + std::size_t(n_[0]) * (std::size_t(j) + std::size_t(n_[1]) * std::size_t(k));
+      const std::size_t c =
+          std::size_t(i) + std::size_t(n_[0]) * (std::size_t(j) + std::size_t(n_[1]) * std::size_t(k));
       const bool all_inside = double(lo[c]) > o_.iso, all_outside = double(hi[c]) < o_.iso;
       const bool boundary = o_.close_boundary && (i == 0 || j == 0 || k == 0 || i == n_[0] - 1 ||
                                                   j == n_[1] - 1 || k == n_[2] - 1);
@@ -451,7 +453,8 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
       keys.size(), options.threads,
       [&](std::size_t begin, std::size_t end) {
         Extractor::CubeCache cache;
-        for (std::size_t v = begin; v < end; ++v) x.vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v], cache);
+        for (std::size_t v = begin; v < end; ++v)
+          x.vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v], cache);
       },
       stage(0.7, 1.0));
   return mesh;

@@ -37,8 +37,8 @@ bb::ValueGradient LinearType6::evaluate(const Vec3& p) const {
   }
   double corner[8];
   for (int c = 0; c < 8; ++c)
-    corner[c] = values_[(cell[0] + std::size_t(c & 1)) +
-                        dims_[0] * ((cell[1] + std::size_t((c >> 1) & 1)) + dims_[1] * (cell[2] + std::size_t(c >> 2)))];
+    corner[c] = values_[(cell[0] + std::size_t(c & 1)) + dims_[0] * ((cell[1] + std::size_t((c >> 1) & 1)) +
+                                                                     dims_[1] * (cell[2] + std::size_t(c >> 2)))];
   // The value at a vertex of Δ given in doubled local coordinates: a corner,
   // the mean of a face's corners, or the mean of all eight.
   auto vertex_value = [&](const std::array<int, 3>& v) {

@@ -29,7 +29,8 @@ BlockRanges block_ranges(const std::array<int, 3>& n, const std::vector<float>& 
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j) {
       const std::size_t row = std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
-      const std::size_t brow = std::size_t(r.blocks[0]) * (std::size_t(j / kRayBlock) + std::size_t(r.blocks[1]) * std::size_t(k / kRayBlock));
+      const std::size_t brow = std::size_t(r.blocks[0]) *
+                               (std::size_t(j / kRayBlock) + std::size_t(r.blocks[1]) * std::size_t(k / kRayBlock));
       for (int i = 0; i < n[0]; ++i) {
         const std::size_t b = brow + std::size_t(i / kRayBlock);
         r.min[b] = std::min(r.min[b], min[row + std::size_t(i)]);
@@ -42,13 +43,15 @@ BlockRanges block_ranges(const std::array<int, 3>& n, const std::vector<float>& 
 RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3&, const Vec3&)>& cast) {
   const Camera& cam = o.camera;
   if (cam.width < 1 || cam.height < 1) throw InvalidInput("camera width and height must be >= 1");
-  if (!(cam.fov_y_degrees > 0 && cam.fov_y_degrees < 180)) throw InvalidInput("camera fov_y_degrees must be in (0, 180)");
+  if (!(cam.fov_y_degrees > 0 && cam.fov_y_degrees < 180))
+    throw InvalidInput("camera fov_y_degrees must be in (0, 180)");
   if (!std::isfinite(o.iso)) throw InvalidInput("iso-value must be finite");
   const Vec3 view{cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1], cam.target[2] - cam.eye[2]};
   if (!(std::hypot(view[0], view[1], view[2]) > 0)) throw InvalidInput("camera eye and target must differ");
   const Vec3 forward = normalized(view);
   const Vec3 side = cross(forward, cam.up);
-  if (!(std::hypot(side[0], side[1], side[2]) > 1e-12)) throw InvalidInput("camera up must not be parallel to the view");
+  if (!(std::hypot(side[0], side[1], side[2]) > 1e-12))
+    throw InvalidInput("camera up must not be parallel to the view");
   const Vec3 right = normalized(side), up = cross(right, forward);
   const double tan_half = std::tan(0.5 * cam.fov_y_degrees * M_PI / 180), aspect = double(cam.width) / cam.height;
 
@@ -69,8 +72,9 @@ RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(co
             for (int x = x0; x < std::min(x0 + 8, cam.width); ++x) {
               const double px = (2 * (x + 0.5) / cam.width - 1) * tan_half * aspect;
               const double py = (1 - 2 * (y + 0.5) / cam.height) * tan_half;
-              const Vec3 dir = normalized({forward[0] + px * right[0] + py * up[0], forward[1] + px * right[1] + py * up[1],
-                                           forward[2] + px * right[2] + py * up[2]});
+              const Vec3 dir =
+                  normalized({forward[0] + px * right[0] + py * up[0], forward[1] + px * right[1] + py * up[1],
+                              forward[2] + px * right[2] + py * up[2]});
               const std::size_t p = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
               const RayHit h = cast(cam.eye, dir);
               float* rgb = &img.rgb[3 * p];

@@ -36,8 +36,8 @@ inline bool clip_to_grid(const double g0[3], const double gd[3], const std::arra
 // 3-d DDA over cells of edge `cell` (grid units) along g0 + t gd, t in
 // [t_in, t_out]: visit(cell index, t_a, t_b) in ray order; a true return stops it.
 template <class Visit>
-inline bool traverse(const double g0[3], const double gd[3], double t_in, double t_out, int cell, const std::array<int, 3>& count,
-              const Visit& visit) {
+inline bool traverse(const double g0[3], const double gd[3], double t_in, double t_out, int cell,
+                     const std::array<int, 3>& count, const Visit& visit) {
   int idx[3], step[3];
   double t_next[3], t_delta[3];
   for (int a = 0; a < 3; ++a) {

@@ -92,7 +92,8 @@ const double* SuperSplineRaycaster::cached_coefficients(const std::array<int, 3>
   return a;
 }
 
-RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
+RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip,
+                                  double t_max) const {
   if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");
   RayHit hit;
   const auto n = spline_.num_cubes();
@@ -172,10 +173,12 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     return false;
   };
   detail::traverse(g0, gd, t_in, t_out, detail::kRayBlock, blocks_, [&](const int* b, double tb_a, double tb_b) {
-    const std::size_t block = std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
+    const std::size_t block =
+        std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
     if (skip && !(double(block_min_[block]) <= iso && iso <= double(block_max_[block]))) return false;
     return detail::traverse(g0, gd, tb_a, tb_b, 1, n, [&](const int* c, double t_a, double t_b) {
-      const std::size_t cube = std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
+      const std::size_t cube =
+          std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
       if (skip && !(double(ranges_.min[cube]) <= iso && iso <= double(ranges_.max[cube]))) return false;
       return in_cube({c[0], c[1], c[2]}, cube, t_a, t_b);
     });
@@ -184,7 +187,8 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
 }
 
 RaycastImage SuperSplineRaycaster::render(const RaycastOptions& o) const {
-  return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) { return cast(eye, dir, o.iso, o.skip_empty_space); });
+  return detail::render_image(
+      o, [&](const Vec3& eye, const Vec3& dir) { return cast(eye, dir, o.iso, o.skip_empty_space); });
 }
 
 }  // namespace surfvol

@@ -71,7 +71,8 @@ TrilinearRaycaster::TrilinearRaycaster(const Trilinear& model) : model_(model), 
     for (int j = 0; j < cells_[1]; ++j)
       for (int i = 0; i < cells_[0]; ++i) {
         const auto v = model.cell_corners(i, j, k);
-        const std::size_t c = std::size_t(i) + std::size_t(cells_[0]) * (std::size_t(j) + std::size_t(cells_[1]) * std::size_t(k));
+        const std::size_t c =
+            std::size_t(i) + std::size_t(cells_[0]) * (std::size_t(j) + std::size_t(cells_[1]) * std::size_t(k));
         // Samples are floats, so the float range is exact.
         cell_min_[c] = float(*std::min_element(v.begin(), v.end()));
         cell_max_[c] = float(*std::max_element(v.begin(), v.end()));
@@ -101,12 +102,15 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
     double xa[3];
     for (int a = 0; a < 3; ++a) xa[a] = g0[a] + t_a * gd[a] - c[a];
     const Cubic one{1, 0, 0, 0};
-    const Cubic X = times_linear(one, xa[0], gd[0]), Y = times_linear(one, xa[1], gd[1]), Z = times_linear(one, xa[2], gd[2]);
-    const Cubic XY = times_linear(X, xa[1], gd[1]), XZ = times_linear(X, xa[2], gd[2]), YZ = times_linear(Y, xa[2], gd[2]);
+    const Cubic X = times_linear(one, xa[0], gd[0]), Y = times_linear(one, xa[1], gd[1]),
+                Z = times_linear(one, xa[2], gd[2]);
+    const Cubic XY = times_linear(X, xa[1], gd[1]), XZ = times_linear(X, xa[2], gd[2]),
+                YZ = times_linear(Y, xa[2], gd[2]);
     const Cubic XYZ = times_linear(XY, xa[2], gd[2]);
     Cubic p{};
     for (int d = 0; d < 4; ++d)
-      p[std::size_t(d)] = c100 * X[d] + c010 * Y[d] + c001 * Z[d] + c110 * XY[d] + c101 * XZ[d] + c011 * YZ[d] + c111 * XYZ[d];
+      p[std::size_t(d)] =
+          c100 * X[d] + c010 * Y[d] + c001 * Z[d] + c110 * XY[d] + c101 * XZ[d] + c011 * YZ[d] + c111 * XYZ[d];
     p[0] += c000 - iso;
     const double tau = first_cubic_root(p, t_b - t_a);
     if (tau < 0) return false;
@@ -119,10 +123,12 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
     return true;
   };
   detail::traverse(g0, gd, t_in, t_out, detail::kRayBlock, blocks_, [&](const int* b, double tb_a, double tb_b) {
-    const std::size_t block = std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
+    const std::size_t block =
+        std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
     if (skip && !(double(block_min_[block]) <= iso && iso <= double(block_max_[block]))) return false;
     return detail::traverse(g0, gd, tb_a, tb_b, 1, cells_, [&](const int* c, double t_a, double t_b) {
-      const std::size_t cell = std::size_t(c[0]) + std::size_t(cells_[0]) * (std::size_t(c[1]) + std::size_t(cells_[1]) * std::size_t(c[2]));
+      const std::size_t cell =
+          std::size_t(c[0]) + std::size_t(cells_[0]) * (std::size_t(c[1]) + std::size_t(cells_[1]) * std::size_t(c[2]));
       if (skip && !(double(cell_min_[cell]) <= iso && iso <= double(cell_max_[cell]))) return false;
       return in_cell(c, t_a, t_b);
     });
@@ -131,7 +137,8 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
 }
 
 RaycastImage TrilinearRaycaster::render(const RaycastOptions& o) const {
-  return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) { return cast(eye, dir, o.iso, o.skip_empty_space); });
+  return detail::render_image(
+      o, [&](const Vec3& eye, const Vec3& dir) { return cast(eye, dir, o.iso, o.skip_empty_space); });
 }
 
 }  // namespace surfvol

@@ -63,7 +63,8 @@ std::vector<std::vector<double>> parse_vectors(std::string_view value, const Hea
     std::size_t start = 0;
     while (true) {
       const std::size_t comma = inner.find(',', start);
-      const std::string_view tok = trim(inner.substr(start, comma == std::string_view::npos ? inner.npos : comma - start));
+      const std::string_view tok =
+          trim(inner.substr(start, comma == std::string_view::npos ? inner.npos : comma - start));
       double x = 0;
       if (!detail::parse_double(tok, x))
         err.fail(field + ": '" + std::string(tok) + "' in '(" + std::string(inner) + ")' is not a number");
@@ -116,7 +117,8 @@ void parse_field(NrrdHeader& h, const std::string& field, std::string_view value
       err.fail("space: '" + std::string(value) + "' has a time axis; only 3-d spaces are supported");
   } else if (field == "space dimension") {
     std::size_t d = 0;
-    if (!detail::parse_size(value, d) || d != 3) err.fail("space dimension: must be 3, got '" + std::string(value) + "'");
+    if (!detail::parse_size(value, d) || d != 3)
+      err.fail("space dimension: must be 3, got '" + std::string(value) + "'");
   } else if (field == "space directions") {
     const auto dirs = parse_vectors(value, err, field);
     if (dirs.size() != 3) err.fail("space directions: expected 3 vectors, got " + std::to_string(dirs.size()));
@@ -136,7 +138,8 @@ void parse_field(NrrdHeader& h, const std::string& field, std::string_view value
       double s = 0;
       if (!detail::parse_double(words[a], s)) err.fail("spacings: '" + std::string(words[a]) + "' is not a number");
       if (std::isnan(s)) continue;  // NRRD: spacing unknown; keep 1
-      if (!(s > 0) || !std::isfinite(s)) err.fail("spacings: the spacing of axis " + std::to_string(a) + " must be > 0");
+      if (!(s > 0) || !std::isfinite(s))
+        err.fail("spacings: the spacing of axis " + std::to_string(a) + " must be > 0");
       h.spacing[a] = s;
     }
   } else if (field == "space origin") {
@@ -151,7 +154,8 @@ void parse_field(NrrdHeader& h, const std::string& field, std::string_view value
       err.fail("data file: only a single detached data file is supported, got '" + std::string(value) + "'");
     h.data_file = std::string(words[0]);
   } else if (field == "line skip" || field == "lineskip") {
-    if (!detail::parse_size(value, h.line_skip)) err.fail("line skip: '" + std::string(value) + "' is not a whole number");
+    if (!detail::parse_size(value, h.line_skip))
+      err.fail("line skip: '" + std::string(value) + "' is not a whole number");
   } else if (field == "byte skip" || field == "byteskip") {
     if (!detail::parse_long(value, h.byte_skip) || h.byte_skip < -1)
       err.fail("byte skip: '" + std::string(value) + "' is not a whole number >= -1");

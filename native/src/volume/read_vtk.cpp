@@ -97,7 +97,8 @@ Volume read_vtk(const std::string& path) {
       if (words.size() != 4) throw ParseError(where() + ": DIMENSIONS needs 3 whole numbers");
       for (int a = 0; a < 3; ++a)
         if (!detail::parse_size(words[a + 1], v.dims[a]) || v.dims[a] == 0)
-          throw ParseError(where() + ": DIMENSIONS: '" + std::string(words[a + 1]) + "' is not a positive whole number");
+          throw ParseError(where() + ": DIMENSIONS: '" + std::string(words[a + 1]) +
+                           "' is not a positive whole number");
       has_dims = true;
     } else if (key == "spacing" || key == "aspect_ratio") {
       three_numbers(v.spacing, true);
@@ -109,7 +110,8 @@ Volume read_vtk(const std::string& path) {
       has_point_data = true;
     } else if (key == "scalars") {
       if (!has_point_data) throw ParseError(where() + ": SCALARS before POINT_DATA (cell data is not supported)");
-      if (words.size() < 3 || words.size() > 4) throw ParseError(where() + ": expected 'SCALARS name type [components]'");
+      if (words.size() < 3 || words.size() > 4)
+        throw ParseError(where() + ": expected 'SCALARS name type [components]'");
       type = vtk_type(words[2], where());
       if (words.size() == 4 && words[3] != "1")
         throw ParseError(where() + ": SCALARS with " + std::string(words[3]) + " components; only 1 is supported");

@@ -59,7 +59,8 @@ void SuperSpline::cube_coefficients(int i, int j, int k, std::span<double, 65> o
     throw InvalidInput("cube (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) +
                        ") is outside the " + std::to_string(cubes_[0]) + " x " + std::to_string(cubes_[1]) + " x " +
                        std::to_string(cubes_[2]) + " cubes");
-  const float* centre = data_.data() + (std::size_t(i) + 1) + dims_[0] * ((std::size_t(j) + 1) + dims_[1] * (std::size_t(k) + 1));
+  const float* centre =
+      data_.data() + (std::size_t(i) + 1) + dims_[0] * ((std::size_t(j) + 1) + dims_[1] * (std::size_t(k) + 1));
   const std::ptrdiff_t sy = std::ptrdiff_t(dims_[0]), sz = std::ptrdiff_t(dims_[0] * dims_[1]);
   detail::super_spline_coefficients<double>([&](int x, int y, int z) { return double(centre[x + y * sy + z * sz]); },
                                             out.data(), 1);
@@ -105,7 +106,8 @@ bb::ValueGradient evaluate_cube_piece(std::span<const double, 65> cube, int t, c
 }
 
 bb::ValueGradient SuperSpline::evaluate_piece(const std::array<int, 3>& cube, int t, const Vec3& local) const {
-  if (t < 0 || t >= type6::kTetrahedraPerCube) throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
+  if (t < 0 || t >= type6::kTetrahedraPerCube)
+    throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
   double a[65];
   cube_coefficients(cube[0], cube[1], cube[2], a);
   return evaluate_cube_piece(a, t, local, spacing_);

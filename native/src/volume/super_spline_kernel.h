@@ -161,7 +161,8 @@ template <class T, class Store>
 // The 65 coefficients of one cube from its stencil into a[c * stride].
 template <class T, class Stencil>
 inline void super_spline_coefficients(const Stencil& stencil, T* a, std::size_t stride) {
-  cube_coefficients_from_nodal<T>(nodal_from_stencil<T>(stencil), [&](int c, const T& v) { a[std::size_t(c) * stride] = v; });
+  cube_coefficients_from_nodal<T>(nodal_from_stencil<T>(stencil),
+                                  [&](int c, const T& v) { a[std::size_t(c) * stride] = v; });
 }
 
 }  // namespace surfvol::detail

@@ -30,7 +30,8 @@ Trilinear::Trilinear(const Volume& volume, TrilinearGradient gradient)
           // Central inside, one-sided at the border.
           const std::size_t lo = idx[a] > 0 ? c - stride[a] : c, hi = idx[a] + 1 < dims_[a] ? c + stride[a] : c;
           const double steps = double((idx[a] + 1 < dims_[a]) + (idx[a] > 0));
-          differences_[3 * c + std::size_t(a)] = float((double(values_[hi]) - double(values_[lo])) / (steps * spacing_[a]));
+          differences_[3 * c + std::size_t(a)] =
+              float((double(values_[hi]) - double(values_[lo])) / (steps * spacing_[a]));
         }
       }
 }
@@ -82,7 +83,8 @@ bb::ValueGradient Trilinear::evaluate(const Vec3& p) const {
     value += w * v;
     for (int d = 0; d < 3; ++d) {
       analytic[d] += dw[d] * v;
-      if (mode_ == TrilinearGradient::CentralDifferences) interpolated[d] += w * differences_[3 * corner[c] + std::size_t(d)];
+      if (mode_ == TrilinearGradient::CentralDifferences)
+        interpolated[d] += w * differences_[3 * corner[c] + std::size_t(d)];
     }
   }
   return {value, mode_ == TrilinearGradient::Analytic ? analytic : interpolated};

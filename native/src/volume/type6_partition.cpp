@@ -93,7 +93,8 @@ TetrahedralMesh partition_mesh(int nx, int ny, int nz) {
 }
 
 std::array<Vec3, 4> tetrahedron_vertices(int t) {
-  if (t < 0 || t >= kTetrahedraPerCube) throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
+  if (t < 0 || t >= kTetrahedraPerCube)
+    throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
   std::array<Vec3, 4> out;
   for (int v = 0; v < 4; ++v)
     for (int d = 0; d < 3; ++d) out[v][d] = 0.5 * detail::kTets[t].v[v][d];
@@ -101,7 +102,8 @@ std::array<Vec3, 4> tetrahedron_vertices(int t) {
 }
 
 std::array<Vec3, 4> barycentric_gradients(int t) {
-  if (t < 0 || t >= kTetrahedraPerCube) throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
+  if (t < 0 || t >= kTetrahedraPerCube)
+    throw InvalidInput("tetrahedron index " + std::to_string(t) + " is outside 0..23");
   std::array<Vec3, 4> g{};
   for (int nu = 0; nu < 4; ++nu)
     for (int d = 0; d < 3; ++d) g[nu][d] = detail::kBarycentricGradients[t][nu][d];
