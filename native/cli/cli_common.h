@@ -50,5 +50,6 @@ ProgressCallback progress_bar();
 
 int run_curvature(Args args);
 int run_conn(Args args);
+int run_volume(Args args);
 
 }  // namespace surfvol::cli

@@ -24,6 +24,16 @@ constexpr const char* kUsage =
     "      decodes a .svc file to a binary PLY (positions 0 if the file has none).\n"
     "  conn strips IN [--extension greedy|optimal] [--json]\n"
     "      triangle strips from the strip tree (thesis 4.4): strips, swaps, vertices sent, saving.\n"
+    "  volume iso IN --iso V [-o OUT.ply] [--json] [--close] [--boundary interior|clamp|linear] [--threads N]\n"
+    "      iso-surface s = V of the quadratic super spline (thesis 8.3) of a volume\n"
+    "      (NRRD, VTK legacy STRUCTURED_POINTS): marching tetrahedra on the type-6\n"
+    "      partition with exact roots; --close caps it at the domain faces (watertight).\n"
+    "      -o writes a binary PLY with vertex normals nx ny nz = -grad s / |grad s|.\n"
+    "  volume render IN --iso V [-o OUT.png] [--json] [--eye X,Y,Z] [--target X,Y,Z] [--up X,Y,Z]\n"
+    "                [--fov DEG] [--size WxH] [--boundary interior|clamp|linear] [--threads N]\n"
+    "      exact ray casting of the iso-surface s = V (thesis 8.5), perspective camera\n"
+    "      (default: looking at the volume's centre from direction (1, -1.5, 1)), Phong\n"
+    "      headlight; -o writes an 8-bit sRGB PNG.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -35,6 +45,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, int (*)(Args)> commands = {
       {"curvature", run_curvature},
       {"conn", run_conn},
+      {"volume", run_volume},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {

@@ -1,0 +1,258 @@
+// Benchmark: construction of the quadratic super spline's 65 coefficients
+// per cube (thesis Section 8.3; the thesis reports 0.27 µs per cube on a
+// 2.8 GHz Xeon, the project's target is >= 20 million cubes per second), the
+// min-max structure built from them (Section 8.5), and iso-surface
+// extraction (surfvol::isosurface) on the shared volumes and on the
+// Marschner–Lobb function sampled at N^3.
+//
+// Timed, each as the best of --runs runs:
+//   single cube   super_spline_cube_coefficients on a 27-sample stencil
+//                 (stencils cycle through 4096 random ones, in cache)
+//   rows          SuperSpline::row_coefficients over every row of an N^3
+//                 volume of random samples (the bulk path), on 1 and on all threads
+//   ranges        coefficient_ranges: rows plus the min/max of each cube's 65
+//                 coefficients (the min-max structure)
+//   isosurface    surfvol::isosurface (min-max structure, marching
+//                 tetrahedra, vertices and normals), without caps
+//   raycast       SuperSplineRaycaster::render of a 512 x 512 frame (the thesis:
+//                 2-12 s per frame of 256^3 volumes; target < 0.3 s), camera at
+//                 the volume's centre from direction (1, -1.5, 1) as the CLI's
+//                 default; building the min-max structure is timed separately;
+//                 beside it the trilinear ray caster (same skipping, DDA, tiles,
+//                 threads; central-difference normals) on the same samples
+// Not timed: making the volume and the ghost layer (SuperSpline's constructor).
+// The header line gives /proc/loadavg: other work on the machine slows the
+// multi-threaded rows down first. The CPU columns (process CPU time of the
+// best run, all threads) are less sensitive to such load.
+//
+// Usage: bench_volume [--size N] [--runs R]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
+#include "surfvol/raycast.h"
+#include "surfvol/super_spline.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Best wall time of `runs` runs, and the CPU time (all threads) of that run.
+struct Timing {
+  double wall = 1e300, cpu = 0;
+};
+
+template <class Fn>
+Timing best_of(int runs, Fn&& fn) {
+  Timing best;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = Clock::now();
+    const double c0 = process_cpu_seconds();
+    fn();
+    const double wall = seconds_since(t0), cpu = process_cpu_seconds() - c0;
+    if (wall < best.wall) best = {wall, cpu};
+  }
+  return best;
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+// The Marschner–Lobb test function (8.9) on [-1, 1]^3.
+double marschner_lobb(double x, double y, double z) {
+  const double alpha = 0.25, fm = 6.0, r = std::sqrt(x * x + y * y);
+  return (1 - std::sin(M_PI * z / 2) + alpha * (1 + std::cos(2 * M_PI * fm * std::cos(M_PI * r / 2)))) /
+         (2 * (1 + alpha));
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int size = 256, runs = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--size") size = std::atoi(argv[i + 1]);
+    else if (a == "--runs") runs = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: bench_volume [--size N] [--runs R]\n");
+      return 2;
+    }
+  }
+  if (size < 3 || runs < 1) {
+    std::fprintf(stderr, "bench_volume: --size must be >= 3 and --runs >= 1\n");
+    return 2;
+  }
+  const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("# bench_volume: super spline coefficients and iso-surfaces\n\n%s, %d hardware threads, %s, %s, "
+              "load average %s\n\n",
+              cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, load_average().c_str());
+
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0, 255);
+
+  // Single cube from its stencil.
+  std::vector<double> stencils(4096 * 27);
+  for (double& x : stencils) x = u(rng);
+  const std::size_t single_count = 20'000'000;
+  double sink = 0;
+  const Timing t_single = best_of(runs, [&] {
+    std::array<double, 65> a;
+    for (std::size_t n = 0; n < single_count; ++n) {
+      surfvol::super_spline_cube_coefficients(std::span<const double, 27>(stencils.data() + 27 * (n & 4095), 27), a);
+      sink += a[64];
+    }
+  });
+
+  // A random N^3 volume; the cost does not depend on the values.
+  surfvol::Volume v;
+  v.dims = {std::size_t(size), std::size_t(size), std::size_t(size)};
+  v.values.resize(v.num_samples());
+  for (float& x : v.values) x = float(u(rng));
+  const surfvol::SuperSpline spline(v, {surfvol::VolumeBoundary::Clamp});
+  const auto n = spline.num_cubes();
+  const double cubes = double(n[0]) * n[1] * n[2];
+  const std::size_t stride = surfvol::row_buffer_stride(n[0]);
+  auto all_rows = [&](int threads) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      tbb::parallel_for(0, n[1] * n[2], [&](int jk) {
+        thread_local std::vector<double> row;
+        row.resize(65 * stride);
+        spline.row_coefficients(jk % n[1], jk / n[1], row.data(), stride);
+      });
+    });
+  };
+  const Timing t_rows1 = best_of(runs, [&] { all_rows(1); });
+  const Timing t_rowsN = best_of(runs, [&] { all_rows(hw); });
+  const Timing t_ranges1 = best_of(runs, [&] { sink += surfvol::coefficient_ranges(spline, 1).max[0]; });
+  const Timing t_rangesN = best_of(runs, [&] { sink += surfvol::coefficient_ranges(spline, hw).max[0]; });
+
+  std::printf("| what | threads | cubes | best time (s) | ns per cube | million cubes/s | CPU ns per cube |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+  auto row = [&](const char* what, int threads, double count, const Timing& t) {
+    std::printf("| %s | %d | %.0f | %.4f | %.2f | %.1f | %.2f |\n", what, threads, count, t.wall, 1e9 * t.wall / count,
+                count / t.wall / 1e6, 1e9 * t.cpu / count);
+  };
+  row("single cube from 27 samples", 1, double(single_count), t_single);
+  row("rows of a volume", 1, cubes, t_rows1);
+  row("rows of a volume", hw, cubes, t_rowsN);
+  row("min-max structure", 1, cubes, t_ranges1);
+  row("min-max structure", hw, cubes, t_rangesN);
+  std::printf("\nvolume %d^3 (clamp boundary: %d^3 cubes), best of %d runs (checksum %g)\n\n", size, n[0], runs, sink);
+
+  // Iso-surfaces.
+  struct Case {
+    std::string name;
+    surfvol::Volume volume;
+    double iso;
+  };
+  std::vector<Case> cases;
+  for (const auto& [file, iso] : {std::pair<const char*, double>{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5},
+                                  {"hydrogen.nrrd", 0.05}}) {
+    const std::string path = std::string(SURFVOL_SHARED_DATA) + "/volumes/" + file;
+    try {
+      cases.push_back({file, surfvol::read_volume(path), iso});
+    } catch (const surfvol::Error& e) {
+      std::fprintf(stderr, "bench_volume: %s\n", e.what());
+      return 1;
+    }
+  }
+  surfvol::Volume ml;
+  ml.dims = {std::size_t(size), std::size_t(size), std::size_t(size)};
+  ml.spacing = {2.0 / size, 2.0 / size, 2.0 / size};
+  ml.origin = {-1 + 1.0 / size, -1 + 1.0 / size, -1 + 1.0 / size};
+  ml.values.resize(ml.num_samples());
+  for (std::size_t k = 0; k < ml.dims[2]; ++k)
+    for (std::size_t j = 0; j < ml.dims[1]; ++j)
+      for (std::size_t i = 0; i < ml.dims[0]; ++i) {
+        const surfvol::Vec3 p = ml.position(double(i), double(j), double(k));
+        ml.values[ml.index(i, j, k)] = float(marschner_lobb(p[0], p[1], p[2]));
+      }
+  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", std::move(ml), 0.5});
+  std::printf("| volume | iso | threads | best time (s) | CPU time (s) | triangles | vertices | active cubes |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Case& c : cases) {
+    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    for (int threads : {1, hw}) {
+      surfvol::IsosurfaceOptions o;
+      o.iso = c.iso;
+      o.threads = threads;
+      surfvol::IsosurfaceMesh mesh;
+      const Timing t = best_of(runs, [&] { mesh = surfvol::isosurface(s, o); });
+      std::printf("| %s (%zu x %zu x %zu) | %g | %d | %.4f | %.4f | %zu | %zu | %zu |\n", c.name.c_str(),
+                  c.volume.dims[0], c.volume.dims[1], c.volume.dims[2], c.iso, threads, t.wall, t.cpu,
+                  mesh.triangles.size() / 3,
+                  mesh.positions.size() / 3, mesh.active_cubes);
+      if (threads == hw) break;
+    }
+  }
+
+  std::printf(
+      "\n| volume | iso | model | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit "
+      "|\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
+  for (const Case& c : cases) {
+    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
+    for (int model = 0; model < 2; ++model)
+    for (int threads : {1, hw}) {
+      const auto t0 = Clock::now();
+      std::unique_ptr<surfvol::SuperSplineRaycaster> spline_caster;
+      std::unique_ptr<surfvol::TrilinearRaycaster> trilinear_caster;
+      if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
+      else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
+      const double t_build = seconds_since(t0);
+      surfvol::RaycastOptions o;
+      o.iso = c.iso;
+      o.threads = threads;
+      const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
+      const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+      const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
+      o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
+      o.camera.target = centre;
+      o.camera.up = {0, 0, 1};
+      o.camera.fov_y_degrees = 35;
+      surfvol::RaycastImage image;
+      const Timing t =
+          best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
+      std::printf("| %s | %g | %s | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso,
+                  model == 0 ? "super spline" : "trilinear", threads, t_build, t.wall, t.cpu, image.hits);
+      if (threads == hw) break;
+    }
+  }
+  return 0;
+}

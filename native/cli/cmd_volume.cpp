@@ -1,0 +1,207 @@
+// surfvol volume iso|render: iso-surfaces and exact ray casting of the
+// quadratic super spline (thesis Chapter 8) from the shell.
+#include <cmath>
+#include <iostream>
+
+#include "cli_common.h"
+#include "surfvol/isosurface.h"
+#include "surfvol/mesh.h"
+#include "surfvol/raycast.h"
+#include "surfvol/super_spline.h"
+#include "surfvol/volume.h"
+
+namespace surfvol::cli {
+namespace {
+
+// "x,y,z" for --eye, --target, --up.
+std::optional<Vec3> vec3_option(Args& args, const std::string& option) {
+  const auto v = args.value(option);
+  if (!v) return std::nullopt;
+  Vec3 out{};
+  std::size_t at = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t comma = v->find(',', at);
+    const std::string part = v->substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    try {
+      std::size_t used = 0;
+      out[a] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(out[a])) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
+    }
+    if ((a < 2) != (comma != std::string::npos)) throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
+    at = comma + 1;
+  }
+  return out;
+}
+
+SuperSplineOptions spline_options(Args& args) {
+  SuperSplineOptions o;
+  if (const auto b = args.choice("--boundary", {"interior", "clamp", "linear"}))
+    o.boundary = *b == "interior" ? VolumeBoundary::Interior : *b == "clamp" ? VolumeBoundary::Clamp : VolumeBoundary::Linear;
+  return o;
+}
+
+const char* boundary_name(VolumeBoundary b) {
+  return b == VolumeBoundary::Interior ? "interior" : b == VolumeBoundary::Clamp ? "clamp" : "linear";
+}
+
+double required_iso(Args& args, const char* command) {
+  const auto iso = args.number("--iso");
+  if (!iso) throw UsageError(std::string(command) + " needs --iso V");
+  return *iso;
+}
+
+int run_volume_iso(Args args) {
+  const bool as_json = args.flag("--json");
+  const auto output = args.value("-o");
+  IsosurfaceOptions options;
+  options.close_boundary = args.flag("--close");
+  options.iso = required_iso(args, "volume iso");
+  const SuperSplineOptions so = spline_options(args);
+  if (const auto t = args.integer("--threads", 0)) options.threads = *t;
+  const std::string input = args.positional("input volume");
+  args.finish();
+  options.progress = progress_bar();
+
+  auto t0 = Clock::now();
+  const Volume volume = read_volume(input);
+  const double t_read = seconds_since(t0);
+  t0 = Clock::now();
+  const SuperSpline spline(volume, so);
+  const double t_spline = seconds_since(t0);
+  t0 = Clock::now();
+  const IsosurfaceMesh mesh = isosurface(spline, options);
+  const double t_iso = seconds_since(t0);
+  double t_write = 0;
+  if (output) {
+    t0 = Clock::now();
+    // PLY's conventional normal names are nx ny nz, one scalar property each.
+    const std::size_t n = mesh.positions.size() / 3;
+    std::vector<double> nx(n), ny(n), nz(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      nx[v] = mesh.normals[3 * v];
+      ny[v] = mesh.normals[3 * v + 1];
+      nz[v] = mesh.normals[3 * v + 2];
+    }
+    write_ply(*output, mesh.view(), {{"nx", nx, 1}, {"ny", ny, 1}, {"nz", nz, 1}});
+    t_write = seconds_since(t0);
+  }
+  const auto cubes = spline.num_cubes();
+  json out = {{"command", "volume iso"},
+              {"input", input},
+              {"output", output ? json(*output) : json(nullptr)},
+              {"dims", {volume.dims[0], volume.dims[1], volume.dims[2]}},
+              {"spacing", {volume.spacing[0], volume.spacing[1], volume.spacing[2]}},
+              {"origin", {volume.origin[0], volume.origin[1], volume.origin[2]}},
+              {"iso", options.iso},
+              {"boundary", boundary_name(so.boundary)},
+              {"closed", options.close_boundary},
+              {"cubes", {cubes[0], cubes[1], cubes[2]}},
+              {"active_cubes", mesh.active_cubes},
+              {"vertices", mesh.positions.size() / 3},
+              {"triangles", mesh.triangles.size() / 3},
+              {"cap_triangles", mesh.cap_triangles},
+              {"seconds", {{"read", t_read}, {"spline", t_spline}, {"isosurface", t_iso}, {"write", t_write}}}};
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << input << ": iso-surface " << options.iso << ": " << out["vertices"] << " vertices, "
+              << out["triangles"] << " triangles (" << mesh.active_cubes << " active cubes) in " << t_iso << " s\n";
+    if (output) std::cout << "  written to " << *output << "\n";
+  }
+  return 0;
+}
+
+int run_volume_render(Args args) {
+  const bool as_json = args.flag("--json");
+  const auto output = args.value("-o");
+  RaycastOptions options;
+  options.camera.up = {0, 0, 1};
+  options.camera.fov_y_degrees = 35;
+  options.iso = required_iso(args, "volume render");
+  const auto eye = vec3_option(args, "--eye");
+  const auto target = vec3_option(args, "--target");
+  if (const auto up = vec3_option(args, "--up")) options.camera.up = *up;
+  if (const auto fov = args.number("--fov")) options.camera.fov_y_degrees = *fov;
+  if (const auto size = args.value("--size")) {
+    const std::size_t x = size->find('x');
+    try {
+      std::size_t u1 = 0, u2 = 0;
+      if (x == std::string::npos) throw std::invalid_argument(*size);
+      options.camera.width = std::stoi(size->substr(0, x), &u1);
+      options.camera.height = std::stoi(size->substr(x + 1), &u2);
+      if (u1 != x || u2 != size->size() - x - 1) throw std::invalid_argument(*size);
+    } catch (const std::exception&) {
+      throw UsageError("--size must be WxH, got '" + *size + "'");
+    }
+  }
+  const SuperSplineOptions so = spline_options(args);
+  if (const auto t = args.integer("--threads", 0)) options.threads = *t;
+  const std::string input = args.positional("input volume");
+  args.finish();
+  options.progress = progress_bar();
+
+  auto t0 = Clock::now();
+  const Volume volume = read_volume(input);
+  const double t_read = seconds_since(t0);
+  t0 = Clock::now();
+  const SuperSpline spline(volume, so);
+  const SuperSplineRaycaster caster(spline, options.threads);
+  const double t_prepare = seconds_since(t0);
+  // Default view: the domain's centre from direction (1, -1.5, 1), far enough to see all of it.
+  const Vec3 lo = spline.domain_min(), hi = spline.domain_max();
+  const Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  options.camera.target = target ? *target : centre;
+  if (eye) {
+    options.camera.eye = *eye;
+  } else {
+    const double k = 1.4 * diagonal / std::sqrt(1 + 2.25 + 1);
+    options.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
+  }
+  t0 = Clock::now();
+  const RaycastImage image = caster.render(options);
+  const double t_render = seconds_since(t0);
+  double t_write = 0;
+  if (output) {
+    t0 = Clock::now();
+    write_png(*output, image);
+    t_write = seconds_since(t0);
+  }
+  const auto& c = options.camera;
+  json out = {{"command", "volume render"},
+              {"input", input},
+              {"output", output ? json(*output) : json(nullptr)},
+              {"dims", {volume.dims[0], volume.dims[1], volume.dims[2]}},
+              {"iso", options.iso},
+              {"boundary", boundary_name(so.boundary)},
+              {"camera",
+               {{"eye", {c.eye[0], c.eye[1], c.eye[2]}},
+                {"target", {c.target[0], c.target[1], c.target[2]}},
+                {"up", {c.up[0], c.up[1], c.up[2]}},
+                {"fov", c.fov_y_degrees},
+                {"width", c.width},
+                {"height", c.height}}},
+              {"hits", image.hits},
+              {"seconds", {{"read", t_read}, {"prepare", t_prepare}, {"render", t_render}, {"write", t_write}}}};
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << input << ": iso-surface " << options.iso << " rendered at " << c.width << "x" << c.height << " in "
+              << t_render << " s (" << image.hits << " pixels hit)\n";
+    if (output) std::cout << "  written to " << *output << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_volume(Args args) {
+  const std::string sub = args.positional("volume subcommand (iso or render)");
+  if (sub == "iso") return run_volume_iso(std::move(args));
+  if (sub == "render") return run_volume_render(std::move(args));
+  throw UsageError("unknown volume subcommand '" + sub + "'");
+}
+
+}  // namespace surfvol::cli

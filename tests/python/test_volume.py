@@ -1,0 +1,225 @@
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import surfvol
+
+
+@pytest.fixture
+def volumes(meshes):
+    d = meshes.parent / "volumes"
+    assert d.is_dir(), f"test data missing: {d} (see ../shared/data/README.md)"
+    return d
+
+
+def sampled(f, n=24, h=0.0625):
+    """f sampled at origin + i*h on an n^3 grid around 0 (exact floats for low-degree polynomials)."""
+    x = -(n // 2) * h + h * np.arange(n)
+    Z, Y, X = np.meshgrid(x, x, x, indexing="ij")
+    return surfvol.Volume(f(X, Y, Z), spacing=(h, h, h), origin=(x[0], x[0], x[0]))
+
+
+def closed_manifold(F):
+    e = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    directed = {tuple(x) for x in e}
+    assert len(directed) == len(e), "an edge is traversed twice in the same direction"
+    return all((b, a) in directed for a, b in directed)
+
+
+def test_shared_volumes(volumes):
+    for name, n, dtype_max in [("ironProt.nrrd", 68, 255), ("neghip.nrrd", 66, 255), ("hydrogen.nrrd", 64, 1)]:
+        v = surfvol.read_volume(str(volumes / name))
+        assert v.dims == (n, n, n) and v.spacing == (1, 1, 1) and v.origin == (0, 0, 0)
+        assert v.values.shape == (n, n, n) and v.values.dtype == np.float32
+        assert v.values.max() == dtype_max
+
+
+def test_volume_arrays_and_files(tmp_path):
+    a = np.random.default_rng(1).random((3, 4, 5)).astype(np.float32)
+    v = surfvol.Volume(a, spacing=(0.5, 1, 2), origin=(1, 2, 3))
+    assert v.dims == (5, 4, 3)
+    np.testing.assert_array_equal(v.values, a)
+    surfvol.write_nrrd(str(tmp_path / "v.nrrd"), v)
+    w = surfvol.read_volume(str(tmp_path / "v.nrrd"))
+    np.testing.assert_array_equal(w.values, a)
+    assert w.spacing == (0.5, 1, 2) and w.origin == (1, 2, 3)
+    a.astype(">i2").tofile(tmp_path / "v.raw")
+    r = surfvol.read_raw(str(tmp_path / "v.raw"), (5, 4, 3), "int16", byte_order="big", spacing=(1, 1, 4))
+    np.testing.assert_array_equal(r.values, a.astype(np.int16))
+    with pytest.raises(surfvol.ParseError, match="truncated"):
+        surfvol.read_raw(str(tmp_path / "v.raw"), (5, 4, 4), "int16")
+    (tmp_path / "cut.nrrd").write_bytes((tmp_path / "v.nrrd").read_bytes()[:-7])
+    with pytest.raises(surfvol.ParseError, match="truncated.*ends at byte"):
+        surfvol.read_volume(str(tmp_path / "cut.nrrd"))
+    with pytest.raises(surfvol.InvalidInput, match="3-d"):
+        surfvol.Volume(np.zeros((3, 4)))
+    with pytest.raises(ValueError, match="spacing"):
+        surfvol.Volume(a, spacing=(1, 0, 1))
+
+
+def test_super_spline_reproduces_bilinear_and_shifts_squares():
+    rng = np.random.default_rng(2)
+    P = rng.uniform(-0.6, 0.6, (500, 3))
+    s = surfvol.super_spline(sampled(lambda x, y, z: x * y - 2 * z + y * z), boundary="interior")
+    vals, grads = s.evaluate(P)
+    x, y, z = P.T
+    np.testing.assert_allclose(vals, x * y - 2 * z + y * z, atol=1e-13)
+    np.testing.assert_allclose(grads, np.stack([y, x + z, y - 2], axis=1), atol=1e-12)
+    s = surfvol.super_spline(sampled(lambda x, y, z: x * x), boundary="interior")
+    np.testing.assert_allclose(s.evaluate(P)[0], x * x + 0.0625**2 / 4, atol=1e-13)
+    np.testing.assert_allclose(s.hessian(P)[:, 0], 2, atol=1e-9)
+    assert s.cube_coefficients(0, 0, 0).shape == (65,)
+    lo, hi = s.coefficient_ranges()
+    assert lo.shape == (22, 22, 22) and (lo <= hi).all()
+    assert np.isnan(s.evaluate([[5.0, 0, 0]])[0][0])
+    with pytest.raises(ValueError, match="boundary"):
+        surfvol.super_spline(sampled(lambda x, y, z: x), boundary="mirror")
+
+
+def test_isosurface_sphere_exact_and_closed():
+    h, R = 0.0625, 0.5
+    s = surfvol.super_spline(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24), boundary="interior")
+    res = surfvol.isosurface(s, -(R * R + 0.75 * h * h))
+    V, F, N = res.vertices, res.triangles, res.normals
+    assert F.dtype == np.int32 and len(F) > 1000
+    np.testing.assert_allclose(np.linalg.norm(V, axis=1), R, atol=1e-12)
+    np.testing.assert_allclose(N, V / R, atol=1e-9)
+    assert closed_manifold(F)
+    assert len(V) - len(F) * 3 // 2 + len(F) == 2  # Euler characteristic of a sphere
+
+
+def test_isosurface_from_volume_caps_and_cancel(volumes):
+    v = surfvol.read_volume(str(volumes / "hydrogen.nrrd"))
+    res = surfvol.isosurface(v, 0.05, close_boundary=True, threads=2)
+    assert closed_manifold(res.triangles)
+    with pytest.raises(surfvol.Cancelled):
+        surfvol.isosurface(v, 0.05, progress=lambda f: f < 0.3)
+    with pytest.raises(ValueError, match="SuperSpline or a Volume"):
+        surfvol.isosurface(np.zeros((3, 3, 3)), 0.5)
+
+
+def test_cli_volume_iso(cli, volumes, tmp_path):
+    out = tmp_path / "iron.ply"
+    p = subprocess.run([cli, "volume", "iso", str(volumes / "ironProt.nrrd"), "--iso", "128.5", "-o", str(out),
+                        "--json", "--close", "--threads", "2"], capture_output=True, text=True, check=True)
+    report = json.loads(p.stdout)
+    assert report["dims"] == [68, 68, 68] and report["boundary"] == "clamp" and report["closed"]
+    assert report["triangles"] > 1000 and report["active_cubes"] > 0
+    V, F = surfvol.read_mesh(str(out))
+    assert len(V) == report["vertices"] and len(F) == report["triangles"]
+    assert closed_manifold(F)
+    header = out.read_bytes().split(b"end_header")[0].decode()
+    assert "property float nx" in header and "property float nz" in header
+    # The same mesh as the module makes.
+    res = surfvol.isosurface(surfvol.read_volume(str(volumes / "ironProt.nrrd")), 128.5, close_boundary=True)
+    np.testing.assert_array_equal(F, res.triangles)
+    np.testing.assert_allclose(V, res.vertices, atol=1e-4)  # PLY stores float32
+
+
+def test_cli_volume_errors(cli, tmp_path):
+    p = subprocess.run([cli, "volume", "iso", "x.nrrd"], capture_output=True, text=True)
+    assert p.returncode == 2 and "--iso" in p.stderr
+    p = subprocess.run([cli, "volume", "slice"], capture_output=True, text=True)
+    assert p.returncode == 2 and "subcommand" in p.stderr
+    (tmp_path / "bad.nrrd").write_text("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n123")
+    p = subprocess.run([cli, "volume", "iso", str(tmp_path / "bad.nrrd"), "--iso", "1"], capture_output=True, text=True)
+    assert p.returncode == 1 and "truncated" in p.stderr
+
+
+def test_trilinear_model():
+    v = sampled(lambda x, y, z: x * y * z + x)
+    t = surfvol.Trilinear(v, gradient="analytic")
+    P = np.random.default_rng(3).uniform(-0.7, 0.6, (200, 3))
+    vals, grads = t.evaluate(P)
+    x, y, z = P.T
+    np.testing.assert_allclose(vals, x * y * z + x, atol=1e-12)
+    np.testing.assert_allclose(grads[:, 0], y * z + 1, atol=1e-11)
+    assert np.isnan(t.evaluate([[9.0, 0, 0]])[0][0])
+    with pytest.raises(ValueError, match="gradient"):
+        surfvol.Trilinear(v, gradient="sobel")
+
+
+def test_quadratic_comparison_models():
+    P = np.random.default_rng(4).uniform(-0.6, 0.6, (300, 3))
+    x, y, z = P.T
+    q = surfvol.FreudenthalQuadratic(sampled(lambda x, y, z: x * x - y * z + z))
+    np.testing.assert_allclose(q.evaluate(P)[0], x * x - y * z + z, atol=1e-12)  # quadratics exactly
+    b = surfvol.TriquadraticBSpline(sampled(lambda x, y, z: x * y * z), boundary="interior")
+    np.testing.assert_allclose(b.evaluate(P)[0], x * y * z, atol=1e-13)
+    assert b.domain_min == surfvol.super_spline(sampled(lambda x, y, z: x), boundary="interior").domain_min
+    lin = surfvol.LinearType6(sampled(lambda x, y, z: 2 * x - z))
+    vals, grads = lin.evaluate(P)
+    np.testing.assert_allclose(vals, 2 * x - z, atol=1e-12)
+    np.testing.assert_allclose(grads, np.tile([2.0, 0, -1], (len(P), 1)), atol=1e-11)
+
+
+def read_png(path):
+    """A minimal PNG reader (8-bit RGB, filter 0) with the standard library's zlib."""
+    import struct
+    import zlib
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, chunks = 8, b"", []
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        (crc,) = struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])
+        assert zlib.crc32(kind + body) == crc, kind
+        chunks.append(kind)
+        if kind == b"IHDR":
+            w, h, depth, colour = struct.unpack(">IIBB", body[:10])
+        if kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    assert chunks[0] == b"IHDR" and chunks[-1] == b"IEND" and (depth, colour) == (8, 2)
+    raw = np.frombuffer(zlib.decompress(idat), np.uint8).reshape(h, 1 + 3 * w)
+    assert (raw[:, 0] == 0).all()
+    return raw[:, 1:].reshape(h, w, 3)
+
+
+def test_raycaster_sphere_and_png(tmp_path):
+    h, R = 0.0625, 0.5
+    s = surfvol.super_spline(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24), boundary="interior")
+    rc = surfvol.Raycaster(s)
+    iso = -(R * R + 0.75 * h * h)
+    hit, t, P, N = rc.cast([[0, 0, 3.0], [0.1, 0.2, 3.0], [0, 5, 3]], [[0, 0, -1.0], [0, 0, -1.0], [0, 0, -1]], iso)
+    assert list(hit) == [True, True, False]
+    np.testing.assert_allclose(t[:2], [3 - R, 3 - np.sqrt(R * R - 0.05)], atol=1e-11)
+    np.testing.assert_allclose(N[0], [0, 0, 1], atol=1e-9)
+    img = rc.render(iso, eye=(0, 0, 3.0), target=(0, 0, 0), up=(0, 1, 0), fov=30, width=40, height=30)
+    assert img.rgb.shape == (30, 40, 3) and img.depth.shape == (30, 40)
+    assert img.hits == np.isfinite(img.depth).sum() > 100
+    assert np.isfinite(img.depth[15, 20]) and not np.isfinite(img.depth[0, 0])
+    img.save_png(str(tmp_path / "sphere.png"))
+    png = read_png(tmp_path / "sphere.png")
+    assert png.shape == (30, 40, 3)
+    assert png[0, 0].tolist() == [0, 0, 0] and png[15, 20, 0] > 200
+    with pytest.raises(ValueError, match="width"):
+        rc.render(iso, eye=(0, 0, 3.0), target=(0, 0, 0), width=0)
+    # The trilinear caster on the same samples sees the same sphere, up to the model's error.
+    tri = surfvol.TrilinearRaycaster(surfvol.Trilinear(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24)))
+    hit, t, _, N = tri.cast([[0, 0, 3.0]], [[0, 0, -1.0]], -R * R)
+    assert hit[0] and abs(t[0] - (3 - R)) < 1e-3 and N[0, 2] > 0.999
+
+
+def test_cli_volume_render(cli, volumes, tmp_path):
+    out = tmp_path / "h.png"
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64x48",
+                        "-o", str(out), "--json", "--fov", "30"], capture_output=True, text=True, check=True)
+    report = json.loads(p.stdout)
+    assert report["camera"]["width"] == 64 and report["camera"]["height"] == 48 and report["hits"] > 100
+    png = read_png(out)
+    assert png.shape == (48, 64, 3) and png.max() > 150
+    # The same image as the module renders with that camera.
+    c = report["camera"]
+    rc = surfvol.Raycaster(surfvol.super_spline(surfvol.read_volume(str(volumes / "hydrogen.nrrd"))))
+    img = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
+    assert img.hits == report["hits"]
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "WxH" in p.stderr
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "1", "--eye", "1,2"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "x,y,z" in p.stderr
