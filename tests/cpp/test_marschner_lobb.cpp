@@ -15,6 +15,7 @@
 // tetrahedron in a third of the cubes); err_data uses every data point in Ω.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
