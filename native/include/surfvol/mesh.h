@@ -50,6 +50,26 @@ std::vector<double> vertex_normals(MeshView mesh, NormalWeighting weighting, int
 // Blender's custom split normals) into unit vertex normals.
 std::vector<double> vertex_normals_from_corners(MeshView mesh, std::span<const double> corner_normals);
 
+// Ordered 1-rings of a manifold triangle mesh in compressed rows. For an
+// interior vertex the ring is cyclic; for a boundary vertex it runs from one
+// boundary neighbour to the other.
+struct VertexRings {
+  std::vector<uint32_t> offsets;    // n + 1
+  std::vector<int32_t> neighbours;  // in fan order
+  std::vector<uint8_t> boundary;    // n: 1 if the ring is open
+
+  std::size_t num_vertices() const { return boundary.size(); }
+  std::span<const int32_t> ring(std::size_t v) const {
+    return {neighbours.data() + offsets[v], neighbours.data() + offsets[v + 1]};
+  }
+};
+
+// Builds the rings; orientation of the triangles does not matter. Throws
+// InvalidInput naming the vertex if its triangles form more than one fan
+// (non-manifold vertex), an edge at it has more than two triangles, or a
+// triangle repeats a vertex. Isolated vertices get an empty ring.
+VertexRings vertex_rings(MeshView mesh, int threads = 0);
+
 // Reads OFF, OBJ, PLY (ASCII or binary) and STL through OpenMesh's readers.
 // Polygons are fan-triangulated, vertex order is kept. Throws ParseError
 // for missing, unknown or corrupt files. Non-manifold input is kept as is.

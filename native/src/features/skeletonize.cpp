@@ -1,0 +1,150 @@
+// Thinning of a feature region to lines: skeletonization (Algorithm 3.1),
+// pre-pruning and prune^m with back-tracking (thesis 3.4.3).
+#include <deque>
+#include <string>
+
+#include "surfvol/errors.h"
+#include "surfvol/features.h"
+
+namespace surfvol {
+namespace {
+
+int marked_neighbours(const VertexRings& rings, const FeatureSet& f, std::size_t i) {
+  int n = 0;
+  for (int32_t j : rings.ring(i)) n += f[std::size_t(j)];
+  return n;
+}
+
+void check_size(const VertexRings& rings, const FeatureSet& f) {
+  if (f.size() != rings.num_vertices())
+    throw InvalidInput("feature set has " + std::to_string(f.size()) + " entries, the mesh " +
+                       std::to_string(rings.num_vertices()) + " vertices");
+}
+
+}  // namespace
+
+// Algorithm 3.1: for every center i, remove each marked neighbour j that is
+// neither a center nor complex. Centers are taken w.r.t. the set the step
+// starts from (I_F) and complexity w.r.t. the set being thinned (I_F'):
+//  - centers of I_F make each step peel exactly the outer layer, "which is
+//    equivalent to erosion" (3.4.3). Taking them w.r.t. I_F' as well lets a
+//    removal turn the next layer's vertices into non-centers within the same
+//    step, and the region is eaten unevenly in index order;
+//  - complexity w.r.t. I_F' is what preserves the topology: a vertex is
+//    removed only while its marked neighbours form a single run around it.
+FeatureSet skeletonize_step(const VertexRings& rings, const FeatureSet& f, bool boundary_complex) {
+  check_size(rings, f);
+  FeatureSet g = f;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!is_center(rings, f, i)) continue;
+    for (int32_t nj : rings.ring(i)) {
+      const auto j = std::size_t(nj);
+      if (g[j] && !is_center(rings, f, j) && !is_complex(rings, g, j, boundary_complex)) g[j] = 0;
+    }
+  }
+  return g;
+}
+
+FeatureSet skeletonize(const VertexRings& rings, const FeatureSet& f, bool boundary_complex, int* steps) {
+  FeatureSet current = f;
+  int n = 0;
+  for (;;) {
+    FeatureSet next = skeletonize_step(rings, current, boundary_complex);
+    if (next == current) break;
+    current.swap(next);
+    ++n;
+  }
+  if (steps) *steps = n;
+  return current;
+}
+
+// Removes non-complex vertices that are not line ends (more than one marked
+// neighbour) one at a time; each removal may make a neighbour removable, so
+// neighbours go back on the work list.
+FeatureSet preprune(const VertexRings& rings, const FeatureSet& f, bool boundary_complex) {
+  check_size(rings, f);
+  FeatureSet g = f;
+  std::deque<std::size_t> work;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g[i]) work.push_back(i);
+  std::vector<uint8_t> queued(g.begin(), g.end());
+  while (!work.empty()) {
+    const std::size_t i = work.front();
+    work.pop_front();
+    queued[i] = 0;
+    if (!g[i] || is_complex(rings, g, i, boundary_complex) || marked_neighbours(rings, g, i) <= 1) continue;
+    g[i] = 0;
+    for (int32_t nj : rings.ring(i)) {
+      const auto j = std::size_t(nj);
+      if (g[j] && !queued[j]) {
+        queued[j] = 1;
+        work.push_back(j);
+      }
+    }
+  }
+  return g;
+}
+
+FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boundary_complex) {
+  check_size(rings, f);
+  if (m < 0) throw InvalidInput("prune length must be >= 0, got " + std::to_string(m));
+  FeatureSet g = f;
+  // History: the round (1..m) in which each vertex was removed, 0 if never.
+  std::vector<int32_t> removed_in(g.size(), 0);
+  std::vector<std::size_t> round;
+  for (int r = 1; r <= m; ++r) {
+    round.clear();
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (g[i] && !is_complex(rings, g, i, boundary_complex)) round.push_back(i);
+    if (round.empty()) break;
+    for (std::size_t i : round) {
+      g[i] = 0;
+      removed_in[i] = r;
+    }
+  }
+  // Back-tracking from every open end that survived: its line was longer
+  // than m, so restore the vertices removed from it, newest first.
+  std::vector<std::pair<std::size_t, int32_t>> stack;
+  for (std::size_t e = 0; e < g.size(); ++e)
+    if (g[e] && !is_complex(rings, g, e, boundary_complex)) stack.push_back({e, m});
+  auto restore_from = [&]() {
+    while (!stack.empty()) {
+      const auto [v, r] = stack.back();
+      stack.pop_back();
+      if (r == 0) continue;
+      for (int32_t nu : rings.ring(v)) {
+        const auto u = std::size_t(nu);
+        if (!g[u] && removed_in[u] == r) {
+          g[u] = 1;
+          stack.push_back({u, r - 1});
+        }
+      }
+    }
+  };
+  restore_from();
+  // Isolated lines of m+1 .. 2m vertices were eaten from both ends and left
+  // no open end to start from; restore every removed component that touches
+  // no feature vertex and is longer than m.
+  std::vector<uint8_t> seen(g.size(), 0);
+  std::vector<std::size_t> component;
+  for (std::size_t s = 0; s < g.size(); ++s) {
+    if (g[s] || removed_in[s] == 0 || seen[s]) continue;
+    component.assign(1, s);
+    seen[s] = 1;
+    bool touches_feature = false;
+    for (std::size_t k = 0; k < component.size(); ++k)
+      for (int32_t nu : rings.ring(component[k])) {
+        const auto u = std::size_t(nu);
+        if (g[u]) touches_feature = true;
+        if (!g[u] && removed_in[u] && !seen[u]) {
+          seen[u] = 1;
+          component.push_back(u);
+        }
+      }
+    if (!touches_feature && component.size() > std::size_t(m))
+      for (std::size_t u : component) g[u] = 1;
+  }
+  return g;
+}
+
+}  // namespace surfvol
