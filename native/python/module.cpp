@@ -7,4 +7,5 @@ PYBIND11_MODULE(_surfvol, m) {
   surfvol::bind::bind_errors(m);
   surfvol::bind::bind_mesh(m);
   surfvol::bind::bind_curvature(m);
+  surfvol::bind::bind_features(m);
 }

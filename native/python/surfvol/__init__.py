@@ -15,6 +15,8 @@ from ._surfvol import (  # noqa: F401
     __version__,
     curvature,
     diverging_colors,
+    feature_lines,
+    feature_lines_from_region,
     read_mesh,
     symmetric_range,
     triangle_curvature,

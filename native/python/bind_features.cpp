@@ -1,0 +1,116 @@
+// Bindings of surfvol/features.h.
+#include "bind_common.h"
+#include "surfvol/errors.h"
+#include "surfvol/features.h"
+
+namespace surfvol::bind {
+namespace {
+
+FeatureOptions make_options(double threshold, const std::string& mode, int closing, int opening, int prune_length,
+                            bool boundary_complex, const py::object& progress) {
+  FeatureOptions o;
+  if (mode == "percentile") o.threshold_mode = ThresholdMode::Percentile;
+  else if (mode == "absolute") o.threshold_mode = ThresholdMode::Absolute;
+  else throw InvalidInput("threshold_mode must be 'percentile' or 'absolute', got '" + mode + "'");
+  o.threshold = threshold;
+  o.closing_iterations = closing;
+  o.opening_iterations = opening;
+  o.prune_length = prune_length;
+  o.boundary_complex = boundary_complex;
+  o.progress = wrap_progress(progress);
+  return o;
+}
+
+py::list to_list(std::vector<std::vector<int32_t>>&& paths) {
+  py::list out;
+  for (auto& p : paths) {
+    const auto k = py::ssize_t(p.size());
+    out.append(to_numpy(std::move(p), {k}));
+  }
+  return out;
+}
+
+py::dict to_python(FeatureResult&& r) {
+  const auto n = py::ssize_t(r.lines.size());
+  const auto m = py::ssize_t(r.graph.face_patch.size());
+  const auto e = py::ssize_t(r.graph.edges.size() / 2);
+  py::dict d;
+  d["region"] = to_bool_numpy(std::move(r.region));
+  d["lines"] = to_bool_numpy(std::move(r.lines));
+  d["vertex_class"] = to_numpy(std::move(r.graph.vertex_class), {n});
+  d["vertex_node"] = to_numpy(std::move(r.graph.vertex_node), {n});
+  d["face_patch"] = to_numpy(std::move(r.graph.face_patch), {m});
+  d["edges"] = to_numpy(std::move(r.graph.edges), {e, 2});
+  d["nodes"] = to_list(std::move(r.graph.nodes));
+  d["arcs"] = to_list(std::move(r.graph.arcs));
+  d["branches"] = to_list(std::move(r.graph.branches));
+  d["loops"] = to_list(std::move(r.graph.loops));
+  d["isolated_lines"] = to_list(std::move(r.graph.isolated_lines));
+  d["num_patches"] = r.graph.num_patches;
+  d["skeleton_steps"] = r.skeleton_steps;
+  return d;
+}
+
+FeatureSet as_region(const py::object& region, std::size_t n) {
+  auto a = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(region);
+  if (!a || a.ndim() != 1 || std::size_t(a.size()) != n)
+    throw InvalidInput("region must be a 1-d boolean array with one entry per vertex (" + std::to_string(n) + ")");
+  return FeatureSet(a.data(), a.data() + a.size());
+}
+
+}  // namespace
+
+void bind_features(py::module_& m) {
+  // Docstrings must outlive the module: static storage.
+  static const std::string result_doc = R"(Returns a dict: region, lines (bool per vertex), vertex_class (0 none,
+1 line, 2 node, 3 branch end), vertex_node (node index or -1), face_patch
+(patch index, -1 inside a node), edges (k, 2) feature edges, nodes, arcs,
+branches, loops, isolated_lines (lists of vertex-index arrays, in order),
+num_patches, skeleton_steps.)";
+  static const std::string from_values_doc =
+      "Feature lines from a per-vertex quantity (thesis 3.4): threshold, closing, opening,\n"
+      "skeletonize, preprune, prune, feature graph. " + result_doc;
+  static const std::string from_region_doc =
+      "Feature lines from a given (e.g. edited) region: skeletonize, preprune, prune, graph. " + result_doc;
+
+  m.def(
+      "feature_lines",
+      [](const py::object& vertices, const py::object& triangles, const py::object& values, double threshold,
+         const std::string& threshold_mode, int closing, int opening, int prune_length, bool boundary_complex,
+         const py::object& progress) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        const Doubles v = as_values(values, "values");
+        const FeatureOptions o =
+            make_options(threshold, threshold_mode, closing, opening, prune_length, boundary_complex, progress);
+        FeatureResult r;
+        {
+          py::gil_scoped_release release;
+          r = feature_lines(mesh.view(), span_of(v), o);
+        }
+        return to_python(std::move(r));
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("values"), py::kw_only(), py::arg("threshold") = 85.0,
+      py::arg("threshold_mode") = "percentile", py::arg("closing") = 1, py::arg("opening") = 0,
+      py::arg("prune_length") = 4, py::arg("boundary_complex") = false, py::arg("progress") = py::none(),
+      from_values_doc.c_str());
+
+  m.def(
+      "feature_lines_from_region",
+      [](const py::object& vertices, const py::object& triangles, const py::object& region, int prune_length,
+         bool boundary_complex, const py::object& progress) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        const FeatureSet f = as_region(region, std::size_t(mesh.vertices.shape(0)));
+        const FeatureOptions o = make_options(0, "absolute", 0, 0, prune_length, boundary_complex, progress);
+        FeatureResult r;
+        {
+          py::gil_scoped_release release;
+          r = feature_lines_from_region(mesh.view(), f, o);
+        }
+        return to_python(std::move(r));
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("region"), py::kw_only(), py::arg("prune_length") = 4,
+      py::arg("boundary_complex") = false, py::arg("progress") = py::none(),
+      from_region_doc.c_str());
+}
+
+}  // namespace surfvol::bind
