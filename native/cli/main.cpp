@@ -16,6 +16,10 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
+    "  features IN [-o OUT.ply] [--json] [--threshold T] [--absolute] [--closing N] [--opening N]\n"
+    "           [--prune M] [--boundary-complex]\n"
+    "      feature lines (thesis 3.4) of max |curvature|: threshold (percentile T, default 85,\n"
+    "      or absolute), closing/opening, skeletonize, prune; prints counts of the feature graph.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -26,6 +30,7 @@ int main(int argc, char** argv) {
   using namespace surfvol::cli;
   const std::map<std::string, int (*)(Args)> commands = {
       {"curvature", run_curvature},
+      {"features", run_features},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
