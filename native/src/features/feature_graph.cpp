@@ -3,19 +3,14 @@
 // then isolated lines and loops, and finally the patches between them.
 #include <algorithm>
 #include <string>
-#include <unordered_set>
 
 #include "common/vertex_corners.h"
+#include "features/internal.h"
 #include "surfvol/errors.h"
 #include "surfvol/features.h"
 
 namespace surfvol {
 namespace {
-
-uint64_t edge_key(int32_t a, int32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t(uint32_t(a)) << 32) | uint32_t(b);
-}
 
 struct Tracer {
   const VertexRings& rings;
@@ -147,10 +142,10 @@ FeatureGraph feature_graph(MeshView mesh, const VertexRings& rings, const Featur
 
   // Feature edges: consecutive vertices of every line (loops closed), and
   // edges inside nodes.
-  std::unordered_set<uint64_t> feature_edges;
+  detail::EdgeFlags feature_edges(rings);
   auto add_path = [&](const std::vector<int32_t>& p, bool closed) {
-    for (std::size_t k = 0; k + 1 < p.size(); ++k) feature_edges.insert(edge_key(p[k], p[k + 1]));
-    if (closed && p.size() > 2) feature_edges.insert(edge_key(p.back(), p.front()));
+    for (std::size_t k = 0; k + 1 < p.size(); ++k) feature_edges.insert(p[k], p[k + 1]);
+    if (closed && p.size() > 2) feature_edges.insert(p.back(), p.front());
   };
   for (const auto& p : g.arcs) add_path(p, false);
   for (const auto& p : g.branches) add_path(p, false);
@@ -159,48 +154,54 @@ FeatureGraph feature_graph(MeshView mesh, const VertexRings& rings, const Featur
   for (std::size_t v = 0; v < n; ++v)
     if (g.vertex_node[v] >= 0)
       for (int32_t w : rings.ring(v))
-        if (g.vertex_node[std::size_t(w)] == g.vertex_node[v]) feature_edges.insert(edge_key(int32_t(v), w));
-  g.edges.reserve(2 * feature_edges.size());
-  for (uint64_t key : feature_edges) {
-    g.edges.push_back(int32_t(key >> 32));
-    g.edges.push_back(int32_t(key & 0xffffffffu));
-  }
+        if (g.vertex_node[std::size_t(w)] == g.vertex_node[v]) feature_edges.insert(int32_t(v), w);
+  g.edges = feature_edges.pairs();
+  g.num_patches = detail::face_patches(mesh, feature_edges, g.vertex_node, g.face_patch);
+  return g;
+}
 
-  // Patches: faces connected across edges that are not feature edges.
+namespace detail {
+
+int32_t face_patches(MeshView mesh, const EdgeFlags& feature_edges, const std::vector<int32_t>& vertex_node,
+                     std::vector<int32_t>& face_patch) {
+  const auto& T = mesh.triangles;
   const detail::VertexCorners vc(mesh);
   const std::size_t m = mesh.num_triangles();
   // Faces with all corners in one node are part of that node: patch -1.
   constexpr int32_t kUnassigned = -2;
-  g.face_patch.assign(m, kUnassigned);
+  face_patch.assign(m, kUnassigned);
   for (std::size_t t = 0; t < m; ++t) {
-    const int32_t node = g.vertex_node[std::size_t(T[3 * t])];
-    if (node >= 0 && g.vertex_node[std::size_t(T[3 * t + 1])] == node && g.vertex_node[std::size_t(T[3 * t + 2])] == node)
-      g.face_patch[t] = -1;
+    const int32_t node = vertex_node[std::size_t(T[3 * t])];
+    if (node >= 0 && vertex_node[std::size_t(T[3 * t + 1])] == node && vertex_node[std::size_t(T[3 * t + 2])] == node)
+      face_patch[t] = -1;
   }
+  int32_t num_patches = 0;
   std::vector<std::size_t> stack;
   for (std::size_t s = 0; s < m; ++s) {
-    if (g.face_patch[s] != kUnassigned) continue;
-    const int32_t id = g.num_patches++;
-    g.face_patch[s] = id;
+    if (face_patch[s] != kUnassigned) continue;
+    const int32_t id = num_patches++;
+    face_patch[s] = id;
     stack.assign(1, s);
     while (!stack.empty()) {
       const std::size_t t = stack.back();
       stack.pop_back();
       for (int k = 0; k < 3; ++k) {
-        const int32_t a = T[3 * t + k], b = T[3 * t + (k + 1) % 3];
-        if (feature_edges.count(edge_key(a, b))) continue;
+        const int32_t a = T[3 * t + std::size_t(k)], b = T[3 * t + std::size_t(k + 1) % 3];
+        if (feature_edges.contains(a, b)) continue;
         for (uint32_t i = vc.offsets[std::size_t(a)]; i < vc.offsets[std::size_t(a) + 1]; ++i) {
           const std::size_t t2 = vc.corners[i] / 3;
-          if (g.face_patch[t2] != kUnassigned) continue;
+          if (face_patch[t2] != kUnassigned) continue;
           if (T[3 * t2] == b || T[3 * t2 + 1] == b || T[3 * t2 + 2] == b) {
-            g.face_patch[t2] = id;
+            face_patch[t2] = id;
             stack.push_back(t2);
           }
         }
       }
     }
   }
-  return g;
+  return num_patches;
 }
+
+}  // namespace detail
 
 }  // namespace surfvol

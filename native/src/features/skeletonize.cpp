@@ -1,5 +1,6 @@
 // Thinning of a feature region to lines: skeletonization (Algorithm 3.1),
 // pre-pruning and prune^m with back-tracking (thesis 3.4.3).
+#include <algorithm>
 #include <deque>
 #include <string>
 
@@ -45,17 +46,78 @@ FeatureSet skeletonize_step(const VertexRings& rings, const FeatureSet& f, bool 
   return g;
 }
 
+// Algorithm 3.1 iterated to its fixpoint without the full pass per step of
+// skeletonize_step. A step can only remove a non-center that is adjacent to
+// a center (of the step's input), so it suffices to keep that layer: the
+// marked non-centers with a center neighbour. Sets only shrink, so a vertex
+// never becomes a center again, and a layer vertex without a center
+// neighbour is never removable again and leaves the layer for good. The
+// centers next to the layer are visited in index order and their rings in
+// ring order, as skeletonize_step does (removals within a step change the
+// complexity of later candidates, so the order is part of the algorithm);
+// the test SkeletonizeEqualsIteratedSteps checks the equality.
 FeatureSet skeletonize(const VertexRings& rings, const FeatureSet& f, bool boundary_complex, int* steps) {
-  FeatureSet current = f;
-  int n = 0;
+  check_size(rings, f);
+  const std::size_t n = f.size();
+  FeatureSet g = f;
+  // 1: in the layer (marked non-center of the current step's input); 2: a
+  // center collected for the current step.
+  std::vector<uint8_t> state(n, 0);
+  std::vector<int32_t> layer, centers, removed, next_layer;
+  auto has_center_neighbour = [&](std::size_t v) {
+    for (int32_t w : rings.ring(v))
+      if (g[std::size_t(w)] && state[std::size_t(w)] != 1 && is_center(rings, g, std::size_t(w))) return true;
+    return false;
+  };
+  for (std::size_t v = 0; v < n; ++v)
+    if (g[v] && !is_center(rings, g, v)) state[v] = 1;
+  for (std::size_t v = 0; v < n; ++v)
+    if (state[v] == 1) {
+      if (has_center_neighbour(v)) layer.push_back(int32_t(v));
+      else state[v] = 0;  // never removable; stays marked, and is no center either
+    }
+  int count = 0;
   for (;;) {
-    FeatureSet next = skeletonize_step(rings, current, boundary_complex);
-    if (next == current) break;
-    current.swap(next);
-    ++n;
+    centers.clear();
+    for (int32_t v : layer)
+      for (int32_t w : rings.ring(std::size_t(v)))
+        if (g[std::size_t(w)] && state[std::size_t(w)] == 0 && is_center(rings, g, std::size_t(w))) {
+          state[std::size_t(w)] = 2;
+          centers.push_back(w);
+        }
+    std::sort(centers.begin(), centers.end());
+    removed.clear();
+    for (int32_t i : centers)
+      for (int32_t nj : rings.ring(std::size_t(i))) {
+        const auto j = std::size_t(nj);
+        if (state[j] == 1 && g[j] && !is_complex(rings, g, j, boundary_complex)) {
+          g[j] = 0;
+          removed.push_back(nj);
+        }
+      }
+    for (int32_t i : centers) state[std::size_t(i)] = 0;
+    if (removed.empty()) break;
+    ++count;
+    // The next layer: survivors of this one, and the marked neighbours of
+    // removed vertices (they have an unmarked neighbour now); then only
+    // those that still touch a center.
+    next_layer.clear();
+    for (int32_t v : layer)
+      if (g[std::size_t(v)]) next_layer.push_back(v);
+      else state[std::size_t(v)] = 0;
+    for (int32_t v : removed)
+      for (int32_t w : rings.ring(std::size_t(v)))
+        if (g[std::size_t(w)] && state[std::size_t(w)] != 1) {
+          state[std::size_t(w)] = 1;
+          next_layer.push_back(w);
+        }
+    layer.clear();
+    for (int32_t v : next_layer)
+      if (has_center_neighbour(std::size_t(v))) layer.push_back(v);
+      else state[std::size_t(v)] = 0;
   }
-  if (steps) *steps = n;
-  return current;
+  if (steps) *steps = count;
+  return g;
 }
 
 // Removes non-complex vertices that are not line ends (more than one marked
@@ -91,22 +153,28 @@ FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boun
   FeatureSet g = f;
   // History: the round (1..m) in which each vertex was removed, 0 if never.
   std::vector<int32_t> removed_in(g.size(), 0);
-  std::vector<std::size_t> round;
+  // The rounds only look at marked vertices: kept in a list, so that a round
+  // costs the size of the lines, not of the mesh.
+  std::vector<std::size_t> marked, round, removed;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g[i]) marked.push_back(i);
   for (int r = 1; r <= m; ++r) {
     round.clear();
-    for (std::size_t i = 0; i < g.size(); ++i)
-      if (g[i] && !is_complex(rings, g, i, boundary_complex)) round.push_back(i);
+    for (std::size_t i : marked)
+      if (!is_complex(rings, g, i, boundary_complex)) round.push_back(i);
     if (round.empty()) break;
     for (std::size_t i : round) {
       g[i] = 0;
       removed_in[i] = r;
     }
+    removed.insert(removed.end(), round.begin(), round.end());
+    std::erase_if(marked, [&](std::size_t i) { return !g[i]; });
   }
   // Back-tracking from every open end that survived: its line was longer
   // than m, so restore the vertices removed from it, newest first.
   std::vector<std::pair<std::size_t, int32_t>> stack;
-  for (std::size_t e = 0; e < g.size(); ++e)
-    if (g[e] && !is_complex(rings, g, e, boundary_complex)) stack.push_back({e, m});
+  for (std::size_t e : marked)
+    if (!is_complex(rings, g, e, boundary_complex)) stack.push_back({e, m});
   auto restore_from = [&]() {
     while (!stack.empty()) {
       const auto [v, r] = stack.back();
@@ -127,8 +195,8 @@ FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boun
   // no feature vertex and is longer than m.
   std::vector<uint8_t> seen(g.size(), 0);
   std::vector<std::size_t> component;
-  for (std::size_t s = 0; s < g.size(); ++s) {
-    if (g[s] || removed_in[s] == 0 || seen[s]) continue;
+  for (std::size_t s : removed) {
+    if (g[s] || seen[s]) continue;
     component.assign(1, s);
     seen[s] = 1;
     bool touches_feature = false;

@@ -1,0 +1,277 @@
+// Benchmarks and measured comparisons for the feature lines (docs/features.md).
+//
+//   bench_features accuracy DATA_DIR     precision/recall tables on the CAD meshes
+//   bench_features speed MESH [runs]     phase timings on MESH refined to ~1M vertices
+//
+// Build (no CMake target; the core and its dependencies are enough):
+//   g++ -std=c++20 -O3 -DNDEBUG -I native/include -I tests/cpp bench/bench_features.cpp \
+//       build/feat/native/libsurfvol_core.a -lOpenMeshCore -ltbb -o build/feat/bench_features
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "surfvol/curvature.h"
+#include "surfvol/errors.h"
+#include "surfvol/features.h"
+#include "surfvol/mesh.h"
+#include "test_features_eval.h"
+
+using namespace surfvol;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const char* kCad[] = {"fandisk", "blade", "turbine", "anchor", "rotor", "mech-holes-shark"};
+
+struct Cad {
+  std::string name;
+  Mesh mesh;
+  VertexRings rings;
+  std::vector<uint8_t> reference;
+};
+
+std::vector<Cad> load_cad(const std::string& dir) {
+  std::vector<Cad> out;
+  for (const char* name : kCad) {
+    Cad c;
+    c.name = name;
+    c.mesh = read_mesh(dir + "/" + name + ".off");
+    c.rings = vertex_rings(c.mesh.view());
+    c.reference = test::dihedral_reference(c.mesh.view(), 30.0);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+// One row: P/R per mesh and the minimum over all of them.
+double row(const std::vector<Cad>& cads, const std::string& label, const FeatureOptions& o) {
+  std::printf("| %-34s |", label.c_str());
+  double worst = 1;
+  for (const Cad& c : cads) {
+    const FeatureResult r = feature_lines_from_curvature(c.mesh.view(), o);
+    const auto pr = test::within_one_ring(c.rings, r.lines, c.reference);
+    std::printf(" %.3f / %.3f |", pr.precision, pr.recall);
+    worst = std::min({worst, pr.precision, pr.recall});
+  }
+  std::printf(" %.3f |\n", worst);
+  std::fflush(stdout);
+  return worst;
+}
+
+void header(const std::vector<Cad>& cads, const char* first) {
+  std::printf("| %-34s |", first);
+  for (const Cad& c : cads) std::printf(" %s P / R |", c.name.c_str());
+  std::printf(" min |\n|---|");
+  for (std::size_t i = 0; i <= cads.size(); ++i) std::printf("---|");
+  std::printf("\n");
+}
+
+int accuracy(const std::string& dir) {
+  const std::vector<Cad> cads = load_cad(dir);
+  std::printf("## The parameter set (crease_options())\n\n");
+  std::printf("| mesh | V | reference vertices | levels | refined V | detected | precision | recall | seconds |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Cad& c : cads) {
+    const auto t0 = Clock::now();
+    const FeatureResult r = feature_lines_from_curvature(c.mesh.view());
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto pr = test::within_one_ring(c.rings, r.lines, c.reference);
+    std::printf("| %s | %zu | %zu | %d | %zu | %zu | %.3f | %.3f | %.2f |\n", c.name.c_str(), c.mesh.view().num_vertices(),
+                pr.reference, r.refinement_levels,
+                r.refinement_levels ? r.refined.mesh.mesh.view().num_vertices() : c.mesh.view().num_vertices(),
+                pr.detected, pr.precision, pr.recall, s);
+  }
+
+  std::printf("\n## Strength scale x refinement (threshold: best of 15..40 degrees, step 2.5)\n\n");
+  header(cads, "scale, levels, best angle");
+  const std::pair<StrengthScale, const char*> scales[] = {{StrengthScale::None, "none"},
+                                                          {StrengthScale::MeanEdgeLength, "mean edge"},
+                                                          {StrengthScale::SqrtArea, "sqrt area"},
+                                                          {StrengthScale::PrincipalWidth, "principal width"}};
+  for (int levels : {0, 1, 2, 3})
+    for (const auto& [scale, name] : scales) {
+      if (scale == StrengthScale::None) continue;  // 1/length: see the percentile rows
+      double best = -1, best_angle = 0;
+      for (double angle = 15; angle <= 40; angle += 2.5) {
+        FeatureOptions o = crease_options();
+        o.strength_scale = scale;
+        o.refine_levels = levels;
+        o.threshold = angle;
+        double worst = 1;
+        for (const Cad& c : cads) {
+          const auto pr = test::within_one_ring(c.rings, feature_lines_from_curvature(c.mesh.view(), o).lines, c.reference);
+          worst = std::min({worst, pr.precision, pr.recall});
+        }
+        if (worst > best) best = worst, best_angle = angle;
+      }
+      FeatureOptions o = crease_options();
+      o.strength_scale = scale;
+      o.refine_levels = levels;
+      o.threshold = best_angle;
+      row(cads, std::string(name) + ", " + std::to_string(levels) + ", " + std::to_string(int(best_angle * 10) / 10.0).substr(0, 4), o);
+    }
+  for (int levels : {0, 3})
+    for (double pct : {80.0, 90.0, 95.0}) {
+      FeatureOptions o;
+      o.strength_scale = StrengthScale::None;
+      o.refine_levels = levels;
+      o.threshold_mode = ThresholdMode::Percentile;
+      o.threshold = pct;
+      row(cads, "max|k| percentile " + std::to_string(int(pct)) + ", levels " + std::to_string(levels), o);
+    }
+
+  std::printf("\n## Threshold angle (principal width, 3 levels)\n\n");
+  header(cads, "angle");
+  for (double angle : {20.0, 22.5, 25.0, 27.5, 30.0, 32.5, 35.0, 40.0, 45.0}) {
+    FeatureOptions o = crease_options();
+    o.threshold = angle;
+    row(cads, std::to_string(angle).substr(0, 4), o);
+  }
+
+  std::printf("\n## Morphology and pruning (principal width, 30 degrees)\n\n");
+  header(cads, "levels, closing, opening, m");
+  for (int levels : {2, 3})
+    for (auto [cl, op, m] : {std::tuple{0, 0, 4}, {1, 0, 4}, {2, 0, 4}, {1, 1, 4}, {1, 0, 0}, {1, 0, 2}, {1, 0, 8}, {1, 0, 16}}) {
+      FeatureOptions o = crease_options();
+      o.refine_levels = levels;
+      o.closing_iterations = cl;
+      o.opening_iterations = op;
+      o.prune_length = m;
+      row(cads, std::to_string(levels) + ", " + std::to_string(cl) + ", " + std::to_string(op) + ", " + std::to_string(m), o);
+    }
+
+  std::printf("\n## Options (principal width, 30 degrees)\n\n");
+  header(cads, "option");
+  for (int levels : {0, 3}) {
+    FeatureOptions o = crease_options();
+    o.refine_levels = levels;
+    const std::string l = ", levels " + std::to_string(levels);
+    row(cads, "default" + l, o);
+    o.ridge_valley = true;
+    row(cads, "ridge/valley" + l, o);
+    o.ridge_valley = false;
+    o.boundary_complex = true;
+    row(cads, "boundary complex" + l, o);
+    o.boundary_complex = false;
+    for (auto kind : {Neighbourhood::Euclidean, Neighbourhood::Geodesic})
+      for (double radius : {1.0, 2.0, 3.0}) {
+        o.neighbourhood = kind;
+        o.neighbourhood_radius = radius;
+        row(cads, std::string(kind == Neighbourhood::Euclidean ? "Euclidean" : "geodesic") + " closing r=" +
+                      std::to_string(int(radius)) + l, o);
+      }
+  }
+  return 0;
+}
+
+
+double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Median of `runs` timings of f.
+double median_time(int runs, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(seconds(t0));
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+std::size_t count(const FeatureSet& f) { return std::size_t(std::count(f.begin(), f.end(), 1)); }
+
+// The phases of the pipeline one by one, as feature_lines runs them.
+void phases(MeshView mesh, std::span<const double> values, const FeatureOptions& o, int runs, const char* label) {
+  VertexRings rings;
+  FeatureSet region, skeleton, pre, lines;
+  FeatureGraph graph;
+  int steps = 0;
+  const double t_rings = median_time(runs, [&] { rings = vertex_rings(mesh); });
+  const double t_region = median_time(runs, [&] {
+    FeatureOptions oo = o;
+    FeatureResult unused;
+    // threshold + closing + opening, exactly as in the pipeline
+    region = FeatureSet(values.size());
+    std::vector<double> sorted(values.begin(), values.end());
+    double thr = o.threshold;
+    if (o.threshold_mode == ThresholdMode::Percentile) {
+      const auto k = std::size_t(std::llround(o.threshold / 100.0 * double(sorted.size() - 1)));
+      std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(k), sorted.end());
+      thr = sorted[k];
+    } else if (o.threshold_mode == ThresholdMode::Angle) {
+      thr = o.threshold * 3.14159265358979323846 / 360.0;
+    }
+    for (std::size_t i = 0; i < values.size(); ++i) region[i] = values[i] >= thr;
+    region = opening(rings, closing(rings, region, o.closing_iterations), o.opening_iterations);
+  });
+  const double t_skel = median_time(runs, [&] { skeleton = skeletonize(rings, region, o.boundary_complex, &steps); });
+  const double t_pre = median_time(runs, [&] { pre = preprune(rings, skeleton, o.boundary_complex); });
+  const double t_prune = median_time(runs, [&] { lines = prune(rings, pre, o.prune_length, o.boundary_complex); });
+  const double t_graph = median_time(runs, [&] { graph = feature_graph(mesh, rings, lines); });
+  std::printf("| %s | rings | %.3f |\n", label, t_rings);
+  std::printf("| %s | threshold + closing/opening (%zu region vertices) | %.3f |\n", label, count(region), t_region);
+  std::printf("| %s | skeletonize (%d steps) | %.3f |\n", label, steps, t_skel);
+  std::printf("| %s | preprune | %.3f |\n", label, t_pre);
+  std::printf("| %s | prune (m = %d; %zu line vertices) | %.3f |\n", label, o.prune_length, count(lines), t_prune);
+  std::printf("| %s | feature graph + patches (%zu nodes, %zu arcs, %d patches) | %.3f |\n", label, graph.nodes.size(),
+              graph.arcs.size(), graph.num_patches, t_graph);
+  std::printf("| %s | sum of phases | %.3f |\n", label, t_rings + t_region + t_skel + t_pre + t_prune + t_graph);
+}
+
+int speed(const std::string& path, int runs) {
+  const Mesh input = read_mesh(path);
+  // Refine to about a million vertices.
+  int levels = 0;
+  while (midpoint_refinement_vertices(input.view(), levels + 1) <= 1'100'000) ++levels;
+  const RefinedMesh refined = midpoint_refinement(input.view(), levels);
+  const MeshView mesh = refined.mesh.view();
+  std::printf("mesh: %s refined %d times: %zu vertices, %zu triangles; median of %d runs\n\n", path.c_str(), levels,
+              mesh.num_vertices(), mesh.num_triangles(), runs);
+  CurvatureResult c;
+  const double t_curv = median_time(runs, [&] { c = vertex_curvature(mesh, {}); });
+  std::vector<double> maxk(c.k1.size());
+  for (std::size_t i = 0; i < maxk.size(); ++i) maxk[i] = std::max(std::abs(c.k1[i]), std::abs(c.k2[i]));
+  std::vector<double> strength;
+  const VertexRings rings = vertex_rings(mesh);
+  const double t_strength =
+      median_time(runs, [&] { strength = feature_strength(mesh, rings, c, StrengthScale::PrincipalWidth); });
+  std::printf("| pipeline | phase | seconds |\n|---|---|---:|\n");
+  std::printf("| both | vertex_curvature | %.3f |\n", t_curv);
+  std::printf("| curvature | feature_strength (principal width) | %.3f |\n", t_strength);
+  const FeatureOptions defaults;
+  phases(mesh, maxk, defaults, runs, "values");
+  FeatureOptions crease = crease_options();
+  phases(mesh, strength, crease, runs, "curvature");
+
+  FeatureResult r;
+  const double t_values = median_time(runs, [&] { r = feature_lines(mesh, maxk, defaults); });
+  std::printf("| values | feature_lines (max abs k, defaults) | %.3f |\n", t_values);
+  std::printf("| values | vertex_curvature + feature_lines | %.3f |\n", t_curv + t_values);
+  crease.refine_levels = 0;
+  const double t_crease = median_time(runs, [&] { r = feature_lines_from_curvature(mesh, crease); });
+  std::printf("| curvature | feature_lines_from_curvature (no refinement; includes the curvature) | %.3f |\n", t_crease);
+  std::printf("| curvature | of which not curvature | %.3f |\n", t_crease - t_curv);
+  const double t_refine = median_time(runs, [&] { midpoint_refinement(input.view(), levels); });
+  std::printf("| - | midpoint_refinement to this mesh | %.3f |\n", t_refine);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string mode = argc > 1 ? argv[1] : "";
+    if (mode == "accuracy" && argc > 2) return accuracy(argv[2]);
+    if (mode == "speed" && argc > 2) return speed(argv[2], argc > 3 ? std::atoi(argv[3]) : 5);
+    std::fprintf(stderr, "usage: bench_features accuracy DATA_DIR | speed MESH [runs]\n");
+    return 2;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,126 @@
+// Detection strength from the normal-based curvature (thesis 3.4.2: feature
+// regions "from discrete curvature analysis, e.g. thresholding ... the
+// maximum curvature").
+//
+// max |κ| has units 1/length and grows under refinement at a crease (the
+// normal turns by the same angle over a shorter distance), so one absolute
+// threshold cannot serve meshes of different scale or sampling. Multiplying
+// by a local length makes it dimensionless. The length that matters is the
+// one across the crease: at a vertex on a crease of dihedral angle θ between
+// flat faces the vertex normal bisects the crease, the normals one ring away
+// are the face normals, and the estimated curvature is (θ/2) / w, w the
+// distance to those neighbours along the principal direction. Half the
+// extent of the 1-ring along that direction is w (for a ring that reaches as
+// far on both sides), so PrincipalWidth ≈ θ/2 independently of the sampling;
+// docs/features.md compares the scales on the CAD meshes.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "common/vec3.h"
+#include "surfvol/errors.h"
+#include "surfvol/features.h"
+
+namespace surfvol {
+namespace {
+
+using detail::V3;
+using detail::vec3_at;
+
+void check(MeshView mesh, const VertexRings& rings, const CurvatureResult& c) {
+  const std::size_t n = mesh.num_vertices();
+  if (rings.num_vertices() != n || c.k1.size() != n || c.k2.size() != n || c.dir1.size() != 3 * n ||
+      c.dir2.size() != 3 * n || c.valid.size() != n)
+    throw InvalidInput("mesh (" + std::to_string(n) + " vertices), rings (" + std::to_string(rings.num_vertices()) +
+                       ") and curvature (" + std::to_string(c.k1.size()) + ") do not belong together");
+}
+
+// The principal direction of the curvature with the larger magnitude.
+V3 dominant_direction(const CurvatureResult& c, std::size_t i) {
+  return std::abs(c.k1[i]) >= std::abs(c.k2[i]) ? vec3_at(c.dir1, i) : vec3_at(c.dir2, i);
+}
+
+double max_abs_curvature(const CurvatureResult& c, std::size_t i) { return std::max(std::abs(c.k1[i]), std::abs(c.k2[i])); }
+
+}  // namespace
+
+std::vector<double> feature_strength(MeshView mesh, const VertexRings& rings, const CurvatureResult& c,
+                                     StrengthScale scale) {
+  check(mesh, rings, c);
+  const std::size_t n = mesh.num_vertices();
+  std::vector<double> s(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> area;
+  if (scale == StrengthScale::SqrtArea) {
+    area.assign(n, 0.0);
+    const auto& T = mesh.triangles;
+    for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+      const V3 a = vec3_at(mesh.positions, std::size_t(T[3 * t])), b = vec3_at(mesh.positions, std::size_t(T[3 * t + 1])),
+               d = vec3_at(mesh.positions, std::size_t(T[3 * t + 2]));
+      const double third = (b - a).cross(d - a).norm() / 6.0;
+      for (int k = 0; k < 3; ++k) area[std::size_t(T[3 * t + std::size_t(k)])] += third;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!c.valid[i]) continue;
+    const double kappa = max_abs_curvature(c, i);
+    const auto ring = rings.ring(i);
+    const V3 xi = vec3_at(mesh.positions, i);
+    double length = 1.0;
+    switch (scale) {
+      case StrengthScale::None:
+        break;
+      case StrengthScale::MeanEdgeLength: {
+        double sum = 0;
+        for (int32_t j : ring) sum += (vec3_at(mesh.positions, std::size_t(j)) - xi).norm();
+        length = ring.empty() ? 0.0 : sum / double(ring.size());
+        break;
+      }
+      case StrengthScale::SqrtArea:
+        length = std::sqrt(area[i]);
+        break;
+      case StrengthScale::PrincipalWidth: {
+        const V3 d = dominant_direction(c, i);
+        double lo = 0, hi = 0;
+        for (int32_t j : ring) {
+          const double p = (vec3_at(mesh.positions, std::size_t(j)) - xi).dot(d);
+          lo = std::min(lo, p);
+          hi = std::max(hi, p);
+        }
+        length = 0.5 * (hi - lo);
+        break;
+      }
+    }
+    s[i] = kappa * length;
+  }
+  return s;
+}
+
+FeatureSet ridge_valley_vertices(MeshView mesh, const VertexRings& rings, const CurvatureResult& c,
+                                 std::span<const double> strength) {
+  check(mesh, rings, c);
+  const std::size_t n = mesh.num_vertices();
+  if (strength.size() != n)
+    throw InvalidInput("strength must hold one value per vertex (" + std::to_string(n) + "), got " +
+                       std::to_string(strength.size()));
+  const double cos45 = std::sqrt(0.5);
+  FeatureSet crest(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(strength[i]) || !c.valid[i]) continue;
+    const V3 d = dominant_direction(c, i);
+    const V3 xi = vec3_at(mesh.positions, i);
+    bool is_max = true;
+    for (int32_t j : rings.ring(i)) {
+      const V3 e = vec3_at(mesh.positions, std::size_t(j)) - xi;
+      if (std::abs(e.dot(d)) < cos45 * e.norm()) continue;  // along the line, not across it
+      if (strength[std::size_t(j)] > strength[i]) {
+        is_max = false;
+        break;
+      }
+    }
+    crest[i] = is_max;
+  }
+  return crest;
+}
+
+}  // namespace surfvol

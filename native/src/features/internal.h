@@ -1,0 +1,88 @@
+// Internal: pieces shared by the feature-line files.
+#pragma once
+#include <algorithm>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "surfvol/errors.h"
+#include "surfvol/features.h"
+
+namespace surfvol::detail {
+
+inline void check_feature_set(const VertexRings& rings, const FeatureSet& f) {
+  if (f.size() != rings.num_vertices())
+    throw InvalidInput("feature set has " + std::to_string(f.size()) + " entries, the mesh " +
+                       std::to_string(rings.num_vertices()) + " vertices");
+}
+
+// A set of mesh edges as one flag per ring entry (both directions), so that
+// a lookup is a scan of one ring and no hash table is built.
+class EdgeFlags {
+ public:
+  explicit EdgeFlags(const VertexRings& rings) : rings_(rings), flag_(rings.neighbours.size(), 0) {}
+
+  // Marks the edge (a, b); false if a and b are not adjacent.
+  bool insert(int32_t a, int32_t b) {
+    const std::ptrdiff_t ab = slot(a, b), ba = slot(b, a);
+    if (ab < 0 || ba < 0) return false;
+    flag_[std::size_t(ab)] = flag_[std::size_t(ba)] = 1;
+    return true;
+  }
+  bool contains(int32_t a, int32_t b) const {
+    const std::ptrdiff_t ab = slot(a, b);
+    return ab >= 0 && flag_[std::size_t(ab)];
+  }
+  // Pairs a < b, sorted.
+  std::vector<int32_t> pairs() const {
+    std::vector<int32_t> out, bs;
+    for (std::size_t a = 0; a < rings_.num_vertices(); ++a) {
+      bs.clear();
+      for (uint32_t k = rings_.offsets[a]; k < rings_.offsets[a + 1]; ++k)
+        if (flag_[k] && rings_.neighbours[k] > int32_t(a)) bs.push_back(rings_.neighbours[k]);
+      std::sort(bs.begin(), bs.end());  // rings are in fan order, not index order
+      for (int32_t b : bs) out.insert(out.end(), {int32_t(a), b});
+    }
+    return out;
+  }
+
+ private:
+  std::ptrdiff_t slot(int32_t a, int32_t b) const {
+    for (uint32_t k = rings_.offsets[std::size_t(a)]; k < rings_.offsets[std::size_t(a) + 1]; ++k)
+      if (rings_.neighbours[k] == b) return std::ptrdiff_t(k);
+    return -1;
+  }
+  const VertexRings& rings_;
+  std::vector<uint8_t> flag_;
+};
+
+// Patches: triangles connected across edges that are not feature edges;
+// triangles with all corners in one node get -1. Returns the patch count.
+int32_t face_patches(MeshView mesh, const EdgeFlags& feature_edges, const std::vector<int32_t>& vertex_node,
+                     std::vector<int32_t>& face_patch);
+
+}  // namespace surfvol::detail
+
+namespace surfvol::detail {
+
+// Calls options.progress with the finished fraction of the whole pipeline;
+// throws Cancelled when it returns false.
+void report(const FeatureOptions& options, double fraction);
+
+// The region {i | values[i] >= threshold} for the options' threshold mode;
+// non-finite values are never marked.
+FeatureSet threshold_region(std::span<const double> values, const FeatureOptions& options);
+
+// closing, then opening, with the options' neighbourhood.
+FeatureSet clean_region(MeshView mesh, const VertexRings& rings, const FeatureSet& region, const FeatureOptions& options);
+
+// skeletonize, preprune, prune and the feature graph; progress from
+// `progress_begin` to `progress_end`.
+FeatureResult thin_and_extract(MeshView mesh, const VertexRings& rings, FeatureSet region, const FeatureOptions& options,
+                               double progress_begin, double progress_end);
+
+// Maps the results on a refined mesh to the input mesh (see
+// feature_lines_from_curvature in features.h).
+void map_to_input(MeshView input, const VertexRings& input_rings, FeatureResult& result);
+
+}  // namespace surfvol::detail
