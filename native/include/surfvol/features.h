@@ -91,11 +91,14 @@ FeatureSet skeletonize(const VertexRings& rings, const FeatureSet& f, bool bound
 FeatureSet preprune(const VertexRings& rings, const FeatureSet& f, bool boundary_complex);
 
 // prune^m: m rounds of removing every non-complex vertex, then the removed
-// vertices are restored along every open end that survived (back-tracking
-// through the history), so that lines longer than m keep their full length
-// and shorter branches disappear. Isolated lines (two open ends, no node)
-// longer than m are restored too (the thesis' rounds would eat them from both
-// ends; see docs/features.md).
+// vertices are restored from every open end that survived (back-tracking
+// through the history, keeping the restored vertices a line: not the
+// branches of a node that dissolved on the way), so that lines longer than
+// m keep their full length and shorter branches disappear. Lines without a surviving end
+// (eaten from both ends) are restored along their longest path if it is
+// longer than m (the thesis' rounds would lose them; see docs/features.md).
+// Finally pre-pruning removes what the removals left thick (a full-triangle
+// node without its branches).
 FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boundary_complex);
 
 // --- Feature graph (3.4.4) --------------------------------------------------

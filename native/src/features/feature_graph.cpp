@@ -2,9 +2,9 @@
 // the thesis' order: nodes, then arcs and branches traced from the nodes,
 // then isolated lines and loops, and finally the patches between them.
 #include <algorithm>
+#include <array>
 #include <string>
 
-#include "common/vertex_corners.h"
 #include "features/internal.h"
 #include "surfvol/errors.h"
 #include "surfvol/features.h"
@@ -24,15 +24,19 @@ struct Tracer {
   // Next vertex after `cur` coming from `prev`: a node vertex if one is
   // adjacent (the line ends there), otherwise an unvisited line vertex,
   // preferring one that is not also adjacent to `prev` (the line, not a
-  // shortcut across a triangle). -1 if the line ends.
+  // shortcut across a triangle). Right after leaving a node, its other
+  // vertices are only taken if nothing else continues (a one-vertex arc
+  // from the node back to itself). -1 if the line ends.
   int32_t next(int32_t prev, int32_t cur, int32_t start_node) const {
-    int32_t line_candidate = -1;
+    int32_t line_candidate = -1, back_into_start = -1;
     bool candidate_touches_prev = true;
     for (int32_t w : rings.ring(std::size_t(cur))) {
       if (w == prev || (!f[std::size_t(w)] && !is_node(std::size_t(w)))) continue;
       if (is_node(std::size_t(w))) {
-        // Do not step straight back into the node we started from.
-        if (node_of[std::size_t(w)] == start_node && prev >= 0 && node_of[std::size_t(prev)] == start_node) continue;
+        if (node_of[std::size_t(w)] == start_node && prev >= 0 && node_of[std::size_t(prev)] == start_node) {
+          if (back_into_start < 0) back_into_start = w;
+          continue;
+        }
         return w;
       }
       if (visited[std::size_t(w)]) continue;
@@ -44,7 +48,7 @@ struct Tracer {
         candidate_touches_prev = touches_prev;
       }
     }
-    return line_candidate;
+    return line_candidate >= 0 ? line_candidate : back_into_start;
   }
 
   // Follows the line from `first` (already chosen after `from`) until a
@@ -162,42 +166,98 @@ FeatureGraph feature_graph(MeshView mesh, const VertexRings& rings, const Featur
 
 namespace detail {
 
+// Patches without a triangle adjacency structure. A vertex that no feature
+// edge touches ("free") has all its triangles in one patch: they form one
+// fan joined by non-feature edges. So the free corners of a triangle are in
+// one patch, and a triangle with a free corner is in that corner's patch.
+// What remains are the triangles whose three corners are on lines (few: at
+// nodes and between lines one edge apart) and the non-feature edges between
+// two line vertices; across each such edge the two triangles are united
+// explicitly. Union-find over vertices and those triangles; the passes over
+// the triangles run in storage order (a breadth-first search over the rings
+// of a large mesh is dominated by cache misses).
 int32_t face_patches(MeshView mesh, const EdgeFlags& feature_edges, const std::vector<int32_t>& vertex_node,
                      std::vector<int32_t>& face_patch) {
+  const VertexRings& rings = feature_edges.rings();
   const auto& T = mesh.triangles;
-  const detail::VertexCorners vc(mesh);
-  const std::size_t m = mesh.num_triangles();
-  // Faces with all corners in one node are part of that node: patch -1.
-  constexpr int32_t kUnassigned = -2;
-  face_patch.assign(m, kUnassigned);
+  const std::size_t n = rings.num_vertices(), m = mesh.num_triangles();
+  std::vector<uint8_t> on_line(n);
+  for (std::size_t v = 0; v < n; ++v) on_line[v] = feature_edges.touches(v);
+
+  // Triangles with three line corners, by sorted corner triple; they are
+  // union-find elements n + index.
+  struct Lined {
+    std::array<int32_t, 3> key;
+    bool operator<(const Lined& o) const { return key < o.key; }
+  };
+  auto sorted = [](int32_t a, int32_t b, int32_t c) {
+    std::array<int32_t, 3> k{a, b, c};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::vector<Lined> lined;
   for (std::size_t t = 0; t < m; ++t) {
-    const int32_t node = vertex_node[std::size_t(T[3 * t])];
-    if (node >= 0 && vertex_node[std::size_t(T[3 * t + 1])] == node && vertex_node[std::size_t(T[3 * t + 2])] == node)
-      face_patch[t] = -1;
+    const int32_t a = T[3 * t], b = T[3 * t + 1], c = T[3 * t + 2];
+    if (on_line[std::size_t(a)] && on_line[std::size_t(b)] && on_line[std::size_t(c)]) lined.push_back({sorted(a, b, c)});
   }
-  int32_t num_patches = 0;
-  std::vector<std::size_t> stack;
-  for (std::size_t s = 0; s < m; ++s) {
-    if (face_patch[s] != kUnassigned) continue;
-    const int32_t id = num_patches++;
-    face_patch[s] = id;
-    stack.assign(1, s);
-    while (!stack.empty()) {
-      const std::size_t t = stack.back();
-      stack.pop_back();
-      for (int k = 0; k < 3; ++k) {
-        const int32_t a = T[3 * t + std::size_t(k)], b = T[3 * t + std::size_t(k + 1) % 3];
-        if (feature_edges.contains(a, b)) continue;
-        for (uint32_t i = vc.offsets[std::size_t(a)]; i < vc.offsets[std::size_t(a) + 1]; ++i) {
-          const std::size_t t2 = vc.corners[i] / 3;
-          if (face_patch[t2] != kUnassigned) continue;
-          if (T[3 * t2] == b || T[3 * t2 + 1] == b || T[3 * t2 + 2] == b) {
-            face_patch[t2] = id;
-            stack.push_back(t2);
-          }
-        }
-      }
+  std::sort(lined.begin(), lined.end());
+  // Union-find element of triangle (a, b, c); -1 for a node triangle.
+  auto element = [&](int32_t a, int32_t b, int32_t c) -> int32_t {
+    for (int32_t v : {a, b, c})
+      if (!on_line[std::size_t(v)]) return v;
+    const int32_t node = vertex_node[std::size_t(a)];
+    if (node >= 0 && vertex_node[std::size_t(b)] == node && vertex_node[std::size_t(c)] == node) return -1;
+    const auto it = std::lower_bound(lined.begin(), lined.end(), Lined{sorted(a, b, c)});
+    return int32_t(n) + int32_t(it - lined.begin());
+  };
+
+  std::vector<int32_t> parent(n + lined.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = int32_t(i);
+  auto find = [&](int32_t x) {
+    while (parent[std::size_t(x)] != x) x = parent[std::size_t(x)] = parent[std::size_t(parent[std::size_t(x)])];
+    return x;
+  };
+  auto unite = [&](int32_t a, int32_t b) {
+    if (a < 0 || b < 0) return;  // node triangles join no patch
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
+  };
+  for (std::size_t t = 0; t < m; ++t) {
+    int32_t first = -1;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = T[3 * t + std::size_t(k)];
+      if (on_line[std::size_t(v)]) continue;
+      if (first < 0) first = v;
+      else unite(first, v);
     }
+  }
+  // Non-feature edges (a, b) between line vertices: the triangles (a, b, c)
+  // and (a, b, d) on both sides, c and d a's ring neighbours next to b.
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!on_line[a]) continue;
+    const auto ring = rings.ring(a);
+    const std::size_t k = ring.size();
+    const bool closed = !rings.boundary[a];
+    for (std::size_t i = 0; i < k; ++i) {
+      const int32_t b = ring[i];
+      if (std::size_t(b) < a || !on_line[std::size_t(b)] || feature_edges.contains(int32_t(a), b)) continue;
+      if (!closed && (i == 0 || i + 1 == k)) continue;  // a boundary edge: one triangle only
+      const int32_t c = ring[(i + k - 1) % k], d = ring[(i + 1) % k];
+      unite(element(int32_t(a), b, c), element(int32_t(a), b, d));
+    }
+  }
+
+  // Patch ids in the order of their first triangle; -1 inside nodes.
+  face_patch.assign(m, -1);
+  std::vector<int32_t> id_of_root(parent.size(), -1);
+  int32_t num_patches = 0;
+  for (std::size_t t = 0; t < m; ++t) {
+    const int32_t e = element(T[3 * t], T[3 * t + 1], T[3 * t + 2]);
+    if (e < 0) continue;
+    int32_t& id = id_of_root[std::size_t(find(e))];
+    if (id < 0) id = num_patches++;
+    face_patch[t] = id;
   }
   return num_patches;
 }

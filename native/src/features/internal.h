@@ -33,6 +33,13 @@ class EdgeFlags {
     const std::ptrdiff_t ab = slot(a, b);
     return ab >= 0 && flag_[std::size_t(ab)];
   }
+  const VertexRings& rings() const { return rings_; }
+  // Whether some marked edge ends at a.
+  bool touches(std::size_t a) const {
+    for (uint32_t k = rings_.offsets[a]; k < rings_.offsets[a + 1]; ++k)
+      if (flag_[k]) return true;
+    return false;
+  }
   // Pairs a < b, sorted.
   std::vector<int32_t> pairs() const {
     std::vector<int32_t> out, bs;

@@ -55,33 +55,40 @@ FeatureSet skeletonize_step(const VertexRings& rings, const FeatureSet& f, bool 
 // centers next to the layer are visited in index order and their rings in
 // ring order, as skeletonize_step does (removals within a step change the
 // complexity of later candidates, so the order is part of the algorithm);
-// the test SkeletonizeEqualsIteratedSteps checks the equality.
+// the test SkeletonizeEqualsIteratedSteps checks the equality. Each marked
+// vertex counts its unmarked neighbours (the virtual neighbour beyond the
+// mesh boundary counts as one), so that "center" is a lookup.
 FeatureSet skeletonize(const VertexRings& rings, const FeatureSet& f, bool boundary_complex, int* steps) {
   check_size(rings, f);
   const std::size_t n = f.size();
   FeatureSet g = f;
-  // 1: in the layer (marked non-center of the current step's input); 2: a
-  // center collected for the current step.
+  std::vector<int32_t> unmarked(n, 0);
+  for (std::size_t v = 0; v < n; ++v)
+    if (g[v]) {
+      int32_t c = rings.boundary[v];
+      for (int32_t w : rings.ring(v)) c += !g[std::size_t(w)];
+      unmarked[v] = c;
+    }
+  auto center = [&](std::size_t v) { return g[v] && unmarked[v] == 0; };
+  // 1: in the layer; 2: a center collected for the current step.
   std::vector<uint8_t> state(n, 0);
   std::vector<int32_t> layer, centers, removed, next_layer;
   auto has_center_neighbour = [&](std::size_t v) {
     for (int32_t w : rings.ring(v))
-      if (g[std::size_t(w)] && state[std::size_t(w)] != 1 && is_center(rings, g, std::size_t(w))) return true;
+      if (center(std::size_t(w))) return true;
     return false;
   };
   for (std::size_t v = 0; v < n; ++v)
-    if (g[v] && !is_center(rings, g, v)) state[v] = 1;
-  for (std::size_t v = 0; v < n; ++v)
-    if (state[v] == 1) {
-      if (has_center_neighbour(v)) layer.push_back(int32_t(v));
-      else state[v] = 0;  // never removable; stays marked, and is no center either
+    if (g[v] && !center(v) && has_center_neighbour(v)) {
+      state[v] = 1;
+      layer.push_back(int32_t(v));
     }
   int count = 0;
   for (;;) {
     centers.clear();
     for (int32_t v : layer)
       for (int32_t w : rings.ring(std::size_t(v)))
-        if (g[std::size_t(w)] && state[std::size_t(w)] == 0 && is_center(rings, g, std::size_t(w))) {
+        if (state[std::size_t(w)] == 0 && center(std::size_t(w))) {
           state[std::size_t(w)] = 2;
           centers.push_back(w);
         }
@@ -98,6 +105,8 @@ FeatureSet skeletonize(const VertexRings& rings, const FeatureSet& f, bool bound
     for (int32_t i : centers) state[std::size_t(i)] = 0;
     if (removed.empty()) break;
     ++count;
+    for (int32_t v : removed)
+      for (int32_t w : rings.ring(std::size_t(v))) ++unmarked[std::size_t(w)];
     // The next layer: survivors of this one, and the marked neighbours of
     // removed vertices (they have an unmarked neighbour now); then only
     // those that still touch a center.
@@ -171,30 +180,60 @@ FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boun
     std::erase_if(marked, [&](std::size_t i) { return !g[i]; });
   }
   // Back-tracking from every open end that survived: its line was longer
-  // than m, so restore the vertices removed from it, newest first.
+  // than m, so restore the vertices removed from it, newest first (each one
+  // removed in the round before its restored neighbour). The restored
+  // vertices must form lines: a vertex continues into at most 2 - (its
+  // marked neighbours) removed ones, the smallest indices first. So a
+  // survivor that was eaten from both sides (the middle of a line) gets both
+  // sides back, and where a line was eaten through a node that turned into a
+  // line vertex once its short branches were gone, only one of those
+  // branches continues the line and the others stay removed.
   std::vector<std::pair<std::size_t, int32_t>> stack;
   for (std::size_t e : marked)
     if (!is_complex(rings, g, e, boundary_complex)) stack.push_back({e, m});
-  auto restore_from = [&]() {
-    while (!stack.empty()) {
-      const auto [v, r] = stack.back();
-      stack.pop_back();
-      if (r == 0) continue;
-      for (int32_t nu : rings.ring(v)) {
-        const auto u = std::size_t(nu);
-        if (!g[u] && removed_in[u] == r) {
-          g[u] = 1;
-          stack.push_back({u, r - 1});
-        }
-      }
+  std::vector<std::size_t> candidates;
+  while (!stack.empty()) {
+    const auto [v, r] = stack.back();
+    stack.pop_back();
+    if (r == 0) continue;
+    candidates.clear();
+    int marked_neighbours = 0;
+    for (int32_t nu : rings.ring(v)) {
+      const auto u = std::size_t(nu);
+      marked_neighbours += g[u];
+      if (!g[u] && removed_in[u] == r) candidates.push_back(u);
     }
-  };
-  restore_from();
-  // Isolated lines of m+1 .. 2m vertices were eaten from both ends and left
-  // no open end to start from; restore every removed component that touches
-  // no feature vertex and is longer than m.
+    std::sort(candidates.begin(), candidates.end());
+    const auto allowed = std::size_t(std::max(0, 2 - marked_neighbours));
+    for (std::size_t k = 0; k < candidates.size() && k < allowed; ++k) {
+      g[candidates[k]] = 1;
+      stack.push_back({candidates[k], r - 1});
+    }
+  }
+  // Lines of m+1 .. 2m vertices without a node were eaten from both ends
+  // and left no open end to start from. Every removed component that
+  // touches no feature vertex was such a line, possibly with short branches
+  // at a node that dissolved; its longest path (double sweep of breadth-first
+  // searches: exact on trees, which thin lines are) is restored if it is
+  // longer than m.
   std::vector<uint8_t> seen(g.size(), 0);
-  std::vector<std::size_t> component;
+  std::vector<int32_t> parent(g.size(), -1);
+  std::vector<std::size_t> component, order;
+  auto in_component = [&](std::size_t u) { return !g[u] && removed_in[u] != 0; };
+  // Breadth-first from `start` inside the component; returns the last vertex
+  // reached (a farthest one) and leaves the search tree in `parent`.
+  auto farthest = [&](std::size_t start) {
+    for (std::size_t u : component) parent[u] = -1;
+    order.assign(1, start);
+    parent[start] = int32_t(start);
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (int32_t nu : rings.ring(order[k]))
+        if (in_component(std::size_t(nu)) && parent[std::size_t(nu)] < 0) {
+          parent[std::size_t(nu)] = int32_t(order[k]);
+          order.push_back(std::size_t(nu));
+        }
+    return order.back();
+  };
   for (std::size_t s : removed) {
     if (g[s] || seen[s]) continue;
     component.assign(1, s);
@@ -204,15 +243,25 @@ FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boun
       for (int32_t nu : rings.ring(component[k])) {
         const auto u = std::size_t(nu);
         if (g[u]) touches_feature = true;
-        if (!g[u] && removed_in[u] && !seen[u]) {
+        if (in_component(u) && !seen[u]) {
           seen[u] = 1;
           component.push_back(u);
         }
       }
-    if (!touches_feature && component.size() > std::size_t(m))
-      for (std::size_t u : component) g[u] = 1;
+    if (touches_feature || component.size() <= std::size_t(m)) continue;
+    const std::size_t a = farthest(s), b = farthest(a);
+    std::size_t length = 1;
+    for (std::size_t u = b; u != a; u = std::size_t(parent[u])) ++length;
+    if (length <= std::size_t(m)) continue;
+    for (std::size_t u = b;; u = std::size_t(parent[u])) {
+      g[u] = 1;
+      if (u == a) break;
+    }
   }
-  return g;
+  // A node made of a full triangle (3.4.4) that lost its branches leaves a
+  // corner that is neither complex nor an end; pre-pruning removes it, as
+  // it would have before pruning.
+  return preprune(rings, g, boundary_complex);
 }
 
 }  // namespace surfvol
