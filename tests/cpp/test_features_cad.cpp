@@ -7,9 +7,12 @@
 // prints them); the bounds below are the measured values minus a margin.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "surfvol/curvature.h"
 #include "surfvol/features.h"
 #include "test_features_eval.h"
 
@@ -81,5 +84,26 @@ TEST(FeatureAccuracyCad, MappedLinesAreInputEdgePaths) {
     for (std::size_t v = 0; v < r.refined.lines.size(); ++v)
       if (r.refined.lines[v]) EXPECT_TRUE(r.lines[std::size_t(r.refined.mesh.input_vertex[v])]) << name;
     EXPECT_EQ(r.strength.size(), r.lines.size());
+  }
+}
+
+// The measure is not trivially satisfied: marking everything or nothing fails it.
+TEST(FeatureAccuracyCad, TheMeasureSeparatesGoodFromBadDetections) {
+  const Mesh mesh = read_mesh(std::string(SURFVOL_SHARED_DATA) + "/meshes/fandisk.off");
+  const VertexRings rings = vertex_rings(mesh.view());
+  const auto reference = test::dihedral_reference(mesh.view(), 30.0);
+  const std::vector<uint8_t> all(reference.size(), 1), none(reference.size(), 0);
+  EXPECT_LT(test::within_one_ring(rings, all, reference).precision, 0.4);
+  EXPECT_EQ(test::within_one_ring(rings, none, reference).recall, 0.0);
+  // Plain max |κ| above its 85th percentile on the unrefined mesh (the
+  // thesis' recipe taken literally) misses the target on the coarse meshes.
+  for (const char* name : {"turbine", "anchor", "rotor"}) {
+    const Mesh m = read_mesh(std::string(SURFVOL_SHARED_DATA) + "/meshes/" + name + ".off");
+    const VertexRings r = vertex_rings(m.view());
+    const CurvatureResult c = vertex_curvature(m.view(), {});
+    std::vector<double> maxk(c.k1.size());
+    for (std::size_t i = 0; i < maxk.size(); ++i) maxk[i] = std::max(std::abs(c.k1[i]), std::abs(c.k2[i]));
+    const auto pr = test::within_one_ring(r, feature_lines(m.view(), maxk).lines, test::dihedral_reference(m.view(), 30.0));
+    EXPECT_LT(std::min(pr.precision, pr.recall), 0.9) << name;
   }
 }

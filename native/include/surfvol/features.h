@@ -20,8 +20,8 @@
 //  - feature_lines_from_curvature(mesh): the thesis' setup (3.4.2) done in
 //    the core: coarse meshes are refined first (midpoint subdivision), the
 //    normal-based curvature is computed on the refined mesh, its max |κ| is
-//    made scale-invariant (max |κ| times a local length ≈ half the angle the
-//    normal turns across a crease), thresholded, thinned, and the lines are
+//    made scale-invariant (max |κ| times a local length: sin of half the
+//    angle the normal turns across a crease), thresholded, thinned, and the lines are
 //    mapped back to the input mesh. docs/features.md has the measurements
 //    behind every default.
 #pragma once
@@ -149,7 +149,7 @@ enum class StrengthScale {
   MeanEdgeLength,  // max |κ| times the mean length of the vertex's edges
   SqrtArea,        // max |κ| times sqrt of the vertex area (a third of its triangles' area)
   PrincipalWidth,  // max |κ| times half the extent of the 1-ring along the principal direction of
-                   // max |κ|: at a crease of dihedral angle θ between flat faces this is θ/2 (radians)
+                   // max |κ|: at a crease of dihedral angle θ between flat faces this is sin(θ/2)
 };
 
 // Per-vertex strength from a curvature result of the same mesh; NaN where the
@@ -170,7 +170,7 @@ FeatureSet ridge_valley_vertices(MeshView mesh, const VertexRings& rings, const 
 enum class ThresholdMode {
   Absolute,    // marked where value >= threshold
   Percentile,  // marked where value >= the threshold-th percentile (0..100)
-  Angle,       // marked where value >= radians(threshold) / 2, threshold in degrees (0, 360): with
+  Angle,       // marked where value >= sin(threshold / 2), threshold in degrees (0, 180]: with
                // StrengthScale::PrincipalWidth this marks creases sharper than `threshold` degrees
 };
 

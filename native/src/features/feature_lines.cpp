@@ -35,9 +35,9 @@ FeatureSet threshold_region(std::span<const double> values, const FeatureOptions
       break;
     }
     case ThresholdMode::Angle:
-      if (!(o.threshold > 0 && o.threshold < 360))
-        throw InvalidInput("an angle threshold must be in (0, 360) degrees, got " + std::to_string(o.threshold));
-      threshold = o.threshold * std::numbers::pi / 360.0;  // half the angle, in radians
+      if (!(o.threshold > 0 && o.threshold <= 180))
+        throw InvalidInput("an angle threshold must be in (0, 180] degrees, got " + std::to_string(o.threshold));
+      threshold = std::sin(o.threshold * std::numbers::pi / 360.0);  // sin of half the angle
       break;
     case ThresholdMode::Absolute:
       if (!std::isfinite(threshold)) throw InvalidInput("threshold must be finite");

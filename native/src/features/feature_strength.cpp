@@ -8,11 +8,14 @@
 // by a local length makes it dimensionless. The length that matters is the
 // one across the crease: at a vertex on a crease of dihedral angle θ between
 // flat faces the vertex normal bisects the crease, the normals one ring away
-// are the face normals, and the estimated curvature is (θ/2) / w, w the
-// distance to those neighbours along the principal direction. Half the
-// extent of the 1-ring along that direction is w (for a ring that reaches as
-// far on both sides), so PrincipalWidth ≈ θ/2 independently of the sampling;
-// docs/features.md compares the scales on the CAD meshes.
+// are the face normals, and the normal-based estimate (the derivative of the
+// normalised interpolated normal) is tan(θ/2) / h for neighbours at distance
+// h across the crease. Along the principal direction (in the tangent plane
+// of the bisecting normal) they lie at w = h cos(θ/2); half the extent of
+// the 1-ring along it is w for a ring that reaches as far on both sides. So
+// PrincipalWidth = sin(θ/2) independently of scale and sampling (the test
+// PrincipalWidthIsSinOfHalfTheCreaseAngle); docs/features.md compares the
+// scales on the CAD meshes.
 #include <algorithm>
 #include <cmath>
 #include <limits>
