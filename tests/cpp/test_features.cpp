@@ -335,3 +335,39 @@ TEST(FeatureLines, PipelineOnAScalarField) {
   o.threshold = 101;
   EXPECT_THROW(feature_lines(g.mesh.view(), values, o), InvalidInput);
 }
+
+// Back-tracking keeps the restored vertices a line. A Y whose three arms
+// (12 vertices each) are all at most m = 12 long: the node survives the
+// rounds alone, and back-tracking from it restores two arms (the longest
+// line, 25 vertices), not the third.
+TEST(Prune, BackTrackingRestoresLinesNotForks) {
+  Grid g(41, 41);
+  const VertexRings r = vertex_rings(g.mesh.view());
+  FeatureSet y = g.none();
+  for (int k = 0; k <= 12; ++k) {
+    y[std::size_t(g.id(20 + k, 20))] = 1;
+    y[std::size_t(g.id(20, 20 + k))] = 1;
+    y[std::size_t(g.id(20 - k, 20 - k))] = 1;
+  }
+  const FeatureSet p12 = prune(r, y, 12, false);
+  EXPECT_EQ(count(p12), 25u);
+  EXPECT_EQ(p12[std::size_t(g.id(20, 20))], 1);
+  const FeatureGraph graph = feature_graph(g.mesh.view(), r, p12);
+  EXPECT_EQ(graph.isolated_lines.size(), 1u);
+  EXPECT_EQ(graph.nodes.size(), 0u);
+  EXPECT_EQ(prune(r, y, 11, false), y);  // every arm longer than m: nothing to prune
+  EXPECT_EQ(count(prune(r, y, 24, false)), 25u);  // eaten completely, the longest path (25) restored
+  EXPECT_EQ(count(prune(r, y, 25, false)), 0u);
+  // A long arm (20) and two spurs of 1 and 2 at a node, m = 4: the spur of
+  // 1 goes; the line is eaten through the node into the spur of 2 (which
+  // the history records as its end) and restored along it.
+  FeatureSet t = g.none();
+  for (int x = 0; x <= 20; ++x) t[std::size_t(g.id(x, 20))] = 1;  // the arm and the node (20, 20)
+  t[std::size_t(g.id(20, 21))] = 1;                                // spur of 1 along +y
+  t[std::size_t(g.id(21, 20))] = t[std::size_t(g.id(22, 20))] = 1; // spur of 2 along +x
+  const FeatureSet pt = prune(r, t, 4, false);
+  EXPECT_EQ(pt[std::size_t(g.id(20, 21))], 0);
+  EXPECT_EQ(pt[std::size_t(g.id(22, 20))], 1);
+  for (int x = 0; x <= 22; ++x) EXPECT_EQ(pt[std::size_t(g.id(x, 20))], 1) << x;
+  EXPECT_EQ(count(pt), 23u);
+}

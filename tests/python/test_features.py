@@ -1,0 +1,203 @@
+"""surfvol.feature_lines and feature_lines_from_region: shapes, dtypes, results, bad input."""
+import numpy as np
+import pytest
+
+import surfvol
+
+PATH_KEYS = ("nodes", "arcs", "branches", "loops", "isolated_lines")
+
+
+def grid(w, h):
+    x, y = np.meshgrid(np.arange(w, dtype=float), np.arange(h, dtype=float), indexing="xy")
+    V = np.stack([x.ravel(), y.ravel(), np.zeros(w * h)], -1)
+    i, j = np.meshgrid(np.arange(w - 1), np.arange(h - 1), indexing="xy")
+    a = (j * w + i).ravel()
+    F = np.concatenate([np.stack([a, a + 1, a + w + 1], -1), np.stack([a, a + w + 1, a + w], -1)])
+    return V, F.astype(np.int32)
+
+
+def ridge(w=50, h=21):
+    V, F = grid(w, h)
+    values = np.exp(-0.2 * (V[:, 1] - h // 2) ** 2)
+    return V, F, values
+
+
+def check_result(r, n, m):
+    assert r["region"].dtype == np.bool_ and r["region"].shape == (n,)
+    assert r["lines"].dtype == np.bool_ and r["lines"].shape == (n,)
+    for key in ("vertex_class", "vertex_node"):
+        assert r[key].dtype == np.int32 and r[key].shape == (n,)
+    assert r["face_patch"].dtype == np.int32 and r["face_patch"].shape == (m,)
+    assert r["edges"].dtype == np.int32 and r["edges"].ndim == 2 and r["edges"].shape[1] == 2
+    for key in PATH_KEYS:
+        assert isinstance(r[key], list)
+        for p in r[key]:
+            assert p.dtype == np.int32 and p.ndim == 1
+            assert ((p >= 0) & (p < n)).all()
+    assert isinstance(r["num_patches"], int) and isinstance(r["skeleton_steps"], int)
+    assert set(np.unique(r["vertex_class"])) <= {0, 1, 2, 3}
+    assert (r["lines"] <= r["region"]).all()
+    assert (r["face_patch"] < r["num_patches"]).all() and (r["face_patch"] >= -1).all()
+    assert ((r["vertex_class"] != 0) == r["lines"]).all()
+
+
+def test_feature_lines_finds_the_ridge():
+    V, F, values = ridge()
+    r = surfvol.feature_lines(V, F, values, threshold=0.3, threshold_mode="absolute")
+    check_result(r, len(V), len(F))
+    assert r["region"].sum() == 5 * 50
+    rows = np.nonzero(r["lines"])[0] // 50
+    cols = np.nonzero(r["lines"])[0] % 50
+    assert (rows[(cols >= 2) & (cols < 48)] == 10).all()
+    assert r["num_patches"] == 2
+    assert r["skeleton_steps"] == 2
+    # Edges are pairs of line vertices on mesh edges.
+    e = r["edges"]
+    assert (e[:, 0] < e[:, 1]).all() and r["lines"][e].all()
+
+
+def test_percentile_threshold_and_defaults():
+    V, F, values = ridge()
+    default = surfvol.feature_lines(V, F, values)
+    explicit = surfvol.feature_lines(V, F, values, threshold=85.0, threshold_mode="percentile", closing=1, opening=0,
+                                     prune_length=4, boundary_complex=False)
+    for key in ("region", "lines", "vertex_class", "face_patch", "edges"):
+        np.testing.assert_array_equal(default[key], explicit[key])
+    high = surfvol.feature_lines(V, F, values, threshold=99.0)
+    assert high["region"].sum() < default["region"].sum()
+
+
+def test_inputs_of_other_dtypes_are_accepted():
+    V, F, values = ridge()
+    a = surfvol.feature_lines(V, F, values, threshold=0.3, threshold_mode="absolute")
+    b = surfvol.feature_lines(V.astype(np.float32), F.astype(np.int64), values.astype(np.float32).tolist(),
+                              threshold=0.3, threshold_mode="absolute")
+    np.testing.assert_array_equal(a["lines"], b["lines"])
+
+
+def test_non_finite_values_are_never_marked():
+    V, F, values = ridge()
+    values[10 * 50 + 20] = np.nan
+    values[10 * 50 + 21] = np.inf
+    r = surfvol.feature_lines(V, F, values, threshold=0.3, threshold_mode="absolute", closing=0)
+    assert not r["region"][10 * 50 + 20] and not r["region"][10 * 50 + 21]
+
+
+def test_from_region_annulus_is_one_loop():
+    V, F = grid(31, 31)
+    d = np.hypot(V[:, 0] - 15, V[:, 1] - 15)
+    region = (d >= 7) & (d <= 11)
+    r = surfvol.feature_lines_from_region(V, F, region)
+    check_result(r, len(V), len(F))
+    assert len(r["loops"]) == 1 and len(r["nodes"]) == 0
+    assert r["num_patches"] == 2
+    assert len(r["loops"][0]) > 40
+    np.testing.assert_array_equal(r["region"], region)
+    # 0/1 integers work as a region too, and the result is the same.
+    r2 = surfvol.feature_lines_from_region(V, F, region.astype(np.uint8))
+    np.testing.assert_array_equal(r["lines"], r2["lines"])
+
+
+def test_from_region_y_junction_graph():
+    V, F = grid(41, 41)
+    region = np.zeros(len(V), bool)
+    for k in range(13):
+        region[20 * 41 + 20 + k] = True  # +x
+        region[(20 + k) * 41 + 20] = True  # +y
+        region[(20 - k) * 41 + 20 - k] = True  # -x-y
+    r = surfvol.feature_lines_from_region(V, F, region, prune_length=4)
+    assert [list(n) for n in r["nodes"]] == [[20 * 41 + 20]]
+    assert len(r["branches"]) == 3 and all(len(b) == 13 for b in r["branches"])
+    assert r["vertex_class"][20 * 41 + 20] == 2
+    assert sorted(r["vertex_class"][[b[-1] for b in r["branches"]]]) == [3, 3, 3]
+    # With m = 12 every branch (12 vertices after the node) is short, but the
+    # longest line through the node (25 vertices) is not: it stays, as one
+    # isolated line, and the third branch goes (smallest indices first).
+    r12 = surfvol.feature_lines_from_region(V, F, region, prune_length=12)
+    assert r12["lines"].sum() == 25 and len(r12["isolated_lines"]) == 1 and len(r12["nodes"]) == 0
+    assert len(r12["isolated_lines"][0]) == 25
+    assert surfvol.feature_lines_from_region(V, F, region, prune_length=24)["lines"].sum() == 25
+    assert not surfvol.feature_lines_from_region(V, F, region, prune_length=25)["lines"].any()
+
+
+def test_empty_selection_gives_empty_lines_and_one_patch():
+    V, F = grid(10, 10)
+    r = surfvol.feature_lines_from_region(V, F, np.zeros(len(V), bool))
+    check_result(r, len(V), len(F))
+    assert not r["lines"].any() and r["edges"].shape == (0, 2)
+    assert r["num_patches"] == 1 and (r["face_patch"] == 0).all()
+    assert all(len(r[k]) == 0 for k in PATH_KEYS)
+
+
+def test_on_a_real_mesh(meshes):
+    V, F = surfvol.read_mesh(str(meshes / "fandisk.off"))
+    c = surfvol.curvature(V, F)
+    r = surfvol.feature_lines(V, F, np.maximum(np.abs(c.k1), np.abs(c.k2)))
+    check_result(r, len(V), len(F))
+    assert r["num_patches"] > 5 and len(r["arcs"]) > 10
+
+
+def test_progress_and_cancel():
+    V, F, values = ridge()
+    seen = []
+    surfvol.feature_lines(V, F, values, progress=lambda f: seen.append(f) or True)
+    assert seen and seen == sorted(seen) and seen[-1] == 1.0
+    with pytest.raises(surfvol.Cancelled):
+        surfvol.feature_lines(V, F, values, progress=lambda f: f < 0.5)
+    with pytest.raises(surfvol.Cancelled):
+        surfvol.feature_lines_from_region(V, F, values > 0.3, progress=lambda f: False)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"threshold_mode": "median"}, "threshold_mode"),
+        ({"threshold": 101.0}, "percentile"),
+        ({"threshold": -1.0}, "percentile"),
+        ({"threshold": np.nan, "threshold_mode": "absolute"}, "finite"),
+        ({"closing": -1}, "iterations"),
+        ({"opening": -2}, "iterations"),
+        ({"prune_length": -1}, "prune"),
+    ],
+)
+def test_bad_options(kwargs, match):
+    V, F, values = ridge(10, 10)
+    with pytest.raises(surfvol.InvalidInput, match=match):
+        surfvol.feature_lines(V, F, values, **kwargs)
+
+
+def test_bad_inputs():
+    V, F, values = ridge(10, 10)
+    with pytest.raises(ValueError, match="one value per vertex"):
+        surfvol.feature_lines(V, F, values[:-1])
+    with pytest.raises(ValueError, match="1-d"):
+        surfvol.feature_lines(V, F, np.stack([values, values], 1))
+    with pytest.raises(ValueError, match="no finite entry"):
+        surfvol.feature_lines(V, F, np.full(len(V), np.nan))
+    with pytest.raises(ValueError, match="shape"):
+        surfvol.feature_lines(V[:, :2], F, values)
+    bad_V = V.copy()
+    bad_V[3, 1] = np.nan
+    with pytest.raises(ValueError, match="vertex 3"):
+        surfvol.feature_lines(bad_V, F, values)
+    bad_F = F.copy()
+    bad_F[5, 2] = len(V)
+    with pytest.raises(ValueError, match="triangle 5"):
+        surfvol.feature_lines(V, bad_F, values)
+    with pytest.raises(ValueError):
+        surfvol.feature_lines(np.zeros((0, 3)), np.zeros((0, 3), np.int32), np.zeros(0))
+    with pytest.raises(ValueError, match="region"):
+        surfvol.feature_lines_from_region(V, F, np.zeros(len(V) + 1, bool))
+    with pytest.raises(ValueError, match="region"):
+        surfvol.feature_lines_from_region(V, F, np.zeros((len(V), 2), bool))
+    with pytest.raises(TypeError):
+        surfvol.feature_lines(V, F, values, 0.3)  # options are keyword-only
+
+
+def test_non_manifold_mesh_is_an_error_naming_the_vertex():
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], float)
+    F = np.array([[0, 1, 2], [0, 3, 4]], np.int32)
+    with pytest.raises(surfvol.InvalidInput, match="vertex 0"):
+        surfvol.feature_lines(V, F, np.ones(5))
+    with pytest.raises(surfvol.InvalidInput, match="vertex 0"):
+        surfvol.feature_lines_from_region(V, F, np.ones(5, bool))
