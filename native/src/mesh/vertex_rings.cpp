@@ -3,10 +3,10 @@
 // is linear in the mesh size and independent of triangle orientation.
 #include <algorithm>
 #include <atomic>
+#include <span>
 #include <string>
 
 #include "common/parallel.h"
-#include "common/vertex_corners.h"
 #include "surfvol/errors.h"
 #include "surfvol/mesh.h"
 
@@ -20,9 +20,10 @@ struct Pair {
   int32_t a, b;
 };
 
-// Chains the triangle pairs (a, b) around a vertex into one fan; writes the
-// ring to `out` (if given) and returns its length, or sets `error`.
-std::size_t walk_fan(std::vector<Pair>& pairs, int32_t* out, bool& open, RingError& error) {
+// Chains the triangle pairs (a, b) around a vertex into one fan (reordering
+// them in place); writes the ring to `out` and returns its length, or sets
+// `error`.
+std::size_t walk_fan(std::span<Pair> pairs, int32_t* out, bool& open, RingError& error) {
   const std::size_t k = pairs.size();
   open = false;
   if (k == 0) return 0;
@@ -55,7 +56,7 @@ std::size_t walk_fan(std::vector<Pair>& pairs, int32_t* out, bool& open, RingErr
   std::swap(pairs[0], pairs[start]);
   if (!start_at_a) std::swap(pairs[0].a, pairs[0].b);
   std::size_t n = 0;
-  if (out) out[n] = pairs[0].a;
+  out[n] = pairs[0].a;
   ++n;
   int32_t current = pairs[0].b;
   for (std::size_t used = 1;; ++used) {
@@ -63,7 +64,7 @@ std::size_t walk_fan(std::vector<Pair>& pairs, int32_t* out, bool& open, RingErr
       if (current != pairs[0].a) error = RingError::SeveralFans;
       break;
     }
-    if (out) out[n] = current;
+    out[n] = current;
     ++n;
     if (used == k) break;
     // The next triangle of the fan shares the edge (v, current).
@@ -84,45 +85,49 @@ std::size_t walk_fan(std::vector<Pair>& pairs, int32_t* out, bool& open, RingErr
 VertexRings vertex_rings(MeshView mesh, int threads) {
   validate_mesh(mesh);
   const std::size_t nv = mesh.num_vertices();
-  const detail::VertexCorners vc(mesh);
   const auto& T = mesh.triangles;
   VertexRings rings;
   rings.offsets.assign(nv + 1, 0);
   rings.boundary.assign(nv, 0);
   std::atomic<std::size_t> first_bad{nv};
   std::vector<uint8_t> error_kind(nv, 0);
-
-  auto gather = [&](std::size_t v, std::vector<Pair>& pairs) {
-    pairs.clear();
-    for (uint32_t i = vc.offsets[v]; i < vc.offsets[v + 1]; ++i) {
-      const uint32_t c = vc.corners[i];
-      const std::size_t t = c / 3, k = c % 3;
-      const Pair p{T[3 * t + (k + 1) % 3], T[3 * t + (k + 2) % 3]};
-      if (p.a == int32_t(v) || p.b == int32_t(v) || p.a == p.b) return false;
-      pairs.push_back(p);
-    }
-    return true;
-  };
   auto fail = [&](std::size_t v, RingError e) {
     error_kind[v] = uint8_t(e);
     std::size_t seen = first_bad.load();
     while (v < seen && !first_bad.compare_exchange_weak(seen, v)) {
     }
   };
-
-  // Pass 1: ring lengths (and errors); pass 2: the rings themselves.
-  detail::parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-    std::vector<Pair> pairs;
-    for (std::size_t v = begin; v < end; ++v) {
-      if (!gather(v, pairs)) {
+  // The pairs (next, previous corner) of every triangle at each vertex, in
+  // triangle order, grouped by vertex (a counting sort over one sequential
+  // pass through the triangles).
+  std::vector<uint32_t> begin(nv + 1, 0);
+  for (int32_t v : T) ++begin[std::size_t(v) + 1];
+  for (std::size_t v = 0; v < nv; ++v) begin[v + 1] += begin[v];
+  std::vector<Pair> pairs(T.size());
+  {
+    std::vector<uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (std::size_t t = 0; t < T.size() / 3; ++t)
+      for (std::size_t k = 0; k < 3; ++k)
+        pairs[fill[std::size_t(T[3 * t + k])]++] = Pair{T[3 * t + (k + 1) % 3], T[3 * t + (k + 2) % 3]};
+  }
+  // One walk per vertex into a scratch array with room for every ring (a
+  // ring has at most one neighbour more than the vertex has triangles), then
+  // the rings are packed.
+  std::vector<int32_t> scratch(T.size() + nv);
+  detail::parallel_for(nv, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t v = b; v < e; ++v) {
+      const std::span<Pair> fan(pairs.data() + begin[v], begin[v + 1] - begin[v]);
+      bool repeated = false;
+      for (const Pair& p : fan) repeated |= p.a == int32_t(v) || p.b == int32_t(v) || p.a == p.b;
+      if (repeated) {
         fail(v, RingError::RepeatedVertex);
         continue;
       }
       bool open;
-      RingError e = RingError::None;
-      rings.offsets[v + 1] = uint32_t(walk_fan(pairs, nullptr, open, e));
+      RingError err = RingError::None;
+      rings.offsets[v + 1] = uint32_t(walk_fan(fan, scratch.data() + begin[v] + v, open, err));
       rings.boundary[v] = open;
-      if (e != RingError::None) fail(v, e);
+      if (err != RingError::None) fail(v, err);
     }
   });
   if (const std::size_t v = first_bad.load(); v < nv) {
@@ -133,14 +138,10 @@ VertexRings vertex_rings(MeshView mesh, int threads) {
   }
   for (std::size_t v = 0; v < nv; ++v) rings.offsets[v + 1] += rings.offsets[v];
   rings.neighbours.resize(rings.offsets[nv]);
-  detail::parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-    std::vector<Pair> pairs;
-    for (std::size_t v = begin; v < end; ++v) {
-      gather(v, pairs);
-      bool open;
-      RingError e = RingError::None;
-      walk_fan(pairs, rings.neighbours.data() + rings.offsets[v], open, e);
-    }
+  detail::parallel_for(nv, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t v = b; v < e; ++v)
+      std::copy_n(scratch.data() + begin[v] + v, rings.offsets[v + 1] - rings.offsets[v],
+                  rings.neighbours.data() + rings.offsets[v]);
   });
   return rings;
 }
