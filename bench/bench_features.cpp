@@ -8,6 +8,7 @@
 //       build/feat/native/libsurfvol_core.a -lOpenMeshCore -ltbb -o build/feat/bench_features
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -171,8 +172,12 @@ int accuracy(const std::string& dir) {
 
 double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Median of `runs` timings of f.
-double median_time(int runs, const std::function<void()>& f) {
+// Timings of `runs` calls of f: the median, and the minimum (the machine is
+// shared; the minimum is the run least disturbed by other processes).
+struct Timing {
+  double median = 0, min = 0;
+};
+Timing median_time(int runs, const std::function<void()>& f) {
   std::vector<double> t;
   for (int i = 0; i < runs; ++i) {
     const auto t0 = Clock::now();
@@ -180,7 +185,13 @@ double median_time(int runs, const std::function<void()>& f) {
     t.push_back(seconds(t0));
   }
   std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return {t[t.size() / 2], t.front()};
+}
+Timing operator+(Timing a, Timing b) { return {a.median + b.median, a.min + b.min}; }
+Timing operator-(Timing a, Timing b) { return {a.median - b.median, a.min - b.min}; }
+
+void print(const char* pipeline, const std::string& phase, Timing t) {
+  std::printf("| %s | %s | %.3f | %.3f |\n", pipeline, phase.c_str(), t.median, t.min);
 }
 
 std::size_t count(const FeatureSet& f) { return std::size_t(std::count(f.begin(), f.end(), 1)); }
@@ -191,12 +202,9 @@ void phases(MeshView mesh, std::span<const double> values, const FeatureOptions&
   FeatureSet region, skeleton, pre, lines;
   FeatureGraph graph;
   int steps = 0;
-  const double t_rings = median_time(runs, [&] { rings = vertex_rings(mesh); });
-  const double t_region = median_time(runs, [&] {
-    FeatureOptions oo = o;
-    FeatureResult unused;
-    // threshold + closing + opening, exactly as in the pipeline
-    region = FeatureSet(values.size());
+  const Timing t_rings = median_time(runs, [&] { rings = vertex_rings(mesh); });
+  const Timing t_region = median_time(runs, [&] {
+    // threshold + closing + opening, as in the pipeline
     std::vector<double> sorted(values.begin(), values.end());
     double thr = o.threshold;
     if (o.threshold_mode == ThresholdMode::Percentile) {
@@ -204,23 +212,26 @@ void phases(MeshView mesh, std::span<const double> values, const FeatureOptions&
       std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(k), sorted.end());
       thr = sorted[k];
     } else if (o.threshold_mode == ThresholdMode::Angle) {
-      thr = o.threshold * 3.14159265358979323846 / 360.0;
+      thr = std::sin(o.threshold * 3.14159265358979323846 / 360.0);
     }
+    region = FeatureSet(values.size());
     for (std::size_t i = 0; i < values.size(); ++i) region[i] = values[i] >= thr;
     region = opening(rings, closing(rings, region, o.closing_iterations), o.opening_iterations);
   });
-  const double t_skel = median_time(runs, [&] { skeleton = skeletonize(rings, region, o.boundary_complex, &steps); });
-  const double t_pre = median_time(runs, [&] { pre = preprune(rings, skeleton, o.boundary_complex); });
-  const double t_prune = median_time(runs, [&] { lines = prune(rings, pre, o.prune_length, o.boundary_complex); });
-  const double t_graph = median_time(runs, [&] { graph = feature_graph(mesh, rings, lines); });
-  std::printf("| %s | rings | %.3f |\n", label, t_rings);
-  std::printf("| %s | threshold + closing/opening (%zu region vertices) | %.3f |\n", label, count(region), t_region);
-  std::printf("| %s | skeletonize (%d steps) | %.3f |\n", label, steps, t_skel);
-  std::printf("| %s | preprune | %.3f |\n", label, t_pre);
-  std::printf("| %s | prune (m = %d; %zu line vertices) | %.3f |\n", label, o.prune_length, count(lines), t_prune);
-  std::printf("| %s | feature graph + patches (%zu nodes, %zu arcs, %d patches) | %.3f |\n", label, graph.nodes.size(),
-              graph.arcs.size(), graph.num_patches, t_graph);
-  std::printf("| %s | sum of phases | %.3f |\n", label, t_rings + t_region + t_skel + t_pre + t_prune + t_graph);
+  const Timing t_skel = median_time(runs, [&] { skeleton = skeletonize(rings, region, o.boundary_complex, &steps); });
+  const Timing t_pre = median_time(runs, [&] { pre = preprune(rings, skeleton, o.boundary_complex); });
+  const Timing t_prune = median_time(runs, [&] { lines = prune(rings, pre, o.prune_length, o.boundary_complex); });
+  const Timing t_graph = median_time(runs, [&] { graph = feature_graph(mesh, rings, lines); });
+  print(label, "rings", t_rings);
+  print(label, "threshold + closing/opening (" + std::to_string(count(region)) + " region vertices)", t_region);
+  print(label, "skeletonize (" + std::to_string(steps) + " steps)", t_skel);
+  print(label, "preprune", t_pre);
+  print(label, "prune (m = " + std::to_string(o.prune_length) + "; " + std::to_string(count(lines)) + " line vertices)",
+        t_prune);
+  print(label, "feature graph + patches (" + std::to_string(graph.nodes.size()) + " nodes, " +
+                   std::to_string(graph.arcs.size()) + " arcs, " + std::to_string(graph.num_patches) + " patches)",
+        t_graph);
+  print(label, "sum of the phases", t_rings + t_region + t_skel + t_pre + t_prune + t_graph);
 }
 
 int speed(const std::string& path, int runs) {
@@ -230,34 +241,34 @@ int speed(const std::string& path, int runs) {
   while (midpoint_refinement_vertices(input.view(), levels + 1) <= 1'100'000) ++levels;
   const RefinedMesh refined = midpoint_refinement(input.view(), levels);
   const MeshView mesh = refined.mesh.view();
-  std::printf("mesh: %s refined %d times: %zu vertices, %zu triangles; median of %d runs\n\n", path.c_str(), levels,
+  std::printf("mesh: %s refined %d times: %zu vertices, %zu triangles; %d runs each\n\n", path.c_str(), levels,
               mesh.num_vertices(), mesh.num_triangles(), runs);
   CurvatureResult c;
-  const double t_curv = median_time(runs, [&] { c = vertex_curvature(mesh, {}); });
+  const Timing t_curv = median_time(runs, [&] { c = vertex_curvature(mesh, {}); });
   std::vector<double> maxk(c.k1.size());
   for (std::size_t i = 0; i < maxk.size(); ++i) maxk[i] = std::max(std::abs(c.k1[i]), std::abs(c.k2[i]));
   std::vector<double> strength;
   const VertexRings rings = vertex_rings(mesh);
-  const double t_strength =
+  const Timing t_strength =
       median_time(runs, [&] { strength = feature_strength(mesh, rings, c, StrengthScale::PrincipalWidth); });
-  std::printf("| pipeline | phase | seconds |\n|---|---|---:|\n");
-  std::printf("| both | vertex_curvature | %.3f |\n", t_curv);
-  std::printf("| curvature | feature_strength (principal width) | %.3f |\n", t_strength);
+  std::printf("| pipeline | phase | median s | min s |\n|---|---|---:|---:|\n");
+  print("both", "vertex_curvature", t_curv);
+  print("curvature", "feature_strength (principal width)", t_strength);
   const FeatureOptions defaults;
   phases(mesh, maxk, defaults, runs, "values");
   FeatureOptions crease = crease_options();
   phases(mesh, strength, crease, runs, "curvature");
 
   FeatureResult r;
-  const double t_values = median_time(runs, [&] { r = feature_lines(mesh, maxk, defaults); });
-  std::printf("| values | feature_lines (max abs k, defaults) | %.3f |\n", t_values);
-  std::printf("| values | vertex_curvature + feature_lines | %.3f |\n", t_curv + t_values);
+  const Timing t_values = median_time(runs, [&] { r = feature_lines(mesh, maxk, defaults); });
+  print("values", "**feature_lines** (max abs k, default options)", t_values);
+  print("values", "**vertex_curvature + feature_lines**", t_curv + t_values);
   crease.refine_levels = 0;
-  const double t_crease = median_time(runs, [&] { r = feature_lines_from_curvature(mesh, crease); });
-  std::printf("| curvature | feature_lines_from_curvature (no refinement; includes the curvature) | %.3f |\n", t_crease);
-  std::printf("| curvature | of which not curvature | %.3f |\n", t_crease - t_curv);
-  const double t_refine = median_time(runs, [&] { midpoint_refinement(input.view(), levels); });
-  std::printf("| - | midpoint_refinement to this mesh | %.3f |\n", t_refine);
+  const Timing t_crease = median_time(runs, [&] { r = feature_lines_from_curvature(mesh, crease); });
+  print("curvature", "**feature_lines_from_curvature** (refine_levels 0; includes the curvature)", t_crease);
+  print("curvature", "of which not vertex_curvature", t_crease - t_curv);
+  const Timing t_refine = median_time(runs, [&] { midpoint_refinement(input.view(), levels); });
+  print("-", "midpoint_refinement of the input to this mesh", t_refine);
   return 0;
 }
 

@@ -153,9 +153,9 @@ enum class StrengthScale {
 };
 
 // Per-vertex strength from a curvature result of the same mesh; NaN where the
-// curvature is invalid.
+// curvature is invalid. threads = 0: all cores.
 std::vector<double> feature_strength(MeshView mesh, const VertexRings& rings, const CurvatureResult& curvature,
-                                     StrengthScale scale);
+                                     StrengthScale scale, int threads = 0);
 
 // The ridge/valley criterion: vertex i passes if strength[i] is not smaller
 // than the strength of any neighbour j that lies across the line, i.e. whose

@@ -248,14 +248,16 @@ int32_t face_patches(MeshView mesh, const EdgeFlags& feature_edges, const std::v
     }
   }
 
-  // Patch ids in the order of their first triangle; -1 inside nodes.
+  // Patch ids in the order of their first triangle; -1 inside nodes. The
+  // roots are resolved once per element, not once per triangle.
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = find(int32_t(i));
   face_patch.assign(m, -1);
   std::vector<int32_t> id_of_root(parent.size(), -1);
   int32_t num_patches = 0;
   for (std::size_t t = 0; t < m; ++t) {
     const int32_t e = element(T[3 * t], T[3 * t + 1], T[3 * t + 2]);
     if (e < 0) continue;
-    int32_t& id = id_of_root[std::size_t(find(e))];
+    int32_t& id = id_of_root[std::size_t(parent[std::size_t(e)])];
     if (id < 0) id = num_patches++;
     face_patch[t] = id;
   }

@@ -47,7 +47,7 @@ FeatureResult feature_lines_from_curvature(MeshView mesh, const FeatureOptions& 
   const CurvatureResult curvature = vertex_curvature(work, {}, co);
   detail::report(o, 0.3);
 
-  std::vector<double> strength = feature_strength(work, rings, curvature, o.strength_scale);
+  std::vector<double> strength = feature_strength(work, rings, curvature, o.strength_scale, o.curvature.threads);
   FeatureSet region = detail::threshold_region(strength, o);
   if (o.ridge_valley) {
     const FeatureSet crest = ridge_valley_vertices(work, rings, curvature, strength);

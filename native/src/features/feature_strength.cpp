@@ -21,6 +21,7 @@
 #include <limits>
 #include <string>
 
+#include "common/parallel.h"
 #include "common/vec3.h"
 #include "surfvol/errors.h"
 #include "surfvol/features.h"
@@ -49,8 +50,10 @@ double max_abs_curvature(const CurvatureResult& c, std::size_t i) { return std::
 }  // namespace
 
 std::vector<double> feature_strength(MeshView mesh, const VertexRings& rings, const CurvatureResult& c,
-                                     StrengthScale scale) {
+                                     StrengthScale scale, int threads) {
   check(mesh, rings, c);
+  if (int(scale) < int(StrengthScale::None) || int(scale) > int(StrengthScale::PrincipalWidth))
+    throw InvalidInput("unknown strength scale " + std::to_string(int(scale)));
   const std::size_t n = mesh.num_vertices();
   std::vector<double> s(n, std::numeric_limits<double>::quiet_NaN());
   std::vector<double> area;
@@ -64,24 +67,19 @@ std::vector<double> feature_strength(MeshView mesh, const VertexRings& rings, co
       for (int k = 0; k < 3; ++k) area[std::size_t(T[3 * t + std::size_t(k)])] += third;
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!c.valid[i]) continue;
-    const double kappa = max_abs_curvature(c, i);
+  auto length = [&](std::size_t i) {
     const auto ring = rings.ring(i);
     const V3 xi = vec3_at(mesh.positions, i);
-    double length = 1.0;
     switch (scale) {
       case StrengthScale::None:
-        break;
+        return 1.0;
       case StrengthScale::MeanEdgeLength: {
         double sum = 0;
         for (int32_t j : ring) sum += (vec3_at(mesh.positions, std::size_t(j)) - xi).norm();
-        length = ring.empty() ? 0.0 : sum / double(ring.size());
-        break;
+        return ring.empty() ? 0.0 : sum / double(ring.size());
       }
       case StrengthScale::SqrtArea:
-        length = std::sqrt(area[i]);
-        break;
+        return std::sqrt(area[i]);
       case StrengthScale::PrincipalWidth: {
         const V3 d = dominant_direction(c, i);
         double lo = 0, hi = 0;
@@ -90,12 +88,15 @@ std::vector<double> feature_strength(MeshView mesh, const VertexRings& rings, co
           lo = std::min(lo, p);
           hi = std::max(hi, p);
         }
-        length = 0.5 * (hi - lo);
-        break;
+        return 0.5 * (hi - lo);
       }
     }
-    s[i] = kappa * length;
-  }
+    return 0.0;  // not reached: the scale was checked above
+  };
+  detail::parallel_for(n, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      if (c.valid[i]) s[i] = max_abs_curvature(c, i) * length(i);
+  });
   return s;
 }
 

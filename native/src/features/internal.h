@@ -17,16 +17,23 @@ inline void check_feature_set(const VertexRings& rings, const FeatureSet& f) {
 }
 
 // A set of mesh edges as one flag per ring entry (both directions), so that
-// a lookup is a scan of one ring and no hash table is built.
+// a lookup is a scan of one ring and no hash table is built; the inserted
+// edges are also listed, and each vertex counts its marked edges.
 class EdgeFlags {
  public:
-  explicit EdgeFlags(const VertexRings& rings) : rings_(rings), flag_(rings.neighbours.size(), 0) {}
+  explicit EdgeFlags(const VertexRings& rings)
+      : rings_(rings), flag_(rings.neighbours.size(), 0), degree_(rings.num_vertices(), 0) {}
 
   // Marks the edge (a, b); false if a and b are not adjacent.
   bool insert(int32_t a, int32_t b) {
     const std::ptrdiff_t ab = slot(a, b), ba = slot(b, a);
     if (ab < 0 || ba < 0) return false;
-    flag_[std::size_t(ab)] = flag_[std::size_t(ba)] = 1;
+    if (!flag_[std::size_t(ab)]) {
+      flag_[std::size_t(ab)] = flag_[std::size_t(ba)] = 1;
+      ++degree_[std::size_t(a)];
+      ++degree_[std::size_t(b)];
+      list_.push_back({std::min(a, b), std::max(a, b)});
+    }
     return true;
   }
   bool contains(int32_t a, int32_t b) const {
@@ -35,21 +42,14 @@ class EdgeFlags {
   }
   const VertexRings& rings() const { return rings_; }
   // Whether some marked edge ends at a.
-  bool touches(std::size_t a) const {
-    for (uint32_t k = rings_.offsets[a]; k < rings_.offsets[a + 1]; ++k)
-      if (flag_[k]) return true;
-    return false;
-  }
+  bool touches(std::size_t a) const { return degree_[a] > 0; }
   // Pairs a < b, sorted.
   std::vector<int32_t> pairs() const {
-    std::vector<int32_t> out, bs;
-    for (std::size_t a = 0; a < rings_.num_vertices(); ++a) {
-      bs.clear();
-      for (uint32_t k = rings_.offsets[a]; k < rings_.offsets[a + 1]; ++k)
-        if (flag_[k] && rings_.neighbours[k] > int32_t(a)) bs.push_back(rings_.neighbours[k]);
-      std::sort(bs.begin(), bs.end());  // rings are in fan order, not index order
-      for (int32_t b : bs) out.insert(out.end(), {int32_t(a), b});
-    }
+    std::vector<std::pair<int32_t, int32_t>> sorted = list_;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<int32_t> out;
+    out.reserve(2 * sorted.size());
+    for (const auto& [a, b] : sorted) out.insert(out.end(), {a, b});
     return out;
   }
 
@@ -61,6 +61,8 @@ class EdgeFlags {
   }
   const VertexRings& rings_;
   std::vector<uint8_t> flag_;
+  std::vector<uint32_t> degree_;
+  std::vector<std::pair<int32_t, int32_t>> list_;
 };
 
 // Patches: triangles connected across edges that are not feature edges;
