@@ -87,33 +87,37 @@ int accuracy(const std::string& dir) {
                 pr.detected, pr.precision, pr.recall, s);
   }
 
-  std::printf("\n## Strength scale x refinement (threshold: best of 15..40 degrees, step 2.5)\n\n");
-  header(cads, "scale, levels, best angle");
-  const std::pair<StrengthScale, const char*> scales[] = {{StrengthScale::None, "none"},
-                                                          {StrengthScale::MeanEdgeLength, "mean edge"},
-                                                          {StrengthScale::SqrtArea, "sqrt area"},
-                                                          {StrengthScale::PrincipalWidth, "principal width"}};
-  for (int levels : {0, 1, 2, 3})
+  std::printf("\n## Strength scale x refinement (absolute threshold: the best of 0.05 * 1.5^k, k = 0..15)\n\n");
+  header(cads, "scale, levels, best threshold");
+  const std::pair<StrengthScale, const char*> scales[] = {{StrengthScale::None, "max abs k"},
+                                                          {StrengthScale::MeanEdgeLength, "max abs k * mean edge"},
+                                                          {StrengthScale::SqrtArea, "max abs k * sqrt(area)"},
+                                                          {StrengthScale::PrincipalWidth, "max abs k * principal width"}};
+  for (int levels : {0, 3})
     for (const auto& [scale, name] : scales) {
-      if (scale == StrengthScale::None) continue;  // 1/length: see the percentile rows
-      double best = -1, best_angle = 0;
-      for (double angle = 15; angle <= 40; angle += 2.5) {
+      double best = -1, best_threshold = 0;
+      for (int k = 0; k < 16; ++k) {
         FeatureOptions o = crease_options();
         o.strength_scale = scale;
         o.refine_levels = levels;
-        o.threshold = angle;
+        o.threshold_mode = ThresholdMode::Absolute;
+        o.threshold = 0.05 * std::pow(1.5, k);
         double worst = 1;
         for (const Cad& c : cads) {
           const auto pr = test::within_one_ring(c.rings, feature_lines_from_curvature(c.mesh.view(), o).lines, c.reference);
           worst = std::min({worst, pr.precision, pr.recall});
+          if (worst <= best) break;  // cannot beat the best any more
         }
-        if (worst > best) best = worst, best_angle = angle;
+        if (worst > best) best = worst, best_threshold = o.threshold;
       }
       FeatureOptions o = crease_options();
       o.strength_scale = scale;
       o.refine_levels = levels;
-      o.threshold = best_angle;
-      row(cads, std::string(name) + ", " + std::to_string(levels) + ", " + std::to_string(int(best_angle * 10) / 10.0).substr(0, 4), o);
+      o.threshold_mode = ThresholdMode::Absolute;
+      o.threshold = best_threshold;
+      char label[96];
+      std::snprintf(label, sizeof label, "%s, %d, %.3g", name, levels, best_threshold);
+      row(cads, label, o);
     }
   for (int levels : {0, 3})
     for (double pct : {80.0, 90.0, 95.0}) {
@@ -122,7 +126,7 @@ int accuracy(const std::string& dir) {
       o.refine_levels = levels;
       o.threshold_mode = ThresholdMode::Percentile;
       o.threshold = pct;
-      row(cads, "max|k| percentile " + std::to_string(int(pct)) + ", levels " + std::to_string(levels), o);
+      row(cads, "max abs k, percentile " + std::to_string(int(pct)) + ", levels " + std::to_string(levels), o);
     }
 
   std::printf("\n## Threshold angle (principal width, 3 levels)\n\n");

@@ -370,3 +370,32 @@ TEST(FeatureLines, AngleThresholdAndGeometricClosing) {
   r = feature_lines(m.view(), v, o);
   for (int y = 5; y <= 15; ++y) EXPECT_EQ(r.region[std::size_t(y * 40 + 20)], 1) << y;
 }
+
+// Defined results on awkward input: several components (one a lone
+// triangle), an unreferenced vertex, an open boundary.
+TEST(FeatureLinesFromCurvature, TinyComponentsAndUnreferencedVertices) {
+  Mesh m = box(1, 1, 1);
+  const auto base = int32_t(m.positions.size() / 3);
+  m.positions.insert(m.positions.end(), {5, 5, 5, 6, 5, 5, 5, 6, 5});  // a lone triangle
+  m.triangles.insert(m.triangles.end(), {base, base + 1, base + 2});
+  m.positions.insert(m.positions.end(), {9, 9, 9});  // no triangle
+  const FeatureResult r = feature_lines_from_curvature(m.view());
+  ASSERT_EQ(r.lines.size(), 12u);
+  EXPECT_EQ(r.graph.nodes.size(), 8u);
+  EXPECT_EQ(r.graph.arcs.size(), 12u);
+  EXPECT_EQ(r.graph.num_patches, 7);  // six box sides and the triangle
+  for (std::size_t v = 8; v < 12; ++v) EXPECT_EQ(r.lines[v], 0) << v;
+  EXPECT_TRUE(std::isnan(r.strength[11]));  // no curvature without a triangle
+  EXPECT_EQ(r.graph.vertex_class[11], int32_t(FeatureClass::None));
+  // An open box (one side missing): the rim is a mesh boundary, not a crease,
+  // unless the boundary is complex.
+  Mesh open = box(1, 1, 1);
+  open.triangles.resize(open.triangles.size() - 6);
+  const FeatureResult o = feature_lines_from_curvature(open.view());
+  EXPECT_EQ(o.graph.num_patches, 5);
+  // Creases: the square at x = 0 (four arcs between four nodes) and four
+  // branches from it to the rim.
+  EXPECT_EQ(o.graph.nodes.size(), 4u);
+  EXPECT_EQ(o.graph.arcs.size(), 4u);
+  EXPECT_EQ(o.graph.branches.size(), 4u);
+}
