@@ -2,6 +2,7 @@
 //
 //   bench_features accuracy DATA_DIR     precision/recall tables on the CAD meshes
 //   bench_features speed MESH [runs]     phase timings on MESH refined to ~1M vertices
+//   bench_features scaling MESH [runs]   time per vertex of MESH refined 0, 1, 2, ... times
 //
 // Build (no CMake target; the core and its dependencies are enough):
 //   g++ -std=c++20 -O3 -DNDEBUG -I native/include -I tests/cpp bench/bench_features.cpp \
@@ -276,6 +277,27 @@ int speed(const std::string& path, int runs) {
   return 0;
 }
 
+// Time per vertex over refinement levels: constant for a linear algorithm.
+int scaling(const std::string& path, int runs) {
+  const Mesh input = read_mesh(path);
+  std::printf("| levels | vertices | vertex_curvature s | feature_lines s | feature_lines ns/vertex | skeleton steps |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|\n");
+  for (int levels = 0; midpoint_refinement_vertices(input.view(), levels) <= 4'500'000; ++levels) {
+    const RefinedMesh refined = midpoint_refinement(input.view(), levels);
+    const MeshView mesh = refined.mesh.view();
+    CurvatureResult c;
+    const Timing t_curv = median_time(runs, [&] { c = vertex_curvature(mesh, {}); });
+    std::vector<double> maxk(c.k1.size());
+    for (std::size_t i = 0; i < maxk.size(); ++i) maxk[i] = std::max(std::abs(c.k1[i]), std::abs(c.k2[i]));
+    FeatureResult r;
+    const Timing t = median_time(runs, [&] { r = feature_lines(mesh, maxk); });
+    std::printf("| %d | %zu | %.3f | %.3f | %.0f | %d |\n", levels, mesh.num_vertices(), t_curv.median, t.median,
+                1e9 * t.median / double(mesh.num_vertices()), r.skeleton_steps);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -283,7 +305,8 @@ int main(int argc, char** argv) {
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "accuracy" && argc > 2) return accuracy(argv[2]);
     if (mode == "speed" && argc > 2) return speed(argv[2], argc > 3 ? std::atoi(argv[3]) : 5);
-    std::fprintf(stderr, "usage: bench_features accuracy DATA_DIR | speed MESH [runs]\n");
+    if (mode == "scaling" && argc > 2) return scaling(argv[2], argc > 3 ? std::atoi(argv[3]) : 3);
+    std::fprintf(stderr, "usage: bench_features accuracy DATA_DIR | speed MESH [runs] | scaling MESH [runs]\n");
     return 2;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
