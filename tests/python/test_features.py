@@ -38,7 +38,10 @@ def check_result(r, n, m):
     assert set(np.unique(r["vertex_class"])) <= {0, 1, 2, 3}
     assert (r["lines"] <= r["region"]).all()
     assert (r["face_patch"] < r["num_patches"]).all() and (r["face_patch"] >= -1).all()
-    assert ((r["vertex_class"] != 0) == r["lines"]).all()
+    # Line vertices have a class; a classified vertex off the lines can only be
+    # a node vertex enclosed by its node (3.4.4: e.g. a center pre-pruning removed).
+    assert (r["vertex_class"][r["lines"]] != 0).all()
+    assert (r["vertex_class"][~r["lines"]] != 1).all() and (r["vertex_class"][~r["lines"]] != 3).all()
 
 
 def test_feature_lines_finds_the_ridge():

@@ -10,12 +10,6 @@
 
 namespace surfvol::detail {
 
-inline void check_feature_set(const VertexRings& rings, const FeatureSet& f) {
-  if (f.size() != rings.num_vertices())
-    throw InvalidInput("feature set has " + std::to_string(f.size()) + " entries, the mesh " +
-                       std::to_string(rings.num_vertices()) + " vertices");
-}
-
 // A set of mesh edges as one flag per ring entry (both directions), so that
 // a lookup is a scan of one ring and no hash table is built; the inserted
 // edges are also listed, and each vertex counts its marked edges.

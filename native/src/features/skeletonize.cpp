@@ -197,14 +197,14 @@ FeatureSet prune(const VertexRings& rings, const FeatureSet& f, int m, bool boun
     stack.pop_back();
     if (r == 0) continue;
     candidates.clear();
-    int marked_neighbours = 0;
+    int marked_around = 0;
     for (int32_t nu : rings.ring(v)) {
       const auto u = std::size_t(nu);
-      marked_neighbours += g[u];
+      marked_around += g[u];
       if (!g[u] && removed_in[u] == r) candidates.push_back(u);
     }
     std::sort(candidates.begin(), candidates.end());
-    const auto allowed = std::size_t(std::max(0, 2 - marked_neighbours));
+    const auto allowed = std::size_t(std::max(0, 2 - marked_around));
     for (std::size_t k = 0; k < candidates.size() && k < allowed; ++k) {
       g[candidates[k]] = 1;
       stack.push_back({candidates[k], r - 1});
