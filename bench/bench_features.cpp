@@ -268,9 +268,9 @@ int speed(const std::string& path, int runs) {
   const Timing t_values = median_time(runs, [&] { r = feature_lines(mesh, maxk, defaults); });
   print("values", "**feature_lines** (max abs k, default options)", t_values);
   print("values", "**vertex_curvature + feature_lines**", t_curv + t_values);
-  crease.refine_levels = 0;
   const Timing t_crease = median_time(runs, [&] { r = feature_lines_from_curvature(mesh, crease); });
-  print("curvature", "**feature_lines_from_curvature** (refine_levels 0; includes the curvature)", t_crease);
+  if (r.refinement_levels != 0) throw Error("expected no refinement within the budget");
+  print("curvature", "**feature_lines_from_curvature** (crease_options(): not refined, over budget; includes the curvature)", t_crease);
   print("curvature", "of which not vertex_curvature", t_crease - t_curv);
   const Timing t_refine = median_time(runs, [&] { midpoint_refinement(input.view(), levels); });
   print("-", "midpoint_refinement of the input to this mesh", t_refine);

@@ -140,8 +140,10 @@ struct RefinedMesh {
 RefinedMesh midpoint_refinement(MeshView mesh, int levels);
 
 // Vertex count after `levels` rounds of midpoint_refinement (exact: V + E
-// per round), without refining.
+// per round), without refining; the second form from the counts of
+// vertices, distinct edges and triangles.
 std::size_t midpoint_refinement_vertices(MeshView mesh, int levels);
+std::size_t midpoint_refinement_vertices(std::size_t vertices, std::size_t edges, std::size_t triangles, int levels);
 
 // How max |κ| is turned into a detection strength.
 enum class StrengthScale {

@@ -21,10 +21,15 @@ namespace surfvol {
 namespace {
 
 // The most levels (<= requested) that keep the refined mesh within budget.
-int affordable_levels(MeshView mesh, const FeatureOptions& o) {
+// Every edge of a manifold mesh is in the rings of both its ends.
+int affordable_levels(MeshView mesh, const VertexRings& rings, const FeatureOptions& o) {
   if (o.refine_levels < 0) throw InvalidInput("refine_levels must be >= 0, got " + std::to_string(o.refine_levels));
+  const std::size_t edges = rings.neighbours.size() / 2;
   int levels = 0;
-  while (levels < o.refine_levels && midpoint_refinement_vertices(mesh, levels + 1) <= o.refine_max_vertices) ++levels;
+  while (levels < o.refine_levels &&
+         midpoint_refinement_vertices(mesh.num_vertices(), edges, mesh.num_triangles(), levels + 1) <=
+             o.refine_max_vertices)
+    ++levels;
   return levels;
 }
 
@@ -34,7 +39,7 @@ FeatureResult feature_lines_from_curvature(MeshView mesh, const FeatureOptions& 
   validate_mesh(mesh);
   // The input's rings first: a non-manifold vertex is reported by its input index.
   const VertexRings input_rings = vertex_rings(mesh, o.curvature.threads);
-  const int levels = affordable_levels(mesh, o);
+  const int levels = affordable_levels(mesh, input_rings, o);
   RefinedMesh refined = midpoint_refinement(mesh, levels);
   const MeshView work = refined.mesh.view();
   VertexRings refined_rings;

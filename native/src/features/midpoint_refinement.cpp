@@ -71,18 +71,22 @@ void check_levels(int levels) {
 
 }  // namespace
 
-std::size_t midpoint_refinement_vertices(MeshView mesh, int levels) {
-  check_triangles(mesh);
+std::size_t midpoint_refinement_vertices(std::size_t vertices, std::size_t edges, std::size_t triangles, int levels) {
   check_levels(levels);
   // Per round: every edge gets a midpoint (V += E), splits in two and each
   // triangle adds three inner edges (E = 2E + 3F), and F = 4F.
-  double v = double(mesh.num_vertices()), e = double(Edges(mesh).size()), f = double(mesh.num_triangles());
+  double v = double(vertices), e = double(edges), f = double(triangles);
   for (int l = 0; l < levels; ++l) {
     v += e;
     e = 2 * e + 3 * f;
     f *= 4;
   }
   return v > 1e18 ? std::size_t(-1) : std::size_t(v);
+}
+
+std::size_t midpoint_refinement_vertices(MeshView mesh, int levels) {
+  check_triangles(mesh);
+  return midpoint_refinement_vertices(mesh.num_vertices(), Edges(mesh).size(), mesh.num_triangles(), levels);
 }
 
 RefinedMesh midpoint_refinement(MeshView mesh, int levels) {
