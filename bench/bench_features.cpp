@@ -34,6 +34,7 @@ struct Cad {
   Mesh mesh;
   VertexRings rings;
   std::vector<uint8_t> reference;
+  std::vector<std::pair<int32_t, int32_t>> reference_edges;
 };
 
 std::vector<Cad> load_cad(const std::string& dir) {
@@ -44,6 +45,7 @@ std::vector<Cad> load_cad(const std::string& dir) {
     c.mesh = read_mesh(dir + "/" + name + ".off");
     c.rings = vertex_rings(c.mesh.view());
     c.reference = test::dihedral_reference(c.mesh.view(), 30.0);
+    c.reference_edges = test::dihedral_reference_edges(c.mesh.view(), 30.0);
     out.push_back(std::move(c));
   }
   return out;
@@ -75,18 +77,21 @@ void header(const std::vector<Cad>& cads, const char* first) {
 int accuracy(const std::string& dir) {
   const std::vector<Cad> cads = load_cad(dir);
   std::printf("## The parameter set (crease_options())\n\n");
-  std::printf("| mesh | V | reference vertices | levels | refined V | detected | precision | recall | seconds |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | V | reference vertices | levels | refined V | detected | precision | recall | reference edges | "
+              "detected edges | edge precision | edge recall | seconds |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Cad& c : cads) {
     const auto t0 = Clock::now();
     const FeatureResult r = feature_lines_from_curvature(c.mesh.view());
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto pr = test::within_one_ring(c.rings, r.lines, c.reference);
-    std::printf("| %s | %zu | %zu | %d | %zu | %zu | %.3f | %.3f | %.2f |\n", c.name.c_str(), c.mesh.view().num_vertices(),
-                pr.reference, r.refinement_levels,
+    const auto pe = test::edges_exact(r.graph.edges, c.reference_edges);
+    std::printf("| %s | %zu | %zu | %d | %zu | %zu | %.3f | %.3f | %zu | %zu | %.3f | %.3f | %.2f |\n", c.name.c_str(),
+                c.mesh.view().num_vertices(), pr.reference, r.refinement_levels,
                 r.refinement_levels ? r.refined.mesh.mesh.view().num_vertices() : c.mesh.view().num_vertices(),
-                pr.detected, pr.precision, pr.recall, s);
+                pr.detected, pr.precision, pr.recall, pe.reference, pe.detected, pe.precision, pe.recall, s);
   }
+  std::fflush(stdout);
 
   std::printf("\n## Strength scale x refinement (absolute threshold: the best of 0.05 * 1.5^k, k = 0..15)\n\n");
   header(cads, "scale, levels, best threshold");

@@ -22,14 +22,19 @@ namespace {
 
 struct Expected {
   const char* name;
-  double min_precision, min_recall;
+  double min_precision, min_recall;            // vertices, within one ring (the measure)
+  double min_edge_precision, min_edge_recall;  // feature edges = reference edges, exactly
 };
 
-// Measured: 1.000 / 1.000 on every mesh (docs/features.md); the margin is a
-// few vertices (mech-holes-shark has 41 reference vertices: one is 2.4 %).
+// Measured (docs/features.md): within one ring 1.000 / 1.000 on every mesh;
+// edges exactly 1.000 / 1.000 except turbine 0.945 / 1.000 (86 detected
+// edges are creases of 25-30°) and mech-holes-shark 0.939 / 0.886 (33
+// detected, 35 reference edges: one edge is 3 %). The margins are a few
+// vertices or edges (mech-holes-shark has 41 reference vertices: one is 2.4 %).
 constexpr Expected kCad[] = {
-    {"fandisk", 0.97, 0.97}, {"blade", 0.97, 0.97},          {"turbine", 0.97, 0.97},
-    {"anchor", 0.97, 0.97},  {"rotor", 0.97, 0.97}, {"mech-holes-shark", 0.95, 0.95},
+    {"fandisk", 0.97, 0.97, 0.97, 0.97},          {"blade", 0.97, 0.97, 0.97, 0.97},
+    {"turbine", 0.97, 0.97, 0.92, 0.97},          {"anchor", 0.97, 0.97, 0.97, 0.97},
+    {"rotor", 0.97, 0.97, 0.97, 0.97},            {"mech-holes-shark", 0.95, 0.95, 0.87, 0.82},
 };
 
 }  // namespace
@@ -45,6 +50,11 @@ TEST(FeatureAccuracyCad, OneParameterSetReachesPrecisionAndRecallWithinOneRing) 
                 pr.recall, pr.detected, pr.reference);
     EXPECT_GE(pr.precision, e.min_precision) << e.name << ": " << pr.detected << " detected";
     EXPECT_GE(pr.recall, e.min_recall) << e.name << ": " << pr.reference << " reference vertices";
+    const auto pe = test::edges_exact(r.graph.edges, test::dihedral_reference_edges(mesh.view(), 30.0));
+    std::printf("  %-17s edges: precision %.3f recall %.3f (%zu detected, %zu reference edges)\n", e.name, pe.precision,
+                pe.recall, pe.detected, pe.reference);
+    EXPECT_GE(pe.precision, e.min_edge_precision) << e.name;
+    EXPECT_GE(pe.recall, e.min_edge_recall) << e.name;
     EXPECT_EQ(r.refinement_levels, 3) << e.name;
     EXPECT_GT(pr.reference, 40u) << e.name;
   }

@@ -23,7 +23,8 @@
 
 namespace surfvol::test {
 
-inline std::vector<uint8_t> dihedral_reference(MeshView mesh, double degrees) {
+// The reference crease edges: pairs a < b, sorted.
+inline std::vector<std::pair<int32_t, int32_t>> dihedral_reference_edges(MeshView mesh, double degrees) {
   const auto& P = mesh.positions;
   const auto& T = mesh.triangles;
   const std::size_t m = mesh.num_triangles();
@@ -46,13 +47,19 @@ inline std::vector<uint8_t> dihedral_reference(MeshView mesh, double degrees) {
       faces_of_edge[{a, b}].push_back(t);
     }
   const double cos_limit = std::cos(degrees * std::numbers::pi / 180.0);
-  std::vector<uint8_t> ref(mesh.num_vertices(), 0);
+  std::vector<std::pair<int32_t, int32_t>> edges;
   for (const auto& [e, faces] : faces_of_edge) {
     if (faces.size() != 2) continue;
     const auto& n0 = normal[faces[0]];
     const auto& n1 = normal[faces[1]];
-    if (n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2] < cos_limit) ref[std::size_t(e.first)] = ref[std::size_t(e.second)] = 1;
+    if (n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2] < cos_limit) edges.push_back(e);
   }
+  return edges;
+}
+
+inline std::vector<uint8_t> dihedral_reference(MeshView mesh, double degrees) {
+  std::vector<uint8_t> ref(mesh.num_vertices(), 0);
+  for (const auto& [a, b] : dihedral_reference_edges(mesh, degrees)) ref[std::size_t(a)] = ref[std::size_t(b)] = 1;
   return ref;
 }
 
@@ -83,6 +90,22 @@ inline PrecisionRecall within_one_ring(const VertexRings& rings, const std::vect
   // An empty detection has no false positive, an empty reference nothing to miss.
   pr.precision = pr.detected ? double(tp_det) / double(pr.detected) : 1.0;
   pr.recall = pr.reference ? double(tp_ref) / double(pr.reference) : 1.0;
+  return pr;
+}
+
+// Exact, per edge (stricter than within one ring): detected feature edges
+// (FeatureGraph::edges) that are reference edges, and reference edges that
+// were detected.
+inline PrecisionRecall edges_exact(const std::vector<int32_t>& detected_pairs,
+                                   const std::vector<std::pair<int32_t, int32_t>>& reference) {
+  PrecisionRecall pr;
+  pr.detected = detected_pairs.size() / 2;
+  pr.reference = reference.size();
+  std::size_t hits = 0;
+  for (std::size_t k = 0; k < detected_pairs.size(); k += 2)
+    hits += std::binary_search(reference.begin(), reference.end(), std::pair{detected_pairs[k], detected_pairs[k + 1]});
+  pr.precision = pr.detected ? double(hits) / double(pr.detected) : 1.0;
+  pr.recall = pr.reference ? double(hits) / double(pr.reference) : 1.0;
   return pr;
 }
 

@@ -150,8 +150,9 @@ enum class StrengthScale {
   None,            // max |κ| itself: 1/length, depends on the scale and the sampling of the mesh
   MeanEdgeLength,  // max |κ| times the mean length of the vertex's edges
   SqrtArea,        // max |κ| times sqrt of the vertex area (a third of its triangles' area)
-  PrincipalWidth,  // max |κ| times half the extent of the 1-ring along the principal direction of
-                   // max |κ|: at a crease of dihedral angle θ between flat faces this is sin(θ/2)
+  PrincipalWidth,  // max |κ| times the width of the 1-ring along the principal direction of max |κ|
+                   // (harmonic mean of its reach on the two sides): at a crease of dihedral angle θ
+                   // between flat faces this is sin(θ/2)
 };
 
 // Per-vertex strength from a curvature result of the same mesh; NaN where the

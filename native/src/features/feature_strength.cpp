@@ -11,11 +11,18 @@
 // are the face normals, and the normal-based estimate (the derivative of the
 // normalised interpolated normal) is tan(θ/2) / h for neighbours at distance
 // h across the crease. Along the principal direction (in the tangent plane
-// of the bisecting normal) they lie at w = h cos(θ/2); half the extent of
-// the 1-ring along it is w for a ring that reaches as far on both sides. So
-// PrincipalWidth = sin(θ/2) independently of scale and sampling (the test
-// PrincipalWidthIsSinOfHalfTheCreaseAngle); docs/features.md compares the
-// scales on the CAD meshes.
+// of the bisecting normal) they lie at w = h cos(θ/2), on both sides. So
+// max |κ| · w = sin(θ/2) independently of scale and sampling (the test
+// PrincipalWidthIsSinOfHalfTheCreaseAngle).
+//
+// w is taken as the harmonic mean of how far the ring reaches on the two
+// sides along the principal direction. Where one side is much narrower (a
+// thin strip of triangles along the crease), the area-weighted vertex normal
+// leans to the wide side, the normal turns within the narrow side, and the
+// estimated curvature is about (turn) / (narrow width): the harmonic mean is
+// dominated by the narrow width, as it must be. (Half the full extent
+// turned a 7° edge next to a thin strip on rotor into a 52° "crease".)
+// docs/features.md compares the scales on the CAD meshes.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -82,13 +89,13 @@ std::vector<double> feature_strength(MeshView mesh, const VertexRings& rings, co
         return std::sqrt(area[i]);
       case StrengthScale::PrincipalWidth: {
         const V3 d = dominant_direction(c, i);
-        double lo = 0, hi = 0;
+        double ahead = 0, behind = 0;  // how far the ring reaches on either side along d
         for (int32_t j : ring) {
           const double p = (vec3_at(mesh.positions, std::size_t(j)) - xi).dot(d);
-          lo = std::min(lo, p);
-          hi = std::max(hi, p);
+          ahead = std::max(ahead, p);
+          behind = std::max(behind, -p);
         }
-        return 0.5 * (hi - lo);
+        return ahead + behind > 0 ? 2 * ahead * behind / (ahead + behind) : 0.0;
       }
     }
     return 0.0;  // not reached: the scale was checked above
