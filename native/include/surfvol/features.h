@@ -193,7 +193,8 @@ struct FeatureOptions {
   bool ridge_valley = false;   // region = thresholded and ridge_valley_vertices
   int refine_levels = 3;       // midpoint subdivisions before the curvature ...
   std::size_t refine_max_vertices = 1'000'000;  // ... as many as keep the refined mesh at most this large
-  CurvatureOptions curvature;  // normals are estimated on the (refined) mesh; its threads are used throughout
+  CurvatureOptions curvature;  // normals are estimated on the (refined) mesh; its threads are used
+                               // throughout (rings, strength); its progress is unused (see `progress`)
   ProgressCallback progress;
 };
 
@@ -211,7 +212,8 @@ struct FeatureResult {
   int refinement_levels = 0;
   // With refinement, region, lines and graph are those of `refined`, mapped
   // to the input mesh through RefinedMesh::input_vertex (see
-  // feature_lines_from_curvature); `refined` holds the originals.
+  // feature_lines_from_curvature; `lines` is then every vertex of the mapped
+  // graph); `refined` holds the originals.
   struct Refined {
     RefinedMesh mesh;
     FeatureSet region, lines;
