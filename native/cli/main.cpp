@@ -34,6 +34,10 @@ constexpr const char* kUsage =
     "      exact ray casting of the iso-surface s = V (thesis 8.5), perspective camera\n"
     "      (default: looking at the volume's centre from direction (1, -1.5, 1)), Phong\n"
     "      headlight; -o writes an 8-bit sRGB PNG.\n"
+    "  features IN [-o OUT.ply] [--json] [--threshold T] [--absolute] [--closing N] [--opening N]\n"
+    "           [--prune M] [--boundary-complex]\n"
+    "      feature lines (thesis 3.4) of max |curvature|: threshold (percentile T, default 85,\n"
+    "      or absolute), closing/opening, skeletonize, prune; prints counts of the feature graph.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -46,6 +50,7 @@ int main(int argc, char** argv) {
       {"curvature", run_curvature},
       {"conn", run_conn},
       {"volume", run_volume},
+      {"features", run_features},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {

@@ -64,5 +64,6 @@ void bind_mesh(py::module_& m);
 void bind_curvature(py::module_& m);
 void bind_connectivity(py::module_& m);
 void bind_volume(py::module_& m);
+void bind_features(py::module_& m);
 
 }  // namespace surfvol::bind

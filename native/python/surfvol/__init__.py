@@ -28,6 +28,8 @@ from ._surfvol import (  # noqa: F401
     decode_connectivity,
     diverging_colors,
     encode_connectivity,
+    feature_lines,
+    feature_lines_from_region,
     isosurface,
     read_mesh,
     read_raw,
