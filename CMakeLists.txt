@@ -14,12 +14,18 @@ endif()
 set(SURFVOL_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter the module is built for")
 option(SURFVOL_BUILD_PYTHON "Build the Python module _surfvol" ON)
 option(SURFVOL_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SURFVOL_BUILD_BENCH "Build the benchmarks (needs CGAL)" OFF)
+option(SURFVOL_BUILD_BENCH "Build the benchmarks" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# CGAL, header-only: jet fitting and 2D Delaunay (curvature evaluation). Its
+# exact predicates use Boost.Multiprecision instead of GMP, so the module
+# gains no run-time library.
+set(CGAL_DISABLE_GMP ON)
+find_package(CGAL REQUIRED)
+include(CGAL_Eigen3_support)
 
 add_subdirectory(native)
 

@@ -2,7 +2,16 @@
 # One folder per capability under src/, one file per algorithm; new files
 # are picked up without editing this list.
 file(GLOB_RECURSE SURFVOL_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(surfvol_core STATIC ${SURFVOL_CORE_SOURCES})
+# Translation units that include CGAL live in src/<capability>/cgal/: only
+# they get CGAL's flags (-frounding-math for its exact predicates).
+file(GLOB_RECURSE SURFVOL_CGAL_SOURCES CONFIGURE_DEPENDS src/*/cgal/*.cpp)
+list(REMOVE_ITEM SURFVOL_CORE_SOURCES ${SURFVOL_CGAL_SOURCES})
+add_library(surfvol_cgal OBJECT ${SURFVOL_CGAL_SOURCES})
+target_include_directories(surfvol_cgal PRIVATE include src)
+target_link_libraries(surfvol_cgal PRIVATE Eigen3::Eigen CGAL::CGAL CGAL::Eigen3_support)
+target_compile_options(surfvol_cgal PRIVATE -Wall -Wextra -O3)
+
+add_library(surfvol_core STATIC ${SURFVOL_CORE_SOURCES} $<TARGET_OBJECTS:surfvol_cgal>)
 target_include_directories(surfvol_core PUBLIC include PRIVATE src)
 target_link_libraries(surfvol_core PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore TBB::tbb)
 target_compile_options(surfvol_core PRIVATE -Wall -Wextra -O3)

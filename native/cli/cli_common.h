@@ -49,5 +49,6 @@ json summary(const std::vector<double>& values);
 ProgressCallback progress_bar();
 
 int run_curvature(Args args);
+int run_eval(Args args);
 
 }  // namespace surfvol::cli

@@ -16,6 +16,12 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
+    "  eval curvature [--json] [--surfaces torus,ellipsoid,cubic,sphere] [--triangulations grid,delaunay]\n"
+    "                 [--noise 0,0.5,1,2,3] [--estimators NP,NE,...] [--trials N] [--triangles N] [--seed N]\n"
+    "                 [--threads N]\n"
+    "      the evaluation of curvature estimators of thesis 3.3: distK, distH, distP of every estimator\n"
+    "      against the exact curvature of analytic surfaces, per triangulation and noise level s\n"
+    "      (noise up to s * bbox diagonal / 100 along the normal). Defaults: the protocol.\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -26,6 +32,7 @@ int main(int argc, char** argv) {
   using namespace surfvol::cli;
   const std::map<std::string, int (*)(Args)> commands = {
       {"curvature", run_curvature},
+      {"eval", run_eval},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {

@@ -70,6 +70,10 @@ struct CurvatureResult {
   std::vector<uint8_t> valid;               // n: 0 where no incident triangle was usable (values are NaN there)
   std::size_t degenerate_corners = 0;       // triangle corners left out of the average (zero area, or ñ·m̃ ≈ 0 there)
   std::size_t invalid_vertices = 0;         // vertices with valid == 0 (isolated, or only degenerate triangles)
+  // Least-squares estimators (curvature_estimators.h): vertices whose
+  // least-squares system was ill-conditioned and that were solved with a
+  // reduced basis or a larger neighbourhood instead. 0 for the others.
+  std::size_t reduced_fits = 0;
 };
 
 // Per-vertex curvature: the average of the incident triangles' tensors at the

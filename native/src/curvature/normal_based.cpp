@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/curvature_frame.h"
 #include "common/parallel.h"
 #include "common/vec3.h"
 #include "common/vertex_corners.h"
@@ -30,6 +31,7 @@
 #include "surfvol/errors.h"
 
 namespace surfvol {
+using detail::tangent_basis;
 using detail::V3;
 
 namespace {
@@ -38,17 +40,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 V3 to_v3(const Vec3& a) { return V3(a[0], a[1], a[2]); }
 Vec3 to_array(const V3& v) { return {v.x(), v.y(), v.z()}; }
-
-// Right-handed orthonormal basis (b1, b2) of the plane orthogonal to unit n
-// (Duff et al. 2017, "Building an orthonormal basis, revisited"): branchless
-// and stable for every direction.
-void tangent_basis(const V3& n, V3& b1, V3& b2) {
-  const double sign = std::copysign(1.0, n.z());
-  const double a = -1.0 / (sign + n.z());
-  const double b = n.x() * n.y() * a;
-  b1 = V3(1.0 + sign * n.x() * n.x() * a, sign * b, -sign * n.x());
-  b2 = V3(b, sign + n.y() * n.y() * a, -n.y());
-}
 
 // Principal curvatures and directions of a 2x2 tensor W given in the
 // orthonormal tangent basis (b1, b2), from K and H supplied by the caller.
@@ -80,11 +71,8 @@ Principal principal(const Eigen::Matrix2d& W, double K, double H, const V3& b1, 
     p.d2 = eigvec(p.k2);
     return p;
   }
-  // Symmetric part S = [[a, c], [c, d]]: angle of the first eigenvector.
-  const double a = W(0, 0), d = W(1, 1), c = 0.5 * (W(0, 1) + W(1, 0));
-  const double phi = 0.5 * std::atan2(2 * c, a - d);
-  p.d1 = to3d(std::cos(phi), std::sin(phi));
-  p.d2 = to3d(-std::sin(phi), std::cos(phi));
+  // The symmetric part (W + W^T)/2.
+  detail::symmetric_eigenvectors(W(0, 0), 0.5 * (W(0, 1) + W(1, 0)), W(1, 1), b1, b2, p.d1, p.d2);
   return p;
 }
 

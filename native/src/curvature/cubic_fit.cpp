@@ -1,0 +1,100 @@
+// CF: cubic height-field fit with normals. Goldfeather & Interrante, "A novel
+// cubic-order algorithm for approximating principal direction vectors",
+// ACM TOG 23(1), 2004; thesis Section 3.1.2, eq. (3.9).
+//
+// In the tangent frame (b1, b2, n) of the vertex normal, every 1-ring
+// neighbour at local position (x, y, z) with unit normal (a, b, c) gives three
+// equations for the cubic
+//   z(x, y) = A/2 x^2 + B xy + C/2 y^2 + D x^3 + E x^2 y + F xy^2 + G y^3:
+//   z(x, y) = z,   z_x(x, y) = -a/c,   z_y(x, y) = -b/c
+// (the normal of a height field is (-z_x, -z_y, 1) up to length). The
+// neighbours' normals are themselves estimates from their 1-rings, which is
+// why the thesis counts CF among the 2-ring methods.
+//
+// Choices the paper leaves open, documented here:
+//  - Lengths are divided by the mean neighbour distance before the fit, so
+//    the position equations (a length) and the slope equations (no unit)
+//    are weighted the same way at every scale.
+//  - A neighbour whose normal is within ~84 degrees of the tangent plane
+//    (c < 0.1) contributes its position only: its slopes -a/c would be huge
+//    and dominate the fit.
+//  - Ill-conditioned systems fall back to the quadratic terms A, B, C (same
+//    equations), then to their truncated-SVD solution (solve_truncated).
+#include <Eigen/Core>
+
+#include "common/least_squares.h"
+#include "common/vertex_rings.h"
+#include "per_vertex_estimator.h"
+
+namespace surfvol {
+using detail::V3;
+
+namespace {
+
+constexpr double kMinNormalAlignment = 0.1;  // c above which a neighbour's normal is used
+
+struct Scratch {
+  std::vector<uint32_t> ring;
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b, solution;
+};
+
+}  // namespace
+
+CurvatureResult cubic_fit_curvature(MeshView mesh, std::span<const double> normals_in, const FitOptions& options) {
+  validate_mesh(mesh);
+  detail::check_fit_options(options);
+  const std::vector<double> normals = detail::unit_vertex_normals(mesh, normals_in, options);
+  if (options.progress && !options.progress(0.1)) throw Cancelled();
+  const detail::VertexNeighbours adjacency(mesh);
+  CurvatureResult r;
+  detail::init_result(r, mesh.num_vertices());
+  const double min_rcond = options.min_reciprocal_condition;
+
+  detail::for_each_vertex_fit<Scratch>(
+      mesh.num_vertices(), options, 0.1, r, [&](std::size_t v, Scratch& s, CurvatureResult& out) {
+        s.ring.assign(adjacency.begin(v), adjacency.end(v));
+        detail::TangentFrame frame;
+        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v), s.ring, frame))
+          return detail::FitOutcome::Failed;
+        s.A.resize(3 * Eigen::Index(s.ring.size()), 7);
+        s.b.resize(s.A.rows());
+        Eigen::Index rows = 0;
+        for (uint32_t w : s.ring) {
+          const V3 p = frame.local(detail::vec3_at(mesh.positions, w));
+          const double x = p.x(), y = p.y();
+          if (x == 0 && y == 0) continue;  // on the normal line: no information on the shape
+          s.A.row(rows) << 0.5 * x * x, x * y, 0.5 * y * y, x * x * x, x * x * y, x * y * y, y * y * y;
+          s.b(rows++) = p.z();
+          const V3 nw = detail::vec3_at(normals, w);
+          const double a = nw.dot(frame.b1), bb = nw.dot(frame.b2), c = nw.dot(frame.n);
+          if (c < kMinNormalAlignment) continue;
+          s.A.row(rows) << x, y, 0, 3 * x * x, 2 * x * y, y * y, 0;
+          s.b(rows++) = -a / c;
+          s.A.row(rows) << 0, x, y, 0, x * x, 2 * x * y, 3 * y * y;
+          s.b(rows++) = -bb / c;
+        }
+        const auto A = s.A.topRows(rows);
+        const auto b = s.b.head(rows);
+        double a20, a11, a02;
+        detail::FitOutcome outcome = detail::FitOutcome::Reduced;
+        if (detail::solve_well_conditioned(A, b, min_rcond, s.solution)) {
+          outcome = detail::FitOutcome::Full;
+          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
+        } else if (detail::solve_well_conditioned(A.leftCols(3), b, min_rcond, s.solution)) {
+          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
+        } else if (detail::solve_truncated(A.leftCols(3), b, min_rcond, s.solution)) {
+          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
+        } else {
+          return detail::FitOutcome::Failed;
+        }
+        // Undo the length scaling: second derivatives scale with 1/length.
+        const double k = 1.0 / frame.scale;
+        detail::store_principal(out, v, detail::symmetric_principal(-a20 * k, -a11 * k, -a02 * k, frame.b1, frame.b2),
+                                frame.n);
+        return outcome;
+      });
+  return r;
+}
+
+}  // namespace surfvol

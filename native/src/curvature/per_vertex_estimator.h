@@ -1,0 +1,102 @@
+// Internal: the frame shared by the per-vertex estimators of
+// curvature_estimators.h: input checks, vertex normals, the parallel loop
+// over vertices with progress, and the result bookkeeping. Each estimator
+// supplies only its per-vertex fit.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/curvature_frame.h"
+#include "common/parallel.h"
+#include "common/vec3.h"
+#include "surfvol/curvature_estimators.h"
+#include "surfvol/errors.h"
+
+namespace surfvol::detail {
+
+// What a per-vertex fit reports.
+enum class FitOutcome {
+  Full,     // the estimator's own basis and neighbourhood
+  Reduced,  // ill-conditioned: solved with a smaller basis or more samples
+  Failed,   // no usable neighbour: the vertex stays invalid (NaN)
+};
+
+inline void check_common_options(const EstimatorOptions& options) {
+  if (options.threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores), got " + std::to_string(options.threads));
+}
+
+inline void check_fit_options(const FitOptions& options) {
+  check_common_options(options);
+  if (!(options.min_reciprocal_condition > 0 && options.min_reciprocal_condition < 1))
+    throw InvalidInput("min_reciprocal_condition must be in (0, 1), got " +
+                       std::to_string(options.min_reciprocal_condition));
+}
+
+// Unit vertex normals: the given ones normalised, or estimated. A zero
+// normal stays zero (its vertex cannot be framed and stays invalid).
+inline std::vector<double> unit_vertex_normals(MeshView mesh, std::span<const double> given,
+                                               const EstimatorOptions& options) {
+  if (given.empty()) return vertex_normals(mesh, options.normal_weighting, options.threads);
+  validate_vertex_normals(mesh, given);
+  std::vector<double> unit(given.begin(), given.end());
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
+    const V3 n = vec3_at(unit, v);
+    const double len = n.norm();
+    store_vec3(unit, v, len > 0 ? V3(n / len) : V3::Zero());
+  }
+  return unit;
+}
+
+// The tangent frame of a vertex for height-field fits: origin at the
+// vertex, z along its unit normal, lengths divided by `scale` (the mean
+// distance to the neighbours used), so that every fitted system is
+// dimensionless and its conditioning does not depend on the unit of length.
+struct TangentFrame {
+  V3 origin, b1, b2, n;
+  double scale = 0;
+
+  V3 local(const V3& p) const {
+    const V3 d = (p - origin) / scale;
+    return V3(d.dot(b1), d.dot(b2), d.dot(n));
+  }
+};
+
+// False if the normal is zero or every neighbour sits on the vertex.
+inline bool make_tangent_frame(std::span<const double> positions, std::size_t v, const V3& unit_normal,
+                               std::span<const uint32_t> neighbours, TangentFrame& f) {
+  if (unit_normal.squaredNorm() == 0 || neighbours.empty()) return false;
+  f.origin = vec3_at(positions, v);
+  f.n = unit_normal;
+  tangent_basis(f.n, f.b1, f.b2);
+  double sum = 0;
+  for (uint32_t w : neighbours) sum += (vec3_at(positions, w) - f.origin).norm();
+  f.scale = sum / double(neighbours.size());
+  return f.scale > 0;
+}
+
+// Runs fit(v, scratch, result) for every vertex in parallel; `fit` stores
+// its estimate with store_principal and returns the outcome. `Scratch` is
+// default-constructed once per chunk of vertices, so fits can keep their
+// work arrays without allocating per vertex.
+template <class Scratch, class Fit>
+void for_each_vertex_fit(std::size_t n, const EstimatorOptions& options, double progress_begin, CurvatureResult& r,
+                         const Fit& fit) {
+  std::atomic<std::size_t> reduced{0};
+  parallel_for(
+      n, options.threads,
+      [&](std::size_t begin, std::size_t end) {
+        Scratch scratch;
+        std::size_t local_reduced = 0;
+        for (std::size_t v = begin; v < end; ++v)
+          if (fit(v, scratch, r) == FitOutcome::Reduced) ++local_reduced;
+        reduced += local_reduced;
+      },
+      options.progress, progress_begin, 1.0);
+  r.reduced_fits = reduced;
+  finish_result(r);
+}
+
+}  // namespace surfvol::detail
