@@ -64,8 +64,9 @@ CurvatureResult quadratic_fit_curvature(MeshView mesh, std::span<const double> n
 // f(u, v) = f_u u + f_v v + f_uu u^2/2 + f_uv uv + f_vv v^2/2 of the 1-ring
 // heights over exponential-map coordinates (the tangential direction of each
 // neighbour, scaled to its distance). The linear terms tilt the frame, so the
-// result's normal is the fitted one. Fallbacks (the basis reduction of Welch
-// & Witkin): without the linear terms, then their truncated-SVD solution.
+// result's normal is the fitted one. Fallbacks: without the linear terms
+// (the basis reduction of Welch & Witkin), then the full basis on the 2-ring,
+// then its truncated-SVD solution.
 CurvatureResult quadratic_taylor_curvature(MeshView mesh, std::span<const double> normals,
                                            const FitOptions& options = {});
 

@@ -14,10 +14,17 @@
 // one.
 //
 // Five unknowns need five neighbours in general position; a valence-4 vertex
-// cannot have them. Welch & Witkin then reduce the basis: first drop the
-// linear terms (keep the given normal); if that is still ill-conditioned
-// (four neighbours along two lines), keep the second-order combinations the
-// samples determine (solve_truncated).
+// cannot have them. Welch & Witkin then reduce the basis, as here: drop the
+// linear terms (keep the given normal). Four neighbours on two lines fix the
+// normal curvature in two directions only, so if the reduced system is still
+// ill-conditioned the 2-ring positions are added as samples (the thesis'
+// alternative) for the full basis, as a last resort through solve_truncated.
+// Reducing first is what makes QT depend on the given normal at such
+// vertices: area-weighted normals have an O(h) error on irregular meshes,
+// which the reduced fit turns into an O(1) error of the curvature (measured
+// on the Delaunay sphere patch: |K - 1| up to 16 at a few valence-5
+// vertices). Growing the neighbourhood first avoids that, but it is not the
+// method the thesis compares.
 #include <Eigen/Core>
 
 #include "common/least_squares.h"
@@ -31,9 +38,28 @@ namespace {
 
 struct Scratch {
   std::vector<uint32_t> ring;
+  std::vector<std::size_t> ring_ends;
   Eigen::MatrixXd A;
   Eigen::VectorXd b, solution;
 };
+
+// Rows f(u, v) = height for the first `count` vertices of s.ring, with (u, v)
+// their exponential-map coordinates.
+Eigen::Index fill_rows(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, Scratch& s) {
+  s.A.resize(Eigen::Index(count), 5);
+  s.b.resize(Eigen::Index(count));
+  Eigen::Index rows = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const V3 p = frame.local(detail::vec3_at(mesh.positions, s.ring[i]));
+    const double tangential = std::hypot(p.x(), p.y());
+    if (tangential == 0) continue;  // on the normal line: no direction in the tangent plane
+    const double stretch = p.norm() / tangential;  // exponential map: keep the distance
+    const double eu = p.x() * stretch, ev = p.y() * stretch;
+    s.A.row(rows) << eu, ev, 0.5 * eu * eu, eu * ev, 0.5 * ev * ev;
+    s.b(rows++) = p.z();
+  }
+  return rows;
+}
 
 }  // namespace
 
@@ -50,33 +76,27 @@ CurvatureResult quadratic_taylor_curvature(MeshView mesh, std::span<const double
 
   detail::for_each_vertex_fit<Scratch>(
       mesh.num_vertices(), options, 0.1, r, [&](std::size_t v, Scratch& s, CurvatureResult& out) {
-        s.ring.assign(adjacency.begin(v), adjacency.end(v));
+        detail::gather_rings(adjacency, uint32_t(v), 2, s.ring, s.ring_ends);
+        const std::span<const uint32_t> one_ring(s.ring.data(), s.ring_ends[1]);
         detail::TangentFrame frame;
-        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v), s.ring, frame))
+        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v), one_ring, frame))
           return detail::FitOutcome::Failed;
-        s.A.resize(Eigen::Index(s.ring.size()), 5);
-        s.b.resize(s.A.rows());
-        Eigen::Index rows = 0;
-        for (uint32_t w : s.ring) {
-          const V3 p = frame.local(detail::vec3_at(mesh.positions, w));
-          const double tangential = std::hypot(p.x(), p.y());
-          if (tangential == 0) continue;  // on the normal line: no direction in the tangent plane
-          const double stretch = p.norm() / tangential;  // exponential map: keep the distance
-          const double eu = p.x() * stretch, ev = p.y() * stretch;  // exponential-map coordinates
-          s.A.row(rows) << eu, ev, 0.5 * eu * eu, eu * ev, 0.5 * ev * ev;
-          s.b(rows++) = p.z();
-        }
-        const auto A = s.A.topRows(rows);
-        const auto b = s.b.head(rows);
+        Eigen::Index rows = fill_rows(mesh, frame, one_ring.size(), s);
         double fu = 0, fv = 0, fuu, fuv, fvv;
-        detail::FitOutcome outcome = detail::FitOutcome::Reduced;
-        if (detail::solve_well_conditioned(A, b, min_rcond, s.solution)) {
-          outcome = detail::FitOutcome::Full;
+        auto take_all = [&] {
           fu = s.solution(0), fv = s.solution(1), fuu = s.solution(2), fuv = s.solution(3), fvv = s.solution(4);
-        } else if (detail::solve_well_conditioned(A.rightCols(3), b, min_rcond, s.solution)) {
+        };
+        detail::FitOutcome outcome = detail::FitOutcome::Reduced;
+        if (detail::solve_well_conditioned(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
+          outcome = detail::FitOutcome::Full;
+          take_all();
+        } else if (detail::solve_well_conditioned(s.A.topRows(rows).rightCols(3), s.b.head(rows), min_rcond,
+                                                  s.solution)) {
           fuu = s.solution(0), fuv = s.solution(1), fvv = s.solution(2);
-        } else if (detail::solve_truncated(A.rightCols(3), b, min_rcond, s.solution)) {
-          fuu = s.solution(0), fuv = s.solution(1), fvv = s.solution(2);
+        } else if (rows = fill_rows(mesh, frame, s.ring.size(), s);
+                   detail::solve_well_conditioned(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution) ||
+                   detail::solve_truncated(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
+          take_all();
         } else {
           return detail::FitOutcome::Failed;
         }
