@@ -62,5 +62,7 @@ NormalWeighting parse_normal_weighting(const std::string& s);
 void bind_errors(py::module_& m);
 void bind_mesh(py::module_& m);
 void bind_curvature(py::module_& m);
+void bind_curvature_estimators(py::module_& m);
+void bind_curvature_evaluation(py::module_& m);
 
 }  // namespace surfvol::bind

@@ -1,5 +1,6 @@
 // Bindings of surfvol/curvature.h.
 #include "bind_common.h"
+#include "curvature_result.h"
 #include "surfvol/curvature.h"
 #include "surfvol/errors.h"
 
@@ -31,16 +32,47 @@ std::span<const double> optional_normals(const py::object& normals, Doubles& sto
   return span_of(storage);
 }
 
-struct PyCurvatureResult {
-  py::array k1, k2, mean, gauss, dir1, dir2, normals, valid;
-  std::size_t degenerate_corners, invalid_vertices;
-};
-
 struct PyTriangleSamples {
   py::array k1, k2, mean, gauss, dir1, dir2, normal, valid, real_eigenvalues;
 };
 
+std::vector<double> copy_values(const py::array& a, std::size_t expected, const char* what) {
+  const Doubles d = Doubles::ensure(a);
+  if (!d || std::size_t(d.size()) != expected)
+    throw InvalidInput(std::string("CurvatureResult.") + what + " must hold " + std::to_string(expected) + " values");
+  return {d.data(), d.data() + d.size()};
+}
+
 }  // namespace
+
+PyCurvatureResult to_python(CurvatureResult&& r) {
+  const auto n = py::ssize_t(r.k1.size());
+  return {to_numpy(std::move(r.k1), {n}),         to_numpy(std::move(r.k2), {n}),
+          to_numpy(std::move(r.mean), {n}),       to_numpy(std::move(r.gauss), {n}),
+          to_numpy(std::move(r.dir1), {n, 3}),    to_numpy(std::move(r.dir2), {n, 3}),
+          to_numpy(std::move(r.normals), {n, 3}), to_bool_numpy(std::move(r.valid)),
+          r.degenerate_corners,                   r.invalid_vertices,
+          r.reduced_fits};
+}
+
+CurvatureResult from_python(const PyCurvatureResult& p) {
+  const auto n = std::size_t(p.k1.size());
+  CurvatureResult r;
+  r.k1 = copy_values(p.k1, n, "k1");
+  r.k2 = copy_values(p.k2, n, "k2");
+  r.mean = copy_values(p.mean, n, "mean");
+  r.gauss = copy_values(p.gauss, n, "gauss");
+  r.dir1 = copy_values(p.dir1, 3 * n, "dir1");
+  r.dir2 = copy_values(p.dir2, 3 * n, "dir2");
+  r.normals = copy_values(p.normals, 3 * n, "normals");
+  const auto valid = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(p.valid);
+  if (!valid || std::size_t(valid.size()) != n) throw InvalidInput("CurvatureResult.valid must hold one flag per vertex");
+  r.valid.assign(valid.data(), valid.data() + n);
+  r.degenerate_corners = p.degenerate_corners;
+  r.invalid_vertices = p.invalid_vertices;
+  r.reduced_fits = p.reduced_fits;
+  return r;
+}
 
 void bind_curvature(py::module_& m) {
   py::class_<PyCurvatureResult>(m, "CurvatureResult", "Per-vertex curvature (see surfvol.curvature).")
@@ -54,6 +86,8 @@ void bind_curvature(py::module_& m) {
       .def_readonly("valid", &PyCurvatureResult::valid, "(n,) bool: False where no triangle was usable (values NaN)")
       .def_readonly("degenerate_corners", &PyCurvatureResult::degenerate_corners)
       .def_readonly("invalid_vertices", &PyCurvatureResult::invalid_vertices)
+      .def_readonly("reduced_fits", &PyCurvatureResult::reduced_fits,
+                    "least-squares estimators: vertices solved with a reduced basis or more samples")
       .def("__repr__", [](const PyCurvatureResult& r) {
         return "<CurvatureResult " + std::to_string(r.k1.size()) + " vertices, " +
                std::to_string(r.invalid_vertices) + " invalid>";
@@ -84,12 +118,7 @@ void bind_curvature(py::module_& m) {
           py::gil_scoped_release release;
           r = vertex_curvature(mesh.view(), given_normals, options);
         }
-        const auto n = py::ssize_t(r.k1.size());
-        return PyCurvatureResult{to_numpy(std::move(r.k1), {n}),      to_numpy(std::move(r.k2), {n}),
-                                 to_numpy(std::move(r.mean), {n}),    to_numpy(std::move(r.gauss), {n}),
-                                 to_numpy(std::move(r.dir1), {n, 3}), to_numpy(std::move(r.dir2), {n, 3}),
-                                 to_numpy(std::move(r.normals), {n, 3}), to_bool_numpy(std::move(r.valid)),
-                                 r.degenerate_corners,                r.invalid_vertices};
+        return to_python(std::move(r));
       },
       py::arg("vertices"), py::arg("triangles"), py::arg("normals") = py::none(), py::kw_only(),
       py::arg("normal_weighting") = "area", py::arg("vertex_weighting") = "uniform", py::arg("min_alignment") = 1e-6,

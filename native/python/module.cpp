@@ -6,5 +6,7 @@ PYBIND11_MODULE(_surfvol, m) {
   m.attr("__version__") = SURFVOL_VERSION;
   surfvol::bind::bind_errors(m);
   surfvol::bind::bind_mesh(m);
-  surfvol::bind::bind_curvature(m);
+  surfvol::bind::bind_curvature(m);  // defines CurvatureResult, which the next two return
+  surfvol::bind::bind_curvature_estimators(m);
+  surfvol::bind::bind_curvature_evaluation(m);
 }

@@ -35,13 +35,15 @@ struct EstimatorOptions {
   ProgressCallback progress;                                 // optional; may cancel
 };
 
-// Height-field fits (CF, QF, QT) work in the vertex's tangent frame with
-// lengths divided by the mean neighbour distance, so every system is
-// dimensionless. It counts as ill-conditioned when its reciprocal condition
-// number sigma_min / sigma_max is below `min_reciprocal_condition`. The
-// default 0.1 is a measured choice (docs/curvature-evaluation.md): valence-4
-// vertices of Delaunay meshes, whose neighbours lie nearly on two lines, have
-// 0.03-0.1 and give errors in K of 100 times the curvature with the full basis.
+// Height-field fits (CF, QF, QT) work in the vertex's tangent frame with the
+// samples' tangent coordinates whitened (their second moment made the
+// identity). That changes no least-squares solution, but makes the
+// condition number affine-invariant: it measures how well the directions
+// of the samples separate the basis functions, not the scale or the
+// anisotropy of the neighbourhood. A system counts as ill-conditioned when
+// its reciprocal condition number sigma_min / sigma_max is below
+// `min_reciprocal_condition` (docs/curvature-evaluation.md shows how the
+// errors depend on it).
 struct FitOptions : EstimatorOptions {
   double min_reciprocal_condition = 0.1;
 };

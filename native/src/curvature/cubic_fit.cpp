@@ -12,9 +12,11 @@
 // why the thesis counts CF among the 2-ring methods.
 //
 // Choices the paper leaves open, documented here:
-//  - Lengths are divided by the mean neighbour distance before the fit, so
-//    the position equations (a length) and the slope equations (no unit)
-//    are weighted the same way at every scale.
+//  - Lengths are divided by the mean neighbour distance, so the position
+//    equations (a length) and the slope equations (no unit) are weighted the
+//    same way at every scale. The basis is evaluated in whitened tangent
+//    coordinates (height_samples), which leaves the least-squares solution
+//    unchanged and makes the conditioning test affine-invariant.
 //  - A neighbour whose normal is within ~84 degrees of the tangent plane
 //    (c < 0.1) contributes its position only: its slopes -a/c would be huge
 //    and dominate the fit.
@@ -34,7 +36,8 @@ namespace {
 constexpr double kMinNormalAlignment = 0.1;  // c above which a neighbour's normal is used
 
 struct Scratch {
-  std::vector<uint32_t> ring;
+  std::vector<uint32_t> ring, sampled;  // sampled: the ring vertices off the normal line, in sample order
+  detail::HeightSamples samples;
   Eigen::MatrixXd A;
   Eigen::VectorXd b, solution;
 };
@@ -57,40 +60,48 @@ CurvatureResult cubic_fit_curvature(MeshView mesh, std::span<const double> norma
         detail::TangentFrame frame;
         if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v), s.ring, frame))
           return detail::FitOutcome::Failed;
-        s.A.resize(3 * Eigen::Index(s.ring.size()), 7);
-        s.b.resize(s.A.rows());
-        Eigen::Index rows = 0;
+        // Positions in whitened coordinates; the slope equations keep their
+        // meaning through the chain rule: d/dx = W^T d/dx' (see height_samples).
+        s.sampled.clear();
         for (uint32_t w : s.ring) {
           const V3 p = frame.local(detail::vec3_at(mesh.positions, w));
+          if (p.x() != 0 || p.y() != 0) s.sampled.push_back(w);
+        }
+        detail::height_samples(mesh.positions, frame, s.sampled, false, s.samples);
+        const Eigen::Matrix2d& W = s.samples.W;
+        s.A.resize(3 * Eigen::Index(s.sampled.size()), 7);
+        s.b.resize(s.A.rows());
+        Eigen::Index rows = 0;
+        for (std::size_t i = 0; i < s.sampled.size(); ++i) {
+          const V3& p = s.samples.points[i];
           const double x = p.x(), y = p.y();
-          if (x == 0 && y == 0) continue;  // on the normal line: no information on the shape
           s.A.row(rows) << 0.5 * x * x, x * y, 0.5 * y * y, x * x * x, x * x * y, x * y * y, y * y * y;
           s.b(rows++) = p.z();
-          const V3 nw = detail::vec3_at(normals, w);
+          const V3 nw = detail::vec3_at(normals, s.sampled[i]);
           const double a = nw.dot(frame.b1), bb = nw.dot(frame.b2), c = nw.dot(frame.n);
           if (c < kMinNormalAlignment) continue;
-          s.A.row(rows) << x, y, 0, 3 * x * x, 2 * x * y, y * y, 0;
-          s.b(rows++) = -a / c;
-          s.A.row(rows) << 0, x, y, 0, x * x, 2 * x * y, 3 * y * y;
-          s.b(rows++) = -bb / c;
+          Eigen::Matrix<double, 2, 7> gradient;  // d/dx', d/dy' of the basis
+          gradient << x, y, 0, 3 * x * x, 2 * x * y, y * y, 0, 0, x, y, 0, x * x, 2 * x * y, 3 * y * y;
+          s.A.middleRows<2>(rows) = W.transpose() * gradient;
+          s.b.segment<2>(rows) << -a / c, -bb / c;
+          rows += 2;
         }
         const auto A = s.A.topRows(rows);
         const auto b = s.b.head(rows);
-        double a20, a11, a02;
-        detail::FitOutcome outcome = detail::FitOutcome::Reduced;
-        if (detail::solve_well_conditioned(A, b, min_rcond, s.solution)) {
-          outcome = detail::FitOutcome::Full;
-          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
-        } else if (detail::solve_well_conditioned(A.leftCols(3), b, min_rcond, s.solution)) {
-          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
-        } else if (detail::solve_truncated(A.leftCols(3), b, min_rcond, s.solution)) {
-          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
-        } else {
-          return detail::FitOutcome::Failed;
+        detail::FitOutcome outcome = detail::FitOutcome::Full;
+        bool solved = s.samples.whitened && detail::solve_well_conditioned(A, b, min_rcond, s.solution);
+        if (!solved) {
+          outcome = detail::FitOutcome::Reduced;
+          solved = (s.samples.whitened && detail::solve_well_conditioned(A.leftCols(3), b, min_rcond, s.solution)) ||
+                   detail::solve_truncated(A.leftCols(3), b, min_rcond, s.solution);
         }
-        // Undo the length scaling: second derivatives scale with 1/length.
-        const double k = 1.0 / frame.scale;
-        detail::store_principal(out, v, detail::symmetric_principal(-a20 * k, -a11 * k, -a02 * k, frame.b1, frame.b2),
+        if (!solved) return detail::FitOutcome::Failed;
+        Eigen::Matrix2d whitened_hessian;
+        whitened_hessian << s.solution(0), s.solution(1), s.solution(1), s.solution(2);
+        // Back to the frame, and undo the length scaling (second derivatives ~ 1/length).
+        const Eigen::Matrix2d shape = -(W.transpose() * whitened_hessian * W) / frame.scale;
+        detail::store_principal(out, v,
+                                detail::symmetric_principal(shape(0, 0), shape(0, 1), shape(1, 1), frame.b1, frame.b2),
                                 frame.n);
         return outcome;
       });

@@ -3,6 +3,7 @@
 // over vertices with progress, and the result bookkeeping. Each estimator
 // supplies only its per-vertex fit.
 #pragma once
+#include <Eigen/Eigenvalues>
 #include <atomic>
 #include <cstdint>
 #include <span>
@@ -75,6 +76,53 @@ inline bool make_tangent_frame(std::span<const double> positions, std::size_t v,
   for (uint32_t w : neighbours) sum += (vec3_at(positions, w) - f.origin).norm();
   f.scale = sum / double(neighbours.size());
   return f.scale > 0;
+}
+
+// Whitening of the tangent coordinates (x, y) of a sample set: W with
+// W M W^T = I for their second moment M = mean of (x, y)(x, y)^T about the
+// vertex. Fitting polynomials in (x', y') = W (x, y) spans the same function
+// space, so least-squares solutions do not change, but the condition number
+// becomes affine-invariant: it no longer grows with the anisotropy of a
+// stretched but regular neighbourhood (sigma ratio ~ aspect^-2 otherwise),
+// while samples on two lines still give an exactly rank-deficient quadratic
+// basis. False when the samples span no plane (all on one line).
+inline bool whitening(std::span<const V3> local_points, Eigen::Matrix2d& W) {
+  Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+  for (const V3& p : local_points) M += Eigen::Vector2d(p.x(), p.y()) * Eigen::Vector2d(p.x(), p.y()).transpose();
+  if (local_points.empty()) return false;
+  M /= double(local_points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(M);
+  const Eigen::Vector2d lambda = eigen.eigenvalues();  // ascending
+  if (!(lambda(0) > 1e-12 * lambda(1)) || !(lambda(1) > 0)) return false;
+  W = eigen.eigenvectors() * lambda.cwiseSqrt().cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
+  return true;
+}
+
+// The samples of a height-field fit: the given vertices in the tangent frame
+// (those on the normal line dropped: they carry no shape information), with
+// (x, y) optionally replaced by exponential-map coordinates (the tangential
+// direction scaled to the distance), then whitened. `W` is the whitening
+// (the identity if the samples span no plane), so that coefficients found
+// in whitened coordinates map back by gradient = W^T g', Hessian = W^T H' W.
+struct HeightSamples {
+  std::vector<V3> points;
+  Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
+  bool whitened = false;
+};
+
+inline void height_samples(std::span<const double> positions, const TangentFrame& frame,
+                           std::span<const uint32_t> vertices, bool exponential_map, HeightSamples& s) {
+  s.points.clear();
+  for (uint32_t w : vertices) {
+    V3 p = frame.local(vec3_at(positions, w));
+    const double tangential = std::hypot(p.x(), p.y());
+    if (tangential == 0) continue;
+    if (exponential_map) p.head<2>() *= p.norm() / tangential;
+    s.points.push_back(p);
+  }
+  s.whitened = whitening(s.points, s.W);
+  if (!s.whitened) s.W.setIdentity();
+  for (V3& p : s.points) p.head<2>() = s.W * p.head<2>();
 }
 
 // Runs fit(v, scratch, result) for every vertex in parallel; `fit` stores

@@ -7,11 +7,11 @@
 // positions (x, y, z) determine z(x, y) = A/2 x^2 + B xy + C/2 y^2 in the
 // least-squares sense; the Weingarten matrix (t -> D_t n) is
 // -[[A, B], [B, C]]. It needs three neighbours whose directions separate
-// x^2, xy and y^2. Where the 1-ring does not (boundary vertices, valence 3
-// with two nearly opposite neighbours), the 2-ring positions are added as
-// samples ("provide more samples", thesis 3.1.2); failing that, the
-// truncated-SVD solution on the 2-ring (solve_truncated: the combinations of
-// A, B, C the samples cannot determine are set to zero).
+// x^2, xy and y^2. Where the 1-ring does not (boundary vertices; four
+// neighbours on two lines, which fix the normal curvature in two directions
+// only), the 2-ring positions are added as samples ("provide more samples",
+// thesis 3.1.2); failing that, the truncated-SVD solution on the 2-ring
+// (the combinations of A, B, C the samples cannot determine are set to zero).
 #include <Eigen/Core>
 
 #include "common/least_squares.h"
@@ -26,22 +26,32 @@ namespace {
 struct Scratch {
   std::vector<uint32_t> ring;
   std::vector<std::size_t> ring_ends;
+  detail::HeightSamples samples;
   Eigen::MatrixXd A;
   Eigen::VectorXd b, solution;
 };
 
-// Rows z = A/2 x^2 + B xy + C/2 y^2 for the first `count` vertices of s.ring.
-Eigen::Index fill_rows(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, Scratch& s) {
-  s.A.resize(Eigen::Index(count), 3);
-  s.b.resize(Eigen::Index(count));
-  Eigen::Index rows = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const V3 p = frame.local(detail::vec3_at(mesh.positions, s.ring[i]));
-    if (p.x() == 0 && p.y() == 0) continue;  // on the normal line: no information on the shape
-    s.A.row(rows) << 0.5 * p.x() * p.x(), p.x() * p.y(), 0.5 * p.y() * p.y();
-    s.b(rows++) = p.z();
+// Fits the quadratic to the first `count` vertices of s.ring; `truncated`
+// accepts an ill-conditioned system through solve_truncated. H receives the
+// Hessian [[A, B], [B, C]] in the (length-scaled) tangent frame.
+bool fit(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, double min_rcond, bool truncated,
+         Scratch& s, Eigen::Matrix2d& H) {
+  detail::height_samples(mesh.positions, frame, std::span(s.ring.data(), count), false, s.samples);
+  const auto& points = s.samples.points;
+  s.A.resize(Eigen::Index(points.size()), 3);
+  s.b.resize(Eigen::Index(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double x = points[i].x(), y = points[i].y();
+    s.A.row(Eigen::Index(i)) << 0.5 * x * x, x * y, 0.5 * y * y;
+    s.b(Eigen::Index(i)) = points[i].z();
   }
-  return rows;
+  const bool solved = truncated ? detail::solve_truncated(s.A, s.b, min_rcond, s.solution)
+                                : s.samples.whitened && detail::solve_well_conditioned(s.A, s.b, min_rcond, s.solution);
+  if (!solved) return false;
+  Eigen::Matrix2d whitened_hessian;
+  whitened_hessian << s.solution(0), s.solution(1), s.solution(1), s.solution(2);
+  H = s.samples.W.transpose() * whitened_hessian * s.samples.W;
+  return true;
 }
 
 }  // namespace
@@ -59,26 +69,21 @@ CurvatureResult quadratic_fit_curvature(MeshView mesh, std::span<const double> n
   detail::for_each_vertex_fit<Scratch>(
       mesh.num_vertices(), options, 0.1, r, [&](std::size_t v, Scratch& s, CurvatureResult& out) {
         detail::gather_rings(adjacency, uint32_t(v), 2, s.ring, s.ring_ends);
-        const std::span<const uint32_t> one_ring(s.ring.data(), s.ring_ends[1]);
+        const std::size_t one_ring = s.ring_ends[1];
         detail::TangentFrame frame;
-        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v), one_ring, frame))
+        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v),
+                                        std::span(s.ring.data(), one_ring), frame))
           return detail::FitOutcome::Failed;
-        double a20, a11, a02;
-        detail::FitOutcome outcome = detail::FitOutcome::Reduced;
-        Eigen::Index rows = fill_rows(mesh, frame, one_ring.size(), s);
-        if (detail::solve_well_conditioned(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
-          outcome = detail::FitOutcome::Full;
-          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
-        } else if (rows = fill_rows(mesh, frame, s.ring.size(), s);
-                   detail::solve_well_conditioned(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
-          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
-        } else if (detail::solve_truncated(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
-          a20 = s.solution(0), a11 = s.solution(1), a02 = s.solution(2);
-        } else {
-          return detail::FitOutcome::Failed;
+        Eigen::Matrix2d H;
+        detail::FitOutcome outcome = detail::FitOutcome::Full;
+        if (!fit(mesh, frame, one_ring, min_rcond, false, s, H)) {
+          outcome = detail::FitOutcome::Reduced;
+          if (!fit(mesh, frame, s.ring.size(), min_rcond, false, s, H) &&
+              !fit(mesh, frame, s.ring.size(), min_rcond, true, s, H))
+            return detail::FitOutcome::Failed;
         }
-        const double k = 1.0 / frame.scale;  // second derivatives scale with 1/length
-        detail::store_principal(out, v, detail::symmetric_principal(-a20 * k, -a11 * k, -a02 * k, frame.b1, frame.b2),
+        const Eigen::Matrix2d W = -H / frame.scale;  // second derivatives scale with 1/length
+        detail::store_principal(out, v, detail::symmetric_principal(W(0, 0), W(0, 1), W(1, 1), frame.b1, frame.b2),
                                 frame.n);
         return outcome;
       });

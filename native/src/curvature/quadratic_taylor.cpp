@@ -39,26 +39,42 @@ namespace {
 struct Scratch {
   std::vector<uint32_t> ring;
   std::vector<std::size_t> ring_ends;
+  detail::HeightSamples samples;
   Eigen::MatrixXd A;
   Eigen::VectorXd b, solution;
 };
 
-// Rows f(u, v) = height for the first `count` vertices of s.ring, with (u, v)
-// their exponential-map coordinates.
-Eigen::Index fill_rows(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, Scratch& s) {
-  s.A.resize(Eigen::Index(count), 5);
-  s.b.resize(Eigen::Index(count));
-  Eigen::Index rows = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const V3 p = frame.local(detail::vec3_at(mesh.positions, s.ring[i]));
-    const double tangential = std::hypot(p.x(), p.y());
-    if (tangential == 0) continue;  // on the normal line: no direction in the tangent plane
-    const double stretch = p.norm() / tangential;  // exponential map: keep the distance
-    const double eu = p.x() * stretch, ev = p.y() * stretch;
-    s.A.row(rows) << eu, ev, 0.5 * eu * eu, eu * ev, 0.5 * ev * ev;
-    s.b(rows++) = p.z();
+struct Taylor {
+  Eigen::Vector2d gradient = Eigen::Vector2d::Zero();  // (f_u, f_v)
+  Eigen::Matrix2d hessian;                             // [[f_uu, f_uv], [f_uv, f_vv]]
+};
+
+// Fits f to the first `count` vertices of s.ring over exponential-map
+// coordinates: with the linear terms (`linear`) or without; `truncated`
+// accepts an ill-conditioned system through solve_truncated.
+bool fit(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, bool linear, double min_rcond,
+         bool truncated, Scratch& s, Taylor& t) {
+  detail::height_samples(mesh.positions, frame, std::span(s.ring.data(), count), true, s.samples);
+  const auto& points = s.samples.points;
+  const Eigen::Index first = linear ? 2 : 0;  // column of u^2/2
+  s.A.resize(Eigen::Index(points.size()), first + 3);
+  s.b.resize(Eigen::Index(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double u = points[i].x(), v = points[i].y();
+    if (linear) s.A.row(Eigen::Index(i)).head<2>() << u, v;
+    s.A.row(Eigen::Index(i)).tail<3>() << 0.5 * u * u, u * v, 0.5 * v * v;
+    s.b(Eigen::Index(i)) = points[i].z();
   }
-  return rows;
+  const bool solved = truncated ? detail::solve_truncated(s.A, s.b, min_rcond, s.solution)
+                                : s.samples.whitened && detail::solve_well_conditioned(s.A, s.b, min_rcond, s.solution);
+  if (!solved) return false;
+  const Eigen::Matrix2d& W = s.samples.W;
+  if (linear) t.gradient = W.transpose() * s.solution.head<2>();
+  else t.gradient.setZero();
+  Eigen::Matrix2d whitened_hessian;
+  whitened_hessian << s.solution(first), s.solution(first + 1), s.solution(first + 1), s.solution(first + 2);
+  t.hessian = W.transpose() * whitened_hessian * W;
+  return true;
 }
 
 }  // namespace
@@ -77,34 +93,25 @@ CurvatureResult quadratic_taylor_curvature(MeshView mesh, std::span<const double
   detail::for_each_vertex_fit<Scratch>(
       mesh.num_vertices(), options, 0.1, r, [&](std::size_t v, Scratch& s, CurvatureResult& out) {
         detail::gather_rings(adjacency, uint32_t(v), 2, s.ring, s.ring_ends);
-        const std::span<const uint32_t> one_ring(s.ring.data(), s.ring_ends[1]);
+        const std::size_t one_ring = s.ring_ends[1], two_ring = s.ring.size();
         detail::TangentFrame frame;
-        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v), one_ring, frame))
+        if (!detail::make_tangent_frame(mesh.positions, v, detail::vec3_at(normals, v),
+                                        std::span(s.ring.data(), one_ring), frame))
           return detail::FitOutcome::Failed;
-        Eigen::Index rows = fill_rows(mesh, frame, one_ring.size(), s);
-        double fu = 0, fv = 0, fuu, fuv, fvv;
-        auto take_all = [&] {
-          fu = s.solution(0), fv = s.solution(1), fuu = s.solution(2), fuv = s.solution(3), fvv = s.solution(4);
-        };
-        detail::FitOutcome outcome = detail::FitOutcome::Reduced;
-        if (detail::solve_well_conditioned(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
-          outcome = detail::FitOutcome::Full;
-          take_all();
-        } else if (detail::solve_well_conditioned(s.A.topRows(rows).rightCols(3), s.b.head(rows), min_rcond,
-                                                  s.solution)) {
-          fuu = s.solution(0), fuv = s.solution(1), fvv = s.solution(2);
-        } else if (rows = fill_rows(mesh, frame, s.ring.size(), s);
-                   detail::solve_well_conditioned(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution) ||
-                   detail::solve_truncated(s.A.topRows(rows), s.b.head(rows), min_rcond, s.solution)) {
-          take_all();
-        } else {
-          return detail::FitOutcome::Failed;
+        Taylor t;
+        detail::FitOutcome outcome = detail::FitOutcome::Full;
+        if (!fit(mesh, frame, one_ring, true, min_rcond, false, s, t)) {
+          outcome = detail::FitOutcome::Reduced;
+          if (!fit(mesh, frame, one_ring, false, min_rcond, false, s, t) &&
+              !fit(mesh, frame, two_ring, true, min_rcond, false, s, t) &&
+              !fit(mesh, frame, two_ring, true, min_rcond, true, s, t))
+            return detail::FitOutcome::Failed;
         }
         // Slopes have no unit; second derivatives scale with 1/length.
-        const double k = 1.0 / frame.scale;
+        const Eigen::Matrix2d H = t.hessian / frame.scale;
         V3 fitted_normal;
-        const detail::Principal p =
-            detail::graph_principal(frame.b1, frame.b2, frame.n, fu, fv, fuu * k, fuv * k, fvv * k, fitted_normal);
+        const detail::Principal p = detail::graph_principal(frame.b1, frame.b2, frame.n, t.gradient.x(), t.gradient.y(),
+                                                            H(0, 0), H(0, 1), H(1, 1), fitted_normal);
         detail::store_principal(out, v, p, fitted_normal);
         return outcome;
       });
