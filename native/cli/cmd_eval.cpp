@@ -1,5 +1,6 @@
 // surfvol eval curvature [--json] [--surfaces LIST] [--triangulations LIST] [--noise LIST]
-//                        [--estimators LIST] [--trials N] [--triangles N] [--seed N] [--threads N]
+//                        [--estimators LIST] [--trials N] [--triangles N] [--seed N] [--fit-condition X]
+//                        [--threads N]
 //
 // The evaluation of curvature estimators of thesis Section 3.3: the table of
 // distK, distH and distP for every estimator, surface, triangulation and
@@ -93,6 +94,10 @@ int run_eval(Args args) {
   if (const auto t = args.integer("--trials", 1)) options.trials = *t;
   if (const auto t = args.integer("--triangles", 50)) options.triangles = std::size_t(*t);
   if (const auto t = args.integer("--seed", 0)) options.seed = uint64_t(*t);
+  if (const auto x = args.number("--fit-condition")) {
+    if (!(*x > 0 && *x < 1)) throw UsageError("--fit-condition must be in (0, 1), got " + std::to_string(*x));
+    options.min_reciprocal_condition = *x;
+  }
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   args.finish();
   options.progress = progress_bar();
@@ -146,6 +151,7 @@ int run_eval(Args args) {
         {"noise", "each vertex moved along its exact normal by a length uniform in [0, s*d/100], d = bbox diagonal"},
         {"trials", options.trials},
         {"seed", options.seed},
+        {"fit_condition", options.min_reciprocal_condition},
         {"triangles", options.triangles ? json(options.triangles) : json("protocol: 20000 torus, 10000 others")},
         {"errors",
          "distK, distH: mean squared difference to the exact value; distP: mean angle deviation of the principal "

@@ -18,10 +18,11 @@ constexpr const char* kUsage =
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
     "  eval curvature [--json] [--surfaces torus,ellipsoid,cubic,sphere] [--triangulations grid,delaunay]\n"
     "                 [--noise 0,0.5,1,2,3] [--estimators NP,NE,...] [--trials N] [--triangles N] [--seed N]\n"
-    "                 [--threads N]\n"
+    "                 [--fit-condition X] [--threads N]\n"
     "      the evaluation of curvature estimators of thesis 3.3: distK, distH, distP of every estimator\n"
     "      against the exact curvature of analytic surfaces, per triangulation and noise level s\n"
     "      (noise up to s * bbox diagonal / 100 along the normal). Defaults: the protocol.\n"
+    "      --fit-condition: min reciprocal condition of the CF/QF/QT fits (default 0.1).\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";

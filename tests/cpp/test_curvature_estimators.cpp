@@ -4,6 +4,7 @@
 // the least-squares fits, conventions, threads, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -124,7 +125,7 @@ TEST(CurvatureEstimators, ConvergeOnRegularTorusWithEstimatedNormals) {
   // One diagonal direction everywhere: symmetric rings, O(h^2) for all.
   for (const auto& e : all_estimators()) {
     double previous_K = INFINITY, previous_H = INFINITY;
-    for (int n : {24, 48, 96}) {
+    for (int n : {20, 40, 80}) {
       const auto s = test::torus(1.0, 0.4, 2 * n, n);
       const auto r = e.estimate(s.mesh.view(), {});
       const double eK = mean_abs(r.gauss, s.gauss), eH = mean_abs(r.mean, s.mean);
@@ -143,7 +144,7 @@ TEST(CurvatureEstimators, ConvergeOnIrregularTorus) {
     for (bool exact_normals : {true, false}) {
       if (!exact_normals && !uses_positions_only(e.name)) continue;
       double previous_K = INFINITY, previous_H = INFINITY;
-      for (int n : {24, 48, 96}) {
+      for (int n : {20, 40, 80}) {
         const auto s = test::torus(1.0, 0.4, 2 * n, n, /*seed=*/7);
         const auto r = e.estimate(s.mesh.view(), exact_normals ? std::span<const double>(s.normals) : std::span<const double>());
         const double eK = mean_abs(r.gauss, s.gauss), eH = mean_abs(r.mean, s.mean);

@@ -3,6 +3,7 @@
 // the triangulations, the noise and the evaluation runner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -324,6 +325,23 @@ TEST(CurvatureEvaluation, EstimatorsAndOptionsAreChecked) {
   EXPECT_EQ(parse_test_triangulation("delaunay"), TestTriangulation::PerturbedDelaunay);
   EXPECT_THROW(parse_test_surface("klein"), InvalidInput);
   EXPECT_THROW(parse_test_triangulation("quads"), InvalidInput);
+}
+
+TEST(CurvatureEvaluation, FitConditionReachesTheFits) {
+  EvaluationOptions o;
+  o.surfaces = {TestSurface::Torus};
+  o.triangulations = {TestTriangulation::PerturbedDelaunay};
+  o.noise_levels = {0};
+  o.estimators = {"QF", "NE"};
+  o.trials = 1;
+  o.triangles = 3000;
+  const auto standard = evaluate_curvature_estimators(o);
+  o.min_reciprocal_condition = 0.01;
+  const auto lax = evaluate_curvature_estimators(o);
+  EXPECT_NE(standard.rows[0].mean.dist_K, lax.rows[0].mean.dist_K);  // QF
+  EXPECT_EQ(standard.rows[1].mean.dist_K, lax.rows[1].mean.dist_K);  // NE has no fit
+  o.min_reciprocal_condition = 1;
+  EXPECT_THROW(evaluate_curvature_estimators(o), InvalidInput);
 }
 
 TEST(CurvatureEvaluation, ProgressCancels) {

@@ -119,6 +119,8 @@ struct EvaluationOptions {
   int trials = 3;              // each trial has its own triangulation and noise
   std::size_t triangles = 0;   // 0: the protocol's sizes
   uint64_t seed = 1;           // all randomness derives from this
+  // Passed to the height-field fits (CF, QF, QT, CF-J3): FitOptions.
+  double min_reciprocal_condition = 0.1;
   int threads = 0;
   ProgressCallback progress;
 };

@@ -4,6 +4,7 @@
 //   distP(i) = 1/2 min{ acos|t1·t1'| + acos|t2·t2'|, acos|t1·t2'| + acos|t2·t1'| },
 // which does not depend on the signs of the directions nor on which of the
 // two is called t1.
+#include <algorithm>
 #include <cmath>
 #include <string>
 

@@ -1,7 +1,9 @@
 // The evaluation of thesis Section 3.3: every estimator on every test
 // surface, triangulation and noise level, over several trials, against the
 // exact curvature. The thesis compares CF, QF, QT, NP and NE; the table adds
-// NE with angle-weighted normals, Rusinkiewicz 2004 and CGAL's jets.
+// NE with angle-weighted normals, Rusinkiewicz 2004 and CGAL's jets, and the
+// "better vertex normals" of the thesis' future work (NJ2, NJ3, CF-J3) and
+// a robustness rule for folded triangles (NE-f).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,60 +21,96 @@
 namespace surfvol {
 namespace {
 
-using Run = std::function<CurvatureResult(const TestMesh&, int threads)>;
+// What every estimator run gets besides the mesh.
+struct RunSettings {
+  int threads = 0;
+  double min_reciprocal_condition = FitOptions{}.min_reciprocal_condition;  // CF, QF, QT
+};
+
+using Run = std::function<CurvatureResult(const TestMesh&, const RunSettings&)>;
 
 struct Registered {
   EstimatorInfo info;
   Run run;
 };
 
+// Under strong noise some triangles fold: their normal is far from the
+// vertex normal, ñ·m̃ (the denominator of (3.13) and (3.14)) nearly vanishes
+// and their tensors are noise times a huge factor. The variants leave out
+// corners whose triangle normal is more than 60 degrees off (min_alignment
+// = cos 60 degrees); the thesis' NP and NE keep everything but exact zeros.
+const double kThesisAlignment = CurvatureOptions{}.min_alignment;
+constexpr double kFoldedTriangle = 0.5;
+
 CurvatureResult normal_based(const TestMesh& m, int threads, std::span<const double> normals,
-                             NormalWeighting weighting) {
+                             NormalWeighting weighting, double min_alignment = kThesisAlignment) {
   CurvatureOptions o;
   o.threads = threads;
   o.normal_weighting = weighting;
+  o.min_alignment = min_alignment;
   return vertex_curvature(m.mesh.view(), normals, o);
 }
 
-template <class Options>
-Options with_threads(int threads) {
-  Options o;
-  o.threads = threads;
+FitOptions fit_options(const RunSettings& r) {
+  FitOptions o;
+  o.threads = r.threads;
+  o.min_reciprocal_condition = r.min_reciprocal_condition;
   return o;
 }
 
 CurvatureResult jet(const TestMesh& m, int threads, int degree, int rings) {
-  auto o = with_threads<JetFitOptions>(threads);
+  JetFitOptions o;
+  o.threads = threads;
   o.degree = degree;
   o.rings = rings;
   return jet_fit_curvature(m.mesh.view(), {}, o);
 }
 
+// Better vertex normals (the thesis' future work): the normal-based
+// estimator, unchanged, on the normals of a jet fitted to the 2-ring. A jet
+// of degree d has an O(h^d) normal error where area-weighted normals have
+// O(h) on irregular meshes, and its least-squares fit averages noise.
+CurvatureResult normal_based_on_jet_normals(const TestMesh& m, int threads, int degree) {
+  return normal_based(m, threads, jet(m, threads, degree, 2).normals, NormalWeighting::Area, kFoldedTriangle);
+}
+
 const std::vector<Registered>& registry() {
   static const std::vector<Registered> estimators = {
       {{"NP", "normal-based (thesis 3.2), exact normals"},
-       [](const TestMesh& m, int t) { return normal_based(m, t, m.exact.normals, NormalWeighting::Area); }},
+       [](const TestMesh& m, const RunSettings& r) { return normal_based(m, r.threads, m.exact.normals, NormalWeighting::Area); }},
       {{"NE", "normal-based, area-weighted normals (the thesis' NE)"},
-       [](const TestMesh& m, int t) { return normal_based(m, t, {}, NormalWeighting::Area); }},
+       [](const TestMesh& m, const RunSettings& r) { return normal_based(m, r.threads, {}, NormalWeighting::Area); }},
       {{"NE-angle", "normal-based, angle-weighted normals"},
-       [](const TestMesh& m, int t) { return normal_based(m, t, {}, NormalWeighting::Angle); }},
+       [](const TestMesh& m, const RunSettings& r) { return normal_based(m, r.threads, {}, NormalWeighting::Angle); }},
       {{"CF", "cubic fit with normals (Goldfeather & Interrante 2004)"},
-       [](const TestMesh& m, int t) { return cubic_fit_curvature(m.mesh.view(), {}, with_threads<FitOptions>(t)); }},
+       [](const TestMesh& m, const RunSettings& r) { return cubic_fit_curvature(m.mesh.view(), {}, fit_options(r)); }},
       {{"QF", "quadratic height fit (Goldfeather & Interrante 2004)"},
-       [](const TestMesh& m, int t) { return quadratic_fit_curvature(m.mesh.view(), {}, with_threads<FitOptions>(t)); }},
+       [](const TestMesh& m, const RunSettings& r) { return quadratic_fit_curvature(m.mesh.view(), {}, fit_options(r)); }},
       {{"QT", "quadratic Taylor fit, exponential map (Welch & Witkin 1994)"},
-       [](const TestMesh& m, int t) {
-         return quadratic_taylor_curvature(m.mesh.view(), {}, with_threads<FitOptions>(t));
+       [](const TestMesh& m, const RunSettings& r) {
+         return quadratic_taylor_curvature(m.mesh.view(), {}, fit_options(r));
        }},
       {{"RU", "per-triangle normal differences (Rusinkiewicz 2004)"},
-       [](const TestMesh& m, int t) {
-         return rusinkiewicz_curvature(m.mesh.view(), {}, with_threads<EstimatorOptions>(t));
+       [](const TestMesh& m, const RunSettings& r) {
+         EstimatorOptions o;
+         o.threads = r.threads;
+         return rusinkiewicz_curvature(m.mesh.view(), {}, o);
        }},
-      {{"JET2-1", "CGAL jet, degree 2, 1-ring"}, [](const TestMesh& m, int t) { return jet(m, t, 2, 1); }},
-      {{"JET2-2", "CGAL jet, degree 2, 2-ring"}, [](const TestMesh& m, int t) { return jet(m, t, 2, 2); }},
+      {{"JET2-1", "CGAL jet, degree 2, 1-ring"}, [](const TestMesh& m, const RunSettings& r) { return jet(m, r.threads, 2, 1); }},
+      {{"JET2-2", "CGAL jet, degree 2, 2-ring"}, [](const TestMesh& m, const RunSettings& r) { return jet(m, r.threads, 2, 2); }},
       {{"JET3-1", "CGAL jet, degree 3, 1-ring (grown to 10 points)"},
-       [](const TestMesh& m, int t) { return jet(m, t, 3, 1); }},
-      {{"JET3-2", "CGAL jet, degree 3, 2-ring"}, [](const TestMesh& m, int t) { return jet(m, t, 3, 2); }},
+       [](const TestMesh& m, const RunSettings& r) { return jet(m, r.threads, 3, 1); }},
+      {{"JET3-2", "CGAL jet, degree 3, 2-ring"}, [](const TestMesh& m, const RunSettings& r) { return jet(m, r.threads, 3, 2); }},
+      {{"NE-f", "NE with folded corners (triangle normal > 60 degrees off) left out (beyond the thesis)"},
+       [](const TestMesh& m, const RunSettings& r) { return normal_based(m, r.threads, {}, NormalWeighting::Area, kFoldedTriangle); }},
+      {{"NJ2", "normal-based on normals of the degree-2 jet (2-ring); folded corners left out (beyond the thesis)"},
+       [](const TestMesh& m, const RunSettings& r) { return normal_based_on_jet_normals(m, r.threads, 2); }},
+      {{"NJ3", "normal-based on normals of the degree-3 jet (2-ring); folded corners left out (beyond the thesis)"},
+       [](const TestMesh& m, const RunSettings& r) { return normal_based_on_jet_normals(m, r.threads, 3); }},
+      {{"CF-J3", "cubic fit with normals of the degree-3 jet (2-ring) (beyond the thesis)"},
+       [](const TestMesh& m, const RunSettings& r) {
+         return cubic_fit_curvature(m.mesh.view(), jet(m, r.threads, 3, 2).normals, fit_options(r));
+       }},
   };
   return estimators;
 }
@@ -120,12 +158,18 @@ const std::vector<EstimatorInfo>& evaluation_estimators() {
 }
 
 CurvatureResult run_evaluation_estimator(const std::string& name, const TestMesh& mesh, int threads) {
-  return find(name).run(mesh, threads);
+  RunSettings settings;
+  settings.threads = threads;
+  return find(name).run(mesh, settings);
 }
 
 EvaluationTable evaluate_curvature_estimators(const EvaluationOptions& options) {
   if (options.trials < 1) throw InvalidInput("trials must be >= 1, got " + std::to_string(options.trials));
   if (options.threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+  if (!(options.min_reciprocal_condition > 0 && options.min_reciprocal_condition < 1))
+    throw InvalidInput("min_reciprocal_condition must be in (0, 1), got " +
+                       std::to_string(options.min_reciprocal_condition));
+  const RunSettings settings{options.threads, options.min_reciprocal_condition};
   for (double s : options.noise_levels)
     if (!(s >= 0) || !std::isfinite(s)) throw InvalidInput("noise levels must be finite and >= 0, got " + std::to_string(s));
   std::vector<const Registered*> estimators;
@@ -175,7 +219,7 @@ EvaluationTable evaluate_curvature_estimators(const EvaluationOptions& options) 
           add_normal_noise(noisy, s * clean.bbox_diagonal / 100, detail::mix_seed(case_seed, uint64_t(1000 * s) + 1));
           for (std::size_t ei = 0; ei < estimators.size(); ++ei) {
             const auto t0 = std::chrono::steady_clock::now();
-            const CurvatureResult estimate = estimators[ei]->run(noisy, options.threads);
+            const CurvatureResult estimate = estimators[ei]->run(noisy, settings);
             EvaluationRow& row = table.rows[row_of[{si, ti, ni, ei}]];
             row.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             row.trials.push_back(curvature_errors(estimate, noisy));
