@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots of the curvature evaluation (thesis Figures 3.5, 3.6, 3.9, 3.10).
 
 Reads the JSON of `surfvol eval curvature --json` and writes, for every
