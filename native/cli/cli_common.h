@@ -52,5 +52,6 @@ int run_curvature(Args args);
 int run_conn(Args args);
 int run_volume(Args args);
 int run_features(Args args);
+int run_eval(Args args);
 
 }  // namespace surfvol::cli

@@ -38,6 +38,13 @@ constexpr const char* kUsage =
     "           [--prune M] [--boundary-complex]\n"
     "      feature lines (thesis 3.4) of max |curvature|: threshold (percentile T, default 85,\n"
     "      or absolute), closing/opening, skeletonize, prune; prints counts of the feature graph.\n"
+    "  eval curvature [--json] [--surfaces torus,ellipsoid,cubic,sphere] [--triangulations grid,delaunay]\n"
+    "                 [--noise 0,0.5,1,2,3] [--estimators NP,NE,...] [--trials N] [--triangles N] [--seed N]\n"
+    "                 [--fit-condition X] [--threads N]\n"
+    "      the evaluation of curvature estimators of thesis 3.3: distK, distH, distP of every estimator\n"
+    "      against the exact curvature of analytic surfaces, per triangulation and noise level s\n"
+    "      (noise up to s * bbox diagonal / 100 along the normal). Defaults: the protocol.\n"
+    "      --fit-condition: min reciprocal condition of the CF/QF/QT fits (default 0.1).\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -51,6 +58,7 @@ int main(int argc, char** argv) {
       {"conn", run_conn},
       {"volume", run_volume},
       {"features", run_features},
+      {"eval", run_eval},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {

@@ -65,5 +65,7 @@ void bind_curvature(py::module_& m);
 void bind_connectivity(py::module_& m);
 void bind_volume(py::module_& m);
 void bind_features(py::module_& m);
+void bind_curvature_estimators(py::module_& m);
+void bind_curvature_evaluation(py::module_& m);
 
 }  // namespace surfvol::bind

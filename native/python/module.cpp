@@ -6,8 +6,10 @@ PYBIND11_MODULE(_surfvol, m) {
   m.attr("__version__") = SURFVOL_VERSION;
   surfvol::bind::bind_errors(m);
   surfvol::bind::bind_mesh(m);
-  surfvol::bind::bind_curvature(m);
   surfvol::bind::bind_connectivity(m);
   surfvol::bind::bind_volume(m);
   surfvol::bind::bind_features(m);
+  surfvol::bind::bind_curvature(m);  // defines CurvatureResult, which the next two return
+  surfvol::bind::bind_curvature_estimators(m);
+  surfvol::bind::bind_curvature_evaluation(m);
 }
