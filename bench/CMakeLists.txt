@@ -1,0 +1,28 @@
+# Benchmarks: not tests. They print tables; the measured numbers go into docs/.
+set(SURFVOL_BENCH_DEFINITIONS
+  SURFVOL_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
+  BENCH_BUILD="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_BUILD_TYPE}")
+
+# Curvature (docs/curvature.md): surfvol against CGAL's Monge jet fitting.
+find_package(CGAL REQUIRED)
+# Monge_via_jet_fitting solves its least-squares systems with Eigen's SVD.
+include(CGAL_Eigen3_support)
+add_executable(bench_curvature bench_curvature.cpp)
+# OpenMeshTools: the uniform sqrt(3) subdivider that refines the input mesh.
+target_link_libraries(bench_curvature PRIVATE surfvol_core OpenMeshCore OpenMeshTools CGAL::CGAL CGAL::Eigen3_support)
+target_compile_options(bench_curvature PRIVATE -Wall -Wextra -O3)
+target_compile_definitions(bench_curvature PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
+
+# Volume (docs/volume.md, "Build the benchmark").
+add_executable(bench_volume bench_volume.cpp)
+target_link_libraries(bench_volume PRIVATE surfvol_core TBB::tbb)
+target_compile_options(bench_volume PRIVATE -Wall -Wextra -O3)
+target_compile_definitions(bench_volume PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
+
+# Connectivity (docs/connectivity.md, "Running the benchmark"): against Draco
+# and meshoptimizer (Debian: libdraco-dev, libmeshoptimizer-dev).
+find_package(draco REQUIRED)
+find_package(meshoptimizer REQUIRED)
+add_executable(bench_connectivity bench_connectivity.cpp)
+target_link_libraries(bench_connectivity PRIVATE surfvol_core draco::draco meshoptimizer::meshoptimizer)
+target_compile_definitions(bench_connectivity PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
