@@ -19,6 +19,12 @@ target_link_libraries(bench_volume PRIVATE surfvol_core TBB::tbb)
 target_compile_options(bench_volume PRIVATE -Wall -Wextra -O3)
 target_compile_definitions(bench_volume PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
 
+# Features (docs/features.md): shares the evaluation helpers of tests/cpp.
+add_executable(bench_features bench_features.cpp)
+target_include_directories(bench_features PRIVATE ${CMAKE_SOURCE_DIR}/tests/cpp)
+target_link_libraries(bench_features PRIVATE surfvol_core OpenMeshCore TBB::tbb)
+target_compile_definitions(bench_features PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
+
 # Connectivity (docs/connectivity.md, "Running the benchmark"): against Draco
 # and meshoptimizer (Debian: libdraco-dev, libmeshoptimizer-dev).
 find_package(draco REQUIRED)

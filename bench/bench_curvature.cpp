@@ -15,16 +15,17 @@
 // Timed: surfvol::vertex_curvature with default options, i.e. including the
 // estimation of the vertex normals, input validation and the vertex-to-corner
 // table; for CGAL the neighbourhood table, gathering the rings and the fits.
-// Not timed: reading and subdividing the mesh. CGAL runs on one thread (it has
+// Not timed: reading, subdividing and reordering the mesh. CGAL runs on one thread (it has
 // no parallel mode); the fair per-thread ratio is against surfvol threads=1.
 //
 // Usage: bench_curvature [mesh] [--runs N] [--min-triangles M] [--skip-cgal]
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/Simple_cartesian.h>
-#include <sys/resource.h>
-#include <unistd.h>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Subdivider/Uniform/Sqrt3T.hh>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -150,10 +151,10 @@ uint64_t spread_bits(uint64_t x) {
 }
 
 // The same mesh with vertices renumbered along a Morton (Z-order) curve and
-// triangles sorted by their smallest vertex: a spatially coherent order, like
-// the ones scanners and modelling tools produce. Sqrt(3) subdivision appends
-// two of every triangle's three children (and every new vertex) at the end of
-// the arrays, so after a few steps neighbours lie far apart in memory.
+// triangles sorted by their smallest vertex, corner order (orientation) kept.
+// Sqrt(3) subdivision appends two of every triangle's three children, and
+// every new vertex, at the end of the arrays, so after a few steps neighbours
+// lie far apart in memory; scanned and modelled meshes are rarely like that.
 surfvol::Mesh spatially_ordered(const surfvol::Mesh& in) {
   const std::size_t n = in.positions.size() / 3, m = in.triangles.size() / 3;
   double lo[3], hi[3];
@@ -236,7 +237,7 @@ struct JetResult {
 
 // Jet fit of total degree `degree` to the `rings`-ring of every vertex, Monge
 // form of degree 2 (curvature only). `normals` orient CGAL's Monge frame, whose
-// normal is the sign-ambiguous PCA normal. CGAL's coefficients are those of
+// normal otherwise follows the arbitrary orientation of its PCA basis. CGAL's coefficients are those of
 // z = (k1 x^2 + k2 y^2) / 2 along its normal, so convex with outward normal is
 // negative: we negate the mean curvature to match surfvol's convention.
 JetResult jet_fitting(const surfvol::Mesh& mesh, const std::vector<double>& normals, int rings, int degree) {
@@ -404,6 +405,7 @@ SurfvolTimes time_surfvol(surfvol::MeshView view, int runs, const std::vector<do
 int main(int argc, char** argv) try {
   const Args args = parse(argc, argv);
   const surfvol::Mesh input = surfvol::read_mesh(args.mesh);
+  surfvol::validate_mesh(input.view());  // an empty mesh would never reach --min-triangles
   int steps = 0;
   const surfvol::Mesh subdivided = refine(input, args.min_triangles, steps);
   const surfvol::Mesh mesh = spatially_ordered(subdivided);
@@ -470,8 +472,10 @@ int main(int argc, char** argv) try {
                 r.neighbourhood.c_str(), r.threads.c_str(), r.seconds.median, r.seconds.min, r.seconds.median / ref_one,
                 r.seconds.median / ref_all, r.note.c_str());
   std::printf("\n");
-  std::printf("target surfvol threads=0 < 0.2 s: %s (median %.3f s, %.1f M triangles/s)\n", ref_all < 0.2 ? "met" : "NOT met",
-              ref_all, double(view.num_triangles()) / ref_all * 1e-6);
+  // The target is stated for the thesis' size, 1.5 million triangles.
+  std::printf("surfvol threads=0: median %.3f s, %.1f M triangles/s; target < 0.2 s for >= 1.5 M triangles: %s\n",
+              ref_all, double(view.num_triangles()) / ref_all * 1e-6,
+              view.num_triangles() < 1500000 ? "not applicable (mesh too small)" : ref_all < 0.2 ? "met" : "NOT met");
   if (args.cgal)
     std::printf("target surfvol >= 10x faster than CGAL, same thread count: %s (fastest CGAL / surfvol(1) = %.1f)\n",
                 fastest_cgal >= 10 * ref_one ? "met" : "NOT met", fastest_cgal / ref_one);
