@@ -14,26 +14,14 @@
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
 
+#include "sampled_volume.h"
+
 using namespace surfvol;
 
 namespace {
 
-using Fn = std::function<double(double, double, double)>;
-
-Volume sample(std::array<std::size_t, 3> dims, Vec3 spacing, Vec3 origin, const Fn& f) {
-  Volume v;
-  v.dims = dims;
-  v.spacing = spacing;
-  v.origin = origin;
-  v.values.resize(v.num_samples());
-  for (std::size_t k = 0; k < dims[2]; ++k)
-    for (std::size_t j = 0; j < dims[1]; ++j)
-      for (std::size_t i = 0; i < dims[0]; ++i) {
-        const Vec3 p = v.position(double(i), double(j), double(k));
-        v.values[v.index(i, j, k)] = float(f(p[0], p[1], p[2]));
-      }
-  return v;
-}
+using test::Fn;
+using test::sample;
 
 Vec3 vertex(const IsosurfaceMesh& m, int32_t v) {
   return {m.positions[3 * std::size_t(v)], m.positions[3 * std::size_t(v) + 1], m.positions[3 * std::size_t(v) + 2]};

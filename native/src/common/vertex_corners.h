@@ -22,4 +22,8 @@ struct VertexCorners {
   }
 };
 
+// vertex_normals() for a mesh already validated and with its corner table
+// built, so that callers which need the table anyway build it once.
+std::vector<double> vertex_normals(MeshView mesh, const VertexCorners& vc, NormalWeighting weighting, int threads);
+
 }  // namespace surfvol::detail

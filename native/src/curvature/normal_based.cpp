@@ -139,9 +139,10 @@ TriangleCurvature triangle_curvature(const std::array<Vec3, 3>& xa, const std::a
 
 CurvatureResult vertex_curvature(MeshView mesh, std::span<const double> normals_in, const CurvatureOptions& options) {
   validate_mesh(mesh);
+  const detail::VertexCorners vc(mesh);  // shared by the normals and the tensors
   CurvatureResult r;
   if (normals_in.empty()) {
-    r.normals = vertex_normals(mesh, options.normal_weighting, options.threads);
+    r.normals = detail::vertex_normals(mesh, vc, options.normal_weighting, options.threads);
   } else {
     validate_vertex_normals(mesh, normals_in);
     r.normals.assign(normals_in.begin(), normals_in.end());
@@ -155,7 +156,6 @@ CurvatureResult vertex_curvature(MeshView mesh, std::span<const double> normals_
   r.dir1.assign(3 * n, kNaN);
   r.dir2.assign(3 * n, kNaN);
   r.valid.assign(n, 0);
-  const detail::VertexCorners vc(mesh);
   const std::span<const double> normals = r.normals;
   const auto& T = mesh.triangles;
   // Unusable corners per vertex (written by the vertex's own thread only).

@@ -36,7 +36,11 @@ V3 corner_contribution(MeshView mesh, uint32_t c, NormalWeighting weighting) {
 
 std::vector<double> vertex_normals(MeshView mesh, NormalWeighting weighting, int threads) {
   validate_mesh(mesh);
-  const detail::VertexCorners vc(mesh);
+  return detail::vertex_normals(mesh, detail::VertexCorners(mesh), weighting, threads);
+}
+
+std::vector<double> detail::vertex_normals(MeshView mesh, const VertexCorners& vc, NormalWeighting weighting,
+                                           int threads) {
   std::vector<double> normals(mesh.positions.size());
   detail::parallel_for(mesh.num_vertices(), threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
