@@ -9,27 +9,30 @@ bl_info = {
     "author": "surfvol developers",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "View3D > Sidebar > surfvol; Object > surfvol Curvature",
-    "description": "Curvature of meshes (principal curvatures and directions) from the surfvol native core",
+    "location": "View3D > Sidebar > surfvol; Object > surfvol Curvature, surfvol Curvature Glyphs",
+    "description": "Curvature of meshes (principal curvatures and directions, focal surfaces) from the surfvol "
+    "native core",
     "category": "Mesh",
 }
 
 import bpy  # noqa: E402 (bl_info first, as Blender's add-on list expects)
 
-from . import native, operators, panel  # noqa: E402
+from . import glyphs, native, operators, panel  # noqa: E402
 
-_classes = (operators.SURFVOL_OT_curvature, panel.VIEW3D_PT_surfvol)
+_classes = (operators.SURFVOL_OT_curvature, glyphs.SURFVOL_OT_curvature_glyphs, panel.VIEW3D_PT_surfvol)
 
 
 def register():
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.VIEW3D_MT_object.append(operators.menu_entry)
+    bpy.types.VIEW3D_MT_object.append(glyphs.menu_entry)
     if native.problem:
         print(f"{__package__}: {native.problem}")
 
 
 def unregister():
+    bpy.types.VIEW3D_MT_object.remove(glyphs.menu_entry)
     bpy.types.VIEW3D_MT_object.remove(operators.menu_entry)
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)

@@ -36,7 +36,7 @@ class ProgressForwarder:
         self.window_manager.progress_end()
 
 
-def _unavailable_message(context):
+def unavailable_message(context):
     """Why the operator cannot run on `context`, or None if it can."""
     if native.module is None:
         return native.problem
@@ -107,7 +107,7 @@ class SURFVOL_OT_curvature(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        message = _unavailable_message(context)
+        message = unavailable_message(context)
         if message:
             cls.poll_message_set(message)
         return message is None

@@ -3,7 +3,7 @@ import textwrap
 
 import bpy
 
-from . import native, operators
+from . import glyphs, native, operators
 
 
 class VIEW3D_PT_surfvol(bpy.types.Panel):
@@ -20,6 +20,7 @@ class VIEW3D_PT_surfvol(bpy.types.Panel):
             self._draw_problem(context, layout.box(), native.problem)
             return
         layout.operator(operators.SURFVOL_OT_curvature.bl_idname, icon='MOD_SMOOTH')
+        layout.operator(glyphs.SURFVOL_OT_curvature_glyphs.bl_idname, icon='CURVE_DATA')
         obj = context.active_object
         mesh = obj.data if obj is not None and obj.type == 'MESH' else None
         if mesh is not None and operators.COLOR_ATTRIBUTE in mesh.attributes:

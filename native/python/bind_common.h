@@ -64,5 +64,6 @@ void bind_mesh(py::module_& m);
 void bind_curvature(py::module_& m);
 void bind_curvature_estimators(py::module_& m);
 void bind_curvature_evaluation(py::module_& m);
+void bind_curvature_glyphs(py::module_& m);
 
 }  // namespace surfvol::bind

@@ -46,6 +46,8 @@ void bind_curvature_evaluation(py::module_& m) {
       .def_property_readonly("evaluated",
                              [](const TestMesh& t) { return to_bool_numpy(std::vector<uint8_t>(t.evaluated)); },
                              "(n,) bool: vertices the error measures use (2+ edges from a boundary)")
+      .def_property_readonly("exact", [](const TestMesh& t) { return to_python(CurvatureResult(t.exact)); },
+                             "the exact values as a CurvatureResult (e.g. for vertex_curvature_glyphs)")
       .def_readonly("bbox_diagonal", &TestMesh::bbox_diagonal, "d of the protocol (noise-free mesh)")
       .def("__repr__", [](const TestMesh& t) {
         return "<CurvatureTestMesh " + std::to_string(t.mesh.view().num_vertices()) + " vertices, " +

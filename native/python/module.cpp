@@ -9,4 +9,5 @@ PYBIND11_MODULE(_surfvol, m) {
   surfvol::bind::bind_curvature(m);  // defines CurvatureResult, which the next two return
   surfvol::bind::bind_curvature_estimators(m);
   surfvol::bind::bind_curvature_evaluation(m);
+  surfvol::bind::bind_curvature_glyphs(m);
 }

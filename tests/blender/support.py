@@ -77,3 +77,33 @@ def topology(mesh):
 def user_addons_directory():
     """Where Preferences > Add-ons > Install puts legacy add-ons (in the test's user directories)."""
     return Path(bpy.utils.user_resource('SCRIPTS', path="addons", create=True))
+
+
+def curve_points(obj):
+    """(p, 3) points of a glyph curve object (Curves in Blender 4.1+, legacy Curve before), object space."""
+    if obj.type == 'CURVES':
+        points = np.empty(len(obj.data.points) * 3, np.float32)
+        obj.data.position_data.foreach_get("vector", points)
+        return points.reshape(-1, 3).astype(np.float64)
+    chunks = []
+    for spline in obj.data.splines:
+        co = np.empty(len(spline.points) * 4, np.float32)
+        spline.points.foreach_get("co", co)
+        chunks.append(co.reshape(-1, 4)[:, :3])
+    return np.concatenate(chunks).astype(np.float64) if chunks else np.zeros((0, 3))
+
+
+def curve_count(obj):
+    """Polylines of a glyph curve object."""
+    return len(obj.data.curves) if obj.type == 'CURVES' else len(obj.data.splines)
+
+
+def glyphs(obj):
+    """{kind: child object} of the glyph objects made for `obj`."""
+    return {child["surfvol_glyph"]: child for child in obj.children if "surfvol_glyph" in child}
+
+
+def curvature_glyphs(**properties):
+    result = bpy.ops.surfvol.curvature_glyphs(**properties)
+    assert result == {'FINISHED'}, result
+    return glyphs(bpy.context.active_object)

@@ -53,7 +53,9 @@ def test_operator_registered_with_undo(addon):
 
 
 def test_in_object_menu_for_f3_search(addon):
-    assert addon.package.operators.menu_entry in bpy.types.VIEW3D_MT_object._dyn_ui_initialize()
+    entries = bpy.types.VIEW3D_MT_object._dyn_ui_initialize()
+    assert addon.package.operators.menu_entry in entries
+    assert addon.package.glyphs.menu_entry in entries
 
 
 def test_panel_in_sidebar_tab(addon):
@@ -62,7 +64,7 @@ def test_panel_in_sidebar_tab(addon):
     context = SimpleNamespace(active_object=None, region=SimpleNamespace(width=300),
                               preferences=bpy.context.preferences)
     layout = draw_panel(panel, context)
-    assert layout.texts("operator") == ["surfvol.curvature"]
+    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs"]
 
 
 def test_panel_offers_the_viewport_colour_after_a_run(addon):

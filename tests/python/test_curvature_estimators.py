@@ -115,3 +115,21 @@ def test_cli_eval_prints_the_table(cli):
     assert bad.returncode == 2 and "test surface" in bad.stderr
     bad = subprocess.run([cli, "eval", "curvature", "--estimators", "NP,XX"], capture_output=True, text=True)
     assert bad.returncode == 2 and "unknown estimator 'XX'" in bad.stderr
+
+
+def test_glyph_arrays():
+    m = surfvol.curvature_test_mesh("sphere", "grid", triangles=500)
+    g = surfvol.vertex_curvature_glyphs(m.vertices, m.triangles, m.exact, scale_gauss=0.1, subdivisions=2)
+    assert g.scale_gauss == 0.1 and len(g.gauss_negative) == 0
+    lines = g.gauss_positive
+    assert lines.points.shape[1] == 3 and lines.offsets[0] == 0 and lines.offsets[-1] == len(lines.points)
+    assert lines.segments.shape == (len(lines.points) - len(lines), 2)
+    # Each edge curve starts at a vertex lifted by s_K * K = 0.1 along its normal (K = 1).
+    starts = lines.points[lines.offsets[:-1]]
+    lifted = m.vertices + 0.1 * m.normals
+    nearest = np.min(np.linalg.norm(starts[:, None, :] - lifted[None, :, :], axis=2), axis=1)
+    np.testing.assert_allclose(nearest, 0, atol=1e-12)
+    t = surfvol.triangle_curvature_glyphs(m.vertices, m.triangles, direction_subdivisions=4, gauss=False, mean=False)
+    assert len(t.gauss_positive) == 0 and len(t.dir1) == 3 * len(m.triangles)
+    with pytest.raises(ValueError, match="subdivisions"):
+        surfvol.triangle_curvature_glyphs(m.vertices, m.triangles, subdivisions=0)

@@ -7,11 +7,13 @@ callback returned False; all derive from ``surfvol.Error``.
 """
 from ._surfvol import (  # noqa: F401
     Cancelled,
+    CurvatureGlyphs,
     CurvatureResult,
     CurvatureTestMesh,
     Error,
     InvalidInput,
     ParseError,
+    Polylines,
     TriangleSamples,
     __version__,
     cubic_fit_curvature,
@@ -29,6 +31,8 @@ from ._surfvol import (  # noqa: F401
     rusinkiewicz_curvature,
     symmetric_range,
     triangle_curvature,
+    triangle_curvature_glyphs,
+    vertex_curvature_glyphs,
     vertex_normals,
     vertex_normals_from_corners,
     write_ply,

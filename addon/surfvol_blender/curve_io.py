@@ -1,0 +1,61 @@
+"""Polylines (points and offsets from the native module) as Blender curve objects.
+
+The one place where Blender versions differ for curves; everything else is shared:
+
+- Blender with ``Curves.add_curves`` (4.1+): a Curves object (the curve type
+  of hair and Geometry Nodes), filled with whole arrays: poly curves whose
+  points carry a ``radius``. Cycles and Eevee render them as strands.
+- Older Blender (3.4): a legacy Curve with one POLY spline per polyline and a
+  bevel. Its API creates splines one at a time; that costs about 8 µs per
+  polyline (0.4 s for 50,000 measured on 3.4), and there is no bulk
+  alternative there (converting a mesh of edges to a curve took 56 s).
+"""
+import bpy
+import numpy as np
+
+POLY_CURVE_TYPE = 1  # the "curve_type" attribute: 0 Catmull-Rom (the default of new curves), 1 poly
+
+
+def bulk_curves_available():
+    # An RNA function: visible on instances and in bl_rna, not as a class attribute.
+    return "add_curves" in bpy.types.Curves.bl_rna.functions
+
+
+def _curves_object(name, points, offsets, radius):
+    curves = bpy.data.hair_curves.new(name)
+    sizes = np.diff(offsets).astype(np.int32)
+    if len(sizes):
+        curves.add_curves(sizes.tolist())
+        curves.position_data.foreach_set("vector", np.ascontiguousarray(points, np.float32).ravel())
+        curve_type = curves.attributes.new("curve_type", 'INT8', 'CURVE')
+        curve_type.data.foreach_set("value", np.full(len(sizes), POLY_CURVE_TYPE, np.int8))
+        radii = curves.attributes.get("radius") or curves.attributes.new("radius", 'FLOAT', 'POINT')
+        radii.data.foreach_set("value", np.full(len(points), radius, np.float32))
+    return bpy.data.objects.new(name, curves)
+
+
+def _legacy_curve_object(name, points, offsets, radius):
+    curve = bpy.data.curves.new(name, 'CURVE')
+    curve.dimensions = '3D'
+    curve.bevel_depth = radius
+    curve.bevel_resolution = 0
+    curve.use_fill_caps = True
+    # Spline points are (x, y, z, w); one RNA call creates each spline.
+    homogeneous = np.hstack([np.asarray(points, np.float32), np.ones((len(points), 1), np.float32)])
+    for start, end in zip(offsets[:-1].tolist(), offsets[1:].tolist()):
+        spline = curve.splines.new('POLY')
+        spline.points.add(end - start - 1)
+        spline.points.foreach_set("co", homogeneous[start:end].ravel())
+    return bpy.data.objects.new(name, curve)
+
+
+def polyline_object(name, points, offsets, radius, material):
+    """A new, unlinked curve object drawing the polylines with tubes of `radius`.
+
+    points: (p, 3) in the object space of the object the curves belong to;
+    polyline i is points[offsets[i]:offsets[i + 1]].
+    """
+    make = _curves_object if bulk_curves_available() else _legacy_curve_object
+    obj = make(name, points, np.asarray(offsets), radius)
+    obj.data.materials.append(material)
+    return obj
