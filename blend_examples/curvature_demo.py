@@ -18,12 +18,13 @@ import math
 import sys
 import tempfile
 import time
-import zipfile
 from pathlib import Path
 
-import addon_utils
 import bpy
 from mathutils import Vector
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import demo_support  # noqa: E402 (next to this script)
 
 MAJOR_RADIUS, MINOR_RADIUS = 1.0, 0.3
 # K is 1/(r (R + r)) = 2.6 at the outer equator and -1/(r (R - r)) = -4.8 at the
@@ -39,34 +40,6 @@ def parse_arguments():
     parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
     parser.add_argument("--out", required=True, type=Path, help="output directory")
     return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
-
-
-def unpack_addon(path, directory):
-    """The add-on `path` (zip or folder) as an importable package in `directory`;
-    returns its module name."""
-    if path.is_dir():
-        sys.path.insert(0, str(path.resolve().parent))
-        return path.resolve().name
-    with zipfile.ZipFile(path) as archive:
-        names = archive.namelist()
-        if "__init__.py" in names:  # extension layout: files at the zip root
-            archive.extractall(directory / "surfvol_blender")
-            module = "surfvol_blender"
-        else:  # legacy layout: one top folder
-            archive.extractall(directory)
-            module = names[0].split("/")[0]
-    sys.path.insert(0, str(directory))
-    return module
-
-
-def enable_addon(path, directory):
-    module_name = unpack_addon(path, directory)
-    module = addon_utils.enable(module_name, default_set=True)
-    if module is None:
-        sys.exit(f"curvature_demo: could not enable the add-on {module_name} from {path}")
-    if module.native.problem:
-        sys.exit(f"curvature_demo: {module.native.problem}")
-    return module
 
 
 def build_torus():
@@ -108,21 +81,8 @@ def stage(scene):
     sun.data.energy = 3.0
     sun.data.angle = math.radians(10)
     look_at(sun, (0, 0, 0))
-    world = bpy.data.worlds.new("Studio") if scene.world is None else scene.world
-    scene.world = world
-    world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.25, 0.25, 0.27, 1.0)
-    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.6
-
-    scene.render.engine = 'CYCLES'
-    scene.cycles.device = 'CPU'
-    scene.cycles.samples = SAMPLES
-    scene.cycles.use_denoising = False  # Debian's Cycles is built without OpenImageDenoise
-    scene.cycles.max_bounces = 3  # a lone matte object: more bounces cost time and add nothing
-    scene.render.resolution_x, scene.render.resolution_y = RESOLUTION
-    scene.render.resolution_percentage = 100
-    scene.render.image_settings.file_format = 'PNG'
-    scene.view_settings.view_transform = 'Standard'  # show the colour map as it is (not Filmic/AgX)
+    demo_support.studio_world(scene)
+    demo_support.cycles_settings(scene, SAMPLES, RESOLUTION)
 
 
 def main():
@@ -130,7 +90,7 @@ def main():
     args.out.mkdir(parents=True, exist_ok=True)
     bpy.ops.wm.read_factory_settings(use_empty=True)
     with tempfile.TemporaryDirectory(prefix="surfvol-demo-") as directory:
-        enable_addon(args.addon, Path(directory))
+        demo_support.enable_addon(args.addon, Path(directory), "curvature_demo")
         torus = build_torus()
         result = bpy.ops.surfvol.curvature(normals='AREA', color_by='GAUSS', color_percentile=COLOR_PERCENTILE)
         if result != {'FINISHED'}:

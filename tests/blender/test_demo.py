@@ -30,3 +30,19 @@ def test_demo_renders_both_signs(addon, tmp_path):
     red = np.mean(rgb[:, 0] > rgb[:, 2] + 0.2)
     blue = np.mean(rgb[:, 2] > rgb[:, 0] + 0.2)
     assert red > 0.05 and blue > 0.04, (red, blue)  # measured 0.084-0.090 and 0.077-0.080
+
+
+GLYPHS_DEMO = REPO / "blend_examples" / "curvature_glyphs_demo.py"
+
+
+def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
+    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+               "--python", str(GLYPHS_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
+               "--samples", "2", "--resolution", "400", "225"]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    assert (tmp_path / "curvature_glyphs_demo.blend").is_file()
+    rgb = image_pixels(tmp_path / "curvature_glyphs_demo.png")[:, :3]
+    green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
+    red = np.mean((rgb[:, 0] > rgb[:, 1] + 0.15) & (rgb[:, 0] > rgb[:, 2] + 0.15))
+    assert green > 0.03 and red > 0.02, (green, red)

@@ -1,0 +1,56 @@
+"""What the example scripts share: enabling the add-on from a zip or folder
+without installing it, and the studio world and Cycles settings they render with."""
+import sys
+import zipfile
+
+import addon_utils
+import bpy
+
+
+def unpack_addon(path, directory):
+    """The add-on `path` (zip or folder) as an importable package in `directory`;
+    returns its module name."""
+    if path.is_dir():
+        sys.path.insert(0, str(path.resolve().parent))
+        return path.resolve().name
+    with zipfile.ZipFile(path) as archive:
+        names = archive.namelist()
+        if "__init__.py" in names:  # extension layout: files at the zip root
+            archive.extractall(directory / "surfvol_blender")
+            module = "surfvol_blender"
+        else:  # legacy layout: one top folder
+            archive.extractall(directory)
+            module = names[0].split("/")[0]
+    sys.path.insert(0, str(directory))
+    return module
+
+
+def enable_addon(path, directory, program):
+    """Enables the add-on at `path` from a copy in `directory`; exits naming `program` if it cannot."""
+    module_name = unpack_addon(path, directory)
+    module = addon_utils.enable(module_name, default_set=True)
+    if module is None:
+        sys.exit(f"{program}: could not enable the add-on {module_name} from {path}")
+    if module.native.problem:
+        sys.exit(f"{program}: {module.native.problem}")
+    return module
+
+
+def studio_world(scene):
+    world = bpy.data.worlds.new("Studio") if scene.world is None else scene.world
+    scene.world = world
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.25, 0.25, 0.27, 1.0)
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.6
+
+
+def cycles_settings(scene, samples, resolution):
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device = 'CPU'
+    scene.cycles.samples = samples
+    scene.cycles.use_denoising = False  # Debian's Cycles is built without OpenImageDenoise
+    scene.cycles.max_bounces = 3  # matte objects: more bounces cost time and add nothing
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 100
+    scene.render.image_settings.file_format = 'PNG'
+    scene.view_settings.view_transform = 'Standard'  # show the colours as they are (not Filmic/AgX)
