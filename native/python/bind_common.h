@@ -67,5 +67,6 @@ void bind_volume(py::module_& m);
 void bind_features(py::module_& m);
 void bind_curvature_estimators(py::module_& m);
 void bind_curvature_evaluation(py::module_& m);
+void bind_curvature_glyphs(py::module_& m);
 
 }  // namespace surfvol::bind

@@ -7,6 +7,7 @@ callback returned False; all derive from ``surfvol.Error``.
 """
 from ._surfvol import (  # noqa: F401
     Cancelled,
+    CurvatureGlyphs,
     CurvatureResult,
     CurvatureTestMesh,
     EncodedConnectivity,
@@ -16,6 +17,7 @@ from ._surfvol import (  # noqa: F401
     IsosurfaceResult,
     LinearType6,
     ParseError,
+    Polylines,
     RaycastResult,
     Raycaster,
     Stripification,
@@ -50,6 +52,8 @@ from ._surfvol import (  # noqa: F401
     super_spline,
     symmetric_range,
     triangle_curvature,
+    triangle_curvature_glyphs,
+    vertex_curvature_glyphs,
     vertex_normals,
     vertex_normals_from_corners,
     write_nrrd,
