@@ -12,7 +12,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from . import curve_io, mesh_io, native
-from .operators import ProgressForwarder, format_duration, unavailable_message
+from .operator_support import ProgressForwarder, format_duration, unavailable_message
 
 # Public API (docs/blender.md): one child object per kind, named "<object> <label>",
 # with the custom property GLYPH_PROPERTY = kind.
@@ -168,3 +168,12 @@ class SURFVOL_OT_curvature_glyphs(bpy.types.Operator):
 
 def menu_entry(self, context):
     self.layout.operator(SURFVOL_OT_curvature_glyphs.bl_idname, text="surfvol Curvature Glyphs", icon='CURVE_DATA')
+
+
+def draw_panel(layout, context):
+    layout.operator(SURFVOL_OT_curvature_glyphs.bl_idname, icon='CURVE_DATA')
+
+
+# Registration (see registry.py).
+CLASSES = (SURFVOL_OT_curvature_glyphs,)
+MENU_ENTRIES = (("VIEW3D_MT_object", menu_entry),)

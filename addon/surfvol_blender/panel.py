@@ -3,7 +3,7 @@ import textwrap
 
 import bpy
 
-from . import glyphs, native, operators
+from . import native, registry
 
 
 class VIEW3D_PT_surfvol(bpy.types.Panel):
@@ -19,16 +19,8 @@ class VIEW3D_PT_surfvol(bpy.types.Panel):
         if native.module is None:
             self._draw_problem(context, layout.box(), native.problem)
             return
-        layout.operator(operators.SURFVOL_OT_curvature.bl_idname, icon='MOD_SMOOTH')
-        layout.operator(glyphs.SURFVOL_OT_curvature_glyphs.bl_idname, icon='CURVE_DATA')
-        obj = context.active_object
-        mesh = obj.data if obj is not None and obj.type == 'MESH' else None
-        if mesh is not None and operators.COLOR_ATTRIBUTE in mesh.attributes:
-            shading = context.space_data.shading
-            column = layout.column(align=True)
-            column.label(text=f"Shown: {operators.COLOR_ATTRIBUTE}", icon='GROUP_VCOL')
-            if shading.type == 'SOLID':
-                column.prop(shading, "color_type", text="")
+        for module in registry.MODULES:
+            module.draw_panel(layout, context)
         layout.label(text=f"surfvol {native.module.__version__}")
 
     @staticmethod

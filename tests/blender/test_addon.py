@@ -54,7 +54,7 @@ def test_operator_registered_with_undo(addon):
 
 def test_in_object_menu_for_f3_search(addon):
     entries = bpy.types.VIEW3D_MT_object._dyn_ui_initialize()
-    assert addon.package.operators.menu_entry in entries
+    assert addon.package.curvature.menu_entry in entries
     assert addon.package.glyphs.menu_entry in entries
 
 
@@ -115,7 +115,7 @@ def test_progress_forwarded_to_window_manager(addon):
     window_manager = SimpleNamespace(progress_begin=lambda lo, hi: calls.append(("begin", lo, hi)),
                                      progress_update=lambda value: calls.append(("update", value)),
                                      progress_end=lambda: calls.append(("end",)))
-    with addon.package.operators.ProgressForwarder(window_manager) as progress:
+    with addon.package.operator_support.ProgressForwarder(window_manager) as progress:
         assert progress(0.5) is True
     assert calls == [("begin", 0.0, 1.0), ("update", 0.5), ("end",)]
 
@@ -123,12 +123,12 @@ def test_progress_forwarded_to_window_manager(addon):
 def test_operator_forwards_the_module_progress(addon, monkeypatch):
     fractions = []
 
-    class Recording(addon.package.operators.ProgressForwarder):
+    class Recording(addon.package.operator_support.ProgressForwarder):
         def __call__(self, fraction):
             fractions.append(fraction)
             return super().__call__(fraction)
 
-    monkeypatch.setattr(addon.package.operators, "ProgressForwarder", Recording)
+    monkeypatch.setattr(addon.package.curvature, "ProgressForwarder", Recording)
     support.uv_sphere(1.0)
     support.curvature()
     assert fractions and fractions == sorted(fractions) and fractions[-1] == pytest.approx(1.0)

@@ -6,48 +6,12 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
 from . import mesh_io, native
+from .operator_support import ProgressForwarder, format_duration, unavailable_message
 
 # Public API: the attributes the operator writes (see docs/blender.md).
 SCALAR_ATTRIBUTES = {"k1": "curv_k1", "k2": "curv_k2", "mean": "curv_mean", "gauss": "curv_gauss"}
 VECTOR_ATTRIBUTES = {"dir1": "curv_dir1", "dir2": "curv_dir2"}
 COLOR_ATTRIBUTE = "curv_color"
-
-
-def format_duration(seconds):
-    return f"{seconds * 1e3:.1f} ms" if seconds < 1 else f"{seconds:.2f} s"
-
-
-class ProgressForwarder:
-    """The module's progress callback, forwarded to the window manager's
-    progress indicator (wm.progress_begin/update/end)."""
-
-    def __init__(self, window_manager):
-        self.window_manager = window_manager
-
-    def __enter__(self):
-        self.window_manager.progress_begin(0.0, 1.0)
-        return self
-
-    def __call__(self, fraction):
-        self.window_manager.progress_update(fraction)
-        return True  # never cancels: execute() runs to the end
-
-    def __exit__(self, *exc_info):
-        self.window_manager.progress_end()
-
-
-def unavailable_message(context):
-    """Why the operator cannot run on `context`, or None if it can."""
-    if native.module is None:
-        return native.problem
-    obj = context.active_object
-    if obj is None or obj.type != 'MESH':
-        return "The active object must be a mesh"
-    if context.mode != 'OBJECT':
-        return "Switch to Object Mode first"
-    if obj.data.library is not None:
-        return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
-    return None
 
 
 class SURFVOL_OT_curvature(bpy.types.Operator):
@@ -163,3 +127,21 @@ def menu_entry(self, context):
     """Object menu entry (makes the operator findable with F3)."""
     self.layout.separator()
     self.layout.operator(SURFVOL_OT_curvature.bl_idname, text="surfvol Curvature", icon='MOD_SMOOTH')
+
+
+def draw_panel(layout, context):
+    """The operator in the sidebar, and how to show its colours once it has run."""
+    layout.operator(SURFVOL_OT_curvature.bl_idname, icon='MOD_SMOOTH')
+    obj = context.active_object
+    mesh = obj.data if obj is not None and obj.type == 'MESH' else None
+    if mesh is not None and COLOR_ATTRIBUTE in mesh.attributes:
+        shading = context.space_data.shading
+        column = layout.column(align=True)
+        column.label(text=f"Shown: {COLOR_ATTRIBUTE}", icon='GROUP_VCOL')
+        if shading.type == 'SOLID':
+            column.prop(shading, "color_type", text="")
+
+
+# Registration (see registry.py).
+CLASSES = (SURFVOL_OT_curvature,)
+MENU_ENTRIES = (("VIEW3D_MT_object", menu_entry),)

@@ -1,0 +1,39 @@
+"""What every surfvol operator shares: durations, progress, and when an operator on the active mesh can run."""
+from . import native
+
+
+def format_duration(seconds):
+    return f"{seconds * 1e3:.1f} ms" if seconds < 1 else f"{seconds:.2f} s"
+
+
+class ProgressForwarder:
+    """The module's progress callback, forwarded to the window manager's
+    progress indicator (wm.progress_begin/update/end)."""
+
+    def __init__(self, window_manager):
+        self.window_manager = window_manager
+
+    def __enter__(self):
+        self.window_manager.progress_begin(0.0, 1.0)
+        return self
+
+    def __call__(self, fraction):
+        self.window_manager.progress_update(fraction)
+        return True  # never cancels: execute() runs to the end
+
+    def __exit__(self, *exc_info):
+        self.window_manager.progress_end()
+
+
+def unavailable_message(context):
+    """Why the operator cannot run on `context`, or None if it can."""
+    if native.module is None:
+        return native.problem
+    obj = context.active_object
+    if obj is None or obj.type != 'MESH':
+        return "The active object must be a mesh"
+    if context.mode != 'OBJECT':
+        return "Switch to Object Mode first"
+    if obj.data.library is not None:
+        return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
+    return None
