@@ -6,15 +6,23 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
 from . import mesh_io, native
-from .operator_support import ProgressForwarder, format_duration, unavailable_message
+from .operator_support import ActiveMeshOperator, ProgressForwarder, format_duration
 
 # Public API: the attributes the operator writes (see docs/blender.md).
 SCALAR_ATTRIBUTES = {"k1": "curv_k1", "k2": "curv_k2", "mean": "curv_mean", "gauss": "curv_gauss"}
 VECTOR_ATTRIBUTES = {"dir1": "curv_dir1", "dir2": "curv_dir2"}
 COLOR_ATTRIBUTE = "curv_color"
 
+# Where the vertex normals of the normal-based tensors come from (shared by the glyph operator).
+NORMAL_SOURCES = (
+    ('AREA', "Area Weighted", "Estimate normals, weighting face normals by face area"),
+    ('ANGLE', "Angle Weighted", "Estimate normals, weighting face normals by corner angle"),
+    ('BLENDER', "Blender Normals",
+     "Blender's own face-corner normals (smooth/flat shading, sharp edges, custom normals), averaged per vertex"),
+)
 
-class SURFVOL_OT_curvature(bpy.types.Operator):
+
+class SURFVOL_OT_curvature(ActiveMeshOperator, bpy.types.Operator):
     """Estimate curvature and principal directions per vertex, stored as curv_* attributes"""
 
     bl_idname = "surfvol.curvature"
@@ -24,13 +32,7 @@ class SURFVOL_OT_curvature(bpy.types.Operator):
     normals: EnumProperty(
         name="Normals",
         description="Vertex normals the curvature is estimated from",
-        items=(
-            ('AREA', "Area Weighted", "Estimate normals, weighting face normals by face area"),
-            ('ANGLE', "Angle Weighted", "Estimate normals, weighting face normals by corner angle"),
-            ('BLENDER', "Blender Normals",
-             "Blender's own face-corner normals (smooth/flat shading, sharp edges, custom normals), "
-             "averaged per vertex"),
-        ),
+        items=NORMAL_SOURCES,
         default='AREA',
     )
     vertex_weighting: EnumProperty(
@@ -68,13 +70,6 @@ class SURFVOL_OT_curvature(bpy.types.Operator):
         "the vertices (deform only, e.g. Displace, Simple Deform, Armature)",
         default=True,
     )
-
-    @classmethod
-    def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
 
     def execute(self, context):
         obj = context.active_object

@@ -12,7 +12,8 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from . import curve_io, mesh_io, native
-from .operator_support import ProgressForwarder, format_duration, unavailable_message
+from .curvature import NORMAL_SOURCES
+from .operator_support import ActiveMeshOperator, ProgressForwarder, format_duration
 
 # Public API (docs/blender.md): one child object per kind, named "<object> <label>",
 # with the custom property GLYPH_PROPERTY = kind.
@@ -54,7 +55,7 @@ def remove_glyphs(obj):
             (bpy.data.hair_curves if isinstance(data, bpy.types.Curves) else bpy.data.curves).remove(data)
 
 
-class SURFVOL_OT_curvature_glyphs(bpy.types.Operator):
+class SURFVOL_OT_curvature_glyphs(ActiveMeshOperator, bpy.types.Operator):
     """Draw focal surfaces of Gaussian and mean curvature and principal directions as curve objects"""
 
     bl_idname = "surfvol.curvature_glyphs"
@@ -76,11 +77,7 @@ class SURFVOL_OT_curvature_glyphs(bpy.types.Operator):
     normals: EnumProperty(
         name="Normals",
         description="Vertex normals the tensor is estimated from",
-        items=(
-            ('AREA', "Area Weighted", "Estimate normals, weighting face normals by face area"),
-            ('ANGLE', "Angle Weighted", "Estimate normals, weighting face normals by corner angle"),
-            ('BLENDER', "Blender Normals", "Blender's face-corner normals, averaged per vertex"),
-        ),
+        items=NORMAL_SOURCES,
         default='AREA',
     )
     show_gauss: BoolProperty(name="Gaussian", description="Focal surface of K", default=True)
@@ -106,13 +103,6 @@ class SURFVOL_OT_curvature_glyphs(bpy.types.Operator):
                              default=0.0, min=0.0, subtype='DISTANCE')
     use_modifiers: BoolProperty(name="Use Modifiers", description="Draw the mesh as deformed by its modifiers "
                                 "(they must keep the vertices)", default=True)
-
-    @classmethod
-    def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
 
     def execute(self, context):
         obj = context.active_object

@@ -37,3 +37,15 @@ def unavailable_message(context):
     if obj.data.library is not None:
         return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
     return None
+
+
+class ActiveMeshOperator:
+    """Mixin for operators on the active mesh in Object Mode: greys them out,
+    with the reason as the tooltip, when unavailable_message() objects."""
+
+    @classmethod
+    def poll(cls, context):
+        message = unavailable_message(context)
+        if message:
+            cls.poll_message_set(message)
+        return message is None

@@ -45,13 +45,8 @@ struct Scratch {
 }  // namespace
 
 CurvatureResult cubic_fit_curvature(MeshView mesh, std::span<const double> normals_in, const FitOptions& options) {
-  validate_mesh(mesh);
-  detail::check_fit_options(options);
-  const std::vector<double> normals = detail::unit_vertex_normals(mesh, normals_in, options);
-  if (options.progress && !options.progress(0.1)) throw Cancelled();
-  const detail::VertexNeighbours adjacency(mesh);
   CurvatureResult r;
-  detail::init_result(r, mesh.num_vertices());
+  const auto [normals, adjacency] = detail::prepare_fit(mesh, normals_in, options, r);
   const double min_rcond = options.min_reciprocal_condition;
 
   detail::for_each_vertex_fit<Scratch>(
@@ -96,10 +91,8 @@ CurvatureResult cubic_fit_curvature(MeshView mesh, std::span<const double> norma
                    detail::solve_truncated(A.leftCols(3), b, min_rcond, s.solution);
         }
         if (!solved) return detail::FitOutcome::Failed;
-        Eigen::Matrix2d whitened_hessian;
-        whitened_hessian << s.solution(0), s.solution(1), s.solution(1), s.solution(2);
         // Back to the frame, and undo the length scaling (second derivatives ~ 1/length).
-        const Eigen::Matrix2d shape = -(W.transpose() * whitened_hessian * W) / frame.scale;
+        const Eigen::Matrix2d shape = -detail::frame_hessian(s.solution, 0, W) / frame.scale;
         detail::store_principal(out, v,
                                 detail::symmetric_principal(shape(0, 0), shape(0, 1), shape(1, 1), frame.b1, frame.b2),
                                 frame.n);

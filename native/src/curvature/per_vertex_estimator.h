@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "common/curvature_frame.h"
+#include "common/least_squares.h"
 #include "common/parallel.h"
 #include "common/vec3.h"
+#include "common/vertex_rings.h"
 #include "surfvol/curvature_estimators.h"
 #include "surfvol/errors.h"
 
@@ -49,6 +51,24 @@ inline std::vector<double> unit_vertex_normals(MeshView mesh, std::span<const do
     store_vec3(unit, v, len > 0 ? V3(n / len) : V3::Zero());
   }
   return unit;
+}
+
+// What the height-field fits (CF, QF, QT) set up before their loop over
+// vertices: checked input, unit vertex normals, the vertex neighbours, and
+// the result with every vertex invalid until its fit succeeds.
+struct FitInputs {
+  std::vector<double> normals;
+  VertexNeighbours adjacency;
+};
+
+inline FitInputs prepare_fit(MeshView mesh, std::span<const double> given_normals, const FitOptions& options,
+                             CurvatureResult& r) {
+  validate_mesh(mesh);
+  check_fit_options(options);
+  std::vector<double> normals = unit_vertex_normals(mesh, given_normals, options);
+  if (options.progress && !options.progress(0.1)) throw Cancelled();
+  init_result(r, mesh.num_vertices());
+  return {std::move(normals), VertexNeighbours(mesh)};
 }
 
 // The tangent frame of a vertex for height-field fits: origin at the
@@ -123,6 +143,23 @@ inline void height_samples(std::span<const double> positions, const TangentFrame
   s.whitened = whitening(s.points, s.W);
   if (!s.whitened) s.W.setIdentity();
   for (V3& p : s.points) p.head<2>() = s.W * p.head<2>();
+}
+
+// Least squares for the coefficients of a fit in whitened coordinates:
+// only a well-conditioned system (which needs whitened samples), or with
+// `truncated` any system through the truncated SVD.
+inline bool solve_height_fit(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                             const HeightSamples& samples, double min_rcond, bool truncated, Eigen::VectorXd& x) {
+  return truncated ? solve_truncated(A, b, min_rcond, x)
+                   : samples.whitened && solve_well_conditioned(A, b, min_rcond, x);
+}
+
+// The Hessian [[A, B], [B, C]] in the tangent frame from the coefficients
+// of A/2 x^2 + B xy + C/2 y^2 at `first` in a whitened solution.
+inline Eigen::Matrix2d frame_hessian(const Eigen::VectorXd& solution, Eigen::Index first, const Eigen::Matrix2d& W) {
+  Eigen::Matrix2d whitened;
+  whitened << solution(first), solution(first + 1), solution(first + 1), solution(first + 2);
+  return W.transpose() * whitened * W;
 }
 
 // Runs fit(v, scratch, result) for every vertex in parallel; `fit` stores

@@ -45,25 +45,16 @@ bool fit(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, do
     s.A.row(Eigen::Index(i)) << 0.5 * x * x, x * y, 0.5 * y * y;
     s.b(Eigen::Index(i)) = points[i].z();
   }
-  const bool solved = truncated ? detail::solve_truncated(s.A, s.b, min_rcond, s.solution)
-                                : s.samples.whitened && detail::solve_well_conditioned(s.A, s.b, min_rcond, s.solution);
-  if (!solved) return false;
-  Eigen::Matrix2d whitened_hessian;
-  whitened_hessian << s.solution(0), s.solution(1), s.solution(1), s.solution(2);
-  H = s.samples.W.transpose() * whitened_hessian * s.samples.W;
+  if (!detail::solve_height_fit(s.A, s.b, s.samples, min_rcond, truncated, s.solution)) return false;
+  H = detail::frame_hessian(s.solution, 0, s.samples.W);
   return true;
 }
 
 }  // namespace
 
 CurvatureResult quadratic_fit_curvature(MeshView mesh, std::span<const double> normals_in, const FitOptions& options) {
-  validate_mesh(mesh);
-  detail::check_fit_options(options);
-  const std::vector<double> normals = detail::unit_vertex_normals(mesh, normals_in, options);
-  if (options.progress && !options.progress(0.1)) throw Cancelled();
-  const detail::VertexNeighbours adjacency(mesh);
   CurvatureResult r;
-  detail::init_result(r, mesh.num_vertices());
+  const auto [normals, adjacency] = detail::prepare_fit(mesh, normals_in, options, r);
   const double min_rcond = options.min_reciprocal_condition;
 
   detail::for_each_vertex_fit<Scratch>(

@@ -65,15 +65,11 @@ bool fit(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, bo
     s.A.row(Eigen::Index(i)).tail<3>() << 0.5 * u * u, u * v, 0.5 * v * v;
     s.b(Eigen::Index(i)) = points[i].z();
   }
-  const bool solved = truncated ? detail::solve_truncated(s.A, s.b, min_rcond, s.solution)
-                                : s.samples.whitened && detail::solve_well_conditioned(s.A, s.b, min_rcond, s.solution);
-  if (!solved) return false;
+  if (!detail::solve_height_fit(s.A, s.b, s.samples, min_rcond, truncated, s.solution)) return false;
   const Eigen::Matrix2d& W = s.samples.W;
   if (linear) t.gradient = W.transpose() * s.solution.head<2>();
   else t.gradient.setZero();
-  Eigen::Matrix2d whitened_hessian;
-  whitened_hessian << s.solution(first), s.solution(first + 1), s.solution(first + 1), s.solution(first + 2);
-  t.hessian = W.transpose() * whitened_hessian * W;
+  t.hessian = detail::frame_hessian(s.solution, first, W);
   return true;
 }
 
@@ -81,13 +77,8 @@ bool fit(MeshView mesh, const detail::TangentFrame& frame, std::size_t count, bo
 
 CurvatureResult quadratic_taylor_curvature(MeshView mesh, std::span<const double> normals_in,
                                            const FitOptions& options) {
-  validate_mesh(mesh);
-  detail::check_fit_options(options);
-  const std::vector<double> normals = detail::unit_vertex_normals(mesh, normals_in, options);
-  if (options.progress && !options.progress(0.1)) throw Cancelled();
-  const detail::VertexNeighbours adjacency(mesh);
   CurvatureResult r;
-  detail::init_result(r, mesh.num_vertices());
+  const auto [normals, adjacency] = detail::prepare_fit(mesh, normals_in, options, r);
   const double min_rcond = options.min_reciprocal_condition;
 
   detail::for_each_vertex_fit<Scratch>(
