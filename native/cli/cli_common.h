@@ -49,6 +49,7 @@ json summary(const std::vector<double>& values);
 ProgressCallback progress_bar();
 
 int run_curvature(Args args);
+int run_glyphs(Args args);
 int run_conn(Args args);
 int run_volume(Args args);
 int run_features(Args args);

@@ -16,6 +16,13 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
+    "  glyphs IN [-o OUT.obj] [--json] [--setting triangles|vertices] [--subdivisions N]\n"
+    "         [--direction-subdivisions N] [--scale-gauss S] [--scale-mean S] [--scale-directions S]\n"
+    "         [--no-gauss] [--no-mean] [--no-directions] [--normals area|angle] [--threads N]\n"
+    "      curvature glyphs (thesis 3.2.3): boundary curves of the focal surfaces of K and H split by\n"
+    "      sign (K+ K- H+ H-) and principal-direction segments (t1 t2), per independent triangle or\n"
+    "      from per-vertex curvature; scales 0 (default): automatic. -o writes OBJ line elements,\n"
+    "      one object per kind.\n"
     "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic] [--traversal preorder|postorder]\n"
     "                         [--position-bits N] [--json]\n"
     "      lossless connectivity code with zig-zag strips (thesis 4) and positions quantized to N\n"
@@ -55,6 +62,7 @@ int main(int argc, char** argv) {
   using namespace surfvol::cli;
   const std::map<std::string, int (*)(Args)> commands = {
       {"curvature", run_curvature},
+      {"glyphs", run_glyphs},
       {"conn", run_conn},
       {"volume", run_volume},
       {"features", run_features},

@@ -1,9 +1,12 @@
-"""Undo/redo of surfvol.curvature, run by test_undo.py in a Blender with a
-window (under Xvfb): in background mode Blender has no undo stack.
+"""Undo/redo of a surfvol operator on a UV sphere, run by test_undo.py in a
+Blender with a window (under Xvfb): in background mode Blender has no undo stack.
 
-    blender --factory-startup --python undo_session.py -- ADDON_MODULE RESULT_JSON
+    blender --factory-startup --python undo_session.py -- ADDON_MODULE OPERATOR RESULT_JSON
 
-Writes {"steps": [...], "error": traceback or null} to RESULT_JSON, then
+OPERATOR is e.g. "curvature" for bpy.ops.surfvol.curvature. Writes
+{"steps": [[step, objects, attributes], ...], "error": traceback or null}
+(before, operator, undo, redo; the scene's object names and the active
+mesh's attribute names after each) to RESULT_JSON, then
 exits (sys.exit: wm.quit_blender waits for an event loop turn that, in
 Blender 4.x without input events, never comes).
 """
@@ -15,18 +18,18 @@ import bpy
 
 
 def state():
-    """The active object's name and its curv_* attributes."""
+    """The scene's object names and the active mesh's attribute names."""
     obj = bpy.context.active_object
-    return obj.name, sorted(a.name for a in obj.data.attributes if a.name.startswith("curv_"))
+    return sorted(o.name for o in bpy.data.objects), sorted(a.name for a in obj.data.attributes)
 
 
-def run(addon_module):
-    steps = []
+def run(addon_module, operator):
     assert bpy.ops.preferences.addon_enable(module=addon_module) == {'FINISHED'}
     bpy.ops.mesh.primitive_uv_sphere_add()
     bpy.ops.ed.undo_push(message="Sphere")
+    steps = [("before", *state())]
     # execution context, undo=True: push an undo step like a click in the UI does
-    assert bpy.ops.surfvol.curvature('EXEC_DEFAULT', True) == {'FINISHED'}
+    assert getattr(bpy.ops.surfvol, operator)('EXEC_DEFAULT', True) == {'FINISHED'}
     steps.append(("operator", *state()))
     bpy.ops.ed.undo()
     steps.append(("undo", *state()))
@@ -36,10 +39,10 @@ def run(addon_module):
 
 
 def main():
-    addon_module, result_path = sys.argv[sys.argv.index("--") + 1:]
+    addon_module, operator, result_path = sys.argv[sys.argv.index("--") + 1:]
     result = {"steps": None, "error": None}
     try:
-        result["steps"] = run(addon_module)
+        result["steps"] = run(addon_module, operator)
     except Exception:
         result["error"] = traceback.format_exc()
     with open(result_path, "w") as out:

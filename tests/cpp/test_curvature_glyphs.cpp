@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <string>
 
 #include "surfvol/curvature_evaluation.h"
 #include "surfvol/curvature_glyphs.h"
@@ -227,4 +229,26 @@ TEST(CurvatureGlyphs, BadInputIsRejected) {
   for (double x : g.gauss_positive.points) ASSERT_TRUE(std::isfinite(x));
   EXPECT_EQ(g.dir1.size(), m.exact.valid.size() - 1);
   EXPECT_GT(edge_count(m.mesh.view()), g.gauss_positive.size());
+}
+
+TEST(Polylines, ObjWriterNumbersPointsAcrossObjectsAndSkipsSinglePoints) {
+  Polylines a, b;
+  a.points = {0, 0, 0, 1, 0, 0, 1, 1, 0};  // one polyline of 3 points
+  a.offsets = {0, 3};
+  b.points = {5, 5, 5, 6, 6, 6, 7, 7, 7};  // a lone point, then a segment
+  b.offsets = {0, 1, 3};
+  const std::string path = ::testing::TempDir() + "/surfvol_polylines.obj";
+  const NamedPolylines groups[] = {{"first", &a}, {"second", &b}};
+  write_obj_polylines(path, groups);
+  std::ifstream in(path);
+  std::vector<std::string> elements;
+  for (std::string line; std::getline(in, line);)
+    if (line[0] == 'o' || line[0] == 'l') elements.push_back(line);
+  EXPECT_EQ(elements, (std::vector<std::string>{"o first", "l 1 2 3", "o second", "l 5 6"}));
+
+  b.offsets = {0, 2};  // does not cover the points
+  EXPECT_THROW(write_obj_polylines(path, groups), InvalidInput);
+  const NamedPolylines unnamed[] = {{"two words", &a}};
+  EXPECT_THROW(write_obj_polylines(path, unnamed), InvalidInput);
+  EXPECT_THROW(write_obj_polylines("/nonexistent/dir/x.obj", std::span(groups, 1)), Error);
 }

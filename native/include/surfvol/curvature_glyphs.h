@@ -24,22 +24,10 @@
 
 #include "surfvol/curvature.h"
 #include "surfvol/mesh.h"
+#include "surfvol/polylines.h"
 #include "surfvol/progress.h"
 
 namespace surfvol {
-
-// Polyline i runs through points [offsets[i], offsets[i + 1]) (3 doubles each).
-struct Polylines {
-  std::vector<double> points;
-  std::vector<uint32_t> offsets{0};
-
-  std::size_t size() const { return offsets.size() - 1; }
-  std::size_t num_points() const { return points.size() / 3; }
-};
-
-// Pairs of point indices joining consecutive points of every polyline
-// (2 per segment), e.g. the edges of a mesh that draws them.
-std::vector<int32_t> polyline_segments(const Polylines& lines);
 
 struct CurvatureGlyphs {
   Polylines gauss_positive, gauss_negative;  // boundary curves of x_K where K > 0 / K < 0

@@ -181,15 +181,6 @@ void check_options(const GlyphOptions& o) {
 
 }  // namespace
 
-std::vector<int32_t> polyline_segments(const Polylines& lines) {
-  std::vector<int32_t> segments;
-  segments.reserve(2 * lines.num_points());
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    for (uint32_t p = lines.offsets[i]; p + 1 < lines.offsets[i + 1]; ++p)
-      segments.insert(segments.end(), {int32_t(p), int32_t(p + 1)});
-  return segments;
-}
-
 CurvatureGlyphs triangle_curvature_glyphs(MeshView mesh, std::span<const double> normals_in,
                                           const GlyphOptions& options) {
   validate_mesh(mesh);
