@@ -5,15 +5,19 @@ The one place where Blender versions differ for curves; everything else is share
 - Blender with ``Curves.add_curves`` (4.1+): a Curves object (the curve type
   of hair and Geometry Nodes), filled with whole arrays: poly curves whose
   points carry a ``radius``. Cycles and Eevee render them as strands.
-- Older Blender (3.4): a legacy Curve with one POLY spline per polyline and a
-  bevel. Its API creates splines one at a time; that costs about 8 µs per
-  polyline (0.4 s for 50,000 measured on 3.4), and there is no bulk
-  alternative there (converting a mesh of edges to a curve took 56 s).
+- Older Blender (3.4): a legacy Curve with one POLY spline per polyline. Its
+  API creates splines one at a time; that costs about 8 µs per polyline
+  (0.4 s for 50,000 measured on 3.4), and there is no bulk alternative there
+  (converting a mesh of edges to a curve took 56 s). The tubes come from a
+  Geometry Nodes modifier (Curve to Mesh with a square profile), not from the
+  curve's bevel: for 200,000 two-point splines Blender 3.4 evaluates the
+  bevel in 9.5 s and the modifier in 1.1 s, and renders both as meshes.
 """
 import bpy
 import numpy as np
 
 POLY_CURVE_TYPE = 1  # the "curve_type" attribute: 0 Catmull-Rom (the default of new curves), 1 poly
+TUBES_NODE_GROUP = "surfvol tubes"  # the legacy path's Geometry Nodes group, shared by its objects
 
 
 def bulk_curves_available():
@@ -21,7 +25,7 @@ def bulk_curves_available():
     return "add_curves" in bpy.types.Curves.bl_rna.functions
 
 
-def _curves_object(name, points, offsets, radius):
+def _curves_object(name, points, offsets, radius, material):
     curves = bpy.data.hair_curves.new(name)
     sizes = np.diff(offsets).astype(np.int32)
     if len(sizes):
@@ -34,19 +38,49 @@ def _curves_object(name, points, offsets, radius):
     return bpy.data.objects.new(name, curves)
 
 
-def _legacy_curve_object(name, points, offsets, radius):
+def _tubes_node_group():
+    """Curve to Mesh with a square profile of the group input "Radius", in the group input
+    "Material" (the tubes do not inherit the curve's material in Blender 3.4); Blender 3.x node API."""
+    group = bpy.data.node_groups.get(TUBES_NODE_GROUP)
+    if group is not None:
+        return group
+    group = bpy.data.node_groups.new(TUBES_NODE_GROUP, 'GeometryNodeTree')
+    group.inputs.new('NodeSocketGeometry', "Geometry")
+    group.inputs.new('NodeSocketFloat', "Radius")
+    group.inputs.new('NodeSocketMaterial', "Material")
+    group.outputs.new('NodeSocketGeometry', "Geometry")
+    nodes, links = group.nodes, group.links
+    group_in, group_out = nodes.new('NodeGroupInput'), nodes.new('NodeGroupOutput')
+    profile = nodes.new('GeometryNodeCurvePrimitiveCircle')
+    profile.inputs["Resolution"].default_value = 4  # as bevel_resolution 0: a square tube
+    tubes = nodes.new('GeometryNodeCurveToMesh')
+    tubes.inputs["Fill Caps"].default_value = True
+    links.new(group_in.outputs["Radius"], profile.inputs["Radius"])
+    links.new(group_in.outputs["Geometry"], tubes.inputs["Curve"])
+    links.new(profile.outputs["Curve"], tubes.inputs["Profile Curve"])
+    coloured = nodes.new('GeometryNodeSetMaterial')
+    links.new(tubes.outputs["Mesh"], coloured.inputs["Geometry"])
+    links.new(group_in.outputs["Material"], coloured.inputs["Material"])
+    links.new(coloured.outputs["Geometry"], group_out.inputs["Geometry"])
+    return group
+
+
+def _legacy_curve_object(name, points, offsets, radius, material):
     curve = bpy.data.curves.new(name, 'CURVE')
     curve.dimensions = '3D'
-    curve.bevel_depth = radius
-    curve.bevel_resolution = 0
-    curve.use_fill_caps = True
     # Spline points are (x, y, z, w); one RNA call creates each spline.
     homogeneous = np.hstack([np.asarray(points, np.float32), np.ones((len(points), 1), np.float32)])
     for start, end in zip(offsets[:-1].tolist(), offsets[1:].tolist()):
         spline = curve.splines.new('POLY')
         spline.points.add(end - start - 1)
         spline.points.foreach_set("co", homogeneous[start:end].ravel())
-    return bpy.data.objects.new(name, curve)
+    obj = bpy.data.objects.new(name, curve)
+    group = _tubes_node_group()
+    modifier = obj.modifiers.new("surfvol tubes", 'NODES')
+    modifier.node_group = group
+    modifier[group.inputs["Radius"].identifier] = radius
+    modifier[group.inputs["Material"].identifier] = material
+    return obj
 
 
 def polyline_object(name, points, offsets, radius, material):
@@ -56,6 +90,6 @@ def polyline_object(name, points, offsets, radius, material):
     polyline i is points[offsets[i]:offsets[i + 1]].
     """
     make = _curves_object if bulk_curves_available() else _legacy_curve_object
-    obj = make(name, points, np.asarray(offsets), radius)
-    obj.data.materials.append(material)
+    obj = make(name, points, np.asarray(offsets), radius, material)
+    obj.data.materials.append(material)  # for the viewport's and the user's material slots
     return obj

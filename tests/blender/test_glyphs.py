@@ -8,9 +8,9 @@ import pytest
 import support
 
 CURVE_TYPE = 'CURVES' if "add_curves" in bpy.types.Curves.bl_rna.functions else 'CURVE'
-# Seconds for 100,000 triangles with K, H and directions: the bulk Curves path
-# measured 0.7 s (Blender 4.3); the legacy Curve path 15 s (Blender 3.4), of
-# which 9 s are Blender evaluating the bevels of 400,000 splines.
+# Seconds for 100,000 triangles with K, H and directions, tubes evaluated: the bulk Curves path
+# measured 0.7 s (Blender 4.3); the legacy Curve path 12.6 s (Blender 3.4), of
+# which 8.6 s are Blender evaluating the tubes of 400,000 splines.
 LARGE_MESH_SECONDS = 4.0 if CURVE_TYPE == 'CURVES' else 40.0
 
 
@@ -62,10 +62,35 @@ def test_large_mesh_in_a_few_seconds(addon):
     support.torus(1.0, 0.3, major_segments=256, minor_segments=196)  # 100,352 triangles (256 is the maximum)
     start = time.perf_counter()
     made = support.curvature_glyphs(setting='TRIANGLES', show_mean=True)
+    bpy.context.view_layer.update()  # evaluates the tubes, as the viewport and renderer will
     elapsed = time.perf_counter() - start
     assert support.curve_count(made["dir1"]) == 2 * 256 * 196
     print(f"glyphs of 100,000 triangles: {elapsed:.2f} s")
     assert elapsed < LARGE_MESH_SECONDS, elapsed
+
+
+def test_tubes_have_the_thickness(addon):
+    support.uv_sphere(1.0)
+    segments = support.curvature_glyphs(show_gauss=False, thickness=0.01)["dir1"]
+    if CURVE_TYPE == 'CURVES':  # Blender 4.1+: strands with a radius per point
+        radius = np.zeros(len(segments.data.points), np.float32)
+        segments.data.attributes["radius"].data.foreach_get("value", radius)
+        np.testing.assert_allclose(radius, 0.01, rtol=1e-6)
+        return
+    # Blender 3.4: the tubes modifier of curve_io turns the legacy curve into square tubes.
+    evaluated = segments.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    tubes = evaluated.to_mesh()
+    try:
+        corners = np.array([v.co[:] for v in tubes.vertices])
+        materials = [m.name for m in tubes.materials if m is not None]  # renders in the glyph's colour
+    finally:
+        evaluated.to_mesh_clear()
+    points = support.curve_points(segments)
+    assert len(corners) == 4 * len(points)  # a square around every spline point
+    # Each corner lies at the tube radius from the point it surrounds (corners follow their points in order).
+    distance = np.linalg.norm(corners - np.repeat(points, 4, axis=0), axis=1)
+    np.testing.assert_allclose(distance, 0.01, rtol=1e-3)
+    assert materials == [segments.data.materials[0].name], materials
 
 
 def test_refuses_what_it_cannot_draw(addon):
