@@ -6,6 +6,7 @@ attribute that the viewport and renderer use) are handled where they occur.
 """
 from dataclasses import dataclass
 
+import bpy
 import numpy as np
 
 # foreach_set key per attribute data type, and the value shape per vertex.
@@ -104,3 +105,32 @@ def show_color_attribute(mesh, name):
     colors = mesh.color_attributes
     colors.active_color = colors[name]
     colors.render_color_index = colors.find(name)
+
+
+def new_triangle_mesh(name, vertices, triangles, normals=None):
+    """A new mesh datablock of triangles from (n, 3) vertices and (m, 3) indices.
+
+    With `normals` ((n, 3) unit vectors, zero for "no opinion") the faces are
+    smooth and the normals are stored as custom split normals, one per vertex;
+    Blender < 4.1 shows custom normals only with Auto Smooth on, 4.1+ has no
+    Auto Smooth and always does.
+    """
+    vertices = np.ascontiguousarray(vertices, dtype=np.float32).reshape(-1, 3)
+    triangles = np.ascontiguousarray(triangles, dtype=np.int32).reshape(-1, 3)
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(vertices))
+    mesh.vertices.foreach_set("co", vertices.ravel())
+    mesh.loops.add(3 * len(triangles))
+    mesh.loops.foreach_set("vertex_index", triangles.ravel())
+    mesh.polygons.add(len(triangles))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * len(triangles), 3, dtype=np.int32))
+    if not mesh.polygons.bl_rna.properties["loop_total"].is_readonly:  # Blender < 4.0 needs it set
+        mesh.polygons.foreach_set("loop_total", np.full(len(triangles), 3, dtype=np.int32))
+    mesh.update(calc_edges=True)
+    mesh.validate(clean_customdata=False)  # before the normals, which it would not keep
+    if normals is not None and len(triangles):
+        mesh.polygons.foreach_set("use_smooth", np.ones(len(triangles), dtype=bool))
+        if hasattr(mesh, "use_auto_smooth"):  # Blender < 4.1
+            mesh.use_auto_smooth = True
+        mesh.normals_split_custom_set_from_vertices(np.ascontiguousarray(normals, dtype=np.float32).reshape(-1, 3))
+    return mesh

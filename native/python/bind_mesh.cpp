@@ -69,6 +69,16 @@ void bind_mesh(py::module_& m) {
       py::arg("values"), py::arg("vmin"), py::arg("vmax"), "Blue-white-red RGBA (n, 4) float32, linear.");
 
   m.def(
+      "rainbow_colors",
+      [](const py::object& values, double vmin, double vmax) {
+        const Doubles v = as_values(values, "values");
+        auto c = rainbow_colors(span_of(v), vmin, vmax);
+        return to_numpy(std::move(c), {v.shape(0), 4});
+      },
+      py::arg("values"), py::arg("vmin"), py::arg("vmax"),
+      "Blue-cyan-green-yellow-red RGBA (n, 4) float32, linear (the error colours of thesis Figure 8.1).");
+
+  m.def(
       "symmetric_range",
       [](const py::object& values, double percentile) {
         return symmetric_range(span_of(as_values(values, "values")), percentile);

@@ -6,6 +6,8 @@
 #include "surfvol/linear_type6.h"
 #include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/super_spline_nodal.h"
+#include "surfvol/test_signals.h"
 #include "surfvol/trilinear.h"
 #include "surfvol/triquadratic_bspline.h"
 #include "surfvol/volume.h"
@@ -128,6 +130,18 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
           },
           py::arg("origins"), py::arg("directions"), py::arg("iso"),
           "First hits of rays origin + t direction: (hit (n,) bool, t (n,), points (n, 3), normals (n, 3)).");
+}
+
+// mesh = isosurface(model, o) for the first of Models that `model` is; false if none.
+template <class... Models>
+bool try_isosurface(const py::object& model, const IsosurfaceOptions& o, IsosurfaceMesh& mesh) {
+  return ([&] {
+    if (!py::isinstance<Models>(model)) return false;
+    const Models& m = model.cast<const Models&>();
+    py::gil_scoped_release release;
+    mesh = isosurface(m, o);
+    return true;
+  }() || ...);
 }
 
 struct PyIsosurface {
@@ -269,6 +283,28 @@ extrapolated linearly).)")
       },
       py::arg("volume"), py::arg("boundary") = "clamp", "The quadratic super spline of a volume (see SuperSpline).");
 
+  py::class_<NodalSuperSpline> nodal(m, "NodalSuperSpline", R"(A SuperSpline kept as its a_v and a_e only (the
+memory option of thesis 8.3: about 4 coefficients per cube, samples not kept);
+cube coefficients and values are bit-identical to the full spline's.)");
+  nodal
+      .def(py::init([](const SuperSpline& s, int threads) {
+             if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+             py::gil_scoped_release release;
+             return NodalSuperSpline(s, threads);
+           }),
+           py::arg("spline"), py::arg("threads") = 0)
+      .def_property_readonly("stored_coefficients", &NodalSuperSpline::stored_coefficients)
+      .def_property_readonly("memory_bytes", &NodalSuperSpline::memory_bytes)
+      .def(
+          "cube_coefficients",
+          [](const NodalSuperSpline& s, int i, int j, int k) {
+            std::vector<double> a(65);
+            s.cube_coefficients(i, j, k, std::span<double, 65>(a.data(), 65));
+            return to_numpy(std::move(a), {65});
+          },
+          py::arg("i"), py::arg("j"), py::arg("k"), "As SuperSpline.cube_coefficients.");
+  bind_model_methods(nodal);
+
   py::class_<Trilinear> trilinear(m, "Trilinear", R"(The trilinear comparison model: samples at the grid nodes.
 
 gradient: 'central' (central differences at the samples, interpolated
@@ -369,16 +405,14 @@ gradient mode.)");
         o.threads = threads;
         o.progress = wrap_progress(progress);
         IsosurfaceMesh mesh;
-        if (py::isinstance<SuperSpline>(model)) {
-          const SuperSpline& s = model.cast<const SuperSpline&>();
-          py::gil_scoped_release release;
-          mesh = isosurface(s, o);
-        } else if (py::isinstance<Volume>(model)) {
+        if (!try_isosurface<SuperSpline, Trilinear, TriquadraticBSpline, LinearType6, FreudenthalQuadratic>(
+                model, o, mesh)) {
+          if (!py::isinstance<Volume>(model))
+            throw InvalidInput("isosurface needs a SuperSpline, Trilinear, TriquadraticBSpline, LinearType6, "
+                               "FreudenthalQuadratic or Volume");
           const Volume& v = model.cast<const Volume&>();
           py::gil_scoped_release release;
           mesh = isosurface(SuperSpline(v, {}), o);
-        } else {
-          throw InvalidInput("isosurface needs a SuperSpline or a Volume");
         }
         const auto n = py::ssize_t(mesh.positions.size() / 3), t = py::ssize_t(mesh.triangles.size() / 3);
         return PyIsosurface{to_numpy(std::move(mesh.positions), {n, 3}), to_numpy(std::move(mesh.triangles), {t, 3}),
@@ -389,7 +423,21 @@ gradient mode.)");
       R"(Iso-surface s = iso of a SuperSpline (or of a Volume's clamp super spline):
 marching tetrahedra on the type-6 partition with exact quadratic roots on
 the edges; watertight and manifold inside the domain, closed at the domain
-faces with close_boundary=True. progress(fraction) may return False to cancel.)");
+faces with close_boundary=True. progress(fraction) may return False to cancel.
+Of a comparison model (Trilinear, TriquadraticBSpline, LinearType6,
+FreudenthalQuadratic): marching tetrahedra on the Kuhn split of its sample
+grid with the model's own roots on the edges (no close_boundary).)");
+
+  m.def(
+      "marschner_lobb",
+      [](const py::object& points) {
+        const Doubles P = as_rows(points, "points");
+        auto values = marschner_lobb(span_of(P));
+        return to_numpy(std::move(values), {P.shape(0)});
+      },
+      py::arg("points"), "The Marschner-Lobb function (8.9), alpha = 1/4, f_M = 6, at points (n, 3).");
+  m.def("marschner_lobb_volume", &marschner_lobb_volume, py::arg("n") = 41,
+        "n^3 Marschner-Lobb samples at the centres of n cubes per axis covering [-1, 1]^3 (Figure 8.1: n = 41).");
 }
 
 }  // namespace surfvol::bind

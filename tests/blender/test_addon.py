@@ -58,13 +58,19 @@ def test_in_object_menu_for_f3_search(addon):
     assert addon.package.glyphs.menu_entry in entries
 
 
+def test_volume_operators_in_import_and_render_menus(addon):
+    assert addon.package.volume.import_menu_entry in bpy.types.TOPBAR_MT_file_import._dyn_ui_initialize()
+    assert addon.package.volume.render_menu_entry in bpy.types.TOPBAR_MT_render._dyn_ui_initialize()
+
+
 def test_panel_in_sidebar_tab(addon):
     panel = bpy.types.VIEW3D_PT_surfvol
     assert (panel.bl_space_type, panel.bl_region_type, panel.bl_category) == ('VIEW_3D', 'UI', "surfvol")
     context = SimpleNamespace(active_object=None, region=SimpleNamespace(width=300),
                               preferences=bpy.context.preferences)
     layout = draw_panel(panel, context)
-    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs"]
+    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.volume_isosurface",
+                                        "surfvol.volume_raycast"]
 
 
 def test_panel_offers_the_viewport_colour_after_a_run(addon):

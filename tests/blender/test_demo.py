@@ -46,3 +46,29 @@ def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
     green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
     red = np.mean((rgb[:, 0] > rgb[:, 1] + 0.15) & (rgb[:, 0] > rgb[:, 2] + 0.15))
     assert green > 0.03 and red > 0.02, (green, red)
+
+
+VOLUME_DEMO = REPO / "blend_examples" / "volume_demo.py"
+
+
+def test_volume_demo_colours_the_marschner_lobb_surface_by_error(addon, tmp_path):
+    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+               "--python", str(VOLUME_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
+               "--samples", "2", "--resolution", "400", "200"]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    assert (tmp_path / "volume_demo.blend").is_file()
+    # The report lines: both models, the super spline's error well below the trilinear one's.
+    errors = {}
+    for line in process.stdout.splitlines():
+        if line.startswith("volume_demo: ") and "error |f - 0.5| max" in line:
+            label = line.split(":")[1].strip()
+            errors[label] = float(line.split("max ")[1].split()[0])
+    assert set(errors) == {"Trilinear", "Super Spline"}, process.stdout
+    assert errors["Super Spline"] < 0.6 * errors["Trilinear"], errors
+    rgb = image_pixels(tmp_path / "volume_demo.png")[:, :3].reshape(200, 400, 3)
+    blue = (rgb[:, :, 2] > rgb[:, :, 0] + 0.15) & (rgb[:, :, 2] > rgb[:, :, 1])
+    warm = (rgb[:, :, 0] > rgb[:, :, 2] + 0.25)  # yellow to red: large errors
+    assert blue.mean() > 0.05, blue.mean()
+    # Figure 8.1: the trilinear surface (left half) has far more large-error area than the spline (right).
+    assert warm[:, :200].mean() > 2 * warm[:, 200:].mean() + 0.005, (warm[:, :200].mean(), warm[:, 200:].mean())

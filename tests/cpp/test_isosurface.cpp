@@ -271,3 +271,84 @@ TEST(Isosurface, BadInputAndCancel) {
   o.progress = [](double f) { return f < 0.5; };
   EXPECT_THROW(isosurface(s, o), Cancelled);
 }
+
+// The comparison models' iso-surfaces (marching tetrahedra on the Kuhn split
+// of the sample grid, roots of the model on the edges).
+template <class Model>
+void check_model_sphere(const Model& model, double iso, double radius, double normal_tolerance, double volume_slack) {
+  IsosurfaceOptions o;
+  o.iso = iso;
+  const IsosurfaceMesh m = isosurface(model, o);
+  ASSERT_GT(m.triangles.size(), 2000u);
+  double worst_value = 0, worst_normal = 0;
+  for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
+    const Vec3 p = vertex(m, int32_t(i));
+    worst_value = std::max(worst_value, std::abs(model.evaluate(p).value - iso));
+    const double r = std::hypot(p[0], p[1], p[2]);
+    worst_normal = std::max(worst_normal, std::hypot(m.normals[3 * i] - p[0] / r, m.normals[3 * i + 1] - p[1] / r,
+                                                     m.normals[3 * i + 2] - p[2] / r));
+  }
+  EXPECT_LT(worst_value, 1e-11);  // the vertices are on the model's own iso-surface
+  EXPECT_LT(worst_normal, normal_tolerance);
+  const Topology t = topology(m);
+  EXPECT_TRUE(t.closed_manifold()) << t.boundary_edges << " boundary, " << t.overused_edges << " overused, "
+                                   << t.misoriented_edges << " misoriented edges, " << t.non_manifold_vertices
+                                   << " non-manifold vertices";
+  EXPECT_EQ(t.euler(), 2);
+  const double ball = 4.0 / 3.0 * M_PI * radius * radius * radius;
+  EXPECT_NEAR(enclosed_volume(m), ball, volume_slack * ball);  // positive: oriented outwards
+  o.threads = 1;
+  const IsosurfaceMesh serial = isosurface(model, o);
+  EXPECT_EQ(serial.triangles, m.triangles);
+  EXPECT_EQ(serial.positions, m.positions);
+}
+
+TEST(ModelIsosurface, SpheresOfAllComparisonModels) {
+  // f = -|x|^2 sampled with h = 1/16; inside (s >= iso) is the ball |x| <= 0.7.
+  const double h = 0.0625, R = 0.7;
+  const Volume v = sample({33, 33, 33}, {h, h, h}, {-1, -1, -1},
+                          [](double x, double y, double z) { return -(x * x + y * y + z * z); });
+  // Trilinear interpolation of x^2 overestimates it by at most h^2/4 per axis.
+  check_model_sphere(Trilinear(v), -R * R, R, 0.02, 0.02);
+  check_model_sphere(Trilinear(v, TrilinearGradient::Analytic), -R * R, R, 0.1, 0.02);
+  // The B-spline gives f - 3h^2/4 (x^2 + h^2/4 per axis).
+  check_model_sphere(TriquadraticBSpline(v), -(R * R + 0.75 * h * h), R, 1e-9, 0.01);
+  check_model_sphere(LinearType6(v), -R * R, R, 0.1, 0.02);
+  check_model_sphere(FreudenthalQuadratic(v), -R * R, R, 0.05, 0.01);  // reproduces quadratics
+}
+
+TEST(ModelIsosurface, TrilinearPlaneIsExact) {
+  // A linear function is reproduced exactly and is linear along every Kuhn edge.
+  const Volume v = sample({9, 8, 7}, {0.25, 0.5, 0.125}, {0, 0, 0},
+                          [](double x, double y, double z) { return x + 2 * y + 3 * z; });
+  IsosurfaceOptions o;
+  o.iso = 2.3;
+  const IsosurfaceMesh m = isosurface(Trilinear(v), o);
+  ASSERT_GT(m.triangles.size(), 50u);
+  const double n = std::sqrt(14.0);
+  for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
+    EXPECT_NEAR(m.positions[3 * i] + 2 * m.positions[3 * i + 1] + 3 * m.positions[3 * i + 2], 2.3, 1e-13);
+    EXPECT_NEAR(m.normals[3 * i], -1 / n, 1e-12);
+    EXPECT_NEAR(m.normals[3 * i + 2], -3 / n, 1e-12);
+  }
+  const Topology t = topology(m);
+  EXPECT_EQ(t.overused_edges + t.misoriented_edges + t.non_manifold_vertices, 0u);
+  EXPECT_EQ(t.euler(), 1);  // a disk
+}
+
+TEST(ModelIsosurface, BadInput) {
+  const Volume v = sample({5, 5, 5}, {1, 1, 1}, {0, 0, 0}, [](double x, double, double) { return x; });
+  const Trilinear model(v);
+  IsosurfaceOptions o;
+  o.iso = NAN;
+  EXPECT_THROW(isosurface(model, o), InvalidInput);
+  o.iso = 2;
+  o.close_boundary = true;
+  EXPECT_THROW(isosurface(model, o), InvalidInput);
+  o.close_boundary = false;
+  o.iso = 100;
+  EXPECT_TRUE(isosurface(model, o).triangles.empty());
+  o.iso = 2.5;
+  o.progress = [](double f) { return f < 0.5; };
+  EXPECT_THROW(isosurface(model, o), Cancelled);
+}

@@ -21,6 +21,7 @@
 #include <random>
 
 #include "surfvol/super_spline.h"
+#include "surfvol/test_signals.h"
 
 using namespace surfvol;
 
@@ -28,11 +29,7 @@ namespace {
 
 constexpr double kAlpha = 0.25, kFM = 6.0;
 
-double ml(double x, double y, double z) {
-  const double r = std::sqrt(x * x + y * y);
-  return (1 - std::sin(M_PI * z / 2) + kAlpha * (1 + std::cos(2 * M_PI * kFM * std::cos(M_PI * r / 2)))) /
-         (2 * (1 + kAlpha));
-}
+double ml(double x, double y, double z) { return marschner_lobb(Vec3{x, y, z}); }
 
 // d/dx and d²/dx² of ml (analytic).
 double ml_x(double x, double y, double) {

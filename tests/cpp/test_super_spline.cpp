@@ -11,6 +11,7 @@
 
 #include "surfvol/errors.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/super_spline_nodal.h"
 
 #include "sampled_volume.h"
 
@@ -436,4 +437,47 @@ TEST(SuperSpline, CoefficientRangesBoundTheSpline) {
   }
   EXPECT_GE(row_buffer_stride(256), 256u);
   EXPECT_NE(row_buffer_stride(256) % 64, 0u);
+}
+
+TEST(NodalSuperSpline, StoresFourCoefficientsPerCubeAndEvaluatesAsTheFullSpline) {
+  // The memory option of Section 8.3: only a_v and a_e, 4 n^3 coefficients.
+  for (const VolumeBoundary boundary : {VolumeBoundary::Clamp, VolumeBoundary::Interior, VolumeBoundary::Linear}) {
+    const Volume v = random_volume({9, 7, 8}, {0.5, 0.25, 1.0}, 11);
+    const SuperSpline s(v, {boundary});
+    const NodalSuperSpline nodal(s, 2);
+    const auto c = s.num_cubes();
+    ASSERT_EQ(nodal.num_cubes(), c);
+    EXPECT_EQ(nodal.stored_coefficients(), std::size_t(c[0] + 1) * (c[1] + 1) * (c[2] + 1) +
+                                               std::size_t(c[0]) * (c[1] + 1) * (c[2] + 1) +
+                                               std::size_t(c[0] + 1) * c[1] * (c[2] + 1) +
+                                               std::size_t(c[0] + 1) * (c[1] + 1) * c[2]);
+    EXPECT_EQ(nodal.domain_min(), s.domain_min());
+    EXPECT_EQ(nodal.domain_max(), s.domain_max());
+    // Every cube's 65 coefficients are the full spline's, bit for bit.
+    for (int k = 0; k < c[2]; ++k)
+      for (int j = 0; j < c[1]; ++j)
+        for (int i = 0; i < c[0]; ++i) {
+          double full[65], kept[65];
+          s.cube_coefficients(i, j, k, full);
+          nodal.cube_coefficients(i, j, k, kept);
+          ASSERT_EQ(std::memcmp(full, kept, sizeof full), 0) << i << " " << j << " " << k;
+        }
+    std::mt19937 rng(12);
+    double worst = 0;
+    for (int n = 0; n < 3000; ++n) {
+      const Vec3 p = random_point(s, rng);
+      const auto a = s.evaluate(p), b = nodal.evaluate(p);
+      worst = std::max({worst, std::abs(a.value - b.value), std::abs(a.gradient[0] - b.gradient[0]),
+                        std::abs(a.gradient[1] - b.gradient[1]), std::abs(a.gradient[2] - b.gradient[2])});
+    }
+    EXPECT_LE(worst, 1e-12);
+    // The domain's corners (upper faces belong to the last cube) and outside.
+    EXPECT_EQ(nodal.evaluate(s.domain_max()).value, s.evaluate(s.domain_max()).value);
+    EXPECT_TRUE(std::isnan(nodal.evaluate({s.domain_max()[0] + 1, 0, 0}).value));
+  }
+  const Volume big = random_volume({40, 40, 40}, {1, 1, 1}, 13);
+  const NodalSuperSpline nodal(SuperSpline(big, {}));
+  EXPECT_LT(double(nodal.stored_coefficients()), 4.0 * 1.08 * 40 * 40 * 40);  // 4 n^3 + O(n^2)
+  EXPECT_THROW(nodal.cube_coefficients(40, 0, 0, std::span<double, 65>(std::vector<double>(65).data(), 65)),
+               InvalidInput);
 }

@@ -96,7 +96,7 @@ def test_isosurface_from_volume_caps_and_cancel(volumes):
     assert closed_manifold(res.triangles)
     with pytest.raises(surfvol.Cancelled):
         surfvol.isosurface(v, 0.05, progress=lambda f: f < 0.3)
-    with pytest.raises(ValueError, match="SuperSpline or a Volume"):
+    with pytest.raises(ValueError, match="isosurface needs a SuperSpline, Trilinear"):
         surfvol.isosurface(np.zeros((3, 3, 3)), 0.5)
 
 
@@ -223,3 +223,58 @@ def test_cli_volume_render(cli, volumes, tmp_path):
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "1", "--eye", "1,2"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "x,y,z" in p.stderr
+
+
+def test_isosurface_of_comparison_models():
+    v = sampled(lambda x, y, z: -(x * x + y * y + z * z), n=33)
+    R = 0.6
+    for model in (surfvol.Trilinear(v), surfvol.TriquadraticBSpline(v), surfvol.LinearType6(v),
+                  surfvol.FreudenthalQuadratic(v)):
+        iso = -R * R
+        m = surfvol.isosurface(model, iso)
+        assert len(m.triangles) > 2000 and closed_manifold(m.triangles), model
+        values, _ = model.evaluate(m.vertices)
+        assert np.abs(values - iso).max() < 1e-11  # vertices on the model's own iso-surface
+        r = np.linalg.norm(m.vertices, axis=1)
+        assert np.abs(r - R).max() < 0.02
+        assert np.einsum("ij,ij->i", m.normals, m.vertices / r[:, None]).min() > 0.99
+    with pytest.raises(surfvol.InvalidInput, match="close_boundary"):
+        surfvol.isosurface(surfvol.Trilinear(v), -0.36, close_boundary=True)
+    with pytest.raises(surfvol.InvalidInput, match="isosurface needs"):
+        surfvol.isosurface("not a model", 0.5)
+
+
+def test_marschner_lobb_signal_and_error_colours():
+    v = surfvol.marschner_lobb_volume(41)
+    h = 2 / 41
+    assert v.dims == (41, 41, 41) and v.spacing == pytest.approx((h, h, h))
+    assert v.origin == pytest.approx((-1 + h / 2,) * 3)
+    x = -1 + h / 2 + h * np.arange(41)
+    Z, Y, X = np.meshgrid(x, x, x, indexing="ij")
+    r = np.sqrt(X * X + Y * Y)
+    expected = (1 - np.sin(np.pi * Z / 2) + 0.25 * (1 + np.cos(12 * np.pi * np.cos(np.pi * r / 2)))) / 2.5
+    assert np.abs(v.values - expected).max() < 1e-6  # float32 samples
+    points = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])[:500]
+    assert np.abs(surfvol.marschner_lobb(points) - expected.ravel()[:500]).max() < 1e-14
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.marschner_lobb_volume(1)
+    colours = surfvol.rainbow_colors(np.array([0.0, 0.075, 1.0, 0.0375, np.nan]), 0.0, 0.075)
+    assert colours.shape == (5, 4)
+    assert colours[0, :3] == pytest.approx((0, 0, 1)) and colours[1, :3] == pytest.approx((1, 0, 0))
+    assert colours[2, :3] == pytest.approx((1, 0, 0)) and colours[3, :3] == pytest.approx((0, 1, 0))
+    assert colours[4, :3] == pytest.approx((0.25, 0.25, 0.25))
+
+
+def test_nodal_super_spline_memory_option():
+    rng = np.random.default_rng(3)
+    v = surfvol.Volume(rng.random((10, 9, 8)), spacing=(0.5, 1.0, 0.25))
+    s = surfvol.SuperSpline(v)
+    nodal = surfvol.NodalSuperSpline(s)
+    assert nodal.memory_bytes == 8 * nodal.stored_coefficients
+    assert nodal.stored_coefficients == 9 * 10 * 11 + 8 * 10 * 11 + 9 * 9 * 11 + 9 * 10 * 10
+    assert (nodal.cube_coefficients(3, 4, 5) == s.cube_coefficients(3, 4, 5)).all()
+    lo, hi = np.array(s.domain_min), np.array(s.domain_max)
+    points = lo + (hi - lo) * rng.random((1000, 3))
+    a, ga = s.evaluate(points)
+    b, gb = nodal.evaluate(points)
+    assert np.abs(a - b).max() <= 1e-12 and np.abs(ga - gb).max() <= 1e-12

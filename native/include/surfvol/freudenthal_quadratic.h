@@ -24,6 +24,7 @@ class FreudenthalQuadratic {
   // [origin, origin + 2 m spacing] with m = (dims - 1) / 2 cubes per axis.
   Vec3 domain_min() const { return origin_; }
   Vec3 domain_max() const;
+  const Vec3& spacing() const { return spacing_; }  // of the samples
 
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;

@@ -22,7 +22,11 @@
 
 #include "surfvol/mesh.h"
 #include "surfvol/progress.h"
+#include "surfvol/freudenthal_quadratic.h"
+#include "surfvol/linear_type6.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/trilinear.h"
+#include "surfvol/triquadratic_bspline.h"
 
 namespace surfvol {
 
@@ -48,5 +52,23 @@ struct IsosurfaceMesh {
 
 // Throws InvalidInput for a non-finite iso-value; Cancelled if progress says so.
 IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& options = {});
+
+// Iso-surfaces of the comparison models, for side-by-side pictures (thesis
+// Figure 8.1): marching tetrahedra on the Kuhn split (6 tetrahedra along
+// the main diagonal) of the grid with the model's sample spacing that starts
+// at domain_min. Each crossing is a root of the model itself along the
+// tetrahedron edge (bracketed, found by the Illinois variant of regula
+// falsi to |s - iso| <= 1e-12 relative, or the bracket's width to 1e-14), so
+// vertices lie on the model's iso-surface; for the trilinear model on the
+// cell edges this is its exact linear root. Normals are -∇/|∇| of the model
+// (for Trilinear: its gradient mode). Edges are shared by key and roots
+// solved in one canonical direction, so the mesh is watertight inside the
+// domain like the spline's. Features between grid nodes whose signs agree
+// are missed (as with any marching method); close_boundary is not
+// implemented here (InvalidInput), nor is empty-space skipping.
+IsosurfaceMesh isosurface(const Trilinear& model, const IsosurfaceOptions& options = {});
+IsosurfaceMesh isosurface(const TriquadraticBSpline& model, const IsosurfaceOptions& options = {});
+IsosurfaceMesh isosurface(const LinearType6& model, const IsosurfaceOptions& options = {});
+IsosurfaceMesh isosurface(const FreudenthalQuadratic& model, const IsosurfaceOptions& options = {});
 
 }  // namespace surfvol

@@ -24,6 +24,7 @@ class LinearType6 {
   // The sample box [origin, origin + (dims - 1) * spacing].
   Vec3 domain_min() const { return origin_; }
   Vec3 domain_max() const;
+  const Vec3& spacing() const { return spacing_; }  // of the samples
 
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;

@@ -91,6 +91,11 @@ void write_ply(const std::string& path, MeshView mesh, const std::vector<VertexP
 // vmax -> red. Non-finite values map to grey.
 std::vector<float> diverging_colors(std::span<const double> values, double vmin, double vmax);
 
+// Maps values to RGBA colours with the rainbow of the thesis' error
+// pictures (Figure 8.1): vmin -> blue, then cyan, green, yellow, vmax (and
+// above) -> red. Non-finite values map to grey.
+std::vector<float> rainbow_colors(std::span<const double> values, double vmin, double vmax);
+
 // A symmetric colour range [-r, r] where r is the `percentile` (0..100) of
 // |values| over finite values; robust against a few extreme vertices.
 double symmetric_range(std::span<const double> values, double percentile);

@@ -23,6 +23,7 @@ class TriquadraticBSpline {
 
   Vec3 domain_min() const;
   Vec3 domain_max() const;
+  const Vec3& spacing() const { return spacing_; }  // of the samples
 
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;

@@ -29,6 +29,34 @@ std::vector<float> diverging_colors(std::span<const double> values, double vmin,
   return rgba;
 }
 
+std::vector<float> rainbow_colors(std::span<const double> values, double vmin, double vmax) {
+  if (!(vmax > vmin)) vmax = vmin + 1.0;
+  // Hue from 240° (blue) down to 0° (red) at full saturation and value, in
+  // sRGB, converted to linear RGB (what colour attributes hold).
+  auto linear = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  std::vector<float> rgba(4 * values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    float* c = &rgba[4 * i];
+    c[3] = 1.0f;
+    if (!std::isfinite(values[i])) {
+      c[0] = c[1] = c[2] = 0.25f;
+      continue;
+    }
+    const double h = 4.0 * (1.0 - std::clamp((values[i] - vmin) / (vmax - vmin), 0.0, 1.0));  // 0 red .. 4 blue
+    const int sector = std::min(3, int(h));
+    const double f = h - sector;
+    double rgb[3];
+    switch (sector) {
+      case 0: rgb[0] = 1, rgb[1] = f, rgb[2] = 0; break;          // red -> yellow
+      case 1: rgb[0] = 1 - f, rgb[1] = 1, rgb[2] = 0; break;      // yellow -> green
+      case 2: rgb[0] = 0, rgb[1] = 1, rgb[2] = f; break;          // green -> cyan
+      default: rgb[0] = 0, rgb[1] = 1 - f, rgb[2] = 1; break;     // cyan -> blue
+    }
+    for (int k = 0; k < 3; ++k) c[k] = float(linear(rgb[k]));
+  }
+  return rgba;
+}
+
 double symmetric_range(std::span<const double> values, double percentile) {
   if (!(percentile > 0 && percentile <= 100)) throw InvalidInput("percentile must be in (0, 100], got " + std::to_string(percentile));
   std::vector<double> mags;

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "common/parallel.h"
+#include "marching_tetrahedra.h"
 #include "surfvol/errors.h"
 
 namespace surfvol {
@@ -34,58 +35,13 @@ namespace {
 
 namespace q2 = type6::q2;
 using type6::detail::kTets;
+using detail::kTetCases;
+using detail::TetCase;
 using Lattice = std::array<int64_t, 3>;  // global quarter-cube lattice, 0 at domain_min
 
 // Position of the tet-vertex pair (u, w) in a tetrahedron's 10 coefficients:
 // vertices on the diagonal, edge midpoints off it (bernstein_bezier.h order).
 constexpr int kPairIndex[4][4] = {{0, 1, 2, 3}, {1, 4, 5, 6}, {2, 5, 7, 8}, {3, 6, 8, 9}};
-
-// Marching tetrahedra cases by inside mask (bit v: vertex v has s >= iso):
-// up to two triangles, each corner on the tet edge (u, w).
-struct TetCase {
-  int triangles = 0;
-  std::array<std::array<std::array<int, 2>, 3>, 2> corners{};
-};
-
-constexpr bool even_permutation(const std::array<int, 4>& p) {
-  int inversions = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) inversions += p[i] > p[j];
-  return inversions % 2 == 0;
-}
-
-constexpr std::array<TetCase, 16> make_tet_cases() {
-  std::array<TetCase, 16> cases{};
-  for (int mask = 1; mask < 15; ++mask) {
-    int inside[4]{}, outside[4]{}, ni = 0, no = 0;
-    for (int v = 0; v < 4; ++v) (mask >> v & 1 ? inside[ni++] : outside[no++]) = v;
-    TetCase& c = cases[mask];
-    if (ni == 1 || ni == 3) {
-      // The odd vertex a and the others (b, c, d) as an even permutation of
-      // the positively oriented tetrahedron: the triangle (ab, ac, ad) then
-      // faces away from a, i.e. outwards when a is the inside one.
-      const int a = ni == 1 ? inside[0] : outside[0];
-      std::array<int, 4> p{a, 0, 0, 0};
-      int k = 1;
-      for (int v = 0; v < 4; ++v)
-        if (v != a) p[k++] = v;
-      if (!even_permutation(p)) std::swap(p[2], p[3]);
-      if (ni == 3) std::swap(p[2], p[3]);  // a is outside: face the other way
-      c.triangles = 1;
-      c.corners[0] = {{{p[0], p[1]}, {p[0], p[2]}, {p[0], p[3]}}};
-    } else {
-      // Inside (a, b), outside (c, d), even: the quad (ac, ad, bd, bc) faces c, d.
-      std::array<int, 4> p{inside[0], inside[1], outside[0], outside[1]};
-      if (!even_permutation(p)) std::swap(p[2], p[3]);
-      const int a = p[0], b = p[1], cc = p[2], d = p[3];
-      c.triangles = 2;
-      c.corners[0] = {{{a, cc}, {a, d}, {b, d}}};
-      c.corners[1] = {{{a, cc}, {b, d}, {b, cc}}};
-    }
-  }
-  return cases;
-}
-constexpr std::array<TetCase, 16> kTetCases = make_tet_cases();
 
 // Coefficient index of a local domain point given in quarter units (-2..2).
 constexpr std::array<int8_t, 125> make_point_index() {

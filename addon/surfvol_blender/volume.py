@@ -1,0 +1,403 @@
+"""The volume operators: ``surfvol.volume_isosurface`` (an iso-surface mesh of a
+volume file) and ``surfvol.volume_raycast`` (the active camera's view of an
+iso-surface, ray cast exactly into an image datablock), thesis Chapter 8.
+
+The native module reads the file, builds the model, extracts or ray casts the
+surface; this file only moves arrays into Blender datablocks.
+"""
+import math
+import os
+import time
+
+import bpy
+import numpy as np
+from mathutils import Vector
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, \
+    IntVectorProperty, StringProperty
+
+from . import mesh_io, native
+from .operator_support import ProgressForwarder, format_duration
+
+# Public API (docs/blender.md): custom properties of the iso-surface objects,
+# which surfvol.volume_raycast reads back.
+PATH_PROPERTY = "surfvol_volume_path"
+ISO_PROPERTY = "surfvol_volume_iso"
+MODEL_PROPERTY = "surfvol_volume_model"
+BOUNDARY_PROPERTY = "surfvol_volume_boundary"
+RAW_PROPERTY = "surfvol_volume_raw"  # only for .raw files: {dims, dtype, spacing, origin, byte_order, header_bytes}
+IMAGE_NAME = "surfvol Ray Cast"
+FILE_FILTER = "*.nrrd;*.nhdr;*.vtk;*.raw"
+
+MODELS = (
+    ('SUPER_SPLINE', "Super Spline", "Quadratic super spline on the type-6 partition (thesis 8.3): exact roots, "
+     "smooth normals from its gradient"),
+    ('TRILINEAR', "Trilinear", "Trilinear interpolation of the samples, central-difference gradients"),
+    ('TRIQUADRATIC', "Triquadratic B-Spline", "Triquadratic tensor B-spline with the samples as coefficients"),
+    ('LINEAR_TYPE6', "Linear on Type-6", "Linear interpolation on the type-6 partition of the sample cells"),
+    ('FREUDENTHAL', "Quadratic C0 (Freudenthal)", "Quadratic interpolation on the Freudenthal partition"),
+)
+RAYCAST_MODELS = ('SUPER_SPLINE', 'TRILINEAR')  # the models with a ray caster
+BOUNDARY_MODELS = ('SUPER_SPLINE', 'TRIQUADRATIC')  # the models with a boundary mode
+BOUNDARIES = (
+    ('CLAMP', "Clamp", "One cube per sample, the border repeated outside (a zero background stays zero)"),
+    ('INTERIOR', "Interior", "Cubes of the inner samples only (the thesis' setting)"),
+    ('LINEAR', "Linear", "One cube per sample, the data extrapolated linearly outside"),
+)
+RAW_TYPES = tuple((t, t, f"{t} samples") for t in ("uint8", "int8", "uint16", "int16", "uint32", "int32",
+                                                    "float32", "float64"))
+
+
+def is_raw(path):
+    return path.lower().endswith(".raw")
+
+
+def raw_layout(source):
+    """The raw layout of an operator (its raw_* properties) as a dict for read_raw and RAW_PROPERTY."""
+    return {"dims": list(source.raw_dims), "dtype": source.raw_type, "spacing": list(source.raw_spacing),
+            "origin": list(source.raw_origin), "byte_order": source.raw_byte_order.lower(),
+            "header_bytes": source.raw_header_bytes}
+
+
+def read_volume(path, raw=None):
+    """The volume in `path` (NRRD, VTK, or raw with the layout `raw`); surfvol.ParseError if unreadable."""
+    surfvol = native.module
+    if not os.path.isfile(path):
+        raise surfvol.ParseError(f"{path}: no such file")
+    if is_raw(path):
+        return surfvol.read_raw(path, raw["dims"], raw["dtype"], spacing=raw["spacing"], origin=raw["origin"],
+                                byte_order=raw["byte_order"], header_bytes=raw["header_bytes"])
+    return surfvol.read_volume(path)
+
+
+def build_model(volume, model, boundary):
+    surfvol = native.module
+    b = boundary.lower()
+    return {'SUPER_SPLINE': lambda: surfvol.SuperSpline(volume, b),
+            'TRILINEAR': lambda: surfvol.Trilinear(volume),
+            'TRIQUADRATIC': lambda: surfvol.TriquadraticBSpline(volume, b),
+            'LINEAR_TYPE6': lambda: surfvol.LinearType6(volume),
+            'FREUDENTHAL': lambda: surfvol.FreudenthalQuadratic(volume)}[model]()
+
+
+_range_cache = {}  # path -> ((mtime, size, raw layout), (min, max)), for the operator's draw()
+
+
+def data_range(path, raw=None):
+    """(min, max) of the samples in `path`, or None if it cannot be read; cached per file version."""
+    try:
+        stat = os.stat(path)
+    except OSError:
+        return None
+    key = (stat.st_mtime_ns, stat.st_size, repr(raw) if is_raw(path) else None)
+    cached = _range_cache.get(path)
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    try:
+        values = read_volume(path, raw).values
+        result = (float(values.min()), float(values.max()))
+    except native.module.Error:
+        result = None
+    _range_cache[path] = (key, result)
+    return result
+
+
+def _draw_raw_layout(layout, operator):
+    box = layout.box()
+    box.label(text="Raw layout")
+    box.prop(operator, "raw_dims")
+    box.prop(operator, "raw_type")
+    box.prop(operator, "raw_byte_order")
+    box.prop(operator, "raw_header_bytes")
+    box.prop(operator, "raw_spacing")
+    box.prop(operator, "raw_origin")
+
+
+class RawLayoutProperties:
+    """How a headerless .raw file is laid out (NRRD and VTK files say it themselves)."""
+
+    raw_dims: IntVectorProperty(name="Dimensions", description="Samples along x, y, z (x fastest)",
+                                size=3, default=(64, 64, 64), min=1)
+    raw_type: EnumProperty(name="Sample Type", items=RAW_TYPES, default='uint8')
+    raw_byte_order: EnumProperty(name="Byte Order", items=(('LITTLE', "Little Endian", ""),
+                                                           ('BIG', "Big Endian", "")), default='LITTLE')
+    raw_header_bytes: IntProperty(name="Header Bytes", description="Bytes before the samples", default=0, min=0)
+    raw_spacing: FloatVectorProperty(name="Spacing", size=3, default=(1.0, 1.0, 1.0), min=1e-9, subtype='XYZ')
+    raw_origin: FloatVectorProperty(name="Origin", size=3, default=(0.0, 0.0, 0.0), subtype='XYZ')
+
+
+class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
+    """Import the iso-surface of a volume file (NRRD, VTK, raw) as a mesh with smooth normals from the model's
+    gradient"""
+
+    bl_idname = "surfvol.volume_isosurface"
+    bl_label = "Volume Iso-Surface"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    filepath: StringProperty(name="File", description="Volume file: NRRD (.nrrd, .nhdr), VTK legacy structured "
+                             "points (.vtk) or headerless raw (.raw)", subtype='FILE_PATH')
+    filter_glob: StringProperty(default=FILE_FILTER, options={'HIDDEN'})
+    mid_range: BoolProperty(name="Mid-Range", description="Use the middle of the data range as iso-value",
+                            default=True, options={'SKIP_SAVE'})
+    iso: FloatProperty(name="Iso-Value", description="The surface s = iso; s >= iso is inside", default=0.5,
+                       precision=4)
+    model: EnumProperty(name="Model", description="Reconstruction of the samples", items=MODELS,
+                        default='SUPER_SPLINE')
+    boundary: EnumProperty(name="Boundary", description="Cubes at the border of the data", items=BOUNDARIES,
+                           default='CLAMP')
+    close_boundary: BoolProperty(name="Close at Domain Faces", description="Super spline: cap the surface where "
+                                 "it leaves the domain, so that it is watertight", default=False)
+
+    @classmethod
+    def poll(cls, context):
+        if native.module is None:
+            cls.poll_message_set(native.problem)
+            return False
+        if context.mode != 'OBJECT':
+            cls.poll_message_set("Switch to Object Mode first")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        context.window_manager.fileselect_add(self)
+        return {'RUNNING_MODAL'}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        if not isinstance(context.space_data, bpy.types.SpaceFileBrowser):
+            layout.prop(self, "filepath")
+        path = bpy.path.abspath(self.filepath)
+        if is_raw(path):
+            _draw_raw_layout(layout, self)
+        layout.prop(self, "model")
+        if self.model in BOUNDARY_MODELS:
+            layout.prop(self, "boundary")
+        if self.model == 'SUPER_SPLINE':
+            layout.prop(self, "close_boundary")
+        layout.prop(self, "mid_range")
+        row = layout.row()
+        row.enabled = not self.mid_range
+        row.prop(self, "iso")
+        found = data_range(path, raw_layout(self)) if self.filepath else None
+        if found is not None:
+            layout.label(text=f"Data range: {found[0]:.6g} .. {found[1]:.6g}", icon='INFO')
+
+    def execute(self, context):
+        surfvol = native.module
+        path = bpy.path.abspath(self.filepath)
+        if not self.filepath:
+            self.report({'ERROR'}, "surfvol: choose a volume file (NRRD, VTK or raw)")
+            return {'CANCELLED'}
+        if self.close_boundary and self.model != 'SUPER_SPLINE':
+            self.report({'ERROR'}, "surfvol: Close at Domain Faces is only available for the super spline")
+            return {'CANCELLED'}
+        raw = raw_layout(self) if is_raw(path) else None
+        start = time.perf_counter()
+        try:
+            volume = read_volume(path, raw)
+            values = volume.values
+            low, high = float(values.min()), float(values.max())
+            # Mid-range unless a script gave only the iso-value; afterwards the redo
+            # panel shows the value used, editable (a new invocation starts over).
+            given = self.properties.is_property_set("iso") and not self.properties.is_property_set("mid_range")
+            if self.mid_range and not given:
+                self.iso = 0.5 * (low + high)
+            self.mid_range = False
+            with ProgressForwarder(context.window_manager) as progress:
+                model = build_model(volume, self.model, self.boundary)
+                surface = surfvol.isosurface(model, self.iso, close_boundary=self.close_boundary, progress=progress)
+        except surfvol.Error as error:
+            self.report({'ERROR'}, f"surfvol: iso-surface of {os.path.basename(path)!r} failed: {error}")
+            return {'CANCELLED'}
+
+        name = f"{bpy.path.display_name_from_filepath(path)} iso {self.iso:.4g}"
+        mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles, surface.normals)
+        obj = bpy.data.objects.new(name, mesh)
+        # The core's coordinates are world coordinates (origin + index * spacing): no object transform.
+        obj[PATH_PROPERTY] = path
+        obj[ISO_PROPERTY] = self.iso
+        obj[MODEL_PROPERTY] = self.model
+        obj[BOUNDARY_PROPERTY] = self.boundary
+        if raw is not None:
+            obj[RAW_PROPERTY] = raw
+        context.collection.objects.link(obj)
+        for other in context.selected_objects:
+            other.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+
+        dims = "x".join(str(d) for d in volume.dims)
+        message = (f"surfvol: iso-surface {self.iso:.6g} of {os.path.basename(path)!r} ({dims}, "
+                   f"{dict((m[0], m[1]) for m in MODELS)[self.model]}): {len(surface.vertices):,} vertices, "
+                   f"{len(surface.triangles):,} triangles in {format_duration(time.perf_counter() - start)}")
+        if len(surface.triangles) == 0:
+            where = "outside" if not low <= self.iso <= high else "inside"
+            self.report({'WARNING'}, f"{message}: the surface is empty (iso-value {where} the data range "
+                        f"{low:.6g} .. {high:.6g})")
+        else:
+            self.report({'INFO'}, message)
+        return {'FINISHED'}
+
+
+def camera_view(scene, camera_object):
+    """(eye, target, up, vertical fov in degrees, width, height) of a perspective camera, as the ray caster's
+    camera: Blender's sensor fit and resolution percentage applied; lens shift is not supported."""
+    camera = camera_object.data
+    scale = scene.render.resolution_percentage / 100
+    width = max(1, int(scene.render.resolution_x * scale))
+    height = max(1, int(scene.render.resolution_y * scale))
+    aspect = (width * scene.render.pixel_aspect_x) / (height * scene.render.pixel_aspect_y)
+    fit = camera.sensor_fit
+    if fit == 'AUTO':
+        fit = 'HORIZONTAL' if aspect >= 1 else 'VERTICAL'
+        sensor = camera.sensor_width
+    else:
+        sensor = camera.sensor_width if fit == 'HORIZONTAL' else camera.sensor_height
+    half = sensor / (2 * camera.lens)  # tan of the half angle along the fitted axis
+    tan_y = half / aspect if fit == 'HORIZONTAL' else half
+    matrix = camera_object.matrix_world.normalized()
+    eye = matrix.translation
+    forward = matrix.to_3x3() @ Vector((0.0, 0.0, -1.0))
+    up = matrix.to_3x3() @ Vector((0.0, 1.0, 0.0))
+    target = eye + forward
+    return (tuple(eye), tuple(target), tuple(up), math.degrees(2 * math.atan(tan_y)), width, height)
+
+
+class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
+    """Ray cast the iso-surface of a volume exactly from the scene camera into an image (thesis 8.5)"""
+
+    bl_idname = "surfvol.volume_raycast"
+    bl_label = "Volume Ray Cast"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    source: EnumProperty(name="Volume", items=(
+        ('OBJECT', "Active Iso-Surface", "The volume file, iso-value and model the active iso-surface object was "
+         "made from (surfvol.volume_isosurface)"),
+        ('FILE', "File", "A volume file with the iso-value and model below")), default='OBJECT')
+    filepath: StringProperty(name="File", subtype='FILE_PATH', description="Volume file (NRRD, VTK, raw)")
+    iso: FloatProperty(name="Iso-Value", default=0.5, precision=4)
+    model: EnumProperty(name="Model", items=[m for m in MODELS if m[0] in RAYCAST_MODELS], default='SUPER_SPLINE')
+    boundary: EnumProperty(name="Boundary", items=BOUNDARIES, default='CLAMP')
+    colour: FloatVectorProperty(name="Colour", subtype='COLOR', size=3, min=0, max=1, default=(0.9, 0.75, 0.55))
+    background: FloatVectorProperty(name="Background", subtype='COLOR', size=3, min=0, max=1,
+                                    default=(0.0, 0.0, 0.0))
+    image_name: StringProperty(name="Image", description="The image datablock to render into (made or resized "
+                               "as needed)", default=IMAGE_NAME)
+    png_path: StringProperty(name="PNG File", description="Also write an 8-bit sRGB PNG here (empty: no file)",
+                             subtype='FILE_PATH', default="")
+
+    @classmethod
+    def poll(cls, context):
+        if native.module is None:
+            cls.poll_message_set(native.problem)
+            return False
+        camera = context.scene.camera
+        if camera is None or camera.type != 'CAMERA':
+            cls.poll_message_set("The scene needs a camera")
+            return False
+        if camera.data.type != 'PERSP':
+            cls.poll_message_set("The scene camera must be a perspective camera")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        obj = context.active_object
+        self.source = 'OBJECT' if obj is not None and PATH_PROPERTY in obj else 'FILE'
+        return context.window_manager.invoke_props_dialog(self)
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "source")
+        if self.source == 'FILE':
+            layout.prop(self, "filepath")
+            if is_raw(self.filepath):
+                _draw_raw_layout(layout, self)
+            layout.prop(self, "model")
+            if self.model == 'SUPER_SPLINE':
+                layout.prop(self, "boundary")
+            layout.prop(self, "iso")
+        layout.prop(self, "colour")
+        layout.prop(self, "background")
+        layout.prop(self, "image_name")
+        layout.prop(self, "png_path")
+
+    def _volume_settings(self, context):
+        """(path, raw layout or None, iso, model, boundary) from the active object or the properties."""
+        if self.source == 'FILE':
+            path = bpy.path.abspath(self.filepath)
+            return path, raw_layout(self) if is_raw(path) else None, self.iso, self.model, self.boundary
+        obj = context.active_object
+        if obj is None or PATH_PROPERTY not in obj:
+            raise ValueError("the active object is not an iso-surface made by surfvol Volume Iso-Surface; "
+                             "choose Volume: File")
+        raw = obj.get(RAW_PROPERTY)
+        raw = None if raw is None else raw.to_dict()
+        model = obj.get(MODEL_PROPERTY, 'SUPER_SPLINE')
+        if model not in RAYCAST_MODELS:
+            raise ValueError(f"{obj.name!r} was made with the model {model}; ray casting supports the super spline "
+                             "and the trilinear model only (choose Volume: File)")
+        return obj[PATH_PROPERTY], raw, float(obj[ISO_PROPERTY]), model, obj.get(BOUNDARY_PROPERTY, 'CLAMP')
+
+    def execute(self, context):
+        surfvol = native.module
+        start = time.perf_counter()
+        try:
+            path, raw, iso, model_name, boundary = self._volume_settings(context)
+        except ValueError as error:
+            self.report({'ERROR'}, f"surfvol: {error}")
+            return {'CANCELLED'}
+        eye, target, up, fov, width, height = camera_view(context.scene, context.scene.camera)
+        try:
+            volume = read_volume(path, raw)
+            with ProgressForwarder(context.window_manager) as progress:
+                model = build_model(volume, model_name, boundary)
+                caster = surfvol.Raycaster(model) if model_name == 'SUPER_SPLINE' else surfvol.TrilinearRaycaster(model)
+                result = caster.render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
+                                       colour=tuple(self.colour), background=tuple(self.background),
+                                       progress=progress)
+            if self.png_path:
+                result.save_png(bpy.path.abspath(self.png_path))
+        except surfvol.Error as error:
+            self.report({'ERROR'}, f"surfvol: ray casting {os.path.basename(path)!r} failed: {error}")
+            return {'CANCELLED'}
+
+        image = bpy.data.images.get(self.image_name)
+        if image is not None and (tuple(image.size) != (width, height) or not image.is_float):
+            bpy.data.images.remove(image)
+            image = None
+        if image is None:
+            image = bpy.data.images.new(self.image_name, width, height, alpha=True, float_buffer=True)
+        rgba = np.ones((height, width, 4), dtype=np.float32)
+        rgba[:, :, :3] = result.rgb[::-1]  # the ray caster's row 0 is the top, Blender's the bottom
+        image.pixels.foreach_set(rgba.ravel())
+        image.update()
+
+        message = (f"surfvol: ray cast iso {iso:.6g} of {os.path.basename(path)!r} into image {image.name!r} "
+                   f"({width}x{height}, {result.hits:,} pixels hit) in {format_duration(time.perf_counter() - start)}")
+        if self.png_path:
+            message += f"; written to {bpy.path.abspath(self.png_path)}"
+        self.report({'INFO'} if result.hits else {'WARNING'},
+                    message if result.hits else message + ": the surface is not in view")
+        return {'FINISHED'}
+
+
+def import_menu_entry(self, context):
+    self.layout.operator(SURFVOL_OT_volume_isosurface.bl_idname, text="surfvol Volume Iso-Surface (.nrrd/.vtk/.raw)")
+
+
+def render_menu_entry(self, context):
+    self.layout.operator(SURFVOL_OT_volume_raycast.bl_idname, text="surfvol Volume Ray Cast", icon='RENDER_STILL')
+
+
+def draw_panel(layout, context):
+    layout.operator(SURFVOL_OT_volume_isosurface.bl_idname, icon='META_BALL')
+    layout.operator(SURFVOL_OT_volume_raycast.bl_idname, icon='RENDER_STILL')
+    obj = context.active_object
+    if obj is not None and PATH_PROPERTY in obj:
+        layout.label(text=f"{os.path.basename(obj[PATH_PROPERTY])}, iso {obj[ISO_PROPERTY]:.4g}", icon='INFO')
+
+
+# Registration (see registry.py).
+CLASSES = (SURFVOL_OT_volume_isosurface, SURFVOL_OT_volume_raycast)
+MENU_ENTRIES = (("TOPBAR_MT_file_import", import_menu_entry), ("TOPBAR_MT_render", render_menu_entry))

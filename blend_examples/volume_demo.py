@@ -1,0 +1,128 @@
+"""Volume demo scene: the Marschner-Lobb iso-surface coloured by its error, as thesis Figure 8.1.
+
+    blender --background --factory-startup --python-exit-code 1 \\
+        --python blend_examples/volume_demo.py -- --addon dist/surfvol_blender.zip --out build/demo
+
+41^3 samples of the Marschner-Lobb function (8.9) (surfvol.marschner_lobb_volume,
+written to <out>/marschner_lobb_41.nrrd), the iso-surface 1/2 made by
+surfvol.volume_isosurface with the trilinear model (left) and the quadratic
+super spline (right), each vertex coloured by the approximation error
+|f(v) - 1/2| of the original function at the surface point v (the model has
+the value 1/2 there), from blue = 0 to red >= 0.075 as in the figure. The
+errors come from the native module (surfvol.marschner_lobb, rainbow_colors)
+and are stored as the point attributes volume_error and volume_error_color.
+Writes <out>/volume_demo.png and .blend; renders with Cycles on the CPU.
+"""
+import argparse
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import bpy
+import numpy as np
+from mathutils import Vector
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import demo_support  # noqa: E402 (next to this script)
+
+SAMPLES_PER_AXIS = 41
+ISO = 0.5
+ERROR_RED = 0.075  # Figure 8.1: red >= 0.075, blue = 0
+ERROR_ATTRIBUTE, COLOR_ATTRIBUTE = "volume_error", "volume_error_color"
+MODELS = (("TRILINEAR", "Trilinear", -1.15), ("SUPER_SPLINE", "Super Spline", 1.15))  # model, label, x offset
+
+
+def parse_arguments():
+    parser = argparse.ArgumentParser(prog="volume_demo.py", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser.add_argument("--samples", type=int, default=24, help="Cycles samples per pixel")
+    parser.add_argument("--resolution", type=int, nargs=2, default=(800, 400), metavar=("X", "Y"))
+    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+
+
+def error_material():
+    material = bpy.data.materials.new("Volume error")
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_type = 'GEOMETRY'
+    attribute.attribute_name = COLOR_ATTRIBUTE
+    shader = nodes["Principled BSDF"]
+    shader.inputs["Roughness"].default_value = 0.5
+    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
+    return material
+
+
+def colour_by_error(addon, obj):
+    """Stores |f(v) - ISO| and its colour on the vertices; returns (max, mean) error."""
+    surfvol = addon.native.module
+    mesh = obj.data
+    co = np.empty(len(mesh.vertices) * 3, np.float32)
+    mesh.vertices.foreach_get("co", co)
+    error = np.abs(surfvol.marschner_lobb(co.reshape(-1, 3).astype(np.float64)) - ISO)
+    colors = surfvol.rainbow_colors(error, 0.0, ERROR_RED)
+    addon.mesh_io.write_point_attributes(mesh, {ERROR_ATTRIBUTE: ('FLOAT', error), COLOR_ATTRIBUTE: ('FLOAT_COLOR', colors)})
+    addon.mesh_io.show_color_attribute(mesh, COLOR_ATTRIBUTE)
+    return float(error.max()), float(error.mean())
+
+
+def look_at(obj, target):
+    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
+
+
+def stage(scene, resolution, samples):
+    bpy.ops.object.camera_add(location=(0.0, -5.2, 3.3))
+    camera = bpy.context.active_object
+    camera.data.lens = 42
+    look_at(camera, (0.0, 0.0, -0.05))
+    scene.camera = camera
+    bpy.ops.object.light_add(type='SUN', location=(2, -3, 5))
+    sun = bpy.context.active_object
+    sun.data.energy = 3.0
+    sun.data.angle = math.radians(8)
+    look_at(sun, (0, 0, 0))
+    demo_support.studio_world(scene)
+    demo_support.cycles_settings(scene, samples, resolution)
+
+
+def main():
+    args = parse_arguments()
+    args.out.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with tempfile.TemporaryDirectory(prefix="surfvol-demo-") as directory:
+        addon = demo_support.enable_addon(args.addon, Path(directory), "volume_demo")
+        surfvol = addon.native.module
+        volume_path = (args.out / f"marschner_lobb_{SAMPLES_PER_AXIS}.nrrd").resolve()
+        surfvol.write_nrrd(str(volume_path), surfvol.marschner_lobb_volume(SAMPLES_PER_AXIS))
+        material = error_material()
+        for model, label, offset in MODELS:
+            result = bpy.ops.surfvol.volume_isosurface(filepath=str(volume_path), iso=ISO, mid_range=False,
+                                                       model=model)
+            if result != {'FINISHED'}:
+                sys.exit(f"volume_demo: surfvol.volume_isosurface ({model}) returned {result}")
+            obj = bpy.context.active_object
+            obj.name = f"Marschner-Lobb {label}"
+            obj.location.x = offset
+            obj.data.materials.append(material)
+            worst, mean = colour_by_error(addon, obj)
+            print(f"volume_demo: {label}: {len(obj.data.vertices):,} vertices, {len(obj.data.polygons):,} "
+                  f"triangles, error |f - {ISO}| max {worst:.4f} mean {mean:.4f}")
+        scene = bpy.context.scene
+        stage(scene, tuple(args.resolution), args.samples)
+        image = args.out / "volume_demo.png"
+        scene.render.filepath = str(image)
+        scene.render.image_settings.compression = 100
+        start = time.perf_counter()
+        bpy.ops.render.render(write_still=True)
+        print(f"volume_demo: rendered {image} with Cycles ({args.samples} samples, "
+              f"{args.resolution[0]}x{args.resolution[1]}) in {time.perf_counter() - start:.1f} s")
+        blend = args.out / "volume_demo.blend"
+        bpy.context.preferences.filepaths.save_version = 0
+        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+        print(f"volume_demo: saved {blend}")
+
+
+main()

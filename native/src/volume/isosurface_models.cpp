@@ -1,0 +1,210 @@
+// Iso-surfaces of the comparison models (trilinear, triquadratic B-spline,
+// linear on Δ, quadratic C0 on the Freudenthal partition): marching
+// tetrahedra on the Kuhn split of the grid cells with the crossings at roots
+// of the model itself (see isosurface.h).
+//
+// Three passes, like the spline's:
+//   1. the model's values at the grid nodes (in parallel), which decide the
+//      signs;
+//   2. per row of cells in parallel, marching tetrahedra; triangle corners
+//      are emitted as edge keys (lower node, direction bits), each row into
+//      its own buffer, so the output does not depend on the thread count;
+//   3. the distinct keys become vertices in order of first use; each vertex
+//      is computed once (in parallel): the root along its edge, solved from
+//      the lower node to the upper one, and the normal there.
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/parallel.h"
+#include "marching_tetrahedra.h"
+#include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
+
+namespace surfvol {
+namespace {
+
+using detail::kTetCases;
+
+// The Kuhn split of a cell: the 6 tetrahedra (0, e_a, e_a + e_b, 1,1,1) for
+// the permutations (a, b, c) of the axes, as cell corners b = bx + 2 by + 4 bz,
+// with the middle vertices swapped for odd permutations so that every
+// tetrahedron is positively oriented (the case table assumes that).
+constexpr std::array<std::array<int, 4>, 6> kKuhnTets = {{
+    {0, 1, 3, 7},  // x, y, z (even)
+    {0, 3, 2, 7},  // y, x, z (odd: 2, 3 swapped)
+    {0, 2, 6, 7},  // y, z, x (even)
+    {0, 6, 4, 7},  // z, y, x (odd)
+    {0, 4, 5, 7},  // z, x, y (even)
+    {0, 5, 1, 7},  // x, z, y (odd)
+}};
+
+template <class Model>
+class ModelIsosurface {
+ public:
+  ModelIsosurface(const Model& model, const IsosurfaceOptions& options) : m_(model), o_(options) {
+    if (!std::isfinite(o_.iso)) throw InvalidInput("iso-value must be finite, got " + std::to_string(o_.iso));
+    if (o_.close_boundary) throw InvalidInput("close_boundary is only implemented for the super spline's iso-surface");
+    if (o_.threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
+    lo_ = m_.domain_min();
+    hi_ = m_.domain_max();
+    h_ = m_.spacing();
+    for (int a = 0; a < 3; ++a) {
+      // The domains are whole multiples of the spacing; the slack absorbs rounding.
+      nodes_[a] = std::max<int64_t>(2, int64_t(std::floor((hi_[a] - lo_[a]) / h_[a] + 1e-6)) + 1);
+    }
+  }
+
+  IsosurfaceMesh run() {
+    node_values();
+    std::vector<std::vector<uint64_t>> rows(std::size_t((nodes_[1] - 1) * (nodes_[2] - 1)));
+    detail::parallel_for(
+        rows.size(), o_.threads,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t r = begin; r < end; ++r) march_row(int64_t(r), rows[r]);
+        },
+        o_.progress, 0.3, 0.6);
+
+    IsosurfaceMesh mesh;
+    std::unordered_map<uint64_t, int32_t> ids;
+    std::vector<uint64_t> keys;  // vertex -> edge key
+    for (const auto& row : rows) {
+      for (uint64_t key : row) {
+        const auto [it, inserted] = ids.try_emplace(key, int32_t(keys.size()));
+        if (inserted) keys.push_back(key);
+        mesh.triangles.push_back(it->second);
+      }
+    }
+    mesh.positions.resize(3 * keys.size());
+    mesh.normals.resize(3 * keys.size());
+    detail::parallel_for(
+        keys.size(), o_.threads,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t v = begin; v < end; ++v) vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v]);
+        },
+        o_.progress, 0.6, 1.0);
+    mesh.active_cubes = active_cells_;
+    return mesh;
+  }
+
+ private:
+  int64_t node_index(int64_t i, int64_t j, int64_t k) const { return i + nodes_[0] * (j + nodes_[1] * k); }
+
+  Vec3 node_position(int64_t n) const {
+    const int64_t index[3] = {n % nodes_[0], (n / nodes_[0]) % nodes_[1], n / (nodes_[0] * nodes_[1])};
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) p[a] = std::min(hi_[a], lo_[a] + double(index[a]) * h_[a]);
+    return p;
+  }
+
+  void node_values() {
+    values_.resize(std::size_t(nodes_[0] * nodes_[1] * nodes_[2]));
+    detail::parallel_for(
+        values_.size(), o_.threads,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t n = begin; n < end; ++n) values_[n] = m_.evaluate(node_position(int64_t(n))).value - o_.iso;
+        },
+        o_.progress, 0.0, 0.3);
+    for (std::size_t n = 0; n < values_.size(); ++n) {
+      if (!std::isfinite(values_[n]))
+        throw Error("iso-surface: the model is not finite at grid node " + std::to_string(n) +
+                    " (is the domain smaller than one cell?)");
+    }
+  }
+
+  void march_row(int64_t row, std::vector<uint64_t>& out) {
+    const int64_t j = row % (nodes_[1] - 1), k = row / (nodes_[1] - 1);
+    std::size_t active = 0;
+    for (int64_t i = 0; i + 1 < nodes_[0]; ++i) {
+      std::array<int64_t, 8> corner{};
+      int inside = 0;
+      for (int b = 0; b < 8; ++b) {
+        corner[std::size_t(b)] = node_index(i + (b & 1), j + (b >> 1 & 1), k + (b >> 2 & 1));
+        inside |= (values_[std::size_t(corner[std::size_t(b)])] >= 0) << b;
+      }
+      if (inside == 0 || inside == 255) continue;
+      ++active;
+      for (const auto& tet : kKuhnTets) {
+        int mask = 0;
+        for (int v = 0; v < 4; ++v) mask |= (inside >> tet[std::size_t(v)] & 1) << v;
+        const auto& c = kTetCases[std::size_t(mask)];
+        for (int t = 0; t < c.triangles; ++t) {
+          for (const auto& [u, w] : c.corners[std::size_t(t)]) {
+            // Kuhn edges join corners one of which is a bit subset of the other.
+            const int a = tet[std::size_t(u)], b = tet[std::size_t(w)];
+            const int low = a & b, high = a | b;
+            out.push_back(uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low));
+          }
+        }
+      }
+    }
+    active_cells_ += active;
+  }
+
+  // The crossing on edge `key` and the normal there.
+  void vertex(uint64_t key, double* position, double* normal) const {
+    const int64_t low = int64_t(key >> 3);
+    const int d = int(key & 7);
+    const int64_t high = low + (d & 1) + (d >> 1 & 1) * nodes_[0] + (d >> 2 & 1) * nodes_[0] * nodes_[1];
+    const Vec3 p0 = node_position(low), p1 = node_position(high);
+    auto at = [&](double t) {
+      return Vec3{p0[0] + t * (p1[0] - p0[0]), p0[1] + t * (p1[1] - p0[1]), p0[2] + t * (p1[2] - p0[2])};
+    };
+    // Illinois regula falsi on [0, 1]; the ends are on different sides
+    // (>= 0 is inside), the iterates keep a bracket.
+    double a = 0, b = 1, fa = values_[std::size_t(low)], fb = values_[std::size_t(high)];
+    const double tolerance = 1e-12 * (std::abs(fa) + std::abs(fb));
+    double t = fa == 0 ? 0 : fb == 0 ? 1 : 0.5;
+    int kept = 0;  // which end stayed in the last step (-1: a, +1: b)
+    for (int iteration = 0; iteration < 200 && fa != 0 && fb != 0; ++iteration) {
+      t = (a * fb - b * fa) / (fb - fa);
+      const double ft = m_.evaluate(at(t)).value - o_.iso;
+      if (std::abs(ft) <= tolerance || b - a <= 1e-14) break;
+      if ((ft >= 0) == (fb >= 0)) {
+        b = t, fb = ft;
+        if (kept == -1) fa *= 0.5;
+        kept = -1;
+      } else {
+        a = t, fa = ft;
+        if (kept == 1) fb *= 0.5;
+        kept = 1;
+      }
+    }
+    const Vec3 p = at(t);
+    const bb::ValueGradient r = m_.evaluate(p);
+    const double length = std::hypot(r.gradient[0], r.gradient[1], r.gradient[2]);
+    for (int c = 0; c < 3; ++c) {
+      position[c] = p[std::size_t(c)];
+      normal[c] = length > 0 && std::isfinite(length) ? -r.gradient[std::size_t(c)] / length : 0.0;
+    }
+  }
+
+  const Model& m_;
+  const IsosurfaceOptions& o_;
+  Vec3 lo_{}, hi_{}, h_{};
+  std::array<int64_t, 3> nodes_{};
+  std::vector<double> values_;
+  std::atomic<std::size_t> active_cells_{0};  // cells with both signs at their corners
+};
+
+}  // namespace
+
+IsosurfaceMesh isosurface(const Trilinear& model, const IsosurfaceOptions& options) {
+  return ModelIsosurface<Trilinear>(model, options).run();
+}
+IsosurfaceMesh isosurface(const TriquadraticBSpline& model, const IsosurfaceOptions& options) {
+  return ModelIsosurface<TriquadraticBSpline>(model, options).run();
+}
+IsosurfaceMesh isosurface(const LinearType6& model, const IsosurfaceOptions& options) {
+  return ModelIsosurface<LinearType6>(model, options).run();
+}
+IsosurfaceMesh isosurface(const FreudenthalQuadratic& model, const IsosurfaceOptions& options) {
+  return ModelIsosurface<FreudenthalQuadratic>(model, options).run();
+}
+
+}  // namespace surfvol

@@ -1,0 +1,264 @@
+"""surfvol.volume_isosurface and surfvol.volume_raycast: meshes and images of volume files."""
+import json
+import math
+import platform
+import shutil
+import subprocess
+from pathlib import Path
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import REPO
+
+CENTRE = np.array([0.1, -0.05, 0.2])
+RADIUS = 0.6
+SPACING = (0.05, 0.06, 0.04)
+ORIGIN = (-0.9, -1.1, -0.7)
+DIMS = (41, 37, 51)  # x, y, z
+SESSION = Path(__file__).with_name("volume_undo_session.py")
+
+
+def distance_values():
+    """(nz, ny, nx) distances to CENTRE at the samples origin + index * spacing."""
+    axes = [ORIGIN[a] + SPACING[a] * np.arange(DIMS[a]) for a in range(3)]
+    z, y, x = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")
+    return np.sqrt((x - CENTRE[0]) ** 2 + (y - CENTRE[1]) ** 2 + (z - CENTRE[2]) ** 2)
+
+
+@pytest.fixture
+def sphere_nrrd(surfvol, tmp_path):
+    path = tmp_path / "sphere.nrrd"
+    surfvol.write_nrrd(str(path), surfvol.Volume(distance_values(), spacing=SPACING, origin=ORIGIN))
+    return path
+
+
+def isosurface(**properties):
+    before = set(bpy.data.objects)
+    result = bpy.ops.surfvol.volume_isosurface(**properties)
+    assert result == {'FINISHED'}, result
+    (obj,) = set(bpy.data.objects) - before
+    assert bpy.context.active_object == obj
+    return obj
+
+
+def vertices(mesh):
+    co = np.empty(len(mesh.vertices) * 3, np.float32)
+    mesh.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3).astype(np.float64)
+
+
+def corner_normals(mesh):
+    """(loops, 3) the normals Blender shades with (custom split normals here)."""
+    count = len(mesh.loops)
+    normals = np.empty(count * 3, np.float32)
+    if hasattr(mesh, "corner_normals"):  # 4.1+
+        mesh.corner_normals.foreach_get("vector", normals)
+    else:
+        mesh.calc_normals_split()
+        mesh.loops.foreach_get("normal", normals)
+    return normals.reshape(-1, 3)
+
+
+def loop_vertices(mesh):
+    index = np.empty(len(mesh.loops), np.int32)
+    mesh.loops.foreach_get("vertex_index", index)
+    return index
+
+
+def edge_uses(mesh):
+    """How many faces use each edge."""
+    edges = np.empty(len(mesh.loops), np.int32)
+    mesh.loops.foreach_get("edge_index", edges)
+    return np.bincount(edges, minlength=len(mesh.edges))
+
+
+@pytest.mark.parametrize("model, tolerance", [('SUPER_SPLINE', 0.004), ('TRILINEAR', 0.01)])
+def test_sphere_isosurface_in_world_space_closed_with_analytic_normals(addon, sphere_nrrd, model, tolerance):
+    obj = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model=model)
+    mesh = obj.data
+    assert len(mesh.polygons) > 3000
+    assert tuple(obj.matrix_world.translation) == (0, 0, 0)
+    p = vertices(mesh)
+    radius = np.linalg.norm(p - CENTRE, axis=1)
+    assert np.abs(radius - RADIUS).max() < tolerance, np.abs(radius - RADIUS).max()
+    assert (edge_uses(mesh) == 2).all(), "the surface is not closed"
+    assert len(mesh.vertices) - len(mesh.edges) + len(mesh.polygons) == 2
+    # Custom normals from the model's gradient: radial (outwards: distance grows outwards, and the
+    # normal points out of s >= iso, i.e. towards smaller values... here inside is |x - c| >= R).
+    n = corner_normals(mesh).astype(np.float64)
+    radial = (p - CENTRE)[loop_vertices(mesh)]
+    radial /= np.linalg.norm(radial, axis=1)[:, None]
+    cosines = np.abs(np.einsum("ij,ij->i", n, radial))
+    assert cosines.min() > math.cos(math.radians(3)), math.degrees(math.acos(cosines.min()))
+    assert np.einsum("ij,ij->i", n, radial).max() < 0  # -grad s: towards the centre, out of s >= R
+    # Flat normals would deviate by about a triangle's angle: the custom normals are in use.
+    assert all(polygon.use_smooth for polygon in mesh.polygons[:10])
+    assert obj["surfvol_volume_path"] == str(sphere_nrrd)
+    assert obj["surfvol_volume_iso"] == pytest.approx(RADIUS)
+    assert obj["surfvol_volume_model"] == model
+
+
+def test_default_iso_is_the_mid_range_and_other_models_run(addon, sphere_nrrd):
+    values = distance_values().astype(np.float32)
+    obj = isosurface(filepath=str(sphere_nrrd))
+    assert obj["surfvol_volume_iso"] == pytest.approx((values.min() + values.max()) / 2, rel=1e-6)
+    for model in ('TRIQUADRATIC', 'LINEAR_TYPE6', 'FREUDENTHAL'):
+        obj = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model=model)
+        radius = np.linalg.norm(vertices(obj.data) - CENTRE, axis=1)
+        assert np.abs(radius - RADIUS).max() < 0.02, (model, np.abs(radius - RADIUS).max())
+        assert (edge_uses(obj.data) == 2).all(), model
+
+
+def test_raw_file_with_its_layout(addon, sphere_nrrd, tmp_path):
+    raw = tmp_path / "sphere.raw"
+    (distance_values() * 1000).astype(">u2").tofile(raw)  # big-endian uint16, millimetres
+    obj = isosurface(filepath=str(raw), iso=RADIUS * 1000, raw_dims=DIMS, raw_type='uint16', raw_byte_order='BIG',
+                     raw_spacing=SPACING, raw_origin=ORIGIN)
+    radius = np.linalg.norm(vertices(obj.data) - CENTRE, axis=1)
+    assert np.abs(radius - RADIUS).max() < 0.004
+    assert obj["surfvol_volume_raw"].to_dict()["dtype"] == "uint16"
+
+
+def test_iso_outside_the_range_is_an_empty_surface_with_a_warning(addon, sphere_nrrd, capfd):
+    obj = isosurface(filepath=str(sphere_nrrd), iso=50.0)
+    assert len(obj.data.vertices) == 0
+    out = capfd.readouterr().out
+    assert "the surface is empty (iso-value outside the data range" in out
+
+
+def test_bad_files_are_errors_and_change_nothing(addon, sphere_nrrd, tmp_path):
+    objects = len(bpy.data.objects)
+    with pytest.raises(RuntimeError, match="no such file"):
+        bpy.ops.surfvol.volume_isosurface(filepath=str(tmp_path / "missing.nrrd"), iso=0.5)
+    truncated = tmp_path / "truncated.nrrd"
+    data = sphere_nrrd.read_bytes()
+    truncated.write_bytes(data[:len(data) - 1000])
+    with pytest.raises(RuntimeError, match="truncated"):
+        bpy.ops.surfvol.volume_isosurface(filepath=str(truncated), iso=0.5)
+    with pytest.raises(RuntimeError, match="raw"):  # 2 bytes too many for the layout
+        raw = tmp_path / "short.raw"
+        raw.write_bytes(b"\0" * 10)
+        bpy.ops.surfvol.volume_isosurface(filepath=str(raw), iso=0.5, raw_dims=(2, 2, 2), raw_type='uint8')
+    assert len(bpy.data.objects) == objects
+
+
+def add_camera(location=(2.2, -3.0, 1.6), lens=40.0):
+    """A perspective scene camera aimed at CENTRE."""
+    data = bpy.data.cameras.new("Camera")
+    data.lens = lens
+    camera = bpy.data.objects.new("Camera", data)
+    bpy.context.collection.objects.link(camera)
+    camera.location = location
+    direction = CENTRE - np.array(location)
+    camera.rotation_euler = tuple(
+        __import__("mathutils").Vector(direction.tolist()).to_track_quat('-Z', 'Y').to_euler())
+    bpy.context.scene.camera = camera
+    return camera
+
+
+def image_pixels(image):
+    pixels = np.empty(image.size[0] * image.size[1] * 4, np.float32)
+    image.pixels.foreach_get(pixels)
+    return pixels.reshape(image.size[1], image.size[0], 4)
+
+
+def test_raycast_of_the_active_isosurface_into_an_image(addon, sphere_nrrd):
+    isosurface(filepath=str(sphere_nrrd), iso=RADIUS)
+    add_camera()
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 160, 120, 50
+    assert bpy.ops.surfvol.volume_raycast(source='OBJECT') == {'FINISHED'}
+    image = bpy.data.images["surfvol Ray Cast"]
+    assert tuple(image.size) == (80, 60)
+    rgb = image_pixels(image)[:, :, :3]
+    hit = rgb.sum(axis=2) > 0
+    assert 0.1 < hit.mean() < 0.9, hit.mean()  # the sphere, inside the frame
+    # Row 0 of the datablock is the bottom; the sphere sits around the centre either way, but the
+    # hit region's centroid must lie near the image centre (the camera looks at the sphere).
+    rows, columns = np.nonzero(hit)
+    assert abs(rows.mean() - 30) < 6 and abs(columns.mean() - 40) < 6
+    # Rendering again at another size resizes the datablock.
+    scene.render.resolution_percentage = 100
+    assert bpy.ops.surfvol.volume_raycast(source='OBJECT') == {'FINISHED'}
+    assert tuple(bpy.data.images["surfvol Ray Cast"].size) == (160, 120)
+
+
+def cli_path():
+    """The CLI of this system's build: build/host on Debian 12, build/trixie in the Debian 13 chroot."""
+    version = platform.freedesktop_os_release().get("VERSION_ID")
+    path = REPO / "build" / ("host" if version == "12" else "trixie") / "native" / "surfvol"
+    if not path.is_file():
+        pytest.fail(f"{path} not found: build it (make build / make build-trixie)", pytrace=False)
+    return path
+
+
+def loaded_pixels(path):
+    image = bpy.data.images.load(str(path))
+    try:
+        return image_pixels(image)
+    finally:
+        bpy.data.images.remove(image)
+
+
+def srgb(linear):
+    c = np.clip(linear, 0, 1)
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+
+
+def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_path):
+    camera = add_camera(location=(1.9, -2.4, 1.1), lens=35.0)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 96, 128, 100
+    png = tmp_path / "operator.png"
+    assert bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd), iso=RADIUS,
+                                          png_path=str(png)) == {'FINISHED'}
+    eye, target, up, fov, width, height = addon.package.volume.camera_view(scene, camera)
+    assert (width, height) == (96, 128)
+    # The vertical field of view agrees with Blender's own camera frame (portrait: sensor fits the height).
+    frame = camera.data.view_frame(scene=scene)
+    assert fov == pytest.approx(math.degrees(2 * math.atan(max(v.y for v in frame) / -frame[0].z)), rel=1e-6)
+    cli_png = tmp_path / "cli.png"
+    vector = lambda v: ",".join(repr(float(x)) for x in v)  # noqa: E731
+    command = [str(cli_path()), "volume", "render", str(sphere_nrrd), "--iso", repr(RADIUS), "--eye", vector(eye),
+               "--target", vector(target), "--up", vector(up), "--fov", repr(fov), "--size", f"{width}x{height}",
+               "-o", str(cli_png), "--json"]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert process.returncode == 0, process.stderr
+    assert json.loads(process.stdout)["hits"] > 0.1 * width * height
+    cli = loaded_pixels(cli_png)[:, :, :3]
+    mine = loaded_pixels(png)[:, :, :3]
+    assert np.abs(cli - mine).max() <= 1.5 / 255  # the same PNG writer: equal up to a rounding step
+    datablock = srgb(image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3])
+    assert np.mean(np.abs(datablock - cli) <= 1.5 / 255) > 0.999
+
+
+def test_raycast_needs_a_perspective_camera_and_an_isosurface(addon, sphere_nrrd):
+    bpy.context.scene.camera = None
+    assert not bpy.ops.surfvol.volume_raycast.poll()
+    camera = add_camera()
+    camera.data.type = 'ORTHO'
+    assert not bpy.ops.surfvol.volume_raycast.poll()
+    camera.data.type = 'PERSP'
+    bpy.ops.mesh.primitive_cube_add()
+    with pytest.raises(RuntimeError, match="not an iso-surface"):
+        bpy.ops.surfvol.volume_raycast(source='OBJECT')
+    with pytest.raises(RuntimeError, match="no such file"):
+        bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd) + ".missing", iso=RADIUS)
+
+
+def test_undo_removes_the_isosurface_in_a_window_session(addon, sphere_nrrd, tmp_path):
+    assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_volume_isosurface.bl_options
+    assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_volume_raycast.bl_options
+    xvfb_run = shutil.which("xvfb-run")
+    if xvfb_run is None:
+        pytest.fail("xvfb-run not found: the undo test needs Blender with a window", pytrace=False)
+    result = tmp_path / "undo.json"
+    command = [xvfb_run, "-a", "-s", "-screen 0 1280x720x24", bpy.app.binary_path, "--factory-startup",
+               "--python-exit-code", "1", "--python", str(SESSION), "--", addon.name, str(sphere_nrrd), str(result)]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=180)
+    assert result.exists(), f"exit code {process.returncode}\n{process.stdout}\n{process.stderr}"
+    outcome = json.loads(result.read_text())
+    assert outcome["error"] is None, outcome["error"]
+    assert outcome["steps"] == [["operator", True], ["undo", False], ["redo", True]]
