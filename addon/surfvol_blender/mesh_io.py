@@ -124,7 +124,7 @@ def new_triangle_mesh(name, vertices, triangles, normals=None):
     mesh.loops.foreach_set("vertex_index", triangles.ravel())
     mesh.polygons.add(len(triangles))
     mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * len(triangles), 3, dtype=np.int32))
-    if not mesh.polygons.bl_rna.properties["loop_total"].is_readonly:  # Blender < 4.0 needs it set
+    if not bpy.types.MeshPolygon.bl_rna.properties["loop_total"].is_readonly:  # Blender < 4.0 needs it set
         mesh.polygons.foreach_set("loop_total", np.full(len(triangles), 3, dtype=np.int32))
     mesh.update(calc_edges=True)
     mesh.validate(clean_customdata=False)  # before the normals, which it would not keep

@@ -315,6 +315,17 @@ TEST(ModelIsosurface, SpheresOfAllComparisonModels) {
   check_model_sphere(TriquadraticBSpline(v), -(R * R + 0.75 * h * h), R, 1e-9, 0.01);
   check_model_sphere(LinearType6(v), -R * R, R, 0.1, 0.02);
   check_model_sphere(FreudenthalQuadratic(v), -R * R, R, 0.05, 0.01);  // reproduces quadratics
+  // Spacings and origins that are not dyadic: the grid's end nodes must still
+  // lie in every model's domain (its own rounding of the domain test). The
+  // float samples are not exact here (normals to 1e-6); r = 0.6 keeps the
+  // sphere away from the clamped border layers.
+  const double r = 0.6;
+  const Volume w = sample({41, 37, 51}, {0.05, 0.06, 0.04}, {-0.9, -1.1, -0.7},
+                          [](double x, double y, double z) { return -(x * x + y * y + z * z); });
+  check_model_sphere(Trilinear(w), -r * r, r, 0.02, 0.02);
+  check_model_sphere(TriquadraticBSpline(w), -r * r - 0.25 * (0.05 * 0.05 + 0.06 * 0.06 + 0.04 * 0.04), r, 1e-6, 0.01);
+  check_model_sphere(LinearType6(w), -r * r, r, 0.1, 0.02);
+  check_model_sphere(FreudenthalQuadratic(w), -r * r, r, 0.05, 0.01);
 }
 
 TEST(ModelIsosurface, TrilinearPlaneIsExact) {

@@ -58,6 +58,22 @@ class ModelIsosurface {
       // The domains are whole multiples of the spacing; the slack absorbs rounding.
       nodes_[a] = std::max<int64_t>(2, int64_t(std::floor((hi_[a] - lo_[a]) / h_[a] + 1e-6)) + 1);
     }
+    // Node coordinates per axis. A model's domain test may round differently
+    // from lo + i h, so the end nodes are moved inwards by a few ulps until
+    // the model is defined there.
+    const Vec3 middle{(lo_[0] + hi_[0]) / 2, (lo_[1] + hi_[1]) / 2, (lo_[2] + hi_[2]) / 2};
+    for (int a = 0; a < 3; ++a) {
+      auto& c = coordinates_[std::size_t(a)];
+      c.resize(std::size_t(nodes_[a]));
+      for (int64_t i = 0; i < nodes_[a]; ++i) c[std::size_t(i)] = std::min(hi_[a], lo_[a] + double(i) * h_[a]);
+      for (double* end : {&c.front(), &c.back()}) {
+        Vec3 probe = middle;
+        probe[std::size_t(a)] = *end;
+        for (int step = 0; step < 64 && !std::isfinite(m_.evaluate(probe).value); ++step)
+          probe[std::size_t(a)] = std::nextafter(probe[std::size_t(a)], middle[std::size_t(a)]);
+        *end = probe[std::size_t(a)];
+      }
+    }
   }
 
   IsosurfaceMesh run() {
@@ -98,7 +114,7 @@ class ModelIsosurface {
   Vec3 node_position(int64_t n) const {
     const int64_t index[3] = {n % nodes_[0], (n / nodes_[0]) % nodes_[1], n / (nodes_[0] * nodes_[1])};
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = std::min(hi_[a], lo_[a] + double(index[a]) * h_[a]);
+    for (int a = 0; a < 3; ++a) p[std::size_t(a)] = coordinates_[std::size_t(a)][std::size_t(index[a])];
     return p;
   }
 
@@ -112,8 +128,7 @@ class ModelIsosurface {
         o_.progress, 0.0, 0.3);
     for (std::size_t n = 0; n < values_.size(); ++n) {
       if (!std::isfinite(values_[n]))
-        throw Error("iso-surface: the model is not finite at grid node " + std::to_string(n) +
-                    " (is the domain smaller than one cell?)");
+        throw Error("iso-surface: the model is not finite at grid node " + std::to_string(n));
     }
   }
 
@@ -188,6 +203,7 @@ class ModelIsosurface {
   const IsosurfaceOptions& o_;
   Vec3 lo_{}, hi_{}, h_{};
   std::array<int64_t, 3> nodes_{};
+  std::array<std::vector<double>, 3> coordinates_;  // of the nodes, per axis
   std::vector<double> values_;
   std::atomic<std::size_t> active_cells_{0};  // cells with both signs at their corners
 };
