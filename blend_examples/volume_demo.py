@@ -31,7 +31,9 @@ SAMPLES_PER_AXIS = 41
 ISO = 0.5
 ERROR_RED = 0.075  # Figure 8.1: red >= 0.075, blue = 0
 ERROR_ATTRIBUTE, COLOR_ATTRIBUTE = "volume_error", "volume_error_color"
-MODELS = (("TRILINEAR", "Trilinear", -1.15), ("SUPER_SPLINE", "Super Spline", 1.15))  # model, label, x offset
+# model, boundary, label, x offset. The spline with the thesis' Interior boundary: the clamped border
+# layer of the default would add errors up to 0.12 at the domain faces that the figure does not have.
+MODELS = (("TRILINEAR", "CLAMP", "Trilinear", -1.15), ("SUPER_SPLINE", "INTERIOR", "Super Spline", 1.15))
 
 
 def parse_arguments():
@@ -64,7 +66,8 @@ def colour_by_error(addon, obj):
     mesh.vertices.foreach_get("co", co)
     error = np.abs(surfvol.marschner_lobb(co.reshape(-1, 3).astype(np.float64)) - ISO)
     colors = surfvol.rainbow_colors(error, 0.0, ERROR_RED)
-    addon.mesh_io.write_point_attributes(mesh, {ERROR_ATTRIBUTE: ('FLOAT', error), COLOR_ATTRIBUTE: ('FLOAT_COLOR', colors)})
+    addon.mesh_io.write_point_attributes(mesh, {ERROR_ATTRIBUTE: ('FLOAT', error),
+                                                COLOR_ATTRIBUTE: ('FLOAT_COLOR', colors)})
     addon.mesh_io.show_color_attribute(mesh, COLOR_ATTRIBUTE)
     return float(error.max()), float(error.mean())
 
@@ -98,9 +101,9 @@ def main():
         volume_path = (args.out / f"marschner_lobb_{SAMPLES_PER_AXIS}.nrrd").resolve()
         surfvol.write_nrrd(str(volume_path), surfvol.marschner_lobb_volume(SAMPLES_PER_AXIS))
         material = error_material()
-        for model, label, offset in MODELS:
+        for model, boundary, label, offset in MODELS:
             result = bpy.ops.surfvol.volume_isosurface(filepath=str(volume_path), iso=ISO, mid_range=False,
-                                                       model=model)
+                                                       model=model, boundary=boundary)
             if result != {'FINISHED'}:
                 sys.exit(f"volume_demo: surfvol.volume_isosurface ({model}) returned {result}")
             obj = bpy.context.active_object
