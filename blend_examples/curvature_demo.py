@@ -14,14 +14,12 @@ Cycles on the CPU: it needs neither a GPU nor an X server, unlike Eevee and
 Workbench, which need an OpenGL context (xvfb-run) even in background mode.
 """
 import argparse
-import math
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import bpy
-from mathutils import Vector
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import demo_support  # noqa: E402 (next to this script)
@@ -65,22 +63,9 @@ def curvature_material():
     return material
 
 
-def look_at(obj, target):
-    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
-
-
 def stage(scene):
     """Camera, lights, world and render settings."""
-    bpy.ops.object.camera_add(location=(0.0, -3.6, 2.9))
-    camera = bpy.context.active_object
-    camera.data.lens = 40
-    look_at(camera, (0.0, 0.0, -0.05))
-    scene.camera = camera
-    bpy.ops.object.light_add(type='SUN', location=(2, -2, 4))
-    sun = bpy.context.active_object
-    sun.data.energy = 3.0
-    sun.data.angle = math.radians(10)
-    look_at(sun, (0, 0, 0))
+    demo_support.camera_and_sun(scene, (0.0, -3.6, 2.9), 40, (0.0, 0.0, -0.05), (2, -2, 4), 10)
     demo_support.studio_world(scene)
     demo_support.cycles_settings(scene, SAMPLES, RESOLUTION)
 

@@ -3,8 +3,11 @@ without installing it, and the studio world and Cycles settings they render with
 import sys
 import zipfile
 
+import math
+
 import addon_utils
 import bpy
+from mathutils import Vector
 
 
 def unpack_addon(path, directory):
@@ -54,3 +57,22 @@ def cycles_settings(scene, samples, resolution):
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = 'PNG'
     scene.view_settings.view_transform = 'Standard'  # show the colours as they are (not Filmic/AgX)
+
+
+def look_at(obj, target):
+    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
+
+
+def camera_and_sun(scene, camera_location, lens, target, sun_location, sun_angle_degrees):
+    """The scene camera at `camera_location` looking at `target`, and a sun (energy 3) aimed at the origin."""
+    bpy.ops.object.camera_add(location=camera_location)
+    camera = bpy.context.active_object
+    camera.data.lens = lens
+    look_at(camera, target)
+    scene.camera = camera
+    bpy.ops.object.light_add(type='SUN', location=sun_location)
+    sun = bpy.context.active_object
+    sun.data.energy = 3.0
+    sun.data.angle = math.radians(sun_angle_degrees)
+    look_at(sun, (0, 0, 0))
+    return camera, sun

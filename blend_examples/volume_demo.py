@@ -14,7 +14,6 @@ and are stored as the point attributes volume_error and volume_error_color.
 Writes <out>/volume_demo.png and .blend; renders with Cycles on the CPU.
 """
 import argparse
-import math
 import sys
 import tempfile
 import time
@@ -22,7 +21,6 @@ from pathlib import Path
 
 import bpy
 import numpy as np
-from mathutils import Vector
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import demo_support  # noqa: E402 (next to this script)
@@ -72,21 +70,8 @@ def colour_by_error(addon, obj):
     return float(error.max()), float(error.mean())
 
 
-def look_at(obj, target):
-    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
-
-
 def stage(scene, resolution, samples):
-    bpy.ops.object.camera_add(location=(0.0, -5.2, 3.3))
-    camera = bpy.context.active_object
-    camera.data.lens = 42
-    look_at(camera, (0.0, 0.0, -0.05))
-    scene.camera = camera
-    bpy.ops.object.light_add(type='SUN', location=(2, -3, 5))
-    sun = bpy.context.active_object
-    sun.data.energy = 3.0
-    sun.data.angle = math.radians(8)
-    look_at(sun, (0, 0, 0))
+    demo_support.camera_and_sun(scene, (0.0, -5.2, 3.3), 42, (0.0, 0.0, -0.05), (2, -3, 5), 8)
     demo_support.studio_world(scene)
     demo_support.cycles_settings(scene, samples, resolution)
 

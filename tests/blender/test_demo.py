@@ -20,11 +20,17 @@ def image_pixels(path):
         bpy.data.images.remove(image)
 
 
-def test_demo_renders_both_signs(addon, tmp_path):
+def run_demo(script, addon, out, *options):
+    """Runs a blend_examples script in a fresh Blender; returns its stdout."""
     command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path)]
+               "--python", str(script), "--", "--addon", str(addon.zip), "--out", str(out), *options]
     process = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    return process.stdout
+
+
+def test_demo_renders_both_signs(addon, tmp_path):
+    run_demo(DEMO, addon, tmp_path)
     assert (tmp_path / "curvature_demo.blend").is_file()
     assert not (tmp_path / "curvature_demo.blend1").exists()
     rgb = image_pixels(tmp_path / "curvature_demo.png")[:, :3]
@@ -37,11 +43,7 @@ GLYPHS_DEMO = REPO / "blend_examples" / "curvature_glyphs_demo.py"
 
 
 def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
-    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(GLYPHS_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
-               "--samples", "2", "--resolution", "400", "225"]
-    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
-    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    run_demo(GLYPHS_DEMO, addon, tmp_path, "--samples", "2", "--resolution", "400", "225")
     assert (tmp_path / "curvature_glyphs_demo.blend").is_file()
     rgb = image_pixels(tmp_path / "curvature_glyphs_demo.png")[:, :3]
     green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
@@ -53,19 +55,15 @@ VOLUME_DEMO = REPO / "blend_examples" / "volume_demo.py"
 
 
 def test_volume_demo_colours_the_marschner_lobb_surface_by_error(addon, tmp_path):
-    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(VOLUME_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
-               "--samples", "2", "--resolution", "400", "200"]
-    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
-    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    stdout = run_demo(VOLUME_DEMO, addon, tmp_path, "--samples", "2", "--resolution", "400", "200")
     assert (tmp_path / "volume_demo.blend").is_file()
     # The report lines: both models; the spline's largest error is the thesis' 0.088 (Figure 8.1).
     errors = {}
-    for line in process.stdout.splitlines():
+    for line in stdout.splitlines():
         if line.startswith("volume_demo: ") and "error |f - 0.5| max" in line:
             label = line.split(":")[1].strip()
             errors[label] = float(line.split("max ")[1].split()[0])
-    assert set(errors) == {"Trilinear", "Super Spline"}, process.stdout
+    assert set(errors) == {"Trilinear", "Super Spline"}, stdout
     assert errors["Super Spline"] == pytest.approx(0.088, rel=0.1), errors  # measured 0.0840
     assert 0.06 < errors["Trilinear"] < 0.1, errors  # measured 0.0844
     rgb = image_pixels(tmp_path / "volume_demo.png")[:, :3].reshape(200, 400, 3)

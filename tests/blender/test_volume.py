@@ -9,6 +9,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
+from mathutils import Vector
 
 from conftest import REPO
 
@@ -85,16 +86,17 @@ def test_sphere_isosurface_in_world_space_closed_with_analytic_normals(addon, sp
     assert np.abs(radius - RADIUS).max() < tolerance, np.abs(radius - RADIUS).max()
     assert (edge_uses(mesh) == 2).all(), "the surface is not closed"
     assert len(mesh.vertices) - len(mesh.edges) + len(mesh.polygons) == 2
-    # Custom normals from the model's gradient: radial (outwards: distance grows outwards, and the
-    # normal points out of s >= iso, i.e. towards smaller values... here inside is |x - c| >= R).
+    # Custom normals from the model's gradient: radial. Inside (s >= iso) is |x - c| >= R here, and
+    # the normals -grad s / |grad s| point out of it, towards the centre.
     n = corner_normals(mesh).astype(np.float64)
     radial = (p - CENTRE)[loop_vertices(mesh)]
     radial /= np.linalg.norm(radial, axis=1)[:, None]
     cosines = np.abs(np.einsum("ij,ij->i", n, radial))
     assert cosines.min() > math.cos(math.radians(3)), math.degrees(math.acos(cosines.min()))
     assert np.einsum("ij,ij->i", n, radial).max() < 0  # -grad s: towards the centre, out of s >= R
-    # Flat normals would deviate by about a triangle's angle: the custom normals are in use.
-    assert all(polygon.use_smooth for polygon in mesh.polygons[:10])
+    smooth = np.empty(len(mesh.polygons), bool)
+    mesh.polygons.foreach_get("use_smooth", smooth)
+    assert smooth.all()
     assert obj["surfvol_volume_path"] == str(sphere_nrrd)
     assert obj["surfvol_volume_iso"] == pytest.approx(RADIUS)
     assert obj["surfvol_volume_model"] == model
@@ -152,8 +154,7 @@ def add_camera(location=(2.2, -3.0, 1.6), lens=40.0):
     bpy.context.collection.objects.link(camera)
     camera.location = location
     direction = CENTRE - np.array(location)
-    camera.rotation_euler = tuple(
-        __import__("mathutils").Vector(direction.tolist()).to_track_quat('-Z', 'Y').to_euler())
+    camera.rotation_euler = Vector(direction.tolist()).to_track_quat('-Z', 'Y').to_euler()
     bpy.context.scene.camera = camera
     return camera
 
@@ -175,8 +176,8 @@ def test_raycast_of_the_active_isosurface_into_an_image(addon, sphere_nrrd):
     rgb = image_pixels(image)[:, :, :3]
     hit = rgb.sum(axis=2) > 0
     assert 0.1 < hit.mean() < 0.9, hit.mean()  # the sphere, inside the frame
-    # Row 0 of the datablock is the bottom; the sphere sits around the centre either way, but the
-    # hit region's centroid must lie near the image centre (the camera looks at the sphere).
+    # The camera looks at the sphere: the hit region is centred (the row order is checked against
+    # the CLI's PNG below).
     rows, columns = np.nonzero(hit)
     assert abs(rows.mean() - 30) < 6 and abs(columns.mean() - 40) < 6
     # Rendering again at another size resizes the datablock.
