@@ -61,6 +61,7 @@ demo: build
 	@echo "demo: wrote build/demo/curvature_demo.blend and build/demo/curvature_demo.png"
 
 bench:
+	tools/setup.sh --bench
 	cmake -S . -B build/bench -DSURFVOL_BUILD_BENCH=ON -DSURFVOL_BUILD_PYTHON=OFF -DSURFVOL_BUILD_TESTS=OFF > /dev/null
 	cmake --build build/bench -j$(JOBS)
 	build/bench/bench/bench_curvature

@@ -32,3 +32,17 @@ find_package(meshoptimizer REQUIRED)
 add_executable(bench_connectivity bench_connectivity.cpp)
 target_link_libraries(bench_connectivity PRIVATE surfvol_core draco::draco meshoptimizer::meshoptimizer)
 target_compile_definitions(bench_connectivity PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
+
+# Iso-surfaces beside VTK's flying edges (docs/volume.md): Debian's libvtk9-dev,
+# installed by tools/setup.sh --bench (make bench), not needed by the tests.
+# VTK 9.1's headers do not compile as C++20, so its side is a C++17 library.
+find_package(VTK REQUIRED COMPONENTS FiltersCore CommonCore CommonDataModel CommonExecutionModel CommonMisc)
+add_library(bench_vtk_flying_edges STATIC vtk_flying_edges.cpp)
+set_target_properties(bench_vtk_flying_edges PROPERTIES CXX_STANDARD 17)
+target_compile_options(bench_vtk_flying_edges PRIVATE -O3 -Wno-deprecated-declarations)
+target_link_libraries(bench_vtk_flying_edges PRIVATE VTK::FiltersCore VTK::CommonCore VTK::CommonDataModel
+                      VTK::CommonExecutionModel VTK::CommonMisc)
+add_executable(bench_flying_edges bench_flying_edges.cpp)
+target_link_libraries(bench_flying_edges PRIVATE surfvol_core bench_vtk_flying_edges)
+target_compile_options(bench_flying_edges PRIVATE -Wall -Wextra -O3)
+target_compile_definitions(bench_flying_edges PRIVATE ${SURFVOL_BENCH_DEFINITIONS})

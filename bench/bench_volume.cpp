@@ -46,6 +46,7 @@
 #include "surfvol/isosurface.h"
 #include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/test_signals.h"
 
 namespace {
 
@@ -82,13 +83,6 @@ std::string load_average() {
   std::string a, b, c;
   in >> a >> b >> c;
   return a + " " + b + " " + c;
-}
-
-// The Marschner–Lobb test function (8.9) on [-1, 1]^3.
-double marschner_lobb(double x, double y, double z) {
-  const double alpha = 0.25, fm = 6.0, r = std::sqrt(x * x + y * y);
-  return (1 - std::sin(M_PI * z / 2) + alpha * (1 + std::cos(2 * M_PI * fm * std::cos(M_PI * r / 2)))) /
-         (2 * (1 + alpha));
 }
 
 std::string cpu_model() {
@@ -191,18 +185,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  surfvol::Volume ml;
-  ml.dims = {std::size_t(size), std::size_t(size), std::size_t(size)};
-  ml.spacing = {2.0 / size, 2.0 / size, 2.0 / size};
-  ml.origin = {-1 + 1.0 / size, -1 + 1.0 / size, -1 + 1.0 / size};
-  ml.values.resize(ml.num_samples());
-  for (std::size_t k = 0; k < ml.dims[2]; ++k)
-    for (std::size_t j = 0; j < ml.dims[1]; ++j)
-      for (std::size_t i = 0; i < ml.dims[0]; ++i) {
-        const surfvol::Vec3 p = ml.position(double(i), double(j), double(k));
-        ml.values[ml.index(i, j, k)] = float(marschner_lobb(p[0], p[1], p[2]));
-      }
-  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", std::move(ml), 0.5});
+  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", surfvol::marschner_lobb_volume(size), 0.5});
   std::printf("| volume | iso | threads | best time (s) | CPU time (s) | triangles | vertices | active cubes |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Case& c : cases) {

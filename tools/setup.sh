@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything surfvol needs on Debian 12 from Debian's packages.
 # Safe to run again: apt-get runs only when a package is missing.
+# --bench also installs what only the benchmarks need (make bench).
 set -euo pipefail
 
 PACKAGES=(
@@ -10,6 +11,9 @@ PACKAGES=(
   python3-numpy python3-pytest python3-matplotlib
   blender xvfb xauth libgl1-mesa-dri debootstrap
 )
+# Benchmark-only peers: VTK's flying edges (bench/bench_flying_edges.cpp).
+BENCH_PACKAGES=(libvtk9-dev)
+if [ "${1:-}" = "--bench" ]; then PACKAGES+=("${BENCH_PACKAGES[@]}"); fi
 
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 

@@ -1,0 +1,136 @@
+// Benchmark: iso-surface extraction by surfvol beside VTK's flying edges
+// (vtkFlyingEdges3D, Schroeder et al. 2015; Debian's libvtk9-dev), on the
+// shared volumes and the Marschner–Lobb function sampled at N^3, same
+// iso-values. Flying edges is marching cubes on the trilinear model (linear
+// interpolation on the grid edges), with gradient normals here, so the
+// fair neighbour is surfvol's trilinear-model iso-surface (marching
+// tetrahedra on the Kuhn split with the model's roots, no empty-space
+// skipping); the super spline row shows what the quadratic model costs.
+//
+// Timed, each the best of --runs runs, on 1 thread and on all threads
+// (VTK: vtkSMPTools::Initialize(threads) with the backend Debian built):
+//   vtk flying edges  vtkFlyingEdges3D::Update() with normals, from a
+//                     vtkImageData of the float samples (made once)
+//   surfvol trilinear surfvol::isosurface(Trilinear), vertices and normals
+//   surfvol spline    surfvol::isosurface(SuperSpline, clamp), no caps
+// Not timed: reading the files, building the models.
+//
+// Usage: bench_flying_edges [--size N] [--runs R]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "surfvol/errors.h"
+#include "surfvol/isosurface.h"
+#include "surfvol/test_signals.h"
+#include "vtk_flying_edges.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+struct Timing {
+  double wall = 1e300, cpu = 0;
+};
+
+template <class Fn>
+Timing best_of(int runs, Fn&& fn) {
+  Timing best;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = Clock::now();
+    const double c0 = process_cpu_seconds();
+    fn();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count(), cpu = process_cpu_seconds() - c0;
+    if (wall < best.wall) best = {wall, cpu};
+  }
+  return best;
+}
+
+std::string first_line(const char* path, const char* prefix) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(prefix, 0) == 0) return line.substr(line.find(':') == std::string::npos ? 0 : line.find(':') + 2);
+  return "unknown";
+}
+
+struct Case {
+  std::string name;
+  surfvol::Volume volume;
+  double iso;
+};
+
+void row(const Case& c, const char* method, int threads, const Timing& t, std::size_t triangles, std::size_t vertices) {
+  std::printf("| %s (%zu x %zu x %zu) | %g | %s | %d | %.4f | %.4f | %zu | %zu |\n", c.name.c_str(), c.volume.dims[0],
+              c.volume.dims[1], c.volume.dims[2], c.iso, method, threads, t.wall, t.cpu, triangles, vertices);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int size = 256, runs = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--size") size = std::atoi(argv[i + 1]);
+    else if (a == "--runs") runs = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "usage: bench_flying_edges [--size N] [--runs R]\n");
+      return 2;
+    }
+  }
+  if (size < 3 || runs < 1) {
+    std::fprintf(stderr, "bench_flying_edges: --size must be >= 3 and --runs >= 1\n");
+    return 2;
+  }
+  const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("# bench_flying_edges: surfvol iso-surfaces beside vtkFlyingEdges3D\n\n%s, %d hardware threads, %s, "
+              "%s, VTK SMP backend %s, load average %s\n\n",
+              first_line("/proc/cpuinfo", "model name").c_str(), hw, __VERSION__, BENCH_BUILD,
+              FlyingEdges::backend().c_str(), first_line("/proc/loadavg", "").c_str());
+
+  std::vector<Case> cases;
+  for (const auto& [file, iso] : {std::pair{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5}, {"hydrogen.nrrd", 0.05}}) {
+    try {
+      cases.push_back({file, surfvol::read_volume(std::string(SURFVOL_SHARED_DATA) + "/volumes/" + file), iso});
+    } catch (const surfvol::Error& e) {
+      std::fprintf(stderr, "bench_flying_edges: %s\n", e.what());
+      return 1;
+    }
+  }
+  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", surfvol::marschner_lobb_volume(size), 0.5});
+
+  std::printf("| volume | iso | method | threads | best time (s) | CPU time (s) | triangles | vertices |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
+  for (const Case& c : cases) {
+    FlyingEdges flying(c.volume.dims, c.volume.spacing, c.volume.origin, c.volume.values);
+    const surfvol::Trilinear trilinear(c.volume);
+    const surfvol::SuperSpline spline(c.volume, {surfvol::VolumeBoundary::Clamp});
+    for (int threads : {1, hw}) {
+      FlyingEdgesRun fe;
+      const Timing tv = best_of(runs, [&] { fe = flying.run(c.iso, threads); });
+      row(c, "vtk flying edges", threads, tv, fe.triangles, fe.vertices);
+      surfvol::IsosurfaceOptions o;
+      o.iso = c.iso;
+      o.threads = threads;
+      surfvol::IsosurfaceMesh mesh;
+      const Timing tt = best_of(runs, [&] { mesh = surfvol::isosurface(trilinear, o); });
+      row(c, "surfvol trilinear", threads, tt, mesh.triangles.size() / 3, mesh.positions.size() / 3);
+      const Timing ts = best_of(runs, [&] { mesh = surfvol::isosurface(spline, o); });
+      row(c, "surfvol super spline", threads, ts, mesh.triangles.size() / 3, mesh.positions.size() / 3);
+      if (threads == hw) break;
+    }
+  }
+  return 0;
+}
