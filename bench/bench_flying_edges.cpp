@@ -29,42 +29,13 @@
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
 #include "surfvol/test_signals.h"
+#include "volume_bench_support.h"
 #include "vtk_flying_edges.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-struct Timing {
-  double wall = 1e300, cpu = 0;
-};
-
-template <class Fn>
-Timing best_of(int runs, Fn&& fn) {
-  Timing best;
-  for (int r = 0; r < runs; ++r) {
-    const auto t0 = Clock::now();
-    const double c0 = process_cpu_seconds();
-    fn();
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count(), cpu = process_cpu_seconds() - c0;
-    if (wall < best.wall) best = {wall, cpu};
-  }
-  return best;
-}
-
-std::string first_line(const char* path, const char* prefix) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(prefix, 0) == 0) return line.substr(line.find(':') == std::string::npos ? 0 : line.find(':') + 2);
-  return "unknown";
-}
+using bench::best_of;
+using bench::Timing;
 
 struct Case {
   std::string name;
@@ -81,24 +52,12 @@ void row(const Case& c, const char* method, int threads, const Timing& t, std::s
 
 int main(int argc, char** argv) {
   int size = 256, runs = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--size") size = std::atoi(argv[i + 1]);
-    else if (a == "--runs") runs = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "usage: bench_flying_edges [--size N] [--runs R]\n");
-      return 2;
-    }
-  }
-  if (size < 3 || runs < 1) {
-    std::fprintf(stderr, "bench_flying_edges: --size must be >= 3 and --runs >= 1\n");
-    return 2;
-  }
+  if (!bench::parse_size_and_runs(argc, argv, "bench_flying_edges", size, runs)) return 2;
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("# bench_flying_edges: surfvol iso-surfaces beside vtkFlyingEdges3D\n\n%s, %d hardware threads, %s, "
               "%s, VTK SMP backend %s, load average %s\n\n",
-              first_line("/proc/cpuinfo", "model name").c_str(), hw, __VERSION__, BENCH_BUILD,
-              FlyingEdges::backend().c_str(), first_line("/proc/loadavg", "").c_str());
+              bench::cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD,
+              FlyingEdges::backend().c_str(), bench::load_average().c_str());
 
   std::vector<Case> cases;
   for (const auto& [file, iso] : {std::pair{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5}, {"hydrogen.nrrd", 0.05}}) {

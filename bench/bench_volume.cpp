@@ -47,73 +47,20 @@
 #include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/test_signals.h"
+#include "volume_bench_support.h"
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-// Best wall time of `runs` runs, and the CPU time (all threads) of that run.
-struct Timing {
-  double wall = 1e300, cpu = 0;
-};
-
-template <class Fn>
-Timing best_of(int runs, Fn&& fn) {
-  Timing best;
-  for (int r = 0; r < runs; ++r) {
-    const auto t0 = Clock::now();
-    const double c0 = process_cpu_seconds();
-    fn();
-    const double wall = seconds_since(t0), cpu = process_cpu_seconds() - c0;
-    if (wall < best.wall) best = {wall, cpu};
-  }
-  return best;
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
-
-}  // namespace
+using bench::best_of;
+using bench::Clock;
+using bench::seconds_since;
+using bench::Timing;
 
 int main(int argc, char** argv) {
   int size = 256, runs = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--size") size = std::atoi(argv[i + 1]);
-    else if (a == "--runs") runs = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "usage: bench_volume [--size N] [--runs R]\n");
-      return 2;
-    }
-  }
-  if (size < 3 || runs < 1) {
-    std::fprintf(stderr, "bench_volume: --size must be >= 3 and --runs >= 1\n");
-    return 2;
-  }
+  if (!bench::parse_size_and_runs(argc, argv, "bench_volume", size, runs)) return 2;
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("# bench_volume: super spline coefficients and iso-surfaces\n\n%s, %d hardware threads, %s, %s, "
               "load average %s\n\n",
-              cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, load_average().c_str());
+              bench::cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, bench::load_average().c_str());
 
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0, 255);
