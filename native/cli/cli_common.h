@@ -53,5 +53,6 @@ int run_conn(Args args);
 int run_volume(Args args);
 int run_features(Args args);
 int run_eval(Args args);
+int run_hatch(Args args);
 
 }  // namespace surfvol::cli

@@ -45,6 +45,13 @@ constexpr const char* kUsage =
     "      against the exact curvature of analytic surfaces, per triangulation and noise level s\n"
     "      (noise up to s * bbox diagonal / 100 along the normal). Defaults: the protocol.\n"
     "      --fit-condition: min reciprocal condition of the CF/QF/QT fits (default 0.1).\n"
+    "  hatch IN -o OUT.svg|OUT.pdf [--json] [--eye X,Y,Z] [--target X,Y,Z] [--up X,Y,Z] [--view X,Y,Z]\n"
+    "        [--fov DEG] [--ortho] [--ortho-height H] [--width W] [--height H] [--light X,Y,Z]\n"
+    "        [--ambient A] [--highlight D] [--cross-threshold D] [--no-cross] [--silhouette-band B]\n"
+    "        [--no-silhouettes] [--stroke-width PX] [--separation S] [--max-length L] [--umbilic U] [--seed N]\n"
+    "      line-art drawing (thesis 3.5.1): lines of curvature drawn to a fraction of their length\n"
+    "      by Lambert tone (head light unless --light), hidden lines removed, silhouettes; default\n"
+    "      camera frames the bounding box from --view (default 1,-1.6,0.9).\n"
     "  --version, --help\n"
     "\n"
     "exit status: 0 success, 1 bad input or I/O error, 2 usage error\n";
@@ -59,6 +66,7 @@ int main(int argc, char** argv) {
       {"volume", run_volume},
       {"features", run_features},
       {"eval", run_eval},
+      {"hatch", run_hatch},
   };
   std::vector<std::string> args(argv + 1, argv + argc);
   try {

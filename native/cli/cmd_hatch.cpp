@@ -1,0 +1,135 @@
+// surfvol hatch IN -o OUT.svg|OUT.pdf [--json] [camera, lighting and line options]:
+// line-art approach 1 (thesis 3.5.1) headless — lines of curvature traced
+// once, tone-mapped for one view, written as SVG or PDF.
+#include <cmath>
+#include <iostream>
+
+#include "cli_common.h"
+#include "surfvol/curvature.h"
+#include "surfvol/curvature_lines.h"
+#include "surfvol/mesh.h"
+#include "surfvol/vector_drawing.h"
+
+namespace surfvol::cli {
+namespace {
+
+std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option) {
+  const auto v = args.value(option);
+  if (!v) return std::nullopt;
+  std::array<double, 3> out{};
+  std::size_t at = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t comma = v->find(',', at);
+    const std::string part = v->substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    try {
+      std::size_t used = 0;
+      out[std::size_t(a)] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(out[std::size_t(a)])) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
+    }
+    if ((a < 2) != (comma != std::string::npos)) throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
+    at = comma + 1;
+  }
+  return out;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+}  // namespace
+
+int run_hatch(Args args) {
+  const bool as_json = args.flag("--json");
+  const auto output = args.value("-o");
+  const auto eye = vec3_option(args, "--eye");
+  const auto target = vec3_option(args, "--target");
+  const auto up = vec3_option(args, "--up");
+  const auto view = vec3_option(args, "--view");
+  const auto light = vec3_option(args, "--light");
+  const bool ortho = args.flag("--ortho");
+  const auto fov = args.number("--fov");
+  const auto ortho_height = args.number("--ortho-height");
+  const int width = args.integer("--width", 1).value_or(800), height = args.integer("--height", 1).value_or(600);
+  CurvatureLineOptions lo;
+  if (const auto x = args.number("--separation")) lo.separation = *x;
+  if (const auto x = args.number("--max-length")) lo.max_length = *x;
+  if (const auto x = args.number("--umbilic")) lo.umbilic = *x;
+  if (const auto x = args.integer("--seed", 0)) lo.seed = uint64_t(*x);
+  HatchOptions ho;
+  if (const auto x = args.number("--ambient")) ho.ambient = *x;
+  if (const auto x = args.number("--highlight")) ho.highlight = *x;
+  if (const auto x = args.number("--cross-threshold")) ho.cross_threshold = *x;
+  if (const auto x = args.number("--silhouette-band")) ho.silhouette_band = *x;
+  if (const auto x = args.number("--stroke-width")) ho.stroke_width = *x;
+  ho.cross_hatching = !args.flag("--no-cross");
+  ho.silhouettes = !args.flag("--no-silhouettes");
+  const std::string input = args.positional("input mesh");
+  args.finish();
+  if (!output) throw UsageError("hatch needs -o OUT.svg or OUT.pdf");
+  const bool pdf = ends_with(*output, ".pdf");
+  if (!pdf && !ends_with(*output, ".svg")) throw UsageError("-o must end in .svg or .pdf, got '" + *output + "'");
+  if (light) ho.light = *light;
+
+  auto t0 = Clock::now();
+  const Mesh mesh = read_mesh(input);
+  const double t_read = seconds_since(t0);
+  // Default: the bounding box framed from the three-quarter view (or --view).
+  ho.camera = view ? frame_bounding_box(mesh.view(), width, height, fov.value_or(35), ortho, *view)
+                   : frame_bounding_box(mesh.view(), width, height, fov.value_or(35), ortho);
+  if (eye) ho.camera.eye = *eye;
+  if (target) ho.camera.target = *target;
+  if (up) ho.camera.up = *up;
+  if (ortho_height) ho.camera.ortho_height = *ortho_height;
+
+  t0 = Clock::now();
+  const CurvatureResult curvature = vertex_curvature(mesh.view(), {});
+  const double t_curvature = seconds_since(t0);
+  t0 = Clock::now();
+  lo.progress = progress_bar();
+  const CurvatureLines lines = curvature_lines(mesh.view(), curvature, lo);
+  const double t_lines = seconds_since(t0);
+  t0 = Clock::now();
+  const Drawing drawing = hatch_curvature_lines(mesh.view(), lines, ho);
+  const double t_hatch = seconds_since(t0);
+  t0 = Clock::now();
+  if (pdf)
+    write_pdf(*output, drawing);
+  else
+    write_svg(*output, drawing);
+  const double t_write = seconds_since(t0);
+
+  std::size_t max_lines = 0;
+  for (LineFamily f : lines.family) max_lines += f == LineFamily::Max;
+  const auto& c = ho.camera;
+  json out = {{"command", "hatch"},
+              {"input", input},
+              {"output", *output},
+              {"format", pdf ? "pdf" : "svg"},
+              {"vertices", mesh.view().num_vertices()},
+              {"triangles", mesh.view().num_triangles()},
+              {"camera",
+               {{"eye", c.eye}, {"target", c.target}, {"up", c.up}, {"fov_y_degrees", c.fov_y_degrees},
+                {"orthographic", c.orthographic}, {"ortho_height", c.ortho_height}, {"width", c.width},
+                {"height", c.height}}},
+              {"lines", {{"max", max_lines}, {"min", lines.size() - max_lines}, {"points", lines.lines.num_points()},
+                         {"separation", lines.separation}, {"max_length", lines.max_length}, {"step", lines.step}}},
+              {"strokes",
+               {{"silhouettes", drawing.count(StrokeLayer::Silhouette)},
+                {"hatches", drawing.count(StrokeLayer::Hatch)},
+                {"cross_hatches", drawing.count(StrokeLayer::CrossHatch)},
+                {"points", drawing.num_points()}}},
+              {"seconds",
+               {{"read", t_read}, {"curvature", t_curvature}, {"lines", t_lines}, {"hatch", t_hatch}, {"write", t_write}}}};
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << input << ": " << lines.size() << " lines of curvature in " << t_lines << " s, " << drawing.size()
+            << " strokes (" << out["strokes"]["silhouettes"] << " silhouette, " << out["strokes"]["hatches"]
+            << " hatch, " << out["strokes"]["cross_hatches"] << " cross hatch) written to " << *output << "\n";
+  return 0;
+}
+
+}  // namespace surfvol::cli

@@ -1,0 +1,206 @@
+// The per-view part of line-art approach 1 (thesis Section 3.5.1): tone
+// mapping by drawn arc length, hidden-line removal against a depth buffer,
+// silhouette priority, and the silhouette edges. See curvature_lines.h.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "common/vec3.h"
+#include "lineart/triangle_neighbours.h"
+#include "surfvol/curvature_lines.h"
+#include "surfvol/errors.h"
+
+namespace surfvol {
+using detail::V3;
+
+namespace {
+
+constexpr double kAutoTolerance = 0.005;   // depth tolerance: 0.5% of the diagonal
+constexpr double kSilhouetteSpacing = 2;   // pixels between silhouette samples
+
+V3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+std::array<double, 3> arr(const V3& v) { return {v.x(), v.y(), v.z()}; }
+
+// Collects strokes; a stroke with fewer than two points is dropped.
+class StrokeWriter {
+ public:
+  explicit StrokeWriter(Drawing& d) : d_(d) {}
+  void add(const std::array<double, 3>& screen, const V3& p, double width) {
+    d_.points.insert(d_.points.end(), {screen[0], screen[1]});
+    d_.points3d.insert(d_.points3d.end(), {p.x(), p.y(), p.z()});
+    d_.depth.push_back(screen[2]);
+    d_.widths.push_back(width);
+  }
+  void end(StrokeLayer layer) {
+    const std::size_t start = d_.offsets.back(), count = d_.num_points() - start;
+    if (count >= 2) {
+      d_.offsets.push_back(uint32_t(d_.num_points()));
+      d_.layers.push_back(layer);
+    } else if (count > 0) {
+      d_.points.resize(2 * start);
+      d_.points3d.resize(3 * start);
+      d_.depth.resize(start);
+      d_.widths.resize(start);
+    }
+  }
+
+ private:
+  Drawing& d_;
+};
+
+double box_diagonal(MeshView mesh) {
+  V3 lo = V3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
+    lo = lo.cwiseMin(detail::vec3_at(mesh.positions, v));
+    hi = hi.cwiseMax(detail::vec3_at(mesh.positions, v));
+  }
+  return (hi - lo).norm();
+}
+
+void draw_silhouettes(MeshView mesh, const Projection& proj, const DepthBuffer& depth, double tolerance,
+                      const HatchOptions& o, StrokeWriter& writer) {
+  const std::vector<int32_t> across = detail::triangle_neighbours(mesh);
+  const std::size_t m = mesh.num_triangles(), n = mesh.num_vertices();
+  auto x = [&](int32_t v) { return detail::vec3_at(mesh.positions, std::size_t(v)); };
+  std::vector<int8_t> facing(m, 0);  // +1 front, -1 back, 0 degenerate
+  for (std::size_t t = 0; t < m; ++t) {
+    const V3 a = x(mesh.triangles[3 * t]), b = x(mesh.triangles[3 * t + 1]), c = x(mesh.triangles[3 * t + 2]);
+    const V3 nrm = (b - a).cross(c - a);
+    const double s = nrm.dot(vec(proj.to_viewer(arr((a + b + c) / 3))));
+    facing[t] = s > 0 ? 1 : (s < 0 ? -1 : 0);
+  }
+  // Silhouette edges (each once): front/back pairs and boundary edges of front triangles.
+  std::vector<std::pair<int32_t, int32_t>> edges;
+  for (std::size_t t = 0; t < m; ++t)
+    for (int i = 0; i < 3; ++i) {
+      const int32_t other = across[3 * t + std::size_t(i)];
+      const int32_t u = mesh.triangles[3 * t + std::size_t(i + 1) % 3], w = mesh.triangles[3 * t + std::size_t(i + 2) % 3];
+      if (other < 0 ? facing[t] > 0 : (facing[t] > 0 && facing[std::size_t(other)] <= 0)) edges.emplace_back(u, w);
+    }
+  // Chain edges at vertices with exactly two silhouette edges.
+  std::vector<std::vector<uint32_t>> at(n);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    at[std::size_t(edges[e].first)].push_back(uint32_t(e));
+    at[std::size_t(edges[e].second)].push_back(uint32_t(e));
+  }
+  std::vector<uint8_t> used(edges.size(), 0);
+  auto other_end = [&](uint32_t e, int32_t v) { return edges[e].first == v ? edges[e].second : edges[e].first; };
+  auto extend = [&](std::vector<int32_t>& chain) {
+    for (;;) {
+      const int32_t v = chain.back();
+      if (at[std::size_t(v)].size() != 2) return;
+      uint32_t next = UINT32_MAX;
+      for (uint32_t e : at[std::size_t(v)])
+        if (!used[e]) next = e;
+      if (next == UINT32_MAX) return;
+      used[next] = 1;
+      chain.push_back(other_end(next, v));
+    }
+  };
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    if (used[e]) continue;
+    used[e] = 1;
+    std::vector<int32_t> chain{edges[e].first, edges[e].second};
+    extend(chain);
+    std::reverse(chain.begin(), chain.end());
+    extend(chain);
+    // Sample and split where hidden.
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      const V3 a = x(chain[k]), b = x(chain[k + 1]);
+      const auto sa = proj.project(arr(a)), sb = proj.project(arr(b));
+      const double pixels = std::hypot(sb[0] - sa[0], sb[1] - sa[1]);
+      const int pieces = std::max(1, int(std::ceil(pixels / kSilhouetteSpacing)));
+      for (int i = (k == 0 ? 0 : 1); i <= pieces; ++i) {
+        const V3 p = a + (b - a) * (double(i) / pieces);
+        const auto s = proj.project(arr(p));
+        if (depth.visible(s[0], s[1], s[2], tolerance))
+          writer.add(s, p, o.silhouette_width);
+        else
+          writer.end(StrokeLayer::Silhouette);
+      }
+    }
+    writer.end(StrokeLayer::Silhouette);
+  }
+}
+
+}  // namespace
+
+std::size_t Drawing::count(StrokeLayer layer) const { return std::size_t(std::count(layers.begin(), layers.end(), layer)); }
+
+double hatch_darkness(const std::array<double, 3>& point, const std::array<double, 3>& normal,
+                      const Projection& projection, const HatchOptions& o) {
+  const V3 l = vec(o.light).norm() > 0 ? vec(o.light).normalized() : vec(projection.to_viewer(point));
+  const double lambert = std::max(0.0, vec(normal).dot(l));
+  return 1 - (o.ambient + (1 - o.ambient) * lambert);
+}
+
+Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const HatchOptions& o) {
+  validate_mesh(mesh);
+  if (lines.family.size() != lines.size() || lines.seed_points.size() != lines.size() ||
+      lines.normals.size() != 3 * lines.lines.num_points() || lines.arc.size() != lines.lines.num_points())
+    throw InvalidInput("hatch_curvature_lines: the curvature lines are inconsistent (per-line and per-point arrays)");
+  for (double v : {o.light[0], o.light[1], o.light[2], o.ambient, o.highlight, o.cross_threshold, o.silhouette_band,
+                   o.stroke_width, o.min_width, o.silhouette_width, o.depth_tolerance})
+    if (!std::isfinite(v)) throw InvalidInput("hatch_curvature_lines: options must be finite");
+  if (!(o.highlight >= 0 && o.highlight < 1) || !(o.cross_threshold >= 0 && o.cross_threshold < 1))
+    throw InvalidInput("hatch_curvature_lines: highlight and cross_threshold must be in [0, 1)");
+  if (!(o.ambient >= 0 && o.ambient <= 1) || !(o.min_width >= 0 && o.min_width <= 1))
+    throw InvalidInput("hatch_curvature_lines: ambient and min_width must be in [0, 1]");
+  if (!(o.stroke_width > 0) || !(o.silhouette_width > 0) || o.depth_tolerance < 0)
+    throw InvalidInput("hatch_curvature_lines: stroke widths must be positive, depth_tolerance >= 0");
+
+  const Projection proj(o.camera);
+  const DepthBuffer depth = render_depth(mesh, proj);
+  const double tolerance = o.depth_tolerance > 0 ? o.depth_tolerance : kAutoTolerance * box_diagonal(mesh);
+  Drawing drawing;
+  drawing.width = o.camera.width;
+  drawing.height = o.camera.height;
+  StrokeWriter writer(drawing);
+  if (o.silhouettes) draw_silhouettes(mesh, proj, depth, tolerance, o, writer);
+
+  const auto point = [&](std::size_t i) { return V3(lines.lines.points[3 * i], lines.lines.points[3 * i + 1], lines.lines.points[3 * i + 2]); };
+  const auto normal = [&](std::size_t i) { return V3(lines.normals[3 * i], lines.normals[3 * i + 1], lines.normals[3 * i + 2]); };
+  // Emits a point if visible and facing the viewer, else ends the stroke.
+  const auto emit = [&](const V3& p, const V3& nrm, StrokeLayer layer) {
+    const auto s = proj.project(arr(p));
+    const V3 unit = nrm.normalized();
+    if (unit.dot(vec(proj.to_viewer(arr(p)))) > 0 && depth.visible(s[0], s[1], s[2], tolerance)) {
+      const double dark = std::clamp(hatch_darkness(arr(p), arr(unit), proj, o), 0.0, 1.0);
+      writer.add(s, p, o.stroke_width * (o.min_width + (1 - o.min_width) * dark));
+    } else {
+      writer.end(layer);
+    }
+  };
+  for (std::size_t line = 0; line < lines.size(); ++line) {
+    const std::size_t first = lines.lines.offsets[line], last = lines.lines.offsets[line + 1];
+    const std::size_t seed = lines.seed_points[line];
+    const V3 ps = point(seed), ns = normal(seed);
+    const double dark = hatch_darkness(arr(ps), arr(ns), proj, o);
+    const bool max_family = lines.family[line] == LineFamily::Max;
+    if (!max_family && !o.cross_hatching) continue;
+    const StrokeLayer layer = max_family ? StrokeLayer::Hatch : StrokeLayer::CrossHatch;
+    const double threshold = max_family ? o.highlight : o.cross_threshold;
+    double fraction = std::clamp((dark - threshold) / (1 - threshold), 0.0, 1.0);
+    if (max_family && std::abs(ns.dot(vec(proj.to_viewer(arr(ps))))) < o.silhouette_band) fraction = 1;
+    if (fraction <= 0) continue;
+    const double lo = fraction * lines.arc[first], hi = fraction * lines.arc[last - 1];
+    // The part of the polyline with arc in [lo, hi], ends interpolated.
+    for (std::size_t i = first; i < last; ++i) {
+      const double a = lines.arc[i];
+      if (i > first && lines.arc[i - 1] < lo && a > lo) {
+        const double w = (lo - lines.arc[i - 1]) / (a - lines.arc[i - 1]);
+        emit((1 - w) * point(i - 1) + w * point(i), (1 - w) * normal(i - 1) + w * normal(i), layer);
+      }
+      if (a >= lo && a <= hi) emit(point(i), normal(i), layer);
+      if (i > first && lines.arc[i - 1] < hi && a > hi) {
+        const double w = (hi - lines.arc[i - 1]) / (a - lines.arc[i - 1]);
+        emit((1 - w) * point(i - 1) + w * point(i), (1 - w) * normal(i - 1) + w * normal(i), layer);
+      }
+    }
+    writer.end(layer);
+  }
+  return drawing;
+}
+
+}  // namespace surfvol

@@ -1,0 +1,279 @@
+// Line art, approach 1 (curvature_lines.h, lineart_camera.h, vector_drawing.h).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "surfaces.h"
+#include "surfvol/curvature.h"
+#include "surfvol/curvature_lines.h"
+#include "surfvol/errors.h"
+#include "surfvol/vector_drawing.h"
+
+using namespace surfvol;
+
+namespace {
+
+CurvatureResult curvature_of(const test::Sampled& s) { return vertex_curvature(s.mesh.view(), s.normals); }
+
+struct Range {
+  double lo = INFINITY, hi = -INFINITY;
+  void add(double x) { lo = std::min(lo, x), hi = std::max(hi, x); }
+  double width() const { return hi - lo; }
+};
+
+// Smallest angular range of a set of angles (handles the wrap at ±pi).
+double angle_spread(const std::vector<double>& a) {
+  Range plain, shifted;
+  for (double x : a) {
+    plain.add(x);
+    shifted.add(x < 0 ? x + 2 * M_PI : x);
+  }
+  return std::min(plain.width(), shifted.width());
+}
+
+double point(const CurvatureLines& l, std::size_t i, int k) { return l.lines.points[3 * i + std::size_t(k)]; }
+
+double total_length(const Drawing& d, StrokeLayer layer) {
+  double s = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != layer) continue;
+    for (uint32_t i = d.offsets[k] + 1; i < d.offsets[k + 1]; ++i)
+      s += std::hypot(d.points[2 * i] - d.points[2 * i - 2], d.points[2 * i + 1] - d.points[2 * i - 1]);
+  }
+  return s;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// test::sphere with its two polar caps closed by fans (else one sees through them).
+test::Sampled closed_sphere(int nu, int nv) {
+  test::Sampled s = test::sphere(1, nu, nv);
+  auto& m = s.mesh;
+  const auto n = int32_t(m.positions.size() / 3);
+  m.positions.insert(m.positions.end(), {0, 0, -1, 0, 0, 1});
+  const int32_t top_row = nv * nu;
+  for (int32_t i = 0; i < nu; ++i) {
+    const int32_t j = (i + 1) % nu;
+    m.triangles.insert(m.triangles.end(), {n, j, i, n + 1, top_row + i, top_row + j});
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(CurvatureLines, OnACylinderMaxLinesAreCirclesAndMinLinesAreRulings) {
+  const double r = 1, h = 3;
+  const test::Sampled cyl = test::cylinder(r, h, 96, 48);
+  CurvatureLineOptions o;
+  o.separation = 0.15;
+  o.max_length = 3;
+  const CurvatureLines lines = curvature_lines(cyl.mesh.view(), curvature_of(cyl), o);
+  std::size_t max_lines = 0, min_lines = 0;
+  double worst_height = 0, worst_angle = 0, worst_radius = 0;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    Range z;
+    std::vector<double> angles;
+    for (uint32_t i = lines.lines.offsets[k]; i < lines.lines.offsets[k + 1]; ++i) {
+      z.add(point(lines, i, 2));
+      angles.push_back(std::atan2(point(lines, i, 1), point(lines, i, 0)));
+      // On the mesh: between the inscribed polygon and the circle.
+      worst_radius = std::max(worst_radius, std::abs(std::hypot(point(lines, i, 0), point(lines, i, 1)) - r));
+    }
+    if (lines.family[k] == LineFamily::Max) {
+      ++max_lines;
+      worst_height = std::max(worst_height, z.width());  // a circle: constant height
+    } else {
+      ++min_lines;
+      worst_angle = std::max(worst_angle, angle_spread(angles));  // a ruling: constant angle
+    }
+  }
+  EXPECT_GT(max_lines, 10u);
+  EXPECT_GT(min_lines, 10u);
+  EXPECT_LT(worst_height, 0.01 * h);
+  EXPECT_LT(worst_angle, 1.0 * M_PI / 180);
+  EXPECT_LT(worst_radius, 1 - std::cos(M_PI / 96) + 1e-9);
+}
+
+TEST(CurvatureLines, OnATorusLinesStayOnMeridiansAndParallelsAndFollowTheField) {
+  const double R = 1, r = 0.4;
+  const test::Sampled torus = test::torus(R, r, 120, 48, 7);  // random diagonals
+  const CurvatureLines lines = curvature_lines(torus.mesh.view(), curvature_of(torus));
+  ASSERT_GT(lines.size(), 50u);
+  double worst_spread = 0, angle_sum = 0, worst_surface = 0;
+  std::size_t segments = 0;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    std::vector<double> u, v;
+    for (uint32_t i = lines.lines.offsets[k]; i < lines.lines.offsets[k + 1]; ++i) {
+      const double x = point(lines, i, 0), y = point(lines, i, 1), z = point(lines, i, 2);
+      const double rho = std::hypot(x, y);
+      u.push_back(std::atan2(y, x));
+      v.push_back(std::atan2(z, rho - R));
+      worst_surface = std::max(worst_surface, std::abs(std::hypot(rho - R, z) - r));
+      if (i == lines.lines.offsets[k]) continue;
+      // Exact principal direction at the segment's midpoint: meridian (k1 = 1/r) or parallel.
+      const double mx = 0.5 * (x + point(lines, i - 1, 0)), my = 0.5 * (y + point(lines, i - 1, 1)),
+                   mz = 0.5 * (z + point(lines, i - 1, 2));
+      const double mu = std::atan2(my, mx), mv = std::atan2(mz, std::hypot(mx, my) - R);
+      const double along_u[3] = {-std::sin(mu), std::cos(mu), 0};
+      const double along_v[3] = {-std::sin(mv) * std::cos(mu), -std::sin(mv) * std::sin(mu), std::cos(mv)};
+      const double* exact = lines.family[k] == LineFamily::Max ? along_v : along_u;
+      const double t[3] = {x - point(lines, i - 1, 0), y - point(lines, i - 1, 1), z - point(lines, i - 1, 2)};
+      const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+      const double c = std::abs(t[0] * exact[0] + t[1] * exact[1] + t[2] * exact[2]) / len;
+      angle_sum += std::acos(std::min(1.0, c));
+      ++segments;
+    }
+    worst_spread = std::max(worst_spread, angle_spread(lines.family[k] == LineFamily::Max ? u : v));
+  }
+  const double mean_angle = angle_sum / double(segments) * 180 / M_PI;
+  EXPECT_LT(mean_angle, 5.0);  // the bound for following the field
+  EXPECT_LT(worst_spread, 4.0 * M_PI / 180);
+  EXPECT_LT(worst_surface, 0.01 * r);  // on the mesh, which is within 1% of the torus
+}
+
+TEST(CurvatureLines, RespectSeparationSeedAndMaxLength) {
+  const test::Sampled torus = test::torus(1, 0.4, 80, 32);
+  const CurvatureResult c = curvature_of(torus);
+  CurvatureLineOptions o;
+  o.separation = 0.1;
+  o.max_length = 1.0;
+  const CurvatureLines a = curvature_lines(torus.mesh.view(), c, o), b = curvature_lines(torus.mesh.view(), c, o);
+  EXPECT_EQ(a.lines.points, b.lines.points);  // fixed seed: reproducible
+  o.seed = 2;
+  EXPECT_NE(curvature_lines(torus.mesh.view(), c, o).lines.points, a.lines.points);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double length = a.arc[a.lines.offsets[k + 1] - 1] - a.arc[a.lines.offsets[k]];
+    EXPECT_LE(length, o.max_length + 1e-9);
+    EXPECT_GE(length, a.min_length - 1e-9);
+    EXPECT_EQ(a.arc[a.seed_points[k]], 0.0);
+  }
+  o.max_family = false;
+  const CurvatureLines only_min = curvature_lines(torus.mesh.view(), c, o);
+  EXPECT_TRUE(std::all_of(only_min.family.begin(), only_min.family.end(), [](LineFamily f) { return f == LineFamily::Min; }));
+}
+
+TEST(CurvatureLines, StopInUmbilicRegions) {
+  // A sphere is umbilic everywhere: no lines.
+  const test::Sampled sphere = test::sphere(1, 48, 24);
+  EXPECT_EQ(curvature_lines(sphere.mesh.view(), curvature_of(sphere)).size(), 0u);
+}
+
+TEST(CurvatureLines, RejectBadInput) {
+  const test::Sampled torus = test::torus(1, 0.4, 24, 12);
+  CurvatureResult c = curvature_of(torus);
+  CurvatureLineOptions o;
+  o.separation = -1;
+  EXPECT_THROW(curvature_lines(torus.mesh.view(), c, o), InvalidInput);
+  c.dir1.pop_back();
+  EXPECT_THROW(curvature_lines(torus.mesh.view(), c), InvalidInput);
+  int calls = 0;
+  CurvatureLineOptions cancel;
+  cancel.progress = [&](double) { return ++calls < 2; };
+  EXPECT_THROW(curvature_lines(torus.mesh.view(), curvature_of(torus), cancel), Cancelled);
+}
+
+TEST(DepthBuffer, HidesTheBackHalfOfASphere) {
+  const test::Sampled sphere = closed_sphere(96, 48);
+  for (bool ortho : {false, true}) {
+    const DrawingCamera cam = frame_bounding_box(sphere.mesh.view(), 800, 600, 35, ortho, {0.3, -1, 0.2});
+    const Projection proj(cam);
+    const DepthBuffer depth = render_depth(sphere.mesh.view(), proj);
+    std::size_t checked = 0, wrong = 0;
+    for (std::size_t v = 0; v < sphere.mesh.positions.size() / 3; ++v) {
+      const std::array<double, 3> p{sphere.mesh.positions[3 * v], sphere.mesh.positions[3 * v + 1],
+                                    sphere.mesh.positions[3 * v + 2]};
+      const auto to_eye = proj.to_viewer(p);
+      const double facing = p[0] * to_eye[0] + p[1] * to_eye[1] + p[2] * to_eye[2];  // n = p on the unit sphere
+      // Within a few pixels of the silhouette the 3x3 test (lineart_camera.h) may see
+      // the background; hatching also requires front-facing normals there.
+      if (std::abs(facing) < 0.2) continue;
+      const auto s = proj.project(p);
+      ++checked;
+      wrong += depth.visible(s[0], s[1], s[2], 0.005) != (facing > 0);
+    }
+    EXPECT_GT(checked, 3000u);
+    EXPECT_EQ(wrong, 0u) << (ortho ? "orthographic" : "perspective");
+  }
+  DrawingCamera bad;
+  bad.eye = bad.target;
+  EXPECT_THROW(Projection{bad}, InvalidInput);
+}
+
+TEST(Hatching, DarkerLightDrawsLongerStrokesAndAllPointsAreInTheImage) {
+  const test::Sampled torus = test::torus(1, 0.4, 120, 48, 3);
+  const CurvatureLines lines = curvature_lines(torus.mesh.view(), curvature_of(torus));
+  HatchOptions o;
+  o.camera = frame_bounding_box(torus.mesh.view(), 640, 480);
+  o.silhouette_band = 0;  // tone only
+  double previous = INFINITY;
+  for (double ambient : {0.0, 0.3, 0.6, 0.9}) {
+    o.ambient = ambient;
+    const Drawing d = hatch_curvature_lines(torus.mesh.view(), lines, o);
+    const double length = total_length(d, StrokeLayer::Hatch) + total_length(d, StrokeLayer::CrossHatch);
+    EXPECT_LT(length, previous) << "ambient " << ambient;
+    previous = length;
+    for (std::size_t i = 0; i < d.num_points(); ++i) {
+      ASSERT_GE(d.points[2 * i], 0);
+      ASSERT_LT(d.points[2 * i], 640);
+      ASSERT_GE(d.points[2 * i + 1], 0);
+      ASSERT_LT(d.points[2 * i + 1], 480);
+      ASSERT_GE(d.widths[i], o.min_width * o.stroke_width - 1e-12);
+      ASSERT_LE(d.widths[i], o.stroke_width * 1.5);
+    }
+    EXPECT_GT(d.count(StrokeLayer::Silhouette), 0u);
+  }
+  // A light from behind the viewer's back side: a dark view, more cross hatches than a head light.
+  o.ambient = 0;
+  const Drawing head = hatch_curvature_lines(torus.mesh.view(), lines, o);
+  o.light = {-o.camera.eye[0], -o.camera.eye[1], -o.camera.eye[2]};
+  const Drawing back = hatch_curvature_lines(torus.mesh.view(), lines, o);
+  EXPECT_GT(total_length(back, StrokeLayer::CrossHatch), 2 * total_length(head, StrokeLayer::CrossHatch));
+  o.cross_hatching = false;
+  EXPECT_EQ(hatch_curvature_lines(torus.mesh.view(), lines, o).count(StrokeLayer::CrossHatch), 0u);
+}
+
+TEST(Hatching, SilhouettePriorityDrawsLinesNearTheContourInFull) {
+  const test::Sampled torus = test::torus(1, 0.4, 120, 48, 3);
+  const CurvatureLines lines = curvature_lines(torus.mesh.view(), curvature_of(torus));
+  HatchOptions o;
+  o.camera = frame_bounding_box(torus.mesh.view(), 640, 480);
+  o.ambient = 1;  // no tone at all: only priority strokes remain
+  o.silhouette_band = 0;
+  EXPECT_EQ(hatch_curvature_lines(torus.mesh.view(), lines, o).count(StrokeLayer::Hatch), 0u);
+  o.silhouette_band = 0.3;
+  EXPECT_GT(hatch_curvature_lines(torus.mesh.view(), lines, o).count(StrokeLayer::Hatch), 10u);
+}
+
+TEST(VectorDrawing, SvgAndPdfHaveOnePathPerStrokeAndCorrectXrefOffsets) {
+  const test::Sampled torus = test::torus(1, 0.4, 60, 24);
+  const CurvatureLines lines = curvature_lines(torus.mesh.view(), curvature_of(torus));
+  HatchOptions o;
+  o.camera = frame_bounding_box(torus.mesh.view(), 320, 240);
+  const Drawing d = hatch_curvature_lines(torus.mesh.view(), lines, o);
+  ASSERT_GT(d.size(), 5u);
+  const std::string svg = svg_string(d);
+  EXPECT_EQ(count_of(svg, "<path "), d.size());
+  EXPECT_EQ(count_of(svg, "<g id="), 4u);
+  const std::string pdf = pdf_string(d);
+  EXPECT_EQ(pdf.rfind("%PDF-1.4", 0), 0u);
+  EXPECT_EQ(count_of(pdf, "\nS\n"), d.size());
+  // Every xref entry points at "N 0 obj".
+  const std::size_t startxref = pdf.rfind("startxref\n");
+  const std::size_t xref = std::stoul(pdf.substr(startxref + 10));
+  ASSERT_EQ(pdf.compare(xref, 5, "xref\n"), 0);
+  for (int obj = 1; obj <= 4; ++obj) {
+    const std::size_t entry = xref + 5 + 4 + 20 * std::size_t(obj);  // "0 5\n", 20-byte entries
+    const std::size_t offset = std::stoul(pdf.substr(entry, 10));
+    EXPECT_EQ(pdf.compare(offset, std::to_string(obj).size() + 6, std::to_string(obj) + " 0 obj"), 0) << obj;
+  }
+  VectorDrawingOptions bad;
+  bad.hatch_color = "red";
+  EXPECT_THROW(svg_string(d, bad), InvalidInput);
+  EXPECT_THROW(write_svg("/nonexistent/dir/x.svg", d), Error);
+}
