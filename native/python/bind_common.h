@@ -68,5 +68,6 @@ void bind_features(py::module_& m);
 void bind_curvature_estimators(py::module_& m);
 void bind_curvature_evaluation(py::module_& m);
 void bind_curvature_glyphs(py::module_& m);
+void bind_lineart(py::module_& m);
 
 }  // namespace surfvol::bind

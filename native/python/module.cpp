@@ -13,4 +13,5 @@ PYBIND11_MODULE(_surfvol, m) {
   surfvol::bind::bind_curvature_estimators(m);
   surfvol::bind::bind_curvature_evaluation(m);
   surfvol::bind::bind_curvature_glyphs(m);
+  surfvol::bind::bind_lineart(m);  // after bind_curvature: takes a CurvatureResult
 }

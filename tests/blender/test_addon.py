@@ -56,6 +56,7 @@ def test_in_object_menu_for_f3_search(addon):
     entries = bpy.types.VIEW3D_MT_object._dyn_ui_initialize()
     assert addon.package.curvature.menu_entry in entries
     assert addon.package.glyphs.menu_entry in entries
+    assert addon.package.hatching.menu_entry in entries
 
 
 def test_panel_in_sidebar_tab(addon):
@@ -64,7 +65,7 @@ def test_panel_in_sidebar_tab(addon):
     context = SimpleNamespace(active_object=None, region=SimpleNamespace(width=300),
                               preferences=bpy.context.preferences)
     layout = draw_panel(panel, context)
-    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs"]
+    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.hatching"]
 
 
 def test_panel_offers_the_viewport_colour_after_a_run(addon):

@@ -100,6 +100,7 @@ struct Drawing {
   std::vector<double> points3d;             // 3 per point: the point on the surface
   std::vector<double> depth;                // per point: view depth
   std::vector<double> widths;               // per point: stroke width in pixels
+  std::vector<double> world_widths;         // per point: the same width in world units at the point's depth
   std::vector<uint32_t> offsets{0};
   std::vector<StrokeLayer> layers;          // per stroke
 

@@ -38,6 +38,8 @@ class Projection {
   std::array<double, 3> project(const std::array<double, 3>& p) const;
   // Unit vector from p towards the viewer (-forward for orthographic).
   std::array<double, 3> to_viewer(const std::array<double, 3>& p) const;
+  // World length of one pixel at view depth z (perspective: z / focal length).
+  double pixel_size(double depth) const { return camera_.orthographic ? 1 / scale_ : depth / scale_; }
   const DrawingCamera& camera() const { return camera_; }
 
  private:

@@ -25,8 +25,9 @@ std::array<double, 3> arr(const V3& v) { return {v.x(), v.y(), v.z()}; }
 // Collects strokes; a stroke with fewer than two points is dropped.
 class StrokeWriter {
  public:
-  explicit StrokeWriter(Drawing& d) : d_(d) {}
+  StrokeWriter(Drawing& d, const Projection& proj) : d_(d), proj_(proj) {}
   void add(const std::array<double, 3>& screen, const V3& p, double width) {
+    d_.world_widths.push_back(width * proj_.pixel_size(screen[2]));
     d_.points.insert(d_.points.end(), {screen[0], screen[1]});
     d_.points3d.insert(d_.points3d.end(), {p.x(), p.y(), p.z()});
     d_.depth.push_back(screen[2]);
@@ -42,11 +43,13 @@ class StrokeWriter {
       d_.points3d.resize(3 * start);
       d_.depth.resize(start);
       d_.widths.resize(start);
+      d_.world_widths.resize(start);
     }
   }
 
  private:
   Drawing& d_;
+  const Projection& proj_;
 };
 
 double box_diagonal(MeshView mesh) {
@@ -156,7 +159,7 @@ Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const 
   Drawing drawing;
   drawing.width = o.camera.width;
   drawing.height = o.camera.height;
-  StrokeWriter writer(drawing);
+  StrokeWriter writer(drawing, proj);
   if (o.silhouettes) draw_silhouettes(mesh, proj, depth, tolerance, o, writer);
 
   const auto point = [&](std::size_t i) { return V3(lines.lines.points[3 * i], lines.lines.points[3 * i + 1], lines.lines.points[3 * i + 2]); };

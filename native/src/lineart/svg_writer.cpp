@@ -18,7 +18,7 @@ std::string svg_string(const Drawing& d, const VectorDrawingOptions& o) {
   detail::validate_drawing(d);
   for (const auto& [layer, name] : kLayers) detail::parse_color(detail::layer_color(o, layer));
   std::string s;
-  char buf[128];
+  char buf[320];
   std::snprintf(buf, sizeof buf,
                 "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
                 "width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",

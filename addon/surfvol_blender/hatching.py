@@ -1,0 +1,238 @@
+"""The operator ``surfvol.hatching``: pen-and-ink line art of a mesh as a Grease Pencil object (thesis 3.5).
+
+Approach 1 (lines of curvature, Section 3.5.1): the native module traces the
+lines once per mesh (surfvol.curvature_lines, cached here per mesh state and
+options) and tone-maps them for the scene camera (surfvol.hatch). This file
+reads the mesh and the camera, and writes the strokes into the layers of a
+Grease Pencil object through the grease_pencil adapter (GPv2 and GPv3).
+"""
+import time
+
+import bpy
+import numpy as np
+from bpy.app.handlers import persistent
+from bpy.props import BoolProperty, EnumProperty, FloatProperty
+
+from . import grease_pencil, mesh_io, native
+from .operator_support import format_duration, unavailable_message
+
+# Public API (docs/blender.md): the Grease Pencil object "<mesh object> Hatching"
+# carries SOURCE_PROPERTY = the mesh object's name and SETTINGS_PROPERTY = the
+# operator settings (used by the frame-change handler); its layers are LAYERS,
+# in the order of surfvol.Drawing.layers (0 silhouettes ... 3 feature lines).
+SOURCE_PROPERTY = "surfvol_hatching_source"
+SETTINGS_PROPERTY = "surfvol_hatching"
+LAYERS = ("silhouettes", "hatches", "cross hatches", "feature lines")
+MATERIAL_NAME = "surfvol ink"
+_SETTINGS = ("density", "w", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "light", "use_modifiers",
+             "animate", "approach")
+_CACHE = {}  # (object name, mesh state, density, h) -> surfvol.CurvatureLines
+_CACHE_SIZE = 4
+_AUTO_SEPARATION = 0.02  # of the bounding box diagonal at density 1 (the core's default)
+
+
+class HatchingError(Exception):
+    pass
+
+
+def _scene_camera(scene, world_vertices, surfvol):
+    """surfvol.hatch camera keywords for the scene camera (or the default framing without one)."""
+    resolution = scene.render.resolution_percentage / 100
+    width = max(16, int(scene.render.resolution_x * resolution))
+    height = max(16, int(scene.render.resolution_y * resolution))
+    camera = scene.camera
+    if camera is None or camera.type != 'CAMERA':
+        triangles = np.zeros((1, 3), np.int32)
+        framed = surfvol.frame_camera(world_vertices, triangles, width=width, height=height)
+        return dict(eye=framed["eye"], target=framed["target"], up=framed["up"], fov=framed["fov"],
+                    width=width, height=height), "the default view (no scene camera)"
+    m = np.array(camera.matrix_world, dtype=np.float64)
+    eye = m[:3, 3]
+    forward = -m[:3, 2] / np.linalg.norm(m[:3, 2])
+    up = m[:3, 1]
+    data = camera.data
+    aspect = width / height
+    fit = data.sensor_fit
+    horizontal = fit == 'HORIZONTAL' or (fit == 'AUTO' and width >= height)
+    keywords = dict(eye=eye, target=eye + forward, up=up, width=width, height=height)
+    if data.type == 'ORTHO':
+        keywords.update(orthographic=True, ortho_height=data.ortho_scale / aspect if horizontal else data.ortho_scale)
+    else:
+        # The camera's angle spans the fitted dimension; surfvol wants the vertical one.
+        half = 0.5 * data.angle
+        fov = 2 * np.arctan(np.tan(half) / aspect) if horizontal else data.angle
+        keywords.update(fov=float(np.degrees(fov)))
+    return keywords, f"camera {camera.name!r}"
+
+
+def _light(scene, setting):
+    if setting == 'HEAD':
+        return None
+    for obj in scene.objects:
+        if obj.type == 'LIGHT' and obj.data.type == 'SUN':
+            return np.array(obj.matrix_world, dtype=np.float64)[:3, 2]  # towards the sun: +z of the lamp
+    raise HatchingError("Light 'Sun' needs a sun lamp in the scene")
+
+
+def _curvature_lines(surfvol, key, vertices, triangles, settings):
+    lines = _CACHE.get(key)
+    if lines is None:
+        diagonal = float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
+        lines = surfvol.curvature_lines(vertices, triangles, separation=_AUTO_SEPARATION * diagonal / settings["density"],
+                                        step=settings["h"] / 100 * diagonal)
+        while len(_CACHE) >= _CACHE_SIZE:
+            _CACHE.pop(next(iter(_CACHE)))
+        _CACHE[key] = lines
+    return lines
+
+
+def hatching_object(source):
+    """The Grease Pencil object made for `source` earlier, or None."""
+    for obj in bpy.data.objects:
+        if obj.get(SOURCE_PROPERTY) == source.name and obj.type == grease_pencil.OBJECT_TYPE:
+            return obj
+    return None
+
+
+def draw_hatching(context, source, settings):
+    """Creates or updates the Grease Pencil object of `source`; returns (object, surfvol.Drawing, camera label)."""
+    surfvol = native.module
+    mesh = mesh_io.read_triangles(source, context.evaluated_depsgraph_get(), use_modifiers=settings["use_modifiers"],
+                                  corner_normals=False)
+    # World space: the camera is in world space, and so are the strokes.
+    m = np.array(source.matrix_world, dtype=np.float64)
+    vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
+    key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
+    lines = _curvature_lines(surfvol, key, vertices, mesh.triangles, settings)
+    scene = context.scene
+    camera, camera_label = _scene_camera(scene, vertices, surfvol)
+    drawing = surfvol.hatch(vertices, mesh.triangles, lines, light=_light(scene, settings["light"]),
+                            highlight=1 - settings["c_max"], cross_threshold=1 - settings["c_min"],
+                            cross_hatching=settings["cross_hatching"], silhouettes=settings["silhouettes"],
+                            stroke_width=settings["w"], silhouette_width=1.5 * settings["w"], **camera)
+
+    obj = hatching_object(source)
+    if obj is None:
+        data = grease_pencil.new_data(f"{source.name} Hatching")
+        obj = bpy.data.objects.new(f"{source.name} Hatching", data)
+        for collection in source.users_collection:
+            collection.objects.link(obj)
+        obj[SOURCE_PROPERTY] = source.name
+    obj[SETTINGS_PROPERTY] = dict(settings)
+    data = obj.data
+    material = grease_pencil.ensure_material(data, MATERIAL_NAME, (0.0, 0.0, 0.0, 1.0))
+    frame = min(scene.frame_start, scene.frame_current)
+    layers, offsets, points = drawing.layers, drawing.offsets, drawing.points3d
+    radii = 0.5 * drawing.world_widths
+    for index, name in enumerate(LAYERS):
+        layer = grease_pencil.ensure_layer(data, name)
+        grease_pencil.clear_layer(layer)
+        chosen = np.flatnonzero(layers == index)
+        starts, ends = offsets[chosen], offsets[chosen + 1]
+        sizes = ends - starts
+        take = np.repeat(starts - np.concatenate([[0], np.cumsum(sizes)[:-1]]), sizes) + np.arange(sizes.sum())
+        grease_pencil.write_strokes(layer, frame, points[take], np.concatenate([[0], np.cumsum(sizes)]), radii[take],
+                                    material)
+    return obj, drawing, camera_label
+
+
+class SURFVOL_OT_hatching(bpy.types.Operator):
+    """Pen-and-ink line art of the active mesh for the scene camera as a Grease Pencil object: lines of curvature \
+drawn to a length matching the tone, silhouettes, hidden lines removed (thesis 3.5.1). Not yet implemented: \
+approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2), and feature lines (empty layer)"""
+
+    bl_idname = "surfvol.hatching"
+    bl_label = "Hatching"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    approach: EnumProperty(
+        name="Approach",
+        description="How strokes are made (approach 2 of thesis 3.5.2, fishbone hatching, is not implemented yet)",
+        items=(('CURVATURE_LINES', "Lines of Curvature",
+                "Approach 1 (thesis 3.5.1): precomputed lines of curvature, drawn to a tone-dependent length"),),
+        default='CURVATURE_LINES',
+    )
+    density: FloatProperty(name="Density", description="Line density: separation of the lines is 2% of the "
+                           "bounding box diagonal divided by this", default=1.0, min=0.1, max=10.0)
+    w: FloatProperty(name="Stroke Width", description="Width w of a hatch at full darkness, in pixels of the render "
+                     "resolution (silhouettes: 1.5 w)", default=1.5, min=0.05, max=50.0)
+    h: FloatProperty(name="Point Spacing", description="Spacing h of the stroke points in % of the bounding box "
+                     "diagonal; 0: automatic (half the mean edge length)", default=0.0, min=0.0, max=10.0)
+    c_min: FloatProperty(name="c min", description="Grey value below which cross hatches are added "
+                         "(0 black, 1 white)", default=0.4, min=0.0, max=1.0)
+    c_max: FloatProperty(name="c max", description="Grey value above which nothing is drawn (highlights)",
+                         default=0.85, min=0.0, max=0.999)
+    cross_hatching: BoolProperty(name="Cross Hatching", description="Min-curvature lines where the tone is darker "
+                                 "than c min", default=True)
+    silhouettes: BoolProperty(name="Silhouettes", description="Visible silhouette and boundary edges", default=True)
+    light: EnumProperty(name="Light", items=(('HEAD', "Head Light", "Light from the camera"),
+                                             ('SUN', "Sun", "The direction of the first sun lamp in the scene")),
+                        default='HEAD')
+    use_modifiers: BoolProperty(name="Use Modifiers", description="Draw the mesh as deformed by its modifiers "
+                                "(they must keep the vertices)", default=True)
+    animate: BoolProperty(name="Update on Frame Change", description="Regenerate the drawing whenever the frame "
+                          "changes (for animated cameras, lights or meshes)", default=False)
+
+    @classmethod
+    def poll(cls, context):
+        message = unavailable_message(context)
+        if message:
+            cls.poll_message_set(message)
+        return message is None
+
+    def execute(self, context):
+        source = context.active_object
+        start = time.perf_counter()
+        settings = {name: getattr(self, name) for name in _SETTINGS}
+        surfvol = native.module
+        try:
+            obj, drawing, camera_label = draw_hatching(context, source, settings)
+        except mesh_io.TopologyChanged as error:
+            self.report({'ERROR'}, f"surfvol: {source.name!r}: {error}; apply the modifiers, or turn off Use Modifiers")
+            return {'CANCELLED'}
+        except (surfvol.Error, HatchingError) as error:
+            self.report({'ERROR'}, f"surfvol: hatching of {source.name!r} failed: {error}")
+            return {'CANCELLED'}
+        if self.animate and _on_frame_change not in bpy.app.handlers.frame_change_post:
+            bpy.app.handlers.frame_change_post.append(_on_frame_change)
+        counts = np.bincount(drawing.layers, minlength=4)
+        self.report({'INFO'}, f"surfvol: hatching of {source.name!r} for {camera_label} into {obj.name!r}: "
+                    f"{counts[1]:,} hatches, {counts[2]:,} cross hatches, {counts[0]:,} silhouettes "
+                    f"({len(drawing.points):,} points) in {format_duration(time.perf_counter() - start)}")
+        return {'FINISHED'}
+
+    @classmethod
+    def unregister(cls):
+        if _on_frame_change in bpy.app.handlers.frame_change_post:
+            bpy.app.handlers.frame_change_post.remove(_on_frame_change)
+
+
+@persistent
+def _on_frame_change(scene, depsgraph=None):
+    """Redraws every hatching whose settings ask for it (off by default)."""
+    if native.module is None:
+        return
+    for obj in list(scene.objects):
+        settings = obj.get(SETTINGS_PROPERTY)
+        if settings is None or not settings.get("animate"):
+            continue
+        source = scene.objects.get(obj.get(SOURCE_PROPERTY, ""))
+        if source is None or source.type != 'MESH':
+            continue
+        try:
+            draw_hatching(bpy.context, source, settings.to_dict())
+        except (native.module.Error, HatchingError, mesh_io.TopologyChanged) as error:
+            print(f"surfvol: hatching of {source.name!r} on frame {scene.frame_current} failed: {error}")
+
+
+def menu_entry(self, context):
+    self.layout.operator(SURFVOL_OT_hatching.bl_idname, text="surfvol Hatching", icon='GREASEPENCIL')
+
+
+def draw_panel(layout, context):
+    layout.operator(SURFVOL_OT_hatching.bl_idname, icon='GREASEPENCIL')
+
+
+# Registration (see registry.py).
+CLASSES = (SURFVOL_OT_hatching,)
+MENU_ENTRIES = (("VIEW3D_MT_object", menu_entry),)

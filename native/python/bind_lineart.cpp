@@ -1,0 +1,191 @@
+// Bindings of the line-art capability (curvature_lines.h, lineart_camera.h,
+// vector_drawing.h): lines of curvature, hatching for a view, SVG/PDF.
+#include <optional>
+
+#include "bind_common.h"
+#include "curvature_result.h"
+#include "surfvol/curvature.h"
+#include "surfvol/curvature_lines.h"
+#include "surfvol/errors.h"
+#include "surfvol/lineart_camera.h"
+#include "surfvol/vector_drawing.h"
+
+namespace surfvol::bind {
+namespace {
+
+template <class T>
+py::array copy_numpy(const std::vector<T>& v, std::vector<py::ssize_t> shape) {
+  return to_numpy(std::vector<T>(v), std::move(shape));
+}
+
+std::array<double, 3> as_vec3(const py::handle& obj, const char* what) {
+  const Doubles a = as_values(obj, what);
+  if (a.size() != 3) throw InvalidInput(std::string(what) + " must have 3 components");
+  return {a.data()[0], a.data()[1], a.data()[2]};
+}
+
+std::vector<uint8_t> as_bytes(const std::vector<LineFamily>& v) {
+  std::vector<uint8_t> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = uint8_t(v[i]);
+  return out;
+}
+std::vector<uint8_t> as_bytes(const std::vector<StrokeLayer>& v) {
+  std::vector<uint8_t> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = uint8_t(v[i]);
+  return out;
+}
+
+}  // namespace
+
+void bind_lineart(py::module_& m) {
+  py::class_<CurvatureLines>(m, "CurvatureLines",
+                             "Lines of curvature traced on a mesh (surfvol.curvature_lines); points (p, 3), "
+                             "line i is points[offsets[i]:offsets[i+1]].")
+      .def_property_readonly("points", [](const CurvatureLines& l) {
+        return copy_numpy(l.lines.points, {py::ssize_t(l.lines.num_points()), 3});
+      })
+      .def_property_readonly("offsets", [](const CurvatureLines& l) {
+        return copy_numpy(l.lines.offsets, {py::ssize_t(l.lines.offsets.size())});
+      })
+      .def_property_readonly("normals", [](const CurvatureLines& l) {
+        return copy_numpy(l.normals, {py::ssize_t(l.lines.num_points()), 3});
+      }, "(p, 3) interpolated unit vertex normals")
+      .def_property_readonly("arc", [](const CurvatureLines& l) { return copy_numpy(l.arc, {py::ssize_t(l.arc.size())}); },
+                             "(p,) signed arc length from the line's seed")
+      .def_property_readonly("family", [](const CurvatureLines& l) {
+        return to_numpy(as_bytes(l.family), {py::ssize_t(l.family.size())});
+      }, "(lines,) uint8: 0 max-curvature line (along dir1), 1 min-curvature line (dir2)")
+      .def_property_readonly("seed_points", [](const CurvatureLines& l) {
+        return copy_numpy(l.seed_points, {py::ssize_t(l.seed_points.size())});
+      }, "(lines,) global point index of each line's seed")
+      .def_readonly("separation", &CurvatureLines::separation)
+      .def_readonly("max_length", &CurvatureLines::max_length)
+      .def_readonly("step", &CurvatureLines::step)
+      .def_readonly("min_length", &CurvatureLines::min_length)
+      .def_readonly("seeds_tried", &CurvatureLines::seeds_tried)
+      .def_readonly("seeds_rejected", &CurvatureLines::seeds_rejected)
+      .def("__len__", &CurvatureLines::size);
+
+  py::class_<Drawing>(m, "Drawing",
+                      "Strokes of a line drawing (surfvol.hatch): points (p, 2) in pixels (y down), points3d (p, 3), "
+                      "depth, widths, world_widths (p,), stroke i is [offsets[i], offsets[i+1]), layers (strokes,) uint8: "
+                      "0 silhouettes, 1 hatches, 2 cross hatches, 3 feature lines.")
+      .def_readonly("width", &Drawing::width)
+      .def_readonly("height", &Drawing::height)
+      .def_property_readonly("points", [](const Drawing& d) { return copy_numpy(d.points, {py::ssize_t(d.num_points()), 2}); })
+      .def_property_readonly("points3d", [](const Drawing& d) { return copy_numpy(d.points3d, {py::ssize_t(d.num_points()), 3}); })
+      .def_property_readonly("depth", [](const Drawing& d) { return copy_numpy(d.depth, {py::ssize_t(d.num_points())}); })
+      .def_property_readonly("widths", [](const Drawing& d) { return copy_numpy(d.widths, {py::ssize_t(d.num_points())}); })
+      .def_property_readonly("world_widths", [](const Drawing& d) { return copy_numpy(d.world_widths, {py::ssize_t(d.num_points())}); },
+                             "(p,) stroke widths in world units at each point's depth")
+      .def_property_readonly("offsets", [](const Drawing& d) { return copy_numpy(d.offsets, {py::ssize_t(d.offsets.size())}); })
+      .def_property_readonly("layers", [](const Drawing& d) {
+        return to_numpy(as_bytes(d.layers), {py::ssize_t(d.layers.size())});
+      })
+      .def("svg", [](const Drawing& d) { return svg_string(d); }, "the drawing as an SVG document (str)")
+      .def("pdf", [](const Drawing& d) { return py::bytes(pdf_string(d)); }, "the drawing as a PDF 1.4 file (bytes)")
+      .def("write_svg", [](const Drawing& d, const std::string& path) { write_svg(path, d); }, py::arg("path"))
+      .def("write_pdf", [](const Drawing& d, const std::string& path) { write_pdf(path, d); }, py::arg("path"))
+      .def("__len__", &Drawing::size);
+
+  m.def(
+      "curvature_lines",
+      [](const py::object& vertices, const py::object& triangles, const py::object& curvature, double separation,
+         double max_length, double step, double min_length, double umbilic, int num_seeds, uint64_t seed,
+         bool max_family, bool min_family, const py::object& progress) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        CurvatureLineOptions o;
+        o.separation = separation;
+        o.max_length = max_length;
+        o.step = step;
+        o.min_length = min_length;
+        o.umbilic = umbilic;
+        o.num_seeds = num_seeds;
+        o.seed = seed;
+        o.max_family = max_family;
+        o.min_family = min_family;
+        o.progress = wrap_progress(progress);
+        std::optional<CurvatureResult> given;
+        if (!curvature.is_none()) given = from_python(curvature.cast<const PyCurvatureResult&>());
+        py::gil_scoped_release release;
+        const CurvatureResult c = given ? std::move(*given) : vertex_curvature(mesh.view(), {});
+        return curvature_lines(mesh.view(), c, o);
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("curvature") = py::none(), py::kw_only(),
+      py::arg("separation") = 0.0, py::arg("max_length") = 0.0, py::arg("step") = 0.0, py::arg("min_length") = 0.0,
+      py::arg("umbilic") = 0.2, py::arg("num_seeds") = 0, py::arg("seed") = 1, py::arg("max_family") = true,
+      py::arg("min_family") = true, py::arg("progress") = py::none(),
+      R"(Lines of curvature (thesis 3.5.1): streamlines of the principal direction fields
+from random seeds. curvature: a CurvatureResult (None: surfvol.curvature of the mesh).
+Lengths 0 are automatic: separation 2% and max_length 25% of the bounding box
+diagonal, step half the mean edge length, min_length = separation. Lines stop where
+|k1 - k2| * diagonal < umbilic, at boundaries, at max_length and closer than
+separation/2 to another line of their family.)");
+
+  m.def(
+      "frame_camera",
+      [](const py::object& vertices, const py::object& triangles, int width, int height, double fov,
+         bool orthographic, const py::object& view) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        const DrawingCamera c = frame_bounding_box(mesh.view(), width, height, fov, orthographic, as_vec3(view, "view"));
+        py::dict d;
+        d["eye"] = c.eye;
+        d["target"] = c.target;
+        d["up"] = c.up;
+        d["fov"] = c.fov_y_degrees;
+        d["orthographic"] = c.orthographic;
+        d["ortho_height"] = c.ortho_height;
+        d["width"] = c.width;
+        d["height"] = c.height;
+        return d;
+      },
+      py::arg("vertices"), py::arg("triangles"), py::kw_only(), py::arg("width") = 800, py::arg("height") = 600,
+      py::arg("fov") = 35.0, py::arg("orthographic") = false, py::arg("view") = py::make_tuple(1.0, -1.6, 0.9),
+      "The default camera of surfvol.hatch as a dict (eye, target, up, fov, orthographic, ortho_height, width, height):\n"
+      "the bounding box centre seen from direction `view`, the bounding sphere filling the image.");
+
+  m.def(
+      "hatch",
+      [](const py::object& vertices, const py::object& triangles, const CurvatureLines& lines, const py::object& eye,
+         const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
+         int height, const py::object& light, double ambient, double highlight, bool cross_hatching,
+         double cross_threshold, double silhouette_band, bool silhouettes, double stroke_width, double min_width,
+         double silhouette_width, double depth_tolerance) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        HatchOptions o;
+        o.camera = frame_bounding_box(mesh.view(), width, height, fov, orthographic);
+        if (!eye.is_none()) o.camera.eye = as_vec3(eye, "eye");
+        if (!target.is_none()) o.camera.target = as_vec3(target, "target");
+        if (!up.is_none()) o.camera.up = as_vec3(up, "up");
+        if (ortho_height > 0) o.camera.ortho_height = ortho_height;
+        if (!light.is_none()) o.light = as_vec3(light, "light");
+        o.ambient = ambient;
+        o.highlight = highlight;
+        o.cross_hatching = cross_hatching;
+        o.cross_threshold = cross_threshold;
+        o.silhouette_band = silhouette_band;
+        o.silhouettes = silhouettes;
+        o.stroke_width = stroke_width;
+        o.min_width = min_width;
+        o.silhouette_width = silhouette_width;
+        o.depth_tolerance = depth_tolerance;
+        py::gil_scoped_release release;
+        return hatch_curvature_lines(mesh.view(), lines, o);
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("lines"), py::kw_only(), py::arg("eye") = py::none(),
+      py::arg("target") = py::none(), py::arg("up") = py::none(), py::arg("fov") = 35.0, py::arg("orthographic") = false,
+      py::arg("ortho_height") = 0.0, py::arg("width") = 800, py::arg("height") = 600, py::arg("light") = py::none(),
+      py::arg("ambient") = 0.0, py::arg("highlight") = 0.15, py::arg("cross_hatching") = true,
+      py::arg("cross_threshold") = 0.6, py::arg("silhouette_band") = 0.2, py::arg("silhouettes") = true,
+      py::arg("stroke_width") = 1.0, py::arg("min_width") = 0.4, py::arg("silhouette_width") = 1.5,
+      py::arg("depth_tolerance") = 0.0,
+      R"(A line drawing of `lines` (surfvol.curvature_lines of the same mesh) for one view.
+Camera: unset eye/target/up/ortho_height come from surfvol.frame_camera. light: direction
+towards the light (None: head light). Max-curvature lines are drawn to the fraction
+(d - highlight)/(1 - highlight) of their length, d = 1 - (ambient + (1 - ambient) max(0, n.l)),
+min-curvature lines (cross hatches) to (d - cross_threshold)/(1 - cross_threshold);
+max lines seeded where |n.v| < silhouette_band are drawn in full. Hidden parts are removed
+with a depth buffer. Returns a Drawing (widths in pixels).)");
+}
+
+}  // namespace surfvol::bind
