@@ -9,6 +9,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev libcgal-dev libdraco-dev libmeshoptimizer-dev
   python3-numpy python3-pytest python3-matplotlib
   blender xvfb xauth libgl1-mesa-dri debootstrap
+  poppler-utils
 )
 
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }

@@ -38,6 +38,10 @@ def ensure_layer(data, name):
     return layer
 
 
+def layer_name(layer):
+    return layer.name if IS_V3 else layer.info  # GPv2 layers are named by `info`
+
+
 def clear_layer(layer):
     """Removes all frames of a layer."""
     for frame in list(layer.frames):

@@ -127,12 +127,14 @@ def draw_hatching(context, source, settings):
     for index, name in enumerate(LAYERS):
         layer = grease_pencil.ensure_layer(data, name)
         grease_pencil.clear_layer(layer)
+        # The points of this layer's strokes, gathered without a loop over strokes.
         chosen = np.flatnonzero(layers == index)
-        starts, ends = offsets[chosen], offsets[chosen + 1]
-        sizes = ends - starts
-        take = np.repeat(starts - np.concatenate([[0], np.cumsum(sizes)[:-1]]), sizes) + np.arange(sizes.sum())
-        grease_pencil.write_strokes(layer, frame, points[take], np.concatenate([[0], np.cumsum(sizes)]), radii[take],
-                                    material)
+        starts = offsets[chosen].astype(np.int64)
+        sizes = offsets[chosen + 1].astype(np.int64) - starts
+        layer_offsets = np.zeros(len(sizes) + 1, np.int64)
+        np.cumsum(sizes, out=layer_offsets[1:])
+        take = np.repeat(starts - layer_offsets[:-1], sizes) + np.arange(layer_offsets[-1], dtype=np.int64)
+        grease_pencil.write_strokes(layer, frame, points[take], layer_offsets, radii[take], material)
     return obj, drawing, camera_label
 
 

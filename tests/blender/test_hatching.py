@@ -1,0 +1,119 @@
+"""The operator surfvol.hatching: line art of a mesh as a Grease Pencil object (GPv2 on 3.4, GPv3 on 4.3)."""
+import bpy
+import numpy as np
+import pytest
+
+import support
+
+LAYERS = ["silhouettes", "hatches", "cross hatches", "feature lines"]
+
+
+def scene_camera(location=(3.0, -4.0, 2.5)):
+    """A scene camera at `location` looking at the origin."""
+    data = bpy.data.cameras.new("Camera")
+    camera = bpy.data.objects.new("Camera", data)
+    bpy.context.collection.objects.link(camera)
+    camera.location = location
+    direction = -camera.location
+    camera.rotation_euler = direction.to_track_quat('-Z', 'Y').to_euler()
+    bpy.context.scene.camera = camera
+    bpy.context.view_layer.update()
+    return camera
+
+
+def hatch(obj, **properties):
+    bpy.context.view_layer.objects.active = obj
+    result = bpy.ops.surfvol.hatching(**properties)
+    assert result == {'FINISHED'}, result
+    return addon_module().hatching.hatching_object(obj)
+
+
+_ADDON = {}
+
+
+def addon_module():
+    return _ADDON["package"]
+
+
+@pytest.fixture(autouse=True)
+def _keep_addon(addon):
+    _ADDON["package"] = addon.package
+
+
+def strokes(gp_object, layer):
+    adapter = addon_module().grease_pencil
+    return adapter.read_strokes(gp_object.data.layers[layer])
+
+
+def test_torus_hatching_makes_the_layers_and_strokes(addon):
+    torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
+    scene_camera()
+    gp = hatch(torus)
+    adapter = addon.package.grease_pencil
+    assert gp.type == adapter.OBJECT_TYPE
+    assert gp.name == f"{torus.name} Hatching"
+    assert [adapter.layer_name(layer) for layer in gp.data.layers] == LAYERS
+    points, offsets, radii = strokes(gp, "hatches")
+    assert len(offsets) - 1 > 30
+    # Strokes lie on the torus (world space, the torus at the origin).
+    rho = np.hypot(points[:, 0], points[:, 1])
+    assert np.abs(np.hypot(rho - 1.0, points[:, 2]) - 0.4).max() < 0.01
+    # Widths: w = 1.5 px at ~5.5 units with Blender's default 50 mm lens at 1920x1080: a few thousandths.
+    assert np.all(radii > 1e-4) and np.all(radii < 0.02), (radii.min(), radii.max())
+    _, s_offsets, s_radii = strokes(gp, "silhouettes")
+    assert len(s_offsets) > 1 and s_radii.max() > radii.max()
+    _, f_offsets, _ = strokes(gp, "feature lines")
+    assert len(f_offsets) == 1  # empty: approach 1 draws no feature lines yet
+
+
+def test_rerun_updates_instead_of_duplicating(addon):
+    torus = support.torus(1.0, 0.4, major_segments=64, minor_segments=24)
+    scene_camera()
+    first = hatch(torus)
+    name = first.name
+    hatches = len(strokes(first, "hatches")[1])
+    second = hatch(torus, c_max=0.999, c_min=0.9)  # almost everything darker than c_max: more strokes
+    assert second.name == name
+    assert len([o for o in bpy.data.objects if o.get("surfvol_hatching_source") == torus.name]) == 1
+    assert len(strokes(second, "hatches")[1]) > hatches
+    assert len(strokes(second, "cross hatches")[1]) > 1
+    third = hatch(torus, cross_hatching=False, silhouettes=False)
+    assert len(strokes(third, "cross hatches")[1]) == 1 and len(strokes(third, "silhouettes")[1]) == 1
+    assert third.get("surfvol_hatching")["cross_hatching"] == 0
+
+
+def test_works_without_a_scene_camera_and_with_a_sun(addon):
+    bpy.context.scene.camera = None
+    for obj in [o for o in bpy.data.objects if o.type == 'LIGHT']:
+        bpy.data.objects.remove(obj)
+    torus = support.torus(1.0, 0.4)
+    gp = hatch(torus)
+    assert len(strokes(gp, "hatches")[1]) > 1
+    with pytest.raises(RuntimeError, match="sun lamp"):
+        bpy.ops.surfvol.hatching(light='SUN')
+    bpy.ops.object.light_add(type='SUN')
+    bpy.context.view_layer.objects.active = torus
+    assert bpy.ops.surfvol.hatching(light='SUN') == {'FINISHED'}
+
+
+def test_frame_change_handler_is_off_by_default_and_redraws_when_on(addon):
+    torus = support.torus(1.0, 0.4, major_segments=64, minor_segments=24)
+    camera = scene_camera()
+    handler = addon.package.hatching._on_frame_change
+    gp = hatch(torus)
+    assert handler not in bpy.app.handlers.frame_change_post
+    gp = hatch(torus, animate=True)
+    assert handler in bpy.app.handlers.frame_change_post
+    before = strokes(gp, "silhouettes")[0].copy()
+    camera.location = (0.0, -5.0, 4.0)
+    bpy.context.scene.frame_set(5)
+    after = strokes(gp, "silhouettes")[0]
+    assert before.shape != after.shape or not np.allclose(before, after)
+    bpy.app.handlers.frame_change_post.remove(handler)
+
+
+def test_refuses_non_meshes_and_declares_undo(addon):
+    assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_hatching.bl_options
+    assert "not yet implemented: approach 2" in bpy.types.SURFVOL_OT_hatching.__doc__.lower()
+    bpy.ops.object.empty_add()
+    assert not bpy.ops.surfvol.hatching.poll()
