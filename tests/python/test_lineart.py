@@ -104,3 +104,28 @@ def test_cli_hatch(cli, meshes, tmp_path):
         assert p.returncode == 2, (bad, p.stderr)
     p = subprocess.run([cli, "hatch", str(tmp_path / "missing.off"), "-o", str(out)], capture_output=True, text=True)
     assert p.returncode == 1
+
+
+def test_pdf_renders_with_pdftoppm(torus_lines, tmp_path):
+    """The PDF opens in poppler (tools/setup.sh installs poppler-utils) and shows ink where the strokes are."""
+    import shutil
+    pdftoppm = shutil.which("pdftoppm")
+    assert pdftoppm, "pdftoppm missing: apt-get install poppler-utils (tools/setup.sh)"
+    pts, tris, lines = torus_lines
+    d = surfvol.hatch(pts, tris, lines, width=320, height=240)
+    (tmp_path / "t.pdf").write_bytes(d.pdf())
+    p = subprocess.run([pdftoppm, "-gray", "-r", "72", str(tmp_path / "t.pdf"), str(tmp_path / "t")],
+                       capture_output=True, text=True)
+    assert p.returncode == 0 and p.stderr == "", p.stderr
+    data = (tmp_path / "t-1.pgm").read_bytes()
+    # Binary PGM: "P5\n<w> <h>\n255\n" then the pixels.
+    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
+    w, h = int(header.group(1)), int(header.group(2))
+    assert (w, h) == (320, 240)
+    image = np.frombuffer(data[header.end():], np.uint8).reshape(h, w)
+    ink = image < 128
+    assert 0.005 < ink.mean() < 0.3
+    # Ink only inside the strokes' bounding box (plus a pixel of width).
+    rows, cols = np.nonzero(ink)
+    lo, hi = d.points.min(axis=0), d.points.max(axis=0)
+    assert cols.min() >= lo[0] - 3 and cols.max() <= hi[0] + 3 and rows.min() >= lo[1] - 3 and rows.max() <= hi[1] + 3
