@@ -1,4 +1,5 @@
 """blend_examples/curvature_demo.py renders red (convex) and blue (saddle) curvature colours."""
+import shutil
 import subprocess
 
 import bpy
@@ -46,3 +47,24 @@ def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
     green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
     red = np.mean((rgb[:, 0] > rgb[:, 1] + 0.15) & (rgb[:, 0] > rgb[:, 2] + 0.15))
     assert green > 0.03 and red > 0.02, (green, red)
+
+
+HATCHING_DEMO = REPO / "blend_examples" / "hatching_demo.py"
+
+
+def test_hatching_demo_draws_ink_on_white(addon, tmp_path):
+    # Workbench renders Grease Pencil through OpenGL: a window system is needed (Xvfb).
+    xvfb = shutil.which("xvfb-run")
+    assert xvfb, "xvfb-run not found: the hatching demo renders with OpenGL (apt-get install xvfb)"
+    command = [xvfb, "-a", bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+               "--python", str(HATCHING_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
+               "--resolution", "400", "225"]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    assert (tmp_path / "hatching_demo.blend").is_file()
+    grey = image_pixels(tmp_path / "hatching_demo.png")[:, 0]
+    ink, paper = np.mean(grey < 0.5), np.mean(grey > 0.9)
+    assert 0.01 < ink < 0.3 and paper > 0.6, (ink, paper)
+    # Both models are drawn: ink in the left and in the right half of the picture.
+    image = grey.reshape(225, 400)  # Blender's images start at the bottom row
+    assert np.mean(image[:, :200] < 0.5) > 0.005 and np.mean(image[:, 200:] < 0.5) > 0.005

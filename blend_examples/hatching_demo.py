@@ -1,0 +1,112 @@
+"""Pen-and-ink line art with surfvol.hatching (thesis 3.5.1): a technical part and an organic model.
+
+    xvfb-run -a blender --background --factory-startup --python-exit-code 1 \\
+        --python blend_examples/hatching_demo.py -- --addon dist/surfvol_blender.zip --out build/demo
+
+--addon is an add-on zip made by tools/package_addon.py or an add-on folder
+that carries its native module (as in curvature_demo.py). The fandisk (the
+technical part of thesis Figure 3.25) and the bunny (an organic model, as the elk of
+Figure 3.26) from ../shared/data/meshes get Grease Pencil drawings for the scene
+camera, lit by a sun: lines of curvature drawn to a length matching the tone,
+cross hatches where it is darkest, silhouettes; the meshes themselves are not
+rendered (the strokes are already hidden-line removed). Workbench renders
+the Grease Pencil, which needs an OpenGL context: run under xvfb-run. Writes
+<out>/hatching_demo.png and .blend.
+"""
+import argparse
+import sys
+import tempfile
+import time
+from math import radians
+from pathlib import Path
+
+import bpy
+from mathutils import Vector
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import demo_support  # noqa: E402 (next to this script)
+
+MESHES = Path(__file__).resolve().parents[2] / "shared" / "data" / "meshes"
+MODELS = [  # file, location, rotation (degrees about x and z), target size (bounding box diagonal)
+    ("fandisk.off", (-1.3, 0.0, 0.0), (0.0, 200.0), 2.6),
+    ("bunny00.off", (1.35, 0.0, 0.0), (90.0, 20.0), 2.4),  # the file is y-up
+]
+
+
+def parse_arguments():
+    parser = argparse.ArgumentParser(prog="hatching_demo.py", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser.add_argument("--resolution", type=int, nargs=2, default=(800, 450), metavar=("X", "Y"))
+    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+
+
+def load(surfvol, name, location, rotation, size):
+    vertices, triangles = surfvol.read_mesh(str(MESHES / name))
+    vertices = vertices - 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
+    vertices *= size / ((vertices.max(axis=0) - vertices.min(axis=0)) ** 2).sum() ** 0.5
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata(vertices.tolist(), [], triangles.tolist())
+    mesh.update()
+    obj = bpy.data.objects.new(Path(name).stem, mesh)
+    obj.location = location
+    obj.rotation_euler = (radians(rotation[0]), 0.0, radians(rotation[1]))
+    bpy.context.collection.objects.link(obj)
+    return obj
+
+
+def stage(scene, resolution):
+    bpy.ops.object.camera_add(location=(0.0, -6.5, 3.2))
+    camera = bpy.context.active_object
+    camera.data.lens = 42
+    camera.rotation_euler = (Vector((0, 0, -0.1)) - camera.location).to_track_quat('-Z', 'Y').to_euler()
+    scene.camera = camera
+    bpy.ops.object.light_add(type='SUN', location=(0, 0, 5))
+    sun = bpy.context.active_object
+    sun.rotation_euler = (Vector((0, 0, 0)) - Vector((-3.0, -2.0, 4.0))).to_track_quat('-Z', 'Y').to_euler()
+    scene.render.engine = 'BLENDER_WORKBENCH'
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 100
+    scene.render.film_transparent = False
+    world = bpy.data.worlds.new("Paper") if scene.world is None else scene.world
+    scene.world = world
+    world.color = (1.0, 1.0, 1.0)
+    scene.view_settings.view_transform = 'Standard'
+    scene.render.image_settings.file_format = 'PNG'
+    scene.render.image_settings.color_mode = 'BW'
+    scene.render.image_settings.compression = 100
+    bpy.context.view_layer.update()
+
+
+def main():
+    args = parse_arguments()
+    args.out.mkdir(parents=True, exist_ok=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with tempfile.TemporaryDirectory(prefix="surfvol-demo-") as directory:
+        addon = demo_support.enable_addon(args.addon, Path(directory), "hatching_demo")
+        surfvol = addon.native.module
+        scene = bpy.context.scene
+        stage(scene, args.resolution)
+        for name, location, rotation, size in MODELS:
+            obj = load(surfvol, name, location, rotation, size)
+            bpy.context.view_layer.update()
+            bpy.context.view_layer.objects.active = obj
+            start = time.perf_counter()
+            result = bpy.ops.surfvol.hatching(light='SUN', density=1.6, w=1.2, c_min=0.35, c_max=0.9)
+            if result != {'FINISHED'}:
+                sys.exit(f"hatching_demo: surfvol.hatching failed on {name}: {result}")
+            print(f"hatching_demo: {name}: {len(obj.data.polygons)} triangles hatched in "
+                  f"{time.perf_counter() - start:.2f} s")
+            obj.hide_render = True  # the strokes are hidden-line removed already
+        image = args.out / "hatching_demo.png"
+        scene.render.filepath = str(image)
+        start = time.perf_counter()
+        bpy.ops.render.render(write_still=True)
+        print(f"hatching_demo: rendered {image} in {time.perf_counter() - start:.1f} s")
+        blend = args.out / "hatching_demo.blend"
+        bpy.context.preferences.filepaths.save_version = 0
+        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+        print(f"hatching_demo: saved {blend}")
+
+
+main()
