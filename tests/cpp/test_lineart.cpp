@@ -9,6 +9,7 @@
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
 #include "surfvol/errors.h"
+#include "surfvol/frame_buffer.h"
 #include "surfvol/vector_drawing.h"
 
 using namespace surfvol;
@@ -57,6 +58,7 @@ test::Sampled closed_sphere(int nu, int nv) {
   auto& m = s.mesh;
   const auto n = int32_t(m.positions.size() / 3);
   m.positions.insert(m.positions.end(), {0, 0, -1, 0, 0, 1});
+  s.normals.insert(s.normals.end(), {0, 0, -1, 0, 0, 1});
   const int32_t top_row = nv * nu;
   for (int32_t i = 0; i < nu; ++i) {
     const int32_t j = (i + 1) % nu;
@@ -276,4 +278,97 @@ TEST(VectorDrawing, SvgAndPdfHaveOnePathPerStrokeAndCorrectXrefOffsets) {
   bad.hatch_color = "red";
   EXPECT_THROW(svg_string(d, bad), InvalidInput);
   EXPECT_THROW(write_svg("/nonexistent/dir/x.svg", d), Error);
+}
+
+namespace {
+
+DrawingCamera ortho_camera(std::array<double, 3> eye, std::array<double, 3> up) {
+  DrawingCamera c;
+  c.eye = eye;
+  c.target = {0, 0, 0};
+  c.up = up;
+  c.orthographic = true;
+  c.ortho_height = 3;  // 100 pixels per unit at 300x300
+  c.width = c.height = 300;
+  return c;
+}
+
+}  // namespace
+
+TEST(FrameBuffer, SphereCoverageNormalsAndShading) {
+  const test::Sampled sphere = closed_sphere(96, 48);
+  FrameBufferOptions o;
+  o.camera = ortho_camera({0, -5, 0}, {0, 0, 1});
+  const FrameBuffer fb = render_frame_buffer(sphere.mesh.view(), curvature_of(sphere), o);
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < fb.size(); ++i) {
+    if (fb.triangle[i] < 0) {
+      EXPECT_EQ(fb.grey[i], 1.0f);
+      EXPECT_EQ(fb.n_dot_v[i], -1.0f);
+      continue;
+    }
+    ++covered;
+    // Orthographic head light: grey = n·v, and n·v = sqrt(1 - rho^2) on the unit sphere.
+    const double x = (double(i % 300) + 0.5 - 150) / 100, z = (150 - double(i / 300) - 0.5) / 100;
+    const double exact = std::sqrt(std::max(0.0, 1 - x * x - z * z));
+    if (x * x + z * z > 0.81) continue;  // near the outline the polygon and the sphere differ most
+    EXPECT_NEAR(fb.n_dot_v[i], exact, 0.02) << i;
+    EXPECT_NEAR(fb.grey[i], std::max(0.0f, fb.n_dot_v[i]), 1e-5);
+    EXPECT_NEAR(fb.depth[i], 5 - exact, 0.01) << i;
+  }
+  // The inscribed polygon covers a little less than the disc of radius 100 pixels.
+  EXPECT_NEAR(double(covered) / (M_PI * 100 * 100), 1.0, 0.02);
+  CurvatureResult wrong = curvature_of(sphere);
+  wrong.normals.pop_back();
+  EXPECT_THROW(render_frame_buffer(sphere.mesh.view(), wrong, o), InvalidInput);
+}
+
+TEST(FrameBuffer, TorusPrincipalDirectionsProjectRadiallyAndTangentially) {
+  const test::Sampled torus = test::torus(1, 0.4, 120, 48, 5);
+  FrameBufferOptions o;
+  o.camera = ortho_camera({0, 0, 5}, {0, 1, 0});  // from the top: image x = world x, image y = -world y
+  const FrameBuffer fb = render_frame_buffer(torus.mesh.view(), curvature_of(torus), o);
+  double radial = 0, tangential = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < fb.size(); ++i) {
+    if (fb.triangle[i] < 0) continue;
+    const double dx = double(i % 300) + 0.5 - 150, dy = double(i / 300) + 0.5 - 150, len = std::hypot(dx, dy);
+    // Max curvature: along the meridians (radial in this view); min: along the parallels.
+    radial += std::abs(fb.dir1[2 * i] * dx + fb.dir1[2 * i + 1] * dy) / len;
+    tangential += std::abs(-fb.dir2[2 * i] * dy + fb.dir2[2 * i + 1] * dx) / len;
+    ++count;
+  }
+  ASSERT_GT(count, 20000u);
+  EXPECT_GT(radial / double(count), 0.99);
+  EXPECT_GT(tangential / double(count), 0.99);
+}
+
+TEST(SilhouetteContours, SphereOutlineIsOneClosedCircleAndTorusTwo) {
+  const test::Sampled sphere = closed_sphere(96, 48);
+  FrameBufferOptions o;
+  o.camera = ortho_camera({0, -5, 0}, {0, 0, 1});
+  const ImagePolylines outline = silhouette_contours(render_frame_buffer(sphere.mesh.view(), curvature_of(sphere), o));
+  ASSERT_EQ(outline.size(), 1u);
+  const std::size_t last = outline.num_points() - 1;
+  EXPECT_EQ(outline.points[0], outline.points[2 * last]);  // closed
+  EXPECT_EQ(outline.points[1], outline.points[2 * last + 1]);
+  for (std::size_t k = 0; k < outline.num_points(); ++k)
+    EXPECT_NEAR(std::hypot(outline.points[2 * k] - 150, outline.points[2 * k + 1] - 150), 100, 1.5);
+
+  const test::Sampled torus = test::torus(1, 0.4, 120, 48);
+  o.camera = ortho_camera({0, 0, 5}, {0, 1, 0});
+  const ImagePolylines rings = silhouette_contours(render_frame_buffer(torus.mesh.view(), curvature_of(torus), o));
+  ASSERT_EQ(rings.size(), 2u);
+  std::vector<double> radii;
+  for (std::size_t r = 0; r < 2; ++r) {
+    Range range;
+    for (uint32_t k = rings.offsets[r]; k < rings.offsets[r + 1]; ++k)
+      range.add(std::hypot(rings.points[2 * k] - 150, rings.points[2 * k + 1] - 150));
+    EXPECT_LT(range.width(), 3.0);
+    radii.push_back(0.5 * (range.lo + range.hi));
+  }
+  std::sort(radii.begin(), radii.end());
+  EXPECT_NEAR(radii[0], 60, 1.5);   // R - r
+  EXPECT_NEAR(radii[1], 140, 1.5);  // R + r
+  EXPECT_THROW(silhouette_contours(FrameBuffer{}), InvalidInput);
 }

@@ -1,12 +1,13 @@
 // Cameras and the software z-buffer that solves the visibility of strokes
-// (thesis Section 3.5.1 uses the OpenGL z-buffer for it). Perspective depth is
-// interpolated as 1/z in screen space, which is exact for planar triangles.
+// (thesis Section 3.5.1 uses the OpenGL z-buffer for it); the scan conversion
+// is in rasterize.h.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "common/vec3.h"
+#include "lineart/rasterize.h"
 #include "surfvol/errors.h"
 #include "surfvol/lineart_camera.h"
 
@@ -111,36 +112,7 @@ DepthBuffer render_depth(MeshView mesh, const Projection& projection, double nea
   buffer.width = camera.width;
   buffer.height = camera.height;
   buffer.depth.assign(std::size_t(camera.width) * std::size_t(camera.height), std::numeric_limits<float>::infinity());
-  std::vector<std::array<double, 3>> screen(mesh.num_vertices());
-  for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
-    screen[v] = projection.project({mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]});
-  const bool ortho = camera.orthographic;
-  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
-    const auto& a = screen[std::size_t(mesh.triangles[3 * t])];
-    const auto& b = screen[std::size_t(mesh.triangles[3 * t + 1])];
-    const auto& c = screen[std::size_t(mesh.triangles[3 * t + 2])];
-    if (!ortho && (a[2] <= near || b[2] <= near || c[2] <= near)) continue;
-    const double area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
-    if (area == 0 || !std::isfinite(area)) continue;
-    // Interpolated quantity: 1/z for perspective (linear in screen space), z for orthographic.
-    const double qa = ortho ? a[2] : 1 / a[2], qb = ortho ? b[2] : 1 / b[2], qc = ortho ? c[2] : 1 / c[2];
-    const int x0 = std::max(0, int(std::floor(std::min({a[0], b[0], c[0]}))));
-    const int x1 = std::min(camera.width - 1, int(std::ceil(std::max({a[0], b[0], c[0]}))));
-    const int y0 = std::max(0, int(std::floor(std::min({a[1], b[1], c[1]}))));
-    const int y1 = std::min(camera.height - 1, int(std::ceil(std::max({a[1], b[1], c[1]}))));
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const double px = x + 0.5, py = y + 0.5;  // pixel centre
-        const double wa = ((b[0] - px) * (c[1] - py) - (c[0] - px) * (b[1] - py)) / area;
-        const double wb = ((c[0] - px) * (a[1] - py) - (a[0] - px) * (c[1] - py)) / area;
-        const double wc = 1 - wa - wb;
-        if (wa < 0 || wb < 0 || wc < 0) continue;
-        const double q = wa * qa + wb * qb + wc * qc;
-        const auto z = float(ortho ? q : 1 / q);
-        float& d = buffer.depth[std::size_t(y) * std::size_t(camera.width) + std::size_t(x)];
-        if (z < d) d = z;
-      }
-  }
+  detail::rasterize(mesh, projection, near, buffer.depth, [](std::size_t, int, int, double, const std::array<double, 3>&) {});
   return buffer;
 }
 
