@@ -1,4 +1,4 @@
-"""Undo of surfvol.curvature.
+"""Undo of surfvol.curvature and surfvol.hatching.
 
 Blender in background mode has no undo stack (ed.undo's poll fails), so the
 real undo/redo runs in a second Blender that has a window, under Xvfb.
@@ -19,7 +19,8 @@ def test_operator_declares_undo(addon):
     assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_curvature.bl_options
 
 
-def test_undo_and_redo_in_a_window_session(addon, tmp_path):
+def window_session(addon, tmp_path, *arguments):
+    """Runs undo_session.py in a Blender with a window; returns its steps."""
     xvfb_run = shutil.which("xvfb-run")
     if xvfb_run is None:
         pytest.fail("xvfb-run not found: the undo test needs Blender with a window (apt-get install xvfb)",
@@ -27,10 +28,20 @@ def test_undo_and_redo_in_a_window_session(addon, tmp_path):
     result = tmp_path / "undo.json"
     # The user directories (environment) are this session's, so the installed add-on is found.
     command = [xvfb_run, "-a", "-s", "-screen 0 1280x720x24", bpy.app.binary_path, "--factory-startup",
-               "--python-exit-code", "1", "--python", str(SESSION), "--", addon.name, str(result)]
+               "--python-exit-code", "1", "--python", str(SESSION), "--", addon.name, str(result), *arguments]
     process = subprocess.run(command, capture_output=True, text=True, timeout=180)
     assert result.exists(), f"exit code {process.returncode}\n{process.stdout}\n{process.stderr}"
     outcome = json.loads(result.read_text())
     assert outcome["error"] is None, outcome["error"]
-    assert outcome["steps"] == [["operator", "Sphere", ATTRIBUTES], ["undo", "Sphere", []],
-                                ["redo", "Sphere", ATTRIBUTES]]
+    return outcome["steps"]
+
+
+def test_undo_and_redo_in_a_window_session(addon, tmp_path):
+    assert window_session(addon, tmp_path) == [["operator", "Sphere", ATTRIBUTES], ["undo", "Sphere", []],
+                                               ["redo", "Sphere", ATTRIBUTES]]
+
+
+def test_hatching_undo_and_redo_in_a_window_session(addon, tmp_path):
+    made = ["Torus Hatching"]
+    assert window_session(addon, tmp_path, "hatching") == [["operator", "Torus", made], ["undo", "Torus", []],
+                                                           ["redo", "Torus", made]]

@@ -1,7 +1,8 @@
-"""Undo/redo of surfvol.curvature, run by test_undo.py in a Blender with a
-window (under Xvfb): in background mode Blender has no undo stack.
+"""Undo/redo of surfvol.curvature (or, with OPERATOR "hatching", of
+surfvol.hatching on a torus), run by test_undo.py in a Blender with a window
+(under Xvfb): in background mode Blender has no undo stack.
 
-    blender --factory-startup --python undo_session.py -- ADDON_MODULE RESULT_JSON
+    blender --factory-startup --python undo_session.py -- ADDON_MODULE RESULT_JSON [OPERATOR]
 
 Writes {"steps": [...], "error": traceback or null} to RESULT_JSON, then
 exits (sys.exit: wm.quit_blender waits for an event loop turn that, in
@@ -14,19 +15,26 @@ import traceback
 import bpy
 
 
-def state():
+def curvature_state():
     """The active object's name and its curv_* attributes."""
     obj = bpy.context.active_object
     return obj.name, sorted(a.name for a in obj.data.attributes if a.name.startswith("curv_"))
 
 
-def run(addon_module):
+def hatching_state():
+    """The active object's name and the hatching objects made for it."""
+    obj = bpy.context.active_object
+    return obj.name, sorted(o.name for o in bpy.data.objects if o.get("surfvol_hatching_source") == obj.name)
+
+
+def run(addon_module, operator):
     steps = []
     assert bpy.ops.preferences.addon_enable(module=addon_module) == {'FINISHED'}
-    bpy.ops.mesh.primitive_uv_sphere_add()
-    bpy.ops.ed.undo_push(message="Sphere")
+    (bpy.ops.mesh.primitive_torus_add if operator == "hatching" else bpy.ops.mesh.primitive_uv_sphere_add)()
+    state = hatching_state if operator == "hatching" else curvature_state
+    bpy.ops.ed.undo_push(message="Mesh")
     # execution context, undo=True: push an undo step like a click in the UI does
-    assert bpy.ops.surfvol.curvature('EXEC_DEFAULT', True) == {'FINISHED'}
+    assert getattr(bpy.ops.surfvol, operator)('EXEC_DEFAULT', True) == {'FINISHED'}
     steps.append(("operator", *state()))
     bpy.ops.ed.undo()
     steps.append(("undo", *state()))
@@ -36,10 +44,12 @@ def run(addon_module):
 
 
 def main():
-    addon_module, result_path = sys.argv[sys.argv.index("--") + 1:]
+    arguments = sys.argv[sys.argv.index("--") + 1:]
+    addon_module, result_path = arguments[:2]
+    operator = arguments[2] if len(arguments) > 2 else "curvature"
     result = {"steps": None, "error": None}
     try:
-        result["steps"] = run(addon_module)
+        result["steps"] = run(addon_module, operator)
     except Exception:
         result["error"] = traceback.format_exc()
     with open(result_path, "w") as out:
