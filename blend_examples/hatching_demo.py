@@ -98,15 +98,7 @@ def main():
             print(f"hatching_demo: {name}: {len(obj.data.polygons)} triangles hatched in "
                   f"{time.perf_counter() - start:.2f} s")
             obj.hide_render = True  # the strokes are hidden-line removed already
-        image = args.out / "hatching_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"hatching_demo: rendered {image} in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "hatching_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"hatching_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "hatching_demo")
 
 
 main()

@@ -1,6 +1,7 @@
 // Shared pieces of the `surfvol` subcommands: argument parsing, JSON
 // summaries, the progress bar.
 #pragma once
+#include <array>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -39,6 +40,9 @@ class Args {
  private:
   std::vector<std::string> args_;
 };
+
+// Three numbers "x,y,z" (e.g. --eye); UsageError naming the option otherwise.
+std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option);
 
 double seconds_since(Clock::time_point t0);
 

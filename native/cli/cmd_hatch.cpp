@@ -13,27 +13,6 @@
 namespace surfvol::cli {
 namespace {
 
-std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option) {
-  const auto v = args.value(option);
-  if (!v) return std::nullopt;
-  std::array<double, 3> out{};
-  std::size_t at = 0;
-  for (int a = 0; a < 3; ++a) {
-    const std::size_t comma = v->find(',', at);
-    const std::string part = v->substr(at, comma == std::string::npos ? std::string::npos : comma - at);
-    try {
-      std::size_t used = 0;
-      out[std::size_t(a)] = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(out[std::size_t(a)])) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
-    }
-    if ((a < 2) != (comma != std::string::npos)) throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
-    at = comma + 1;
-  }
-  return out;
-}
-
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }

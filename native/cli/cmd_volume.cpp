@@ -13,28 +13,6 @@
 namespace surfvol::cli {
 namespace {
 
-// "x,y,z" for --eye, --target, --up.
-std::optional<Vec3> vec3_option(Args& args, const std::string& option) {
-  const auto v = args.value(option);
-  if (!v) return std::nullopt;
-  Vec3 out{};
-  std::size_t at = 0;
-  for (int a = 0; a < 3; ++a) {
-    const std::size_t comma = v->find(',', at);
-    const std::string part = v->substr(at, comma == std::string::npos ? std::string::npos : comma - at);
-    try {
-      std::size_t used = 0;
-      out[a] = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(out[a])) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
-    }
-    if ((a < 2) != (comma != std::string::npos)) throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
-    at = comma + 1;
-  }
-  return out;
-}
-
 SuperSplineOptions spline_options(Args& args) {
   SuperSplineOptions o;
   if (const auto b = args.choice("--boundary", {"interior", "clamp", "linear"}))

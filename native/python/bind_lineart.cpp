@@ -7,6 +7,7 @@
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
 #include "surfvol/errors.h"
+#include "surfvol/frame_buffer.h"
 #include "surfvol/lineart_camera.h"
 #include "surfvol/vector_drawing.h"
 
@@ -33,6 +34,23 @@ std::vector<uint8_t> as_bytes(const std::vector<StrokeLayer>& v) {
   std::vector<uint8_t> out(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) out[i] = uint8_t(v[i]);
   return out;
+}
+
+// A CurvatureResult argument, or nothing for None (the caller estimates it then, without the GIL).
+std::optional<CurvatureResult> optional_curvature(const py::object& curvature) {
+  if (curvature.is_none()) return std::nullopt;
+  return from_python(curvature.cast<const PyCurvatureResult&>());
+}
+
+// The camera of surfvol.hatch / surfvol.frame_buffer: the default framing with the given overrides.
+DrawingCamera make_camera(MeshView mesh, const py::object& eye, const py::object& target, const py::object& up,
+                          double fov, bool orthographic, double ortho_height, int width, int height) {
+  DrawingCamera c = frame_bounding_box(mesh, width, height, fov, orthographic);
+  if (!eye.is_none()) c.eye = as_vec3(eye, "eye");
+  if (!target.is_none()) c.target = as_vec3(target, "target");
+  if (!up.is_none()) c.up = as_vec3(up, "up");
+  if (ortho_height > 0) c.ortho_height = ortho_height;
+  return c;
 }
 
 }  // namespace
@@ -105,11 +123,9 @@ void bind_lineart(py::module_& m) {
         o.max_family = max_family;
         o.min_family = min_family;
         o.progress = wrap_progress(progress);
-        std::optional<CurvatureResult> given;
-        if (!curvature.is_none()) given = from_python(curvature.cast<const PyCurvatureResult&>());
+        std::optional<CurvatureResult> given = optional_curvature(curvature);
         py::gil_scoped_release release;
-        const CurvatureResult c = given ? std::move(*given) : vertex_curvature(mesh.view(), {});
-        return curvature_lines(mesh.view(), c, o);
+        return curvature_lines(mesh.view(), given ? *given : vertex_curvature(mesh.view(), {}), o);
       },
       py::arg("vertices"), py::arg("triangles"), py::arg("curvature") = py::none(), py::kw_only(),
       py::arg("separation") = 0.0, py::arg("max_length") = 0.0, py::arg("step") = 0.0, py::arg("min_length") = 0.0,
@@ -153,11 +169,7 @@ separation/2 to another line of their family.)");
          double silhouette_width, double depth_tolerance) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         HatchOptions o;
-        o.camera = frame_bounding_box(mesh.view(), width, height, fov, orthographic);
-        if (!eye.is_none()) o.camera.eye = as_vec3(eye, "eye");
-        if (!target.is_none()) o.camera.target = as_vec3(target, "target");
-        if (!up.is_none()) o.camera.up = as_vec3(up, "up");
-        if (ortho_height > 0) o.camera.ortho_height = ortho_height;
+        o.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
         if (!light.is_none()) o.light = as_vec3(light, "light");
         o.ambient = ambient;
         o.highlight = highlight;
@@ -186,6 +198,52 @@ towards the light (None: head light). Max-curvature lines are drawn to the fract
 min-curvature lines (cross hatches) to (d - cross_threshold)/(1 - cross_threshold);
 max lines seeded where |n.v| < silhouette_band are drawn in full. Hidden parts are removed
 with a depth buffer. Returns a Drawing (widths in pixels).)");
+
+  py::class_<FrameBuffer>(m, "FrameBuffer",
+                          "The enhanced frame buffer of line-art approach 2 (surfvol.frame_buffer): (height, width) "
+                          "arrays depth (inf: background), triangle (-1), normal (.., 3), dir1, dir2 (.., 2: unit "
+                          "image-space principal directions), n_dot_v (-1 on the background), grey (1: paper).")
+      .def_readonly("width", &FrameBuffer::width)
+      .def_readonly("height", &FrameBuffer::height)
+      .def_property_readonly("depth", [](const FrameBuffer& f) { return copy_numpy(f.depth, {f.height, f.width}); })
+      .def_property_readonly("triangle", [](const FrameBuffer& f) { return copy_numpy(f.triangle, {f.height, f.width}); })
+      .def_property_readonly("normal", [](const FrameBuffer& f) { return copy_numpy(f.normal, {f.height, f.width, 3}); })
+      .def_property_readonly("dir1", [](const FrameBuffer& f) { return copy_numpy(f.dir1, {f.height, f.width, 2}); })
+      .def_property_readonly("dir2", [](const FrameBuffer& f) { return copy_numpy(f.dir2, {f.height, f.width, 2}); })
+      .def_property_readonly("n_dot_v", [](const FrameBuffer& f) { return copy_numpy(f.n_dot_v, {f.height, f.width}); })
+      .def_property_readonly("grey", [](const FrameBuffer& f) { return copy_numpy(f.grey, {f.height, f.width}); });
+
+  m.def(
+      "frame_buffer",
+      [](const py::object& vertices, const py::object& triangles, const py::object& curvature, const py::object& eye,
+         const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
+         int height, const py::object& light, double ambient) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        FrameBufferOptions o;
+        o.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
+        if (!light.is_none()) o.light = as_vec3(light, "light");
+        o.ambient = ambient;
+        std::optional<CurvatureResult> given = optional_curvature(curvature);
+        py::gil_scoped_release release;
+        return render_frame_buffer(mesh.view(), given ? *given : vertex_curvature(mesh.view(), {}), o);
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("curvature") = py::none(), py::kw_only(),
+      py::arg("eye") = py::none(), py::arg("target") = py::none(), py::arg("up") = py::none(), py::arg("fov") = 35.0,
+      py::arg("orthographic") = false, py::arg("ortho_height") = 0.0, py::arg("width") = 800, py::arg("height") = 600,
+      py::arg("light") = py::none(), py::arg("ambient") = 0.0,
+      "Per-pixel depth, normal, principal directions and grey shading for one view (thesis 3.5.2); camera and\n"
+      "lighting as in surfvol.hatch. curvature: a CurvatureResult (None: surfvol.curvature of the mesh).");
+
+  m.def(
+      "silhouette_contours",
+      [](const FrameBuffer& fb, double level) {
+        ImagePolylines lines = silhouette_contours(fb, level);
+        const auto p = py::ssize_t(lines.num_points()), o = py::ssize_t(lines.offsets.size());
+        return py::make_tuple(to_numpy(std::move(lines.points), {p, 2}), to_numpy(std::move(lines.offsets), {o}));
+      },
+      py::arg("frame_buffer"), py::arg("level") = 0.0,
+      "The contour n.v = level of a FrameBuffer by marching squares: (points (p, 2) in pixels, offsets);\n"
+      "closed contours repeat their first point.");
 }
 
 }  // namespace surfvol::bind

@@ -129,3 +129,19 @@ def test_pdf_renders_with_pdftoppm(torus_lines, tmp_path):
     rows, cols = np.nonzero(ink)
     lo, hi = d.points.min(axis=0), d.points.max(axis=0)
     assert cols.min() >= lo[0] - 3 and cols.max() <= hi[0] + 3 and rows.min() >= lo[1] - 3 and rows.max() <= hi[1] + 3
+
+
+def test_frame_buffer_and_silhouettes_of_a_torus_from_above(torus_lines):
+    pts, tris, _ = torus_lines
+    fb = surfvol.frame_buffer(pts, tris, eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True,
+                              ortho_height=3, width=300, height=300)
+    assert fb.depth.shape == (300, 300) and fb.normal.shape == (300, 300, 3) and fb.dir1.shape == (300, 300, 2)
+    inside = fb.triangle >= 0
+    assert np.all(np.isinf(fb.depth[~inside])) and np.all(fb.grey[~inside] == 1)
+    y, x = np.mgrid[0:300, 0:300] + 0.5
+    radius = np.hypot(x - 150, y - 150)
+    assert np.all(inside[(radius > 62) & (radius < 138)]) and not inside[(radius < 58) | (radius > 142)].any()
+    points, offsets = surfvol.silhouette_contours(fb)
+    assert len(offsets) == 3  # outer and inner circle
+    r = np.hypot(points[:, 0] - 150, points[:, 1] - 150)
+    assert sorted(np.round([r[offsets[0]:offsets[1]].mean(), r[offsets[1]:offsets[2]].mean()])) == [60, 140]
