@@ -9,9 +9,12 @@ technical part of thesis Figure 3.25) and the bunny (an organic model, as the el
 Figure 3.26) from ../shared/data/meshes get Grease Pencil drawings for the scene
 camera, lit by a sun: lines of curvature drawn to a length matching the tone,
 cross hatches where it is darkest, silhouettes; the meshes themselves are not
-rendered (the strokes are already hidden-line removed). Workbench renders
-the Grease Pencil, which needs an OpenGL context: run under xvfb-run. Writes
-<out>/hatching_demo.png and .blend.
+rendered (the strokes are already hidden-line removed). For comparison the
+same scene is rendered a second time with Blender's own Line Art modifier
+(contours and creases; the meshes flat white) instead of the hatching.
+Workbench renders the Grease Pencil, which needs an OpenGL context: run under
+xvfb-run. Writes <out>/hatching_demo.png, hatching_demo_lineart.png and
+hatching_demo_lineart.blend (both drawings, the hatching hidden from render).
 """
 import argparse
 import sys
@@ -78,6 +81,22 @@ def stage(scene, resolution):
     bpy.context.view_layer.update()
 
 
+def blender_line_art(scene, meshes):
+    """Swaps the hatching for Blender's Line Art modifier on the scene (GPv2 or GPv3), meshes flat white."""
+    for obj in scene.objects:
+        if obj.get("surfvol_hatching_source"):
+            obj.hide_render = True
+    for mesh in meshes:
+        mesh.hide_render = False
+    shading = scene.display.shading
+    shading.light, shading.color_type, shading.single_color = 'FLAT', 'SINGLE', (1.0, 1.0, 1.0)
+    if bpy.app.version >= (4, 3, 0):
+        bpy.ops.object.grease_pencil_add(type='LINEART_SCENE')
+    else:
+        bpy.ops.object.gpencil_add(type='LRT_SCENE')
+    bpy.context.view_layer.update()
+
+
 def main():
     args = parse_arguments()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -98,7 +117,12 @@ def main():
             print(f"hatching_demo: {name}: {len(obj.data.polygons)} triangles hatched in "
                   f"{time.perf_counter() - start:.2f} s")
             obj.hide_render = True  # the strokes are hidden-line removed already
-        demo_support.render_and_save(scene, args.out, "hatching_demo")
+        image = args.out / "hatching_demo.png"
+        scene.render.filepath = str(image)
+        bpy.ops.render.render(write_still=True)
+        print(f"hatching_demo: rendered {image}")
+        blender_line_art(scene, [obj for obj in scene.objects if obj.type == 'MESH'])
+        demo_support.render_and_save(scene, args.out, "hatching_demo_lineart")
 
 
 main()

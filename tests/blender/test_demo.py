@@ -61,10 +61,13 @@ def test_hatching_demo_draws_ink_on_white(addon, tmp_path):
                "--resolution", "400", "225"]
     process = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
-    assert (tmp_path / "hatching_demo.blend").is_file()
+    assert (tmp_path / "hatching_demo_lineart.blend").is_file()
+    # Blender's Line Art modifier on the same scene: contours only, less ink than the hatching.
+    line_art = np.mean(image_pixels(tmp_path / "hatching_demo_lineart.png")[:, 0] < 0.5)
     grey = image_pixels(tmp_path / "hatching_demo.png")[:, 0]
     ink, paper = np.mean(grey < 0.5), np.mean(grey > 0.9)
     assert 0.01 < ink < 0.3 and paper > 0.6, (ink, paper)
+    assert 0.002 < line_art < ink, (line_art, ink)
     # Both models are drawn: ink in the left and in the right half of the picture.
     image = grey.reshape(225, 400)  # Blender's images start at the bottom row
     assert np.mean(image[:, :200] < 0.5) > 0.005 and np.mean(image[:, 200:] < 0.5) > 0.005
