@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/vec3.h"
 #include "lineart/triangle_neighbours.h"

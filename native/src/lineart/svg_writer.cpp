@@ -1,6 +1,8 @@
 // SVG output of a line drawing: plain paths, one per stroke, grouped by layer.
+#include <array>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "lineart/vector_common.h"
 #include "surfvol/vector_drawing.h"

@@ -1,6 +1,7 @@
 // Internal: shared parts of the SVG and PDF writers.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
