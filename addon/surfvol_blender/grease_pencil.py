@@ -4,7 +4,7 @@
   points with ``co`` and ``pressure``; the stroke's ``line_width`` is in
   thousandths of a world unit when the data's ``stroke_thickness_space`` is
   'WORLDSPACE', so a point's width is ``line_width * pressure / 1000``.
-- GPv3, Blender >= 4.3 (``bpy.data.grease_pencils_v3``): layers > frames >
+- GPv3, Blender >= 4.3 (``bpy.data.grease_pencils_v3``, in 4.4+ ``grease_pencils``): layers > frames >
   ``drawing``, strokes added in bulk with ``add_strokes(sizes)`` and filled
   through the drawing's attributes (``position``, ``radius``, ``material_index``).
 Point arrays move with foreach_set; the only Python loop is over strokes (GPv2).
@@ -12,23 +12,25 @@ Point arrays move with foreach_set; the only Python loop is over strokes (GPv2).
 import bpy
 import numpy as np
 
-IS_V3 = hasattr(bpy.data, "grease_pencils_v3")
+# By version, not by hasattr(bpy.data, ...): while an add-on registers, bpy.data is restricted.
+IS_V3 = bpy.app.version >= (4, 3, 0)
 OBJECT_TYPE = 'GREASEPENCIL' if IS_V3 else 'GPENCIL'
 _GPV2_WIDTH_UNITS = 1000.0  # GPv2 world-space thickness: line_width * pressure / 1000 world units
 
 
+def _collection():
+    # Blender 4.3 names the GPv3 data grease_pencils_v3 (grease_pencils again from 4.4 on).
+    return getattr(bpy.data, "grease_pencils_v3", bpy.data.grease_pencils) if IS_V3 else bpy.data.grease_pencils
+
+
 def new_data(name):
     """New Grease Pencil data (world-space stroke thickness on GPv2)."""
+    data = _collection().new(name)
     if IS_V3:
-        return bpy.data.grease_pencils_v3.new(name)
-    data = bpy.data.grease_pencils.new(name)
+        return data
     data.stroke_thickness_space = 'WORLDSPACE'
     data.pixel_factor = 1.0
     return data
-
-
-def remove_data(data):
-    (bpy.data.grease_pencils_v3 if IS_V3 else bpy.data.grease_pencils).remove(data)
 
 
 def ensure_layer(data, name):
