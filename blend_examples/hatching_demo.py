@@ -8,7 +8,8 @@ that carries its native module (as in curvature_demo.py). The fandisk (the
 technical part of thesis Figure 3.25) and the bunny (an organic model, as the elk of
 Figure 3.26) from ../shared/data/meshes get Grease Pencil drawings for the scene
 camera, lit by a sun: lines of curvature drawn to a length matching the tone,
-cross hatches where it is darkest, silhouettes; the meshes themselves are not
+cross hatches where it is darkest, silhouettes, and the fandisk's feature
+lines (thesis 3.4); the meshes themselves are not
 rendered (the strokes are already hidden-line removed). For comparison the
 same scene is rendered a second time with Blender's own Line Art modifier
 (contours and creases; the meshes flat white) instead of the hatching.
@@ -30,9 +31,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import demo_support  # noqa: E402 (next to this script)
 
 MESHES = Path(__file__).resolve().parents[2] / "shared" / "data" / "meshes"
-MODELS = [  # file, location, rotation (degrees about x and z), target size (bounding box diagonal)
-    ("fandisk.off", (-1.3, 0.0, 0.0), (0.0, 200.0), 2.6),
-    ("bunny00.off", (1.35, 0.0, 0.0), (90.0, 20.0), 2.4),  # the file is y-up
+MODELS = [  # file, location, rotation (degrees about x and z), target size (bounding box diagonal), feature lines
+    ("fandisk.off", (-1.3, 0.0, 0.0), (0.0, -32.0), 2.6, True),
+    ("bunny00.off", (1.35, 0.0, 0.0), (90.0, 20.0), 2.4, False),  # the file is y-up
 ]
 
 
@@ -106,12 +107,13 @@ def main():
         surfvol = addon.native.module
         scene = bpy.context.scene
         stage(scene, args.resolution)
-        for name, location, rotation, size in MODELS:
+        for name, location, rotation, size, features in MODELS:
             obj = load(surfvol, name, location, rotation, size)
             bpy.context.view_layer.update()
             bpy.context.view_layer.objects.active = obj
             start = time.perf_counter()
-            result = bpy.ops.surfvol.hatching(light='SUN', density=1.6, w=1.2, c_min=0.35, c_max=0.9)
+            result = bpy.ops.surfvol.hatching(light='SUN', density=1.6, w=1.2, c_min=0.35, c_max=0.9,
+                                              feature_lines=features)
             if result != {'FINISHED'}:
                 sys.exit(f"hatching_demo: surfvol.hatching failed on {name}: {result}")
             print(f"hatching_demo: {name}: {len(obj.data.polygons)} triangles hatched in "

@@ -24,9 +24,9 @@ SOURCE_PROPERTY = "surfvol_hatching_source"
 SETTINGS_PROPERTY = "surfvol_hatching"
 LAYERS = ("silhouettes", "hatches", "cross hatches", "feature lines")
 MATERIAL_NAME = "surfvol ink"
-_SETTINGS = ("density", "w", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "light", "use_modifiers",
-             "animate", "approach")
-_CACHE = {}  # (object name, mesh state, density, h) -> surfvol.CurvatureLines
+_SETTINGS = ("density", "w", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines", "light",
+             "use_modifiers", "animate", "approach")
+_CACHE = {}  # (object name, mesh state, density, h) -> (surfvol.CurvatureLines, feature edges (k, 2))
 _CACHE_SIZE = 4
 _AUTO_SEPARATION = 0.02  # of the bounding box diagonal at density 1 (the core's default)
 
@@ -74,16 +74,22 @@ def _light(scene, setting):
     raise HatchingError("Light 'Sun' needs a sun lamp in the scene")
 
 
-def _curvature_lines(surfvol, key, vertices, triangles, settings):
-    lines = _CACHE.get(key)
-    if lines is None:
+def _precomputed(surfvol, key, vertices, triangles, settings):
+    """The view-independent part, once per mesh state: lines of curvature and feature edges."""
+    cached = _CACHE.get(key)
+    if cached is None:
         diagonal = float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
-        lines = surfvol.curvature_lines(vertices, triangles, separation=_AUTO_SEPARATION * diagonal / settings["density"],
+        curvature = surfvol.curvature(vertices, triangles)
+        lines = surfvol.curvature_lines(vertices, triangles, curvature,
+                                        separation=_AUTO_SEPARATION * diagonal / settings["density"],
                                         step=settings["h"] / 100 * diagonal)
+        # Feature lines (thesis 3.4) of max |k| with surfvol.feature_lines' defaults, as `surfvol hatch --features`.
+        strength = np.maximum(np.abs(curvature.k1), np.abs(curvature.k2))
+        edges = surfvol.feature_lines(vertices, triangles, strength)["edges"]
         while len(_CACHE) >= _CACHE_SIZE:
             _CACHE.pop(next(iter(_CACHE)))
-        _CACHE[key] = lines
-    return lines
+        cached = _CACHE[key] = (lines, edges)
+    return cached
 
 
 def hatching_object(source):
@@ -103,13 +109,14 @@ def draw_hatching(context, source, settings):
     m = np.array(source.matrix_world, dtype=np.float64)
     vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
     key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
-    lines = _curvature_lines(surfvol, key, vertices, mesh.triangles, settings)
+    lines, feature_edges = _precomputed(surfvol, key, vertices, mesh.triangles, settings)
     scene = context.scene
     camera, camera_label = _scene_camera(scene, vertices, surfvol)
     drawing = surfvol.hatch(vertices, mesh.triangles, lines, light=_light(scene, settings["light"]),
                             highlight=1 - settings["c_max"], cross_threshold=1 - settings["c_min"],
                             cross_hatching=settings["cross_hatching"], silhouettes=settings["silhouettes"],
-                            stroke_width=settings["w"], silhouette_width=1.5 * settings["w"], **camera)
+                            stroke_width=settings["w"], silhouette_width=1.5 * settings["w"],
+                            feature_edges=feature_edges if settings["feature_lines"] else None, **camera)
 
     obj = hatching_object(source)
     if obj is None:
@@ -141,7 +148,7 @@ def draw_hatching(context, source, settings):
 class SURFVOL_OT_hatching(bpy.types.Operator):
     """Pen-and-ink line art of the active mesh for the scene camera as a Grease Pencil object: lines of curvature \
 drawn to a length matching the tone, silhouettes, hidden lines removed (thesis 3.5.1). Not yet implemented: \
-approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2), and feature lines (empty layer)"""
+approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2)"""
 
     bl_idname = "surfvol.hatching"
     bl_label = "Hatching"
@@ -167,6 +174,9 @@ approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2), and 
     cross_hatching: BoolProperty(name="Cross Hatching", description="Min-curvature lines where the tone is darker "
                                  "than c min", default=True)
     silhouettes: BoolProperty(name="Silhouettes", description="Visible silhouette and boundary edges", default=True)
+    feature_lines: BoolProperty(name="Feature Lines", description="Visible feature lines of max |curvature| "
+                                "(surfvol.feature_lines with its defaults, thesis 3.4: the top 15% of max |curvature|, thinned, "
+                                "which suits CAD parts more than smooth shapes)", default=False)
     light: EnumProperty(name="Light", items=(('HEAD', "Head Light", "Light from the camera"),
                                              ('SUN', "Sun", "The direction of the first sun lamp in the scene")),
                         default='HEAD')
@@ -199,7 +209,8 @@ approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2), and 
             bpy.app.handlers.frame_change_post.append(_on_frame_change)
         counts = np.bincount(drawing.layers, minlength=4)
         self.report({'INFO'}, f"surfvol: hatching of {source.name!r} for {camera_label} into {obj.name!r}: "
-                    f"{counts[1]:,} hatches, {counts[2]:,} cross hatches, {counts[0]:,} silhouettes "
+                    f"{counts[1]:,} hatches, {counts[2]:,} cross hatches, {counts[0]:,} silhouettes, "
+                    f"{counts[3]:,} feature lines "
                     f"({len(drawing.points):,} points) in {format_duration(time.perf_counter() - start)}")
         return {'FINISHED'}
 

@@ -1,12 +1,14 @@
-// surfvol hatch IN -o OUT.svg|OUT.pdf [--json] [camera, lighting and line options]:
+// surfvol hatch IN -o OUT.svg|OUT.pdf [--json] [--features] [camera, lighting and line options]:
 // line-art approach 1 (thesis 3.5.1) headless — lines of curvature traced
 // once, tone-mapped for one view, written as SVG or PDF.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
 #include "cli_common.h"
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
+#include "surfvol/features.h"
 #include "surfvol/mesh.h"
 #include "surfvol/vector_drawing.h"
 
@@ -44,6 +46,7 @@ int run_hatch(Args args) {
   if (const auto x = args.number("--stroke-width")) ho.stroke_width = *x;
   ho.cross_hatching = !args.flag("--no-cross");
   ho.silhouettes = !args.flag("--no-silhouettes");
+  const bool features = args.flag("--features");
   const std::string input = args.positional("input mesh");
   args.finish();
   if (!output) throw UsageError("hatch needs -o OUT.svg or OUT.pdf");
@@ -69,6 +72,17 @@ int run_hatch(Args args) {
   lo.progress = progress_bar();
   const CurvatureLines lines = curvature_lines(mesh.view(), curvature, lo);
   const double t_lines = seconds_since(t0);
+  double t_features = 0;
+  if (features) {
+    // The feature lines of max |k| with the defaults of `surfvol features` (thesis 3.4).
+    t0 = Clock::now();
+    std::vector<double> strength(curvature.k1.size());
+    for (std::size_t i = 0; i < strength.size(); ++i)
+      strength[i] = std::max(std::abs(curvature.k1[i]), std::abs(curvature.k2[i]));
+    const FeatureResult f = feature_lines(mesh.view(), strength, FeatureOptions{});
+    for (std::size_t e = 0; e + 1 < f.graph.edges.size(); e += 2) ho.feature_edges.push_back({f.graph.edges[e], f.graph.edges[e + 1]});
+    t_features = seconds_since(t0);
+  }
   t0 = Clock::now();
   const Drawing drawing = hatch_curvature_lines(mesh.view(), lines, ho);
   const double t_hatch = seconds_since(t0);
@@ -98,9 +112,10 @@ int run_hatch(Args args) {
                {{"silhouettes", drawing.count(StrokeLayer::Silhouette)},
                 {"hatches", drawing.count(StrokeLayer::Hatch)},
                 {"cross_hatches", drawing.count(StrokeLayer::CrossHatch)},
+                {"feature_lines", drawing.count(StrokeLayer::Feature)},
                 {"points", drawing.num_points()}}},
               {"seconds",
-               {{"read", t_read}, {"curvature", t_curvature}, {"lines", t_lines}, {"hatch", t_hatch}, {"write", t_write}}}};
+               {{"read", t_read}, {"curvature", t_curvature}, {"lines", t_lines}, {"features", t_features}, {"hatch", t_hatch}, {"write", t_write}}}};
   if (as_json) {
     std::cout << out.dump(2) << "\n";
     return 0;

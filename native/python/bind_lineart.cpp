@@ -166,7 +166,7 @@ separation/2 to another line of their family.)");
          const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
          int height, const py::object& light, double ambient, double highlight, bool cross_hatching,
          double cross_threshold, double silhouette_band, bool silhouettes, double stroke_width, double min_width,
-         double silhouette_width, double depth_tolerance) {
+         double silhouette_width, double depth_tolerance, const py::object& feature_edges) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         HatchOptions o;
         o.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
@@ -181,6 +181,16 @@ separation/2 to another line of their family.)");
         o.min_width = min_width;
         o.silhouette_width = silhouette_width;
         o.depth_tolerance = depth_tolerance;
+        if (!feature_edges.is_none()) {
+          const auto e = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(feature_edges);
+          if (!e || e.ndim() != 2 || e.shape(1) != 2) throw InvalidInput("feature_edges must be a (k, 2) integer array");
+          const int64_t* v = e.data();
+          for (py::ssize_t k = 0; k < e.shape(0); ++k) {
+            if (v[2 * k] < 0 || v[2 * k] > INT32_MAX || v[2 * k + 1] < 0 || v[2 * k + 1] > INT32_MAX)
+              throw InvalidInput("feature_edges[" + std::to_string(k) + "] has a vertex index out of range");
+            o.feature_edges.push_back({int32_t(v[2 * k]), int32_t(v[2 * k + 1])});
+          }
+        }
         py::gil_scoped_release release;
         return hatch_curvature_lines(mesh.view(), lines, o);
       },
@@ -190,14 +200,15 @@ separation/2 to another line of their family.)");
       py::arg("ambient") = 0.0, py::arg("highlight") = 0.15, py::arg("cross_hatching") = true,
       py::arg("cross_threshold") = 0.6, py::arg("silhouette_band") = 0.2, py::arg("silhouettes") = true,
       py::arg("stroke_width") = 1.0, py::arg("min_width") = 0.4, py::arg("silhouette_width") = 1.5,
-      py::arg("depth_tolerance") = 0.0,
+      py::arg("depth_tolerance") = 0.0, py::arg("feature_edges") = py::none(),
       R"(A line drawing of `lines` (surfvol.curvature_lines of the same mesh) for one view.
 Camera: unset eye/target/up/ortho_height come from surfvol.frame_camera. light: direction
 towards the light (None: head light). Max-curvature lines are drawn to the fraction
 (d - highlight)/(1 - highlight) of their length, d = 1 - (ambient + (1 - ambient) max(0, n.l)),
 min-curvature lines (cross hatches) to (d - cross_threshold)/(1 - cross_threshold);
 max lines seeded where |n.v| < silhouette_band are drawn in full. Hidden parts are removed
-with a depth buffer. Returns a Drawing (widths in pixels).)");
+with a depth buffer. feature_edges: (k, 2) vertex pairs (e.g. surfvol.feature_lines(...)["edges"])
+drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
 
   py::class_<FrameBuffer>(m, "FrameBuffer",
                           "The enhanced frame buffer of line-art approach 2 (surfvol.frame_buffer): (height, width) "

@@ -62,8 +62,24 @@ def test_torus_hatching_makes_the_layers_and_strokes(addon):
     assert np.all(radii > 1e-4) and np.all(radii < 0.02), (radii.min(), radii.max())
     _, s_offsets, s_radii = strokes(gp, "silhouettes")
     assert len(s_offsets) > 1 and s_radii.max() > radii.max()
-    _, f_offsets, _ = strokes(gp, "feature lines")
-    assert len(f_offsets) == 1  # empty: approach 1 draws no feature lines yet
+    assert len(strokes(gp, "feature lines")[1]) == 1  # off by default
+
+
+def test_feature_lines_of_a_cube(addon):
+    bpy.ops.mesh.primitive_cube_add(size=2.0)
+    cube = bpy.context.active_object
+    bpy.ops.object.modifier_add(type='SUBSURF')  # more vertices, sharp edges kept by the "simple" subdivision
+    cube.modifiers[-1].subdivision_type = 'SIMPLE'
+    cube.modifiers[-1].levels = 3
+    bpy.ops.object.modifier_apply(modifier=cube.modifiers[-1].name)
+    scene_camera()
+    gp = hatch(cube, feature_lines=True)
+    points, offsets, _ = strokes(gp, "feature lines")
+    assert len(offsets) > 1
+    # Feature strokes run along the cube's edges: two coordinates at +-1.
+    on_edge = np.sum(np.abs(np.abs(points) - 1) < 0.1, axis=1) >= 2
+    assert on_edge.mean() > 0.8, on_edge.mean()
+    assert len(strokes(hatch(cube), "feature lines")[1]) == 1
 
 
 def test_rerun_updates_instead_of_duplicating(addon):

@@ -252,6 +252,28 @@ TEST(Hatching, SilhouettePriorityDrawsLinesNearTheContourInFull) {
   EXPECT_GT(hatch_curvature_lines(torus.mesh.view(), lines, o).count(StrokeLayer::Hatch), 10u);
 }
 
+TEST(Hatching, FeatureEdgesAreDrawnWhereVisible) {
+  const test::Sampled torus = test::torus(1, 0.4, 120, 48, 3);
+  const CurvatureLines lines = curvature_lines(torus.mesh.view(), curvature_of(torus));
+  HatchOptions o;
+  o.camera = frame_bounding_box(torus.mesh.view(), 640, 480);
+  for (int32_t i = 0; i < 120; ++i) o.feature_edges.push_back({i, (i + 1) % 120});  // the outer equator
+  const Drawing d = hatch_curvature_lines(torus.mesh.view(), lines, o);
+  ASSERT_GE(d.count(StrokeLayer::Feature), 1u);
+  std::size_t points = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != StrokeLayer::Feature) continue;
+    for (uint32_t i = d.offsets[k]; i < d.offsets[k + 1]; ++i, ++points) {
+      EXPECT_NEAR(std::hypot(d.points3d[3 * i], d.points3d[3 * i + 1]), 1.4, 1e-3);
+      // Only the near side of the equator is visible: its normal (radial) faces the eye.
+      EXPECT_GT(d.points3d[3 * i] * o.camera.eye[0] + d.points3d[3 * i + 1] * o.camera.eye[1], 0.0);
+    }
+  }
+  EXPECT_GT(points, 50u);
+  o.feature_edges.push_back({0, int32_t(torus.mesh.positions.size())});
+  EXPECT_THROW(hatch_curvature_lines(torus.mesh.view(), lines, o), InvalidInput);
+}
+
 TEST(VectorDrawing, SvgAndPdfHaveOnePathPerStrokeAndCorrectXrefOffsets) {
   const test::Sampled torus = test::torus(1, 0.4, 60, 24);
   const CurvatureLines lines = curvature_lines(torus.mesh.view(), curvature_of(torus));

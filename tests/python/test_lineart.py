@@ -94,10 +94,13 @@ def test_cli_hatch(cli, meshes, tmp_path):
     assert strokes["silhouettes"] > 0 and strokes["hatches"] > 0
     paths = ET.parse(out).getroot().findall(f".//{SVG}path")
     assert len(paths) == strokes["silhouettes"] + strokes["hatches"] + strokes["cross_hatches"]
+    assert strokes["feature_lines"] == 0
     pdf = tmp_path / "fandisk.pdf"
     p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(pdf), "--ortho", "--view", "0,-1,0.3",
-                        "--light", "1,0,1", "--no-cross"], capture_output=True, text=True)
+                        "--light", "1,0,1", "--no-cross", "--features", "--json"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert r["strokes"]["feature_lines"] > 10 and r["strokes"]["cross_hatches"] == 0
     assert pdf.read_bytes().startswith(b"%PDF-1.4")
     for bad in (["-o", str(tmp_path / "x.png")], ["-o", str(out), "--eye", "1,2"], []):
         p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), *bad], capture_output=True, text=True)

@@ -35,6 +35,7 @@
 // stroke is split at hidden points. Silhouettes (layer Silhouette): the mesh
 // edges between a front- and a back-facing triangle and boundary edges,
 // chained into polylines, sampled every 2 pixels and split where hidden.
+// Given feature edges (layer Feature) are drawn the same way.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -125,6 +126,10 @@ struct HatchOptions {
   double silhouette_width = 1.5;  // pixels
   // Depth test tolerance in view units; 0: 0.5% of the bounding box diagonal.
   double depth_tolerance = 0;
+  // Mesh edges (vertex pairs) drawn as layer Feature like the silhouettes
+  // (chained, depth-tested, silhouette_width), e.g. the edges of the feature
+  // lines of features.h (thesis 3.4). Empty: no feature strokes.
+  std::vector<std::array<int32_t, 2>> feature_edges;
 };
 
 // Lighting uses the normals stored with the lines' points; the silhouette

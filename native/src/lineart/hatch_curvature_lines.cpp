@@ -1,6 +1,7 @@
 // The per-view part of line-art approach 1 (thesis Section 3.5.1): tone
 // mapping by drawn arc length, hidden-line removal against a depth buffer,
-// silhouette priority, and the silhouette edges. See curvature_lines.h.
+// silhouette priority, the silhouette edges and given feature edges. See
+// curvature_lines.h.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -63,10 +64,10 @@ double box_diagonal(MeshView mesh) {
   return (hi - lo).norm();
 }
 
-void draw_silhouettes(MeshView mesh, const Projection& proj, const DepthBuffer& depth, double tolerance,
-                      const HatchOptions& o, StrokeWriter& writer) {
+// Silhouette edges (each once): front/back pairs and boundary edges of front triangles.
+std::vector<std::array<int32_t, 2>> silhouette_edges(MeshView mesh, const Projection& proj) {
   const std::vector<int32_t> across = detail::triangle_neighbours(mesh);
-  const std::size_t m = mesh.num_triangles(), n = mesh.num_vertices();
+  const std::size_t m = mesh.num_triangles();
   auto x = [&](int32_t v) { return detail::vec3_at(mesh.positions, std::size_t(v)); };
   std::vector<int8_t> facing(m, 0);  // +1 front, -1 back, 0 degenerate
   for (std::size_t t = 0; t < m; ++t) {
@@ -75,22 +76,29 @@ void draw_silhouettes(MeshView mesh, const Projection& proj, const DepthBuffer& 
     const double s = nrm.dot(vec(proj.to_viewer(arr((a + b + c) / 3))));
     facing[t] = s > 0 ? 1 : (s < 0 ? -1 : 0);
   }
-  // Silhouette edges (each once): front/back pairs and boundary edges of front triangles.
-  std::vector<std::pair<int32_t, int32_t>> edges;
+  std::vector<std::array<int32_t, 2>> edges;
   for (std::size_t t = 0; t < m; ++t)
     for (int i = 0; i < 3; ++i) {
       const int32_t other = across[3 * t + std::size_t(i)];
       const int32_t u = mesh.triangles[3 * t + std::size_t(i + 1) % 3], w = mesh.triangles[3 * t + std::size_t(i + 2) % 3];
-      if (other < 0 ? facing[t] > 0 : (facing[t] > 0 && facing[std::size_t(other)] <= 0)) edges.emplace_back(u, w);
+      if (other < 0 ? facing[t] > 0 : (facing[t] > 0 && facing[std::size_t(other)] <= 0)) edges.push_back({u, w});
     }
-  // Chain edges at vertices with exactly two silhouette edges.
-  std::vector<std::vector<uint32_t>> at(n);
+  return edges;
+}
+
+// Chains mesh edges at vertices with exactly two of them, samples the chains
+// every kSilhouetteSpacing pixels and writes the visible runs as strokes.
+void draw_edge_chains(MeshView mesh, const std::vector<std::array<int32_t, 2>>& edges, const Projection& proj,
+                      const DepthBuffer& depth, double tolerance, double width, StrokeLayer layer,
+                      StrokeWriter& writer) {
+  auto x = [&](int32_t v) { return detail::vec3_at(mesh.positions, std::size_t(v)); };
+  std::vector<std::vector<uint32_t>> at(mesh.num_vertices());
   for (std::size_t e = 0; e < edges.size(); ++e) {
-    at[std::size_t(edges[e].first)].push_back(uint32_t(e));
-    at[std::size_t(edges[e].second)].push_back(uint32_t(e));
+    at[std::size_t(edges[e][0])].push_back(uint32_t(e));
+    at[std::size_t(edges[e][1])].push_back(uint32_t(e));
   }
   std::vector<uint8_t> used(edges.size(), 0);
-  auto other_end = [&](uint32_t e, int32_t v) { return edges[e].first == v ? edges[e].second : edges[e].first; };
+  auto other_end = [&](uint32_t e, int32_t v) { return edges[e][0] == v ? edges[e][1] : edges[e][0]; };
   auto extend = [&](std::vector<int32_t>& chain) {
     for (;;) {
       const int32_t v = chain.back();
@@ -106,7 +114,7 @@ void draw_silhouettes(MeshView mesh, const Projection& proj, const DepthBuffer& 
   for (std::size_t e = 0; e < edges.size(); ++e) {
     if (used[e]) continue;
     used[e] = 1;
-    std::vector<int32_t> chain{edges[e].first, edges[e].second};
+    std::vector<int32_t> chain{edges[e][0], edges[e][1]};
     extend(chain);
     std::reverse(chain.begin(), chain.end());
     extend(chain);
@@ -120,12 +128,12 @@ void draw_silhouettes(MeshView mesh, const Projection& proj, const DepthBuffer& 
         const V3 p = a + (b - a) * (double(i) / pieces);
         const auto s = proj.project(arr(p));
         if (depth.visible(s[0], s[1], s[2], tolerance))
-          writer.add(s, p, o.silhouette_width);
+          writer.add(s, p, width);
         else
-          writer.end(StrokeLayer::Silhouette);
+          writer.end(layer);
       }
     }
-    writer.end(StrokeLayer::Silhouette);
+    writer.end(layer);
   }
 }
 
@@ -155,6 +163,11 @@ Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const 
   if (!(o.stroke_width > 0) || !(o.silhouette_width > 0) || o.depth_tolerance < 0)
     throw InvalidInput("hatch_curvature_lines: stroke widths must be positive, depth_tolerance >= 0");
 
+  for (std::size_t e = 0; e < o.feature_edges.size(); ++e)
+    for (int32_t v : o.feature_edges[e])
+      if (v < 0 || std::size_t(v) >= mesh.num_vertices())
+        throw InvalidInput("hatch_curvature_lines: feature edge " + std::to_string(e) + " has vertex " +
+                           std::to_string(v) + ", the mesh has " + std::to_string(mesh.num_vertices()));
   const Projection proj(o.camera);
   const DepthBuffer depth = render_depth(mesh, proj);
   const double tolerance = o.depth_tolerance > 0 ? o.depth_tolerance : kAutoTolerance * box_diagonal(mesh);
@@ -162,7 +175,10 @@ Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const 
   drawing.width = o.camera.width;
   drawing.height = o.camera.height;
   StrokeWriter writer(drawing, proj);
-  if (o.silhouettes) draw_silhouettes(mesh, proj, depth, tolerance, o, writer);
+  if (o.silhouettes)
+    draw_edge_chains(mesh, silhouette_edges(mesh, proj), proj, depth, tolerance, o.silhouette_width,
+                     StrokeLayer::Silhouette, writer);
+  draw_edge_chains(mesh, o.feature_edges, proj, depth, tolerance, o.silhouette_width, StrokeLayer::Feature, writer);
 
   const auto point = [&](std::size_t i) { return V3(lines.lines.points[3 * i], lines.lines.points[3 * i + 1], lines.lines.points[3 * i + 2]); };
   const auto normal = [&](std::size_t i) { return V3(lines.normals[3 * i], lines.normals[3 * i + 1], lines.normals[3 * i + 2]); };
