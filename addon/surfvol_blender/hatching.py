@@ -14,7 +14,7 @@ from bpy.app.handlers import persistent
 from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
 from . import grease_pencil, mesh_io, native
-from .operator_support import format_duration, unavailable_message
+from .operator_support import ActiveMeshPoll, format_duration
 
 # Public API (docs/blender.md): the Grease Pencil object "<mesh object> Hatching"
 # carries SOURCE_PROPERTY = the mesh object's name and SETTINGS_PROPERTY = the
@@ -145,7 +145,7 @@ def draw_hatching(context, source, settings):
     return obj, drawing, camera_label
 
 
-class SURFVOL_OT_hatching(bpy.types.Operator):
+class SURFVOL_OT_hatching(ActiveMeshPoll, bpy.types.Operator):
     """Pen-and-ink line art of the active mesh for the scene camera as a Grease Pencil object: lines of curvature \
 drawn to a length matching the tone, silhouettes, hidden lines removed (thesis 3.5.1). Not yet implemented: \
 approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2)"""
@@ -184,13 +184,6 @@ approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2)"""
                                 "(they must keep the vertices)", default=True)
     animate: BoolProperty(name="Update on Frame Change", description="Regenerate the drawing whenever the frame "
                           "changes (for animated cameras, lights or meshes)", default=False)
-
-    @classmethod
-    def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
 
     def execute(self, context):
         source = context.active_object

@@ -37,3 +37,14 @@ def unavailable_message(context):
     if obj.data.library is not None:
         return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
     return None
+
+
+class ActiveMeshPoll:
+    """Mixin for operators on the active mesh: poll() with unavailable_message as the poll message."""
+
+    @classmethod
+    def poll(cls, context):
+        message = unavailable_message(context)
+        if message:
+            cls.poll_message_set(message)
+        return message is None
