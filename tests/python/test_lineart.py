@@ -148,3 +148,35 @@ def test_frame_buffer_and_silhouettes_of_a_torus_from_above(torus_lines):
     assert len(offsets) == 3  # outer and inner circle
     r = np.hypot(points[:, 0] - 150, points[:, 1] - 150)
     assert sorted(np.round([r[offsets[0]:offsets[1]].mean(), r[offsets[1]:offsets[2]].mean()])) == [60, 140]
+
+
+def _box_blur(image, r):
+    """Mean over (2r+1)^2 windows (edges clamped), via cumulative sums."""
+    padded = np.pad(image, r + 1, mode="edge").cumsum(0).cumsum(1)
+    w = 2 * r + 1
+    return (padded[w:, w:] - padded[:-w, w:] - padded[w:, :-w] + padded[:-w, :-w])[:image.shape[0], :image.shape[1]] / w**2
+
+
+def test_blurred_ink_follows_the_target_tone(tmp_path):
+    """Approach 1 maps tone to drawn length: the blurred ink of the rendered PDF correlates with the darkness
+    of the frame buffer's shading (measured 0.78-0.87 for densities 1-3 on a 240x96 torus, docs/lineart.md)."""
+    import shutil
+    pts, tris, nrm, _, _ = torus(1.0, 0.4, 160, 64)
+    c = surfvol.curvature(pts, tris, nrm)
+    light, w, h = (1, -0.5, 1.5), 480, 360
+    lines = surfvol.curvature_lines(pts, tris, c, separation=0.02 * 3.55 / 2)
+    d = surfvol.hatch(pts, tris, lines, width=w, height=h, light=light, silhouettes=False, silhouette_band=0,
+                      highlight=0.0, cross_threshold=0.5)
+    (tmp_path / "t.pdf").write_bytes(d.pdf())
+    subprocess.run([shutil.which("pdftoppm"), "-gray", "-r", "72", str(tmp_path / "t.pdf"), str(tmp_path / "t")],
+                   check=True)
+    data = (tmp_path / "t-1.pgm").read_bytes()
+    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
+    ink = 1 - np.frombuffer(data[header.end():], np.uint8).reshape(h, w) / 255.0
+    fb = surfvol.frame_buffer(pts, tris, c, width=w, height=h, light=light)
+    interior = _box_blur((fb.triangle >= 0).astype(float), 6) > 0.999
+    blurred, target = _box_blur(ink, 6)[interior], 1 - fb.grey[interior]
+    assert interior.sum() > 10000
+    correlation = np.corrcoef(blurred, target)[0, 1]
+    print(f"correlation {correlation:.3f}")
+    assert correlation > 0.7
