@@ -1,9 +1,9 @@
 """What the example scripts share: enabling the add-on from a zip or folder
 without installing it, and the studio world and Cycles settings they render with."""
-import sys
-import zipfile
-
 import math
+import sys
+import time
+import zipfile
 
 import addon_utils
 import bpy
@@ -76,3 +76,16 @@ def camera_and_sun(scene, camera_location, lens, target, sun_location, sun_angle
     sun.data.angle = math.radians(sun_angle_degrees)
     look_at(sun, (0, 0, 0))
     return camera, sun
+
+
+def render_and_save(scene, out, name):
+    """Renders the scene to <out>/<name>.png and saves <out>/<name>.blend (no .blend1 backup)."""
+    image = out / f"{name}.png"
+    scene.render.filepath = str(image)
+    start = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    print(f"{name}: rendered {image} in {time.perf_counter() - start:.1f} s")
+    blend = out / f"{name}.blend"
+    bpy.context.preferences.filepaths.save_version = 0
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+    print(f"{name}: saved {blend}")

@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev libcgal-dev libdraco-dev libmeshoptimizer-dev
   python3-numpy python3-pytest python3-matplotlib
   blender xvfb xauth libgl1-mesa-dri debootstrap
+  poppler-utils
 )
 # Benchmark-only peers: VTK's flying edges (bench/bench_flying_edges.cpp).
 BENCH_PACKAGES=(libvtk9-dev)

@@ -1,6 +1,7 @@
 // Shared pieces of the `surfvol` subcommands: argument parsing, JSON
 // summaries, the progress bar.
 #pragma once
+#include <array>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -40,6 +41,9 @@ class Args {
   std::vector<std::string> args_;
 };
 
+// Three numbers "x,y,z" (e.g. --eye); UsageError naming the option otherwise.
+std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option);
+
 double seconds_since(Clock::time_point t0);
 
 // {"min", "max", "mean"} over the finite values (nulls if there are none).
@@ -54,5 +58,6 @@ int run_conn(Args args);
 int run_volume(Args args);
 int run_features(Args args);
 int run_eval(Args args);
+int run_hatch(Args args);
 
 }  // namespace surfvol::cli

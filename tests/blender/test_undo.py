@@ -13,12 +13,12 @@ import pytest
 
 SESSION = Path(__file__).with_name("undo_session.py")
 CURVATURE_ATTRIBUTES = {"curv_color", "curv_dir1", "curv_dir2", "curv_gauss", "curv_k1", "curv_k2", "curv_mean"}
-# The defaults draw K and the directions; K > 0 everywhere on a sphere, so there is no "Sphere K-".
-GLYPH_OBJECTS = {"Sphere K+", "Sphere t1", "Sphere t2"}
+GLYPH_OBJECTS = {"Torus K+", "Torus K-", "Torus t1", "Torus t2"}  # the defaults draw K and the directions
 
 
 def test_operators_declare_undo(addon):
-    for operator in (bpy.types.SURFVOL_OT_curvature, bpy.types.SURFVOL_OT_curvature_glyphs):
+    for operator in (bpy.types.SURFVOL_OT_curvature, bpy.types.SURFVOL_OT_curvature_glyphs,
+                     bpy.types.SURFVOL_OT_hatching):
         assert {'REGISTER', 'UNDO'} <= operator.bl_options
 
 
@@ -52,3 +52,9 @@ def test_undo_and_redo_of_curvature_glyphs(addon, tmp_path):
     steps = undo_session(addon, "curvature_glyphs", tmp_path)
     objects, attributes = steps["operator"]
     assert objects - steps["before"][0] == GLYPH_OBJECTS and attributes == steps["before"][1]
+
+
+def test_undo_and_redo_of_hatching(addon, tmp_path):
+    steps = undo_session(addon, "hatching", tmp_path)
+    objects, attributes = steps["operator"]
+    assert objects - steps["before"][0] == {"Torus Hatching"} and attributes == steps["before"][1]

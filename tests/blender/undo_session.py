@@ -1,4 +1,4 @@
-"""Undo/redo of a surfvol operator on a UV sphere, run by test_undo.py in a
+"""Undo/redo of a surfvol operator on a torus, run by test_undo.py in a
 Blender with a window (under Xvfb): in background mode Blender has no undo stack.
 
     blender --factory-startup --python undo_session.py -- ADDON_MODULE OPERATOR RESULT_JSON
@@ -25,8 +25,8 @@ def state():
 
 def run(addon_module, operator):
     assert bpy.ops.preferences.addon_enable(module=addon_module) == {'FINISHED'}
-    bpy.ops.mesh.primitive_uv_sphere_add()
-    bpy.ops.ed.undo_push(message="Sphere")
+    bpy.ops.mesh.primitive_torus_add()
+    bpy.ops.ed.undo_push(message="Torus")
     steps = [("before", *state())]
     # execution context, undo=True: push an undo step like a click in the UI does
     assert getattr(bpy.ops.surfvol, operator)('EXEC_DEFAULT', True) == {'FINISHED'}
