@@ -204,3 +204,149 @@ def test_non_manifold_mesh_is_an_error_naming_the_vertex():
         surfvol.feature_lines(V, F, np.ones(5))
     with pytest.raises(surfvol.InvalidInput, match="vertex 0"):
         surfvol.feature_lines_from_region(V, F, np.ones(5, bool))
+
+
+# --- feature_lines_from_curvature -------------------------------------------
+
+def box(a=1.0, b=1.0, c=1.0):
+    """8 corners (vertex i at bit 0: x, bit 1: y, bit 2: z), two triangles per face."""
+    i = np.arange(8)
+    V = np.stack([(i & 1) * a, (i >> 1 & 1) * b, (i >> 2 & 1) * c], -1).astype(float)
+    F = np.array([[0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
+                  [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5]], np.int32)
+    return V, F
+
+
+def check_curvature_result(r, n, m):
+    check_result(r, n, m)
+    assert r["strength"].dtype == np.float64 and r["strength"].shape == (n,)
+    assert isinstance(r["refinement_levels"], int) and isinstance(r["refined_vertices"], int)
+
+
+@pytest.mark.parametrize("size", [(1.0, 1.0, 1.0), (4.0, 1.0, 0.25), (100.0, 300.0, 200.0)])
+def test_from_curvature_cube_has_twelve_edges_and_six_patches(size):
+    V, F = box(*size)
+    r = surfvol.feature_lines_from_curvature(V, F)
+    check_curvature_result(r, 8, 12)
+    assert r["refinement_levels"] == 3
+    # 3 rounds of 1-to-4 subdivision: V + E per round (8 -> 26 -> 98 -> 386).
+    assert r["refined_vertices"] == 386
+    assert len(r["nodes"]) == 8 and len(r["arcs"]) == 12 and r["num_patches"] == 6
+    assert len(r["branches"]) == len(r["loops"]) == len(r["isolated_lines"]) == 0
+    # The feature edges are the box edges (corner indices differing in one bit), not the diagonals.
+    e = r["edges"]
+    assert len(e) == 12 and all(bin(int(a ^ b)).count("1") == 1 for a, b in e)
+    assert (r["vertex_class"] == 2).all()
+    # Every face is one patch.
+    assert sorted(np.bincount(r["face_patch"])) == [2] * 6
+    # The corners are creases of 90 degrees: strength well above sin(15 deg).
+    assert (r["strength"] > np.sin(np.pi / 12)).all()
+
+
+def test_from_curvature_defaults_are_the_crease_options():
+    V, F = box()
+    default = surfvol.feature_lines_from_curvature(V, F)
+    explicit = surfvol.feature_lines_from_curvature(
+        V, F, threshold=30.0, threshold_mode="angle", closing=1, opening=0, prune_length=4, boundary_complex=False,
+        strength_scale="principal_width", ridge_valley=False, refine_levels=3, refine_max_vertices=1_000_000,
+        neighbourhood="ring", neighbourhood_radius=2.0, normal_weighting="area", threads=0)
+    for key in ("region", "lines", "vertex_class", "face_patch", "edges", "strength"):
+        np.testing.assert_array_equal(default[key], explicit[key])
+
+
+def folded_plane(n=20, angle_deg=50.0):
+    """An n x n grid folded along the row y = n // 2 - 1 by `angle_deg`."""
+    V, F = grid(n, n)
+    fold = n // 2 - 1
+    t = np.radians(angle_deg)
+    above = V[:, 1] > fold
+    d = V[above, 1] - fold
+    V[above, 1] = fold + d * np.cos(t)
+    V[above, 2] = d * np.sin(t)
+    return V, F
+
+
+def test_from_curvature_folded_plane_threshold_and_refinement():
+    V, F = folded_plane()
+    for levels in (0, 1, 3):
+        r = surfvol.feature_lines_from_curvature(V, F, refine_levels=levels)
+        check_curvature_result(r, len(V), len(F))
+        assert r["refinement_levels"] == levels
+        rows = np.nonzero(r["lines"])[0] // 20
+        cols = np.nonzero(r["lines"])[0] % 20
+        assert (rows[(cols >= 2) & (cols < 18)] == 9).all() and ((cols >= 2) & (cols < 18)).sum() == 16
+        assert r["num_patches"] == 2
+    # A 50 degree fold is not sharper than 60 degrees; the strength at the
+    # crease is sin(25 deg) (docs/features.md), so an absolute threshold just
+    # above it finds nothing either.
+    assert not surfvol.feature_lines_from_curvature(V, F, threshold=60.0)["lines"].any()
+    r = surfvol.feature_lines_from_curvature(V, F)
+    crease = r["strength"][9 * 20 + 2:9 * 20 + 18]
+    np.testing.assert_allclose(crease, np.sin(np.radians(25)), rtol=1e-6)
+    assert not surfvol.feature_lines_from_curvature(V, F, threshold=np.sin(np.radians(25)) + 1e-3,
+                                                    threshold_mode="absolute")["lines"].any()
+    # The refinement is capped by refine_max_vertices.
+    capped = surfvol.feature_lines_from_curvature(V, F, refine_max_vertices=2000)
+    assert capped["refinement_levels"] == 1 and capped["refined_vertices"] <= 2000
+
+
+def test_from_curvature_on_fandisk(meshes):
+    V, F = surfvol.read_mesh(str(meshes / "fandisk.off"))
+    r = surfvol.feature_lines_from_curvature(V, F)
+    check_curvature_result(r, len(V), len(F))
+    # Reference creases: dihedral angle above 30 degrees (issue 4); the core's
+    # CAD test measures precision and recall 1.000 on the edges of fandisk.
+    reference = crease_edges(V, F, 30.0)
+    detected = {tuple(e) for e in r["edges"].tolist()}
+    precision = len(detected & reference) / len(detected)
+    recall = len(detected & reference) / len(reference)
+    assert precision > 0.97 and recall > 0.97, (precision, recall)
+    assert r["num_patches"] > 8 and len(r["arcs"]) > 20  # measured: 12 patches, 32 arcs
+
+
+def crease_edges(V, F, angle_deg):
+    """{(a, b)}, a < b: interior edges whose faces' normals differ by more than angle_deg."""
+    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    e = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    face = np.tile(np.arange(len(F)), 3)
+    key = np.sort(e, axis=1)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    key, face = key[order], face[order]
+    same = (key[1:] == key[:-1]).all(axis=1)
+    a, b = face[:-1][same], face[1:][same]
+    sharp = np.einsum("ij,ij->i", n[a], n[b]) < np.cos(np.radians(angle_deg))
+    return {tuple(k) for k in key[:-1][same][sharp].tolist()}
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"threshold_mode": "median"}, "threshold_mode"),
+        ({"strength_scale": "huge"}, "strength_scale"),
+        ({"neighbourhood": "cube"}, "neighbourhood"),
+        ({"normal_weighting": "volume"}, "normal_weighting"),
+        ({"refine_levels": -1}, "refine_levels"),
+        ({"threads": -1}, "threads"),
+        ({"prune_length": -1}, "prune"),
+        ({"closing": -1}, "iterations"),
+    ],
+)
+def test_from_curvature_bad_options(kwargs, match):
+    V, F = box()
+    with pytest.raises(surfvol.InvalidInput, match=match):
+        surfvol.feature_lines_from_curvature(V, F, **kwargs)
+
+
+def test_from_curvature_bad_meshes_and_cancel():
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], float)
+    F = np.array([[0, 1, 2], [0, 3, 4]], np.int32)
+    with pytest.raises(surfvol.InvalidInput, match="vertex 0"):
+        surfvol.feature_lines_from_curvature(V, F)
+    with pytest.raises(ValueError):
+        surfvol.feature_lines_from_curvature(np.zeros((0, 3)), np.zeros((0, 3), np.int32))
+    V, F = box()
+    with pytest.raises(surfvol.Cancelled):
+        surfvol.feature_lines_from_curvature(V, F, progress=lambda f: False)
+    with pytest.raises(TypeError):
+        surfvol.feature_lines_from_curvature(V, F, 30.0)  # options are keyword-only

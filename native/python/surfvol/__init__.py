@@ -37,6 +37,7 @@ from ._surfvol import (  # noqa: F401
     encode_connectivity,
     evaluation_estimators,
     feature_lines,
+    feature_lines_from_curvature,
     feature_lines_from_region,
     isosurface,
     jet_fit_curvature,
