@@ -21,7 +21,7 @@ def bulk_curves_available():
     return "add_curves" in bpy.types.Curves.bl_rna.functions
 
 
-def _curves_object(name, points, offsets, radius):
+def _curves_object(name, points, offsets, radius, cyclic):
     curves = bpy.data.hair_curves.new(name)
     sizes = np.diff(offsets).astype(np.int32)
     if len(sizes):
@@ -29,12 +29,15 @@ def _curves_object(name, points, offsets, radius):
         curves.position_data.foreach_set("vector", np.ascontiguousarray(points, np.float32).ravel())
         curve_type = curves.attributes.new("curve_type", 'INT8', 'CURVE')
         curve_type.data.foreach_set("value", np.full(len(sizes), POLY_CURVE_TYPE, np.int8))
+        if cyclic is not None and cyclic.any():
+            attribute = curves.attributes.get("cyclic") or curves.attributes.new("cyclic", 'BOOLEAN', 'CURVE')
+            attribute.data.foreach_set("value", cyclic)
         radii = curves.attributes.get("radius") or curves.attributes.new("radius", 'FLOAT', 'POINT')
         radii.data.foreach_set("value", np.full(len(points), radius, np.float32))
     return bpy.data.objects.new(name, curves)
 
 
-def _legacy_curve_object(name, points, offsets, radius):
+def _legacy_curve_object(name, points, offsets, radius, cyclic):
     curve = bpy.data.curves.new(name, 'CURVE')
     curve.dimensions = '3D'
     curve.bevel_depth = radius
@@ -42,20 +45,33 @@ def _legacy_curve_object(name, points, offsets, radius):
     curve.use_fill_caps = True
     # Spline points are (x, y, z, w); one RNA call creates each spline.
     homogeneous = np.hstack([np.asarray(points, np.float32), np.ones((len(points), 1), np.float32)])
-    for start, end in zip(offsets[:-1].tolist(), offsets[1:].tolist()):
+    closed = cyclic.tolist() if cyclic is not None else [False] * (len(offsets) - 1)
+    for start, end, is_cyclic in zip(offsets[:-1].tolist(), offsets[1:].tolist(), closed):
         spline = curve.splines.new('POLY')
         spline.points.add(end - start - 1)
         spline.points.foreach_set("co", homogeneous[start:end].ravel())
+        spline.use_cyclic_u = is_cyclic
     return bpy.data.objects.new(name, curve)
 
 
-def polyline_object(name, points, offsets, radius, material):
+def polyline_object(name, points, offsets, radius, material, cyclic=None):
     """A new, unlinked curve object drawing the polylines with tubes of `radius`.
 
     points: (p, 3) in the object space of the object the curves belong to;
-    polyline i is points[offsets[i]:offsets[i + 1]].
+    polyline i is points[offsets[i]:offsets[i + 1]]; cyclic: optional bool per
+    polyline, closed (the last point joined to the first).
     """
     make = _curves_object if bulk_curves_available() else _legacy_curve_object
-    obj = make(name, points, np.asarray(offsets), radius)
+    cyclic = None if cyclic is None else np.asarray(cyclic, np.bool_)
+    obj = make(name, points, np.asarray(offsets), radius, cyclic)
     obj.data.materials.append(material)
     return obj
+
+
+def remove_children(obj, marker):
+    """Deletes the children of `obj` that carry the custom property `marker`, and their curve data."""
+    for child in [c for c in obj.children if marker in c]:
+        data = child.data
+        bpy.data.objects.remove(child)
+        if data is not None and data.users == 0:
+            (bpy.data.hair_curves if isinstance(data, bpy.types.Curves) else bpy.data.curves).remove(data)

@@ -47,11 +47,7 @@ def glyph_material(kind):
 
 def remove_glyphs(obj):
     """Deletes the glyph objects made for `obj` earlier (and their curve data)."""
-    for child in [c for c in obj.children if GLYPH_PROPERTY in c]:
-        data = child.data
-        bpy.data.objects.remove(child)
-        if data is not None and data.users == 0:
-            (bpy.data.hair_curves if isinstance(data, bpy.types.Curves) else bpy.data.curves).remove(data)
+    curve_io.remove_children(obj, GLYPH_PROPERTY)
 
 
 class SURFVOL_OT_curvature_glyphs(bpy.types.Operator):

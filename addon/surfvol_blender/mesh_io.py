@@ -8,8 +8,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# foreach_set key per attribute data type, and the value shape per vertex.
-_ATTRIBUTE_KEYS = {"FLOAT": ("value", ()), "FLOAT_VECTOR": ("vector", (3,)), "FLOAT_COLOR": ("color", (4,))}
+# foreach_set key per attribute data type, the value shape per element, and its dtype.
+_ATTRIBUTE_KEYS = {"FLOAT": ("value", (), np.float32), "FLOAT_VECTOR": ("vector", (3,), np.float32),
+                   "FLOAT_COLOR": ("color", (4,), np.float32), "INT": ("value", (), np.int32),
+                   "BOOLEAN": ("value", (), np.bool_)}
+_DOMAINS = {'POINT': "vertices", 'EDGE': "edges", 'FACE': "polygons"}
 
 
 class TopologyChanged(Exception):
@@ -28,6 +31,7 @@ class TriangleMesh:
     vertices: np.ndarray  # (n, 3) float64
     triangles: np.ndarray  # (m, 3) int32, Blender's loop triangles
     corner_normals: np.ndarray | None  # (3m, 3) float64, the normals of the triangles' corners, or None
+    polygons: np.ndarray  # (m,) int32: the polygon (face) each triangle belongs to
 
 
 def _read(collection, key, count, components, dtype):
@@ -66,35 +70,72 @@ def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
         # Indices are unsigned in RNA: a uint32 buffer matches, which spares
         # foreach_get a per-item conversion (3-10x faster on 1M triangles).
         triangles = _read(mesh.loop_triangles, "vertices", triangle_count, 3, np.uint32).view(np.int32)
+        polygons = _read(mesh.loop_triangles, "polygon_index", triangle_count, 1, np.uint32).view(np.int32)
         normals = None
         if corner_normals:
             loops = _read(mesh.loop_triangles, "loops", triangle_count * 3, 1, np.uint32)
             normals = _loop_normals(mesh)[loops].astype(np.float64)
-        return TriangleMesh(vertices, triangles, normals)
+        return TriangleMesh(vertices, triangles, normals, polygons)
     finally:
         source.to_mesh_clear()
 
 
-def write_point_attributes(mesh, attributes):
-    """Stores {name: (data_type, values)} as POINT attributes of `mesh`.
+def write_attribute(mesh, name, data_type, domain, values):
+    """Stores `values` (one row per element of `domain`: 'POINT', 'EDGE' or
+    'FACE') as attribute `name` of `data_type` ('FLOAT', 'FLOAT_VECTOR',
+    'FLOAT_COLOR', 'INT', 'BOOLEAN'). An existing attribute of that name with
+    another type or domain is replaced. Call mesh.update() afterwards."""
+    key, shape, dtype = _ATTRIBUTE_KEYS[data_type]
+    values = np.ascontiguousarray(values, dtype=dtype)
+    count = len(getattr(mesh, _DOMAINS[domain]))
+    if values.shape != (count, *shape):
+        raise ValueError(f"attribute {name!r}: {values.shape} values for {count} {_DOMAINS[domain]}")
+    attribute = mesh.attributes.get(name)
+    if attribute is not None and (attribute.data_type != data_type or attribute.domain != domain):
+        mesh.attributes.remove(attribute)
+        attribute = None
+    if attribute is None:
+        attribute = mesh.attributes.new(name, data_type, domain)
+    attribute.data.foreach_set(key, values.ravel())
 
-    data_type is 'FLOAT', 'FLOAT_VECTOR' or 'FLOAT_COLOR'; values has one row
-    per vertex. An existing attribute of that name with another type or domain
-    is replaced.
-    """
+
+def read_attribute(mesh, name, data_type, domain):
+    """The values of attribute `name` if it exists with that type and domain, else None."""
+    attribute = mesh.attributes.get(name)
+    if attribute is None or attribute.data_type != data_type or attribute.domain != domain:
+        return None
+    key, shape, dtype = _ATTRIBUTE_KEYS[data_type]
+    count = len(getattr(mesh, _DOMAINS[domain]))
+    values = np.empty(count * int(np.prod(shape, dtype=int)), dtype)
+    attribute.data.foreach_get(key, values)
+    return values.reshape(count, *shape)
+
+
+def write_point_attributes(mesh, attributes):
+    """Stores {name: (data_type, values)} as POINT attributes of `mesh` (see write_attribute)."""
     for name, (data_type, values) in attributes.items():
-        key, shape = _ATTRIBUTE_KEYS[data_type]
-        values = np.ascontiguousarray(values, dtype=np.float32)
-        if values.shape != (len(mesh.vertices), *shape):
-            raise ValueError(f"attribute {name!r}: {values.shape} values for {len(mesh.vertices)} vertices")
-        attribute = mesh.attributes.get(name)
-        if attribute is not None and (attribute.data_type != data_type or attribute.domain != 'POINT'):
-            mesh.attributes.remove(attribute)
-            attribute = None
-        if attribute is None:
-            attribute = mesh.attributes.new(name, data_type, 'POINT')
-        attribute.data.foreach_set(key, values.ravel())
+        write_attribute(mesh, name, data_type, 'POINT', values)
     mesh.update()
+
+
+def read_edges(mesh):
+    """(e, 2) int32: the vertex pairs of the mesh's edges."""
+    return _read(mesh.edges, "vertices", len(mesh.edges), 2, np.uint32).view(np.int32)
+
+
+def edge_indices(edges, pairs, vertex_count):
+    """Index into `edges` ((e, 2) vertex pairs) of every pair in `pairs` ((k, 2)), -1 where
+    the pair is not an edge (e.g. a diagonal of the triangulation of an n-gon)."""
+    def keys(p):
+        p = np.sort(np.asarray(p, np.int64).reshape(-1, 2), axis=1)
+        return p[:, 0] * vertex_count + p[:, 1]
+    edge_keys, wanted = keys(edges), keys(pairs)
+    if len(edge_keys) == 0:
+        return np.full(len(wanted), -1, np.int64)
+    order = np.argsort(edge_keys)
+    sorted_keys = edge_keys[order]
+    at = np.minimum(np.searchsorted(sorted_keys, wanted), len(sorted_keys) - 1)
+    return np.where(sorted_keys[at] == wanted, order[at], -1)
 
 
 def show_color_attribute(mesh, name):

@@ -56,6 +56,8 @@ def test_in_object_menu_for_f3_search(addon):
     entries = bpy.types.VIEW3D_MT_object._dyn_ui_initialize()
     assert addon.package.curvature.menu_entry in entries
     assert addon.package.glyphs.menu_entry in entries
+    assert addon.package.feature_lines.menu_entry in entries
+    assert addon.package.feature_lines.edit_menu_entry in bpy.types.VIEW3D_MT_edit_mesh_vertices._dyn_ui_initialize()
 
 
 def test_panel_in_sidebar_tab(addon):
@@ -64,7 +66,8 @@ def test_panel_in_sidebar_tab(addon):
     context = SimpleNamespace(active_object=None, region=SimpleNamespace(width=300),
                               preferences=bpy.context.preferences)
     layout = draw_panel(panel, context)
-    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs"]
+    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.feature_lines",
+                                        "surfvol.feature_edit", "surfvol.feature_edit"]
 
 
 def test_panel_offers_the_viewport_colour_after_a_run(addon):

@@ -46,3 +46,23 @@ def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
     green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
     red = np.mean((rgb[:, 0] > rgb[:, 1] + 0.15) & (rgb[:, 0] > rgb[:, 2] + 0.15))
     assert green > 0.03 and red > 0.02, (green, red)
+
+
+FEATURES_DEMO = REPO / "blend_examples" / "feature_lines_demo.py"
+
+
+def test_feature_lines_demo_renders_patches_and_lines(addon, tmp_path):
+    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+               "--python", str(FEATURES_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
+               "--samples", "2", "--resolution", "450", "210"]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    assert (tmp_path / "feature_lines_demo.blend").is_file()
+    rgb = image_pixels(tmp_path / "feature_lines_demo.png")[:, :3]
+    # Image rows run bottom to top; the panels are the thirds along x.
+    panels = rgb.reshape(210, 450, 3)
+    left, right = panels[:, :150].reshape(-1, 3), panels[:, 300:].reshape(-1, 3)
+    red_left = np.mean((left[:, 0] > left[:, 1] + 0.25) & (left[:, 0] > left[:, 2] + 0.25))
+    dark_right = np.mean(right.max(axis=1) < 0.08)  # the feature-line tubes
+    hues_right = len(np.unique(np.round(right[right.max(axis=1) > 0.3] * 4), axis=0))  # patch colours
+    assert red_left > 0.005 and dark_right > 0.002 and hues_right > 8, (red_left, dark_right, hues_right)

@@ -32,5 +32,5 @@ def test_undo_and_redo_in_a_window_session(addon, tmp_path):
     assert result.exists(), f"exit code {process.returncode}\n{process.stdout}\n{process.stderr}"
     outcome = json.loads(result.read_text())
     assert outcome["error"] is None, outcome["error"]
-    assert outcome["steps"] == [["operator", "Sphere", ATTRIBUTES], ["undo", "Sphere", []],
-                                ["redo", "Sphere", ATTRIBUTES]]
+    assert outcome["steps"] == [["operator", "Sphere", ATTRIBUTES, 0], ["undo", "Sphere", [], 0],
+                                ["redo", "Sphere", ATTRIBUTES, 0]]
