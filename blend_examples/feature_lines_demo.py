@@ -33,8 +33,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import demo_support  # noqa: E402 (next to this script)
 
 DEFAULT_MESH = Path(__file__).resolve().parents[2] / "shared" / "data" / "meshes" / "fandisk.off"
-SPACING = 1.25  # panel pitch along x (fandisk is 0.92 wide)
-ROTATION = (math.radians(-60), 0.0, math.radians(200))  # a view that shows the fan and the steps
+SPACING = 1.15  # panel pitch along x (fandisk is 0.92 wide)
+ROTATION = (math.radians(-35), 0.0, math.radians(-30))  # a view that shows the fan and the steps
 GREY = (0.8, 0.8, 0.8)
 RED = (0.85, 0.08, 0.05)
 
@@ -91,7 +91,7 @@ def look_at(obj, target):
 
 
 def stage(scene, resolution, samples):
-    bpy.ops.object.camera_add(location=(SPACING, -6.0, 1.2))
+    bpy.ops.object.camera_add(location=(SPACING, -6.0, 3.0))
     camera = bpy.context.active_object
     camera.data.type = 'ORTHO'
     camera.data.ortho_scale = 3 * SPACING + 0.1
@@ -127,7 +127,7 @@ def main():
         lines_obj = mesh_object("c) feature lines", vertices, triangles, 2 * SPACING)
         bpy.context.view_layer.objects.active = lines_obj
         start = time.perf_counter()
-        result = bpy.ops.surfvol.feature_lines(pipeline='CREASE', mark_freestyle=True, curve_radius=0.004)
+        result = bpy.ops.surfvol.feature_lines(pipeline='CREASE', mark_freestyle=True, curve_radius=0.006)
         if result != {'FINISHED'}:
             sys.exit(f"feature_lines_demo: surfvol.feature_lines returned {result}")
         print(f"feature_lines_demo: surfvol.feature_lines on {len(triangles):,} triangles in "

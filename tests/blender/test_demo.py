@@ -61,8 +61,11 @@ def test_feature_lines_demo_renders_patches_and_lines(addon, tmp_path):
     rgb = image_pixels(tmp_path / "feature_lines_demo.png")[:, :3]
     # Image rows run bottom to top; the panels are the thirds along x.
     panels = rgb.reshape(210, 450, 3)
-    left, right = panels[:, :150].reshape(-1, 3), panels[:, 300:].reshape(-1, 3)
+    left, middle, right = (panels[:, 150 * k:150 * (k + 1)].reshape(-1, 3) for k in range(3))
     red_left = np.mean((left[:, 0] > left[:, 1] + 0.25) & (left[:, 0] > left[:, 2] + 0.25))
-    dark_right = np.mean(right.max(axis=1) < 0.08)  # the feature-line tubes
+    # The feature-line tubes: dark pixels that the same mesh without curves (middle) lacks.
+    dark_middle, dark_right = (np.mean(p.max(axis=1) < 0.08) for p in (middle, right))
     hues_right = len(np.unique(np.round(right[right.max(axis=1) > 0.3] * 4), axis=0))  # patch colours
-    assert red_left > 0.005 and dark_right > 0.002 and hues_right > 8, (red_left, dark_right, hues_right)
+    # measured (Blender 3.4): 0.023, 0.0018 against 0.0, 27
+    assert red_left > 0.01 and dark_right > 0.001 > dark_middle and hues_right > 8, \
+        (red_left, dark_right, dark_middle, hues_right)
