@@ -50,7 +50,8 @@ def _legacy_curve_object(name, points, offsets, radius, cyclic):
         spline = curve.splines.new('POLY')
         spline.points.add(end - start - 1)
         spline.points.foreach_set("co", homogeneous[start:end].ravel())
-        spline.use_cyclic_u = is_cyclic
+        if is_cyclic:  # one more RNA call per spline only where needed (glyphs make 400,000 splines)
+            spline.use_cyclic_u = True
     return bpy.data.objects.new(name, curve)
 
 
