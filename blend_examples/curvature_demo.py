@@ -17,7 +17,6 @@ import argparse
 import math
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import bpy
@@ -98,16 +97,7 @@ def main():
         torus.data.materials.append(curvature_material())
         scene = bpy.context.scene
         stage(scene)
-        image = args.out / "curvature_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"curvature_demo: rendered {image} with Cycles ({SAMPLES} samples, {RESOLUTION[0]}x{RESOLUTION[1]}) "
-              f"in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "curvature_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0  # no curvature_demo.blend1 next to it
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"curvature_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "curvature_demo")
 
 
 main()

@@ -20,7 +20,6 @@ triangles stay visible. Writes <out>/curvature_glyphs_demo.png and .blend
 import argparse
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import bpy
@@ -143,15 +142,7 @@ def main():
         print(f"curvature_glyphs_demo: s_K = {scale:.4g}, {len(m.triangles)} triangles, noise s = {NOISE}")
         scene = bpy.context.scene
         stage(scene, args.samples, args.resolution)
-        image = args.out / "curvature_glyphs_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"curvature_glyphs_demo: rendered {image} in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "curvature_glyphs_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"curvature_glyphs_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "curvature_glyphs_demo")
 
 
 main()

@@ -1,6 +1,7 @@
 """What the example scripts share: enabling the add-on from a zip or folder
 without installing it, and the studio world and Cycles settings they render with."""
 import sys
+import time
 import zipfile
 
 import addon_utils
@@ -54,3 +55,17 @@ def cycles_settings(scene, samples, resolution):
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = 'PNG'
     scene.view_settings.view_transform = 'Standard'  # show the colours as they are (not Filmic/AgX)
+
+
+def render_and_save(scene, out, name):
+    """Renders `scene` to <out>/<name>.png and saves <out>/<name>.blend (without a .blend1 backup)."""
+    image = out / f"{name}.png"
+    scene.render.filepath = str(image)
+    start = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    print(f"{name}: rendered {image} with {scene.render.engine.title()} ({scene.cycles.samples} samples, "
+          f"{scene.render.resolution_x}x{scene.render.resolution_y}) in {time.perf_counter() - start:.1f} s")
+    blend = out / f"{name}.blend"
+    bpy.context.preferences.filepaths.save_version = 0
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+    print(f"{name}: saved {blend}")

@@ -143,16 +143,7 @@ def main():
 
         scene = bpy.context.scene
         stage(scene, tuple(args.resolution), args.samples)
-        image = args.out / "feature_lines_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"feature_lines_demo: rendered {image} with Cycles ({args.samples} samples, "
-              f"{args.resolution[0]}x{args.resolution[1]}) in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "feature_lines_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"feature_lines_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "feature_lines_demo")
 
 
 main()

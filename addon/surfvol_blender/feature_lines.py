@@ -24,7 +24,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from . import curve_io, mesh_io, native
-from .operator_support import ProgressForwarder, format_duration, unavailable_message
+from .operator_support import ProgressForwarder, format_duration, poll_with_message, unavailable_message
 
 # Public API (docs/blender.md).
 EDGE_ATTRIBUTE = "feature_edge"
@@ -204,10 +204,7 @@ class SURFVOL_OT_feature_lines(SettingsMixin, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context))
 
     def draw(self, context):
         layout = self.layout
@@ -286,10 +283,7 @@ class SURFVOL_OT_feature_edit(SettingsMixin, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        message = edit_unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, edit_unavailable_message(context))
 
     def invoke(self, context, event):
         # Marks and curves as the last run made them.

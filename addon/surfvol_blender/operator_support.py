@@ -37,3 +37,10 @@ def unavailable_message(context):
     if obj.data.library is not None:
         return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
     return None
+
+
+def poll_with_message(operator_class, message):
+    """An operator's poll(): True if `message` (why it cannot run) is None, else shows it and False."""
+    if message:
+        operator_class.poll_message_set(message)
+    return message is None

@@ -1,9 +1,4 @@
 """The operators surfvol.feature_lines and surfvol.feature_edit: attributes, marks, curves, editing, bad input."""
-import json
-import shutil
-import subprocess
-from pathlib import Path
-
 import bpy
 import numpy as np
 import pytest
@@ -292,21 +287,9 @@ def test_operators_registered_with_undo(addon):
 
 
 def test_undo_and_redo_in_a_window_session(addon, tmp_path):
-    xvfb_run = shutil.which("xvfb-run")
-    if xvfb_run is None:
-        pytest.fail("xvfb-run not found: the undo test needs Blender with a window (apt-get install xvfb)",
-                    pytrace=False)
-    result = tmp_path / "undo.json"
-    session = Path(__file__).with_name("undo_session.py")
-    command = [xvfb_run, "-a", "-s", "-screen 0 1280x720x24", bpy.app.binary_path, "--factory-startup",
-               "--python-exit-code", "1", "--python", str(session), "--", addon.name, str(result),
-               "feature_lines", "feature_", "cube"]
-    process = subprocess.run(command, capture_output=True, text=True, timeout=180)
-    assert result.exists(), f"exit code {process.returncode}\n{process.stdout}\n{process.stderr}"
-    outcome = json.loads(result.read_text())
-    assert outcome["error"] is None, outcome["error"]
+    steps = support.undo_session(addon, tmp_path, "feature_lines", "feature_", "cube")
     attributes = ["feature_class", "feature_edge", "feature_patch"]
     # The curve object (the cube's child) comes and goes with the attributes; the
     # factory startup scene has a "Cube" already.
-    assert outcome["steps"] == [["operator", "Cube.001", attributes, 1], ["undo", "Cube.001", [], 0],
-                                ["redo", "Cube.001", attributes, 1]]
+    assert steps == [["operator", "Cube.001", attributes, 1], ["undo", "Cube.001", [], 0],
+                     ["redo", "Cube.001", attributes, 1]]
