@@ -37,6 +37,9 @@ MATERIAL_NAME = "surfvol feature lines"
 MATERIAL_COLOUR = (0.02, 0.02, 0.02, 1.0)
 RADIUS_OF_EDGE = 0.12  # automatic tube radius: this fraction of the mean edge length
 PATH_KINDS = ("arcs", "branches", "isolated_lines", "loops")  # curve order; loops are cyclic
+# What surfvol.feature_edit takes from the last run (SETTINGS_PROPERTY), if it is not recorded.
+DEFAULT_SETTINGS = {"mark_freestyle": True, "mark_sharp": False, "curves": True, "curve_radius": 0.0,
+                    "boundary_complex": False}
 
 
 def feature_material():
@@ -70,8 +73,8 @@ def curve_paths(result):
 def store(obj, triangle_mesh, result, settings):
     """Writes `result` (a feature-lines dict of the native module) to `obj` and its curve child.
 
-    settings: mark_freestyle, mark_sharp, curves, curve_radius (0: automatic),
-    prune_length, boundary_complex; kept on the mesh for surfvol.feature_edit.
+    settings: DEFAULT_SETTINGS' keys (curve_radius 0: automatic); kept on the mesh for
+    surfvol.feature_edit.
     Returns (feature edges on mesh edges, feature edges that are no mesh edge).
     """
     mesh = obj.data
@@ -122,40 +125,6 @@ def summary(result, edges, missing):
     return text
 
 
-class SettingsMixin:
-    """What both operators share: the marks and the curves."""
-
-    mark_freestyle: BoolProperty(
-        name="Mark Freestyle Edges",
-        description="Mark the feature edges as Freestyle edges (Line Art and Freestyle render them with "
-        "Edge Marks on); marks made by the previous run are removed first",
-        default=True)
-    mark_sharp: BoolProperty(
-        name="Mark Sharp",
-        description="Mark the feature edges as sharp (shading, Freestyle's Sharp edges); sharp marks made "
-        "by the previous run are removed first",
-        default=False)
-    curves: BoolProperty(name="Curves", description="A child curve object with one spline per arc, branch, "
-                         "isolated line and loop", default=True)
-    curve_radius: FloatProperty(name="Curve Radius", description="Radius of the curve tubes; 0: automatic "
-                                f"({RADIUS_OF_EDGE:g} of the mean edge length)", default=0.0, min=0.0,
-                                subtype='DISTANCE')
-
-    def settings(self, prune_length, boundary_complex):
-        return {"mark_freestyle": self.mark_freestyle, "mark_sharp": self.mark_sharp, "curves": self.curves,
-                "curve_radius": self.curve_radius, "prune_length": prune_length,
-                "boundary_complex": boundary_complex}
-
-    def draw_settings(self, layout):
-        layout.prop(self, "mark_freestyle")
-        layout.prop(self, "mark_sharp")
-        row = layout.row(align=True)
-        row.prop(self, "curves")
-        sub = row.row()
-        sub.active = self.curves
-        sub.prop(self, "curve_radius", text="Radius")
-
-
 def triangle_mesh_of(operator, obj, context):
     """The object's own mesh (no modifiers: the results belong to its vertices and edges), or None
     after reporting why not."""
@@ -165,7 +134,7 @@ def triangle_mesh_of(operator, obj, context):
     return mesh_io.read_triangles(obj, context.evaluated_depsgraph_get(), use_modifiers=False, corner_normals=False)
 
 
-class SURFVOL_OT_feature_lines(SettingsMixin, bpy.types.Operator):
+class SURFVOL_OT_feature_lines(bpy.types.Operator):
     """Detect feature lines and the patches between them, stored as feature_* attributes and a curve object"""
 
     bl_idname = "surfvol.feature_lines"
@@ -201,6 +170,22 @@ class SURFVOL_OT_feature_lines(SettingsMixin, bpy.types.Operator):
                               "(on the refined mesh with the crease pipeline)", default=4, min=0, max=1000)
     boundary_complex: BoolProperty(name="Boundary Is Complex", description="Mesh boundaries are part of the "
                                    "lines (marked boundary vertices are never thinned away)", default=False)
+    mark_freestyle: BoolProperty(
+        name="Mark Freestyle Edges",
+        description="Mark the feature edges as Freestyle edges (Line Art and Freestyle render them with "
+        "Edge Marks on); marks made by the previous run are removed first",
+        default=True)
+    mark_sharp: BoolProperty(
+        name="Mark Sharp",
+        description="Mark the feature edges as sharp (shading, Freestyle's Sharp edges); sharp marks made "
+        "by the previous run are removed first",
+        default=False)
+    curves: BoolProperty(name="Curves", description="A child curve object with one spline per arc, branch, "
+                         "isolated line and loop", default=True)
+    curve_radius: FloatProperty(name="Curve Radius", description="Radius of the curve tubes; 0: automatic "
+                                f"({RADIUS_OF_EDGE:g} of the mean edge length)", default=0.0, min=0.0,
+                                subtype='DISTANCE')
+
 
     @classmethod
     def poll(cls, context):
@@ -219,7 +204,13 @@ class SURFVOL_OT_feature_lines(SettingsMixin, bpy.types.Operator):
         layout.prop(self, "opening")
         layout.prop(self, "prune_length")
         layout.prop(self, "boundary_complex")
-        self.draw_settings(layout)
+        layout.prop(self, "mark_freestyle")
+        layout.prop(self, "mark_sharp")
+        row = layout.row(align=True)
+        row.prop(self, "curves")
+        sub = row.row()
+        sub.active = self.curves
+        sub.prop(self, "curve_radius", text="Radius")
 
     def execute(self, context):
         obj = context.active_object
@@ -244,7 +235,9 @@ class SURFVOL_OT_feature_lines(SettingsMixin, bpy.types.Operator):
         except surfvol.Error as error:  # InvalidInput (e.g. non-manifold), Cancelled, ...
             self.report({'ERROR'}, f"surfvol: feature lines of {obj.name!r} failed: {error}")
             return {'CANCELLED'}
-        edges, missing = store(obj, mesh, result, self.settings(self.prune_length, self.boundary_complex))
+        settings = {"mark_freestyle": self.mark_freestyle, "mark_sharp": self.mark_sharp, "curves": self.curves,
+                    "curve_radius": self.curve_radius, "boundary_complex": self.boundary_complex}
+        edges, missing = store(obj, mesh, result, settings)
         refined = (f", found on {result['refined_vertices']:,} vertices after {result['refinement_levels']} "
                    "refinements" if self.pipeline == 'CREASE' else "")
         self.report({'WARNING' if missing else 'INFO'},
@@ -266,7 +259,7 @@ def edit_unavailable_message(context):
     return None
 
 
-class SURFVOL_OT_feature_edit(SettingsMixin, bpy.types.Operator):
+class SURFVOL_OT_feature_edit(bpy.types.Operator):
     """Add or remove the selected vertices to or from the feature lines and re-skeletonize them"""
 
     bl_idname = "surfvol.feature_edit"
@@ -285,20 +278,11 @@ class SURFVOL_OT_feature_edit(SettingsMixin, bpy.types.Operator):
     def poll(cls, context):
         return poll_with_message(cls, edit_unavailable_message(context))
 
-    def invoke(self, context, event):
-        # Marks and curves as the last run made them.
-        previous = context.active_object.data.get(SETTINGS_PROPERTY, {})
-        for name in ("mark_freestyle", "mark_sharp", "curves", "curve_radius"):
-            if name in previous and not self.properties.is_property_set(name):
-                setattr(self, name, previous[name])
-        return self.execute(context)
-
     def draw(self, context):
         layout = self.layout
         layout.use_property_split = True
         layout.prop(self, "action", expand=True)
         layout.prop(self, "prune_length")
-        self.draw_settings(layout)
 
     def execute(self, context):
         obj = context.active_object
@@ -328,7 +312,9 @@ class SURFVOL_OT_feature_edit(SettingsMixin, bpy.types.Operator):
             return {'CANCELLED'}
         current = classes > 0
         region = current | selected if self.action == 'ADD' else current & ~selected
-        boundary_complex = bool(data.get(SETTINGS_PROPERTY, {}).get("boundary_complex", False))
+        # Marks, curves and boundary as the last run made them.
+        settings = {**DEFAULT_SETTINGS, **data.get(SETTINGS_PROPERTY, {})}
+        boundary_complex = bool(settings["boundary_complex"])
         surfvol = native.module
         try:
             result = surfvol.feature_lines_from_region(mesh.vertices, mesh.triangles, region,
@@ -337,7 +323,7 @@ class SURFVOL_OT_feature_edit(SettingsMixin, bpy.types.Operator):
         except surfvol.Error as error:
             self.report({'ERROR'}, f"surfvol: editing the feature lines of {obj.name!r} failed: {error}")
             return {'CANCELLED'}
-        edges, missing = store(obj, mesh, result, self.settings(self.prune_length, boundary_complex))
+        edges, missing = store(obj, mesh, result, settings)
         verb = "added" if self.action == 'ADD' else "removed"
         self.report({'WARNING' if missing else 'INFO'},
                     f"surfvol: {int(selected.sum()):,} vertices {verb}, feature lines of {obj.name!r}: "

@@ -214,19 +214,23 @@ def select_vertices(obj, mask):
 def test_edit_adds_and_removes_selected_vertices(addon, capfd):
     bpy.ops.mesh.primitive_grid_add(x_subdivisions=20, y_subdivisions=20, size=2.0)  # flat: no features
     obj = bpy.context.active_object
-    mesh = feature_lines()
+    mesh = feature_lines(mark_sharp=True)
     assert not attribute(mesh, "feature_class", 'INT', 'POINT').any()
     co = support.positions(mesh)
     row = np.isclose(co[:, 1], 0.0) & (np.abs(co[:, 0]) < 0.75)  # 15 vertices along y = 0
     assert row.sum() == 15
     select_vertices(obj, row)
     bpy.ops.object.mode_set(mode='EDIT')
-    assert bpy.ops.surfvol.feature_edit(action='ADD') == {'FINISHED'}
+    # Invoked (as from the UI), it marks as the last run did: sharp and Freestyle.
+    assert bpy.ops.surfvol.feature_edit('INVOKE_DEFAULT', action='ADD') == {'FINISHED'}
     assert bpy.context.mode == 'EDIT_MESH'
     bpy.ops.object.mode_set(mode='OBJECT')
     classes = attribute(mesh, "feature_class", 'INT', 'POINT')
     np.testing.assert_array_equal(classes > 0, row)
-    assert attribute(mesh, "feature_edge", 'BOOLEAN', 'EDGE').sum() == 14
+    feature = attribute(mesh, "feature_edge", 'BOOLEAN', 'EDGE')
+    assert feature.sum() == 14
+    np.testing.assert_array_equal(edge_flags(mesh, "use_edge_sharp"), feature)
+    np.testing.assert_array_equal(edge_flags(mesh, "use_freestyle_mark"), feature)
     assert support.curve_count(curve_child(obj)) == 1
     assert "surfvol: 15 vertices added, feature lines of 'Grid': 14 feature edges; " in capfd.readouterr().out
     # Removing the middle vertex splits the line in two.
