@@ -55,14 +55,15 @@ def _legacy_curve_object(name, points, offsets, radius, cyclic):
     return bpy.data.objects.new(name, curve)
 
 
-def polyline_object(name, points, offsets, radius, material, cyclic=None):
+def polyline_object(name, points, offsets, radius, material, cyclic=None, bulk=True):
     """A new, unlinked curve object drawing the polylines with tubes of `radius`.
 
     points: (p, 3) in the object space of the object the curves belong to;
     polyline i is points[offsets[i]:offsets[i + 1]]; cyclic: optional bool per
-    polyline, closed (the last point joined to the first).
+    polyline, closed (the last point joined to the first). bulk=False makes a
+    legacy Curve in every Blender version.
     """
-    make = _curves_object if bulk_curves_available() else _legacy_curve_object
+    make = _curves_object if bulk and bulk_curves_available() else _legacy_curve_object
     cyclic = None if cyclic is None else np.asarray(cyclic, np.bool_)
     obj = make(name, points, np.asarray(offsets), radius, cyclic)
     obj.data.materials.append(material)

@@ -77,6 +77,9 @@ def store(obj, triangle_mesh, result, settings):
     surfvol.feature_edit.
     Returns (feature edges on mesh edges, feature edges that are no mesh edge).
     """
+    # The old curve object goes first, before the mesh changes (Blender 4.3 crashed in the
+    # depsgraph evaluation when it was removed after the mesh's attributes were written).
+    curve_io.remove_children(obj, CURVE_PROPERTY)
     mesh = obj.data
     edges = mesh_io.read_edges(mesh)
     index = mesh_io.edge_indices(edges, result["edges"], len(mesh.vertices))
@@ -102,14 +105,15 @@ def store(obj, triangle_mesh, result, settings):
     mesh[SETTINGS_PROPERTY] = settings
     mesh.update()
 
-    curve_io.remove_children(obj, CURVE_PROPERTY)
     indices, offsets, cyclic = curve_paths(result)
     if settings["curves"] and len(indices):
         vertices = triangle_mesh.vertices
         lengths = np.linalg.norm(vertices[edges[:, 0]] - vertices[edges[:, 1]], axis=1)
         radius = settings["curve_radius"] or RADIUS_OF_EDGE * float(lengths.mean())
+        # A legacy Curve in every version: a few splines (the per-spline API costs little here),
+        # and Blender 4.3 corrupted memory now and then when a Curves child was replaced.
         child = curve_io.polyline_object(f"{obj.name} feature lines", vertices[indices], offsets, radius,
-                                         feature_material(), cyclic)
+                                         feature_material(), cyclic, bulk=False)
         child[CURVE_PROPERTY] = True
         for collection in obj.users_collection:
             collection.objects.link(child)

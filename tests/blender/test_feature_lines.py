@@ -6,7 +6,6 @@ import pytest
 import support
 from conftest import REPO
 
-CURVE_TYPE = 'CURVES' if "add_curves" in bpy.types.Curves.bl_rna.functions else 'CURVE'
 FANDISK = REPO.parent / "shared" / "data" / "meshes" / "fandisk.off"
 KEYS = {'BOOLEAN': np.bool_, 'INT': np.int32}
 
@@ -79,7 +78,7 @@ def test_cube_has_twelve_feature_edges_eight_nodes_six_patches(addon, capfd):
     assert sorted(patches) == list(range(6))  # each face its own patch
     assert support.topology(mesh) == before
     curve = curve_child(obj)
-    assert curve.type == CURVE_TYPE and curve.parent is obj and curve.name == "Cube feature lines"
+    assert curve.type == 'CURVE' and curve.parent is obj and curve.name == "Cube feature lines"
     assert support.curve_count(curve) == 12 and not cyclic_flags(curve).any()
     assert curve.data.materials[0].name == "surfvol feature lines"
     out = capfd.readouterr().out
