@@ -3,8 +3,8 @@
 The one place where Blender versions differ for curves; everything else is shared:
 
 - Blender with ``Curves.add_curves`` (4.1+): a Curves object (the curve type
-  of hair and Geometry Nodes), filled with whole arrays: poly curves whose
-  points carry a ``radius``. Cycles and Eevee render them as strands.
+  of hair and Geometry Nodes), filled with whole arrays: Catmull-Rom curves of
+  resolution 1 (polylines, see POLY_RESOLUTION) whose points carry a ``radius``. Cycles and Eevee render them as strands.
 - Older Blender (3.4): a legacy Curve with one POLY spline per polyline and a
   bevel. Its API creates splines one at a time; that costs about 8 µs per
   polyline (0.4 s for 50,000 measured on 3.4), and there is no bulk
@@ -13,7 +13,13 @@ The one place where Blender versions differ for curves; everything else is share
 import bpy
 import numpy as np
 
-POLY_CURVE_TYPE = 1  # the "curve_type" attribute: 0 Catmull-Rom (the default of new curves), 1 poly
+# New curves are Catmull-Rom; with resolution 1 they evaluate to their control
+# points, i.e. they are polylines. Writing the "curve_type" attribute (1: poly)
+# instead leaves Blender's cached per-type curve counts stale: Blender 4.3 then
+# evaluated them out of bounds (segfaults in the depsgraph, garbage totals of
+# unfreed memory at exit, in 4 of 6 runs of a script that made and replaced
+# such a child object; 0 of 6 with resolution 1).
+POLY_RESOLUTION = 1
 
 
 def bulk_curves_available():
@@ -27,8 +33,8 @@ def _curves_object(name, points, offsets, radius, cyclic):
     if len(sizes):
         curves.add_curves(sizes.tolist())
         curves.position_data.foreach_set("vector", np.ascontiguousarray(points, np.float32).ravel())
-        curve_type = curves.attributes.new("curve_type", 'INT8', 'CURVE')
-        curve_type.data.foreach_set("value", np.full(len(sizes), POLY_CURVE_TYPE, np.int8))
+        resolution = curves.attributes.get("resolution") or curves.attributes.new("resolution", 'INT', 'CURVE')
+        resolution.data.foreach_set("value", np.full(len(sizes), POLY_RESOLUTION, np.int32))
         if cyclic is not None and cyclic.any():
             attribute = curves.attributes.get("cyclic") or curves.attributes.new("cyclic", 'BOOLEAN', 'CURVE')
             attribute.data.foreach_set("value", cyclic)
@@ -55,15 +61,14 @@ def _legacy_curve_object(name, points, offsets, radius, cyclic):
     return bpy.data.objects.new(name, curve)
 
 
-def polyline_object(name, points, offsets, radius, material, cyclic=None, bulk=True):
+def polyline_object(name, points, offsets, radius, material, cyclic=None):
     """A new, unlinked curve object drawing the polylines with tubes of `radius`.
 
     points: (p, 3) in the object space of the object the curves belong to;
     polyline i is points[offsets[i]:offsets[i + 1]]; cyclic: optional bool per
-    polyline, closed (the last point joined to the first). bulk=False makes a
-    legacy Curve in every Blender version.
+    polyline, closed (the last point joined to the first).
     """
-    make = _curves_object if bulk and bulk_curves_available() else _legacy_curve_object
+    make = _curves_object if bulk_curves_available() else _legacy_curve_object
     cyclic = None if cyclic is None else np.asarray(cyclic, np.bool_)
     obj = make(name, points, np.asarray(offsets), radius, cyclic)
     obj.data.materials.append(material)

@@ -110,10 +110,8 @@ def store(obj, triangle_mesh, result, settings):
         vertices = triangle_mesh.vertices
         lengths = np.linalg.norm(vertices[edges[:, 0]] - vertices[edges[:, 1]], axis=1)
         radius = settings["curve_radius"] or RADIUS_OF_EDGE * float(lengths.mean())
-        # A legacy Curve in every version: a few splines (the per-spline API costs little here),
-        # and Blender 4.3 corrupted memory now and then when a Curves child was replaced.
         child = curve_io.polyline_object(f"{obj.name} feature lines", vertices[indices], offsets, radius,
-                                         feature_material(), cyclic, bulk=False)
+                                         feature_material(), cyclic)
         child[CURVE_PROPERTY] = True
         for collection in obj.users_collection:
             collection.objects.link(child)

@@ -6,6 +6,8 @@ import pytest
 import support
 from conftest import REPO
 
+CURVE_TYPE = 'CURVES' if "add_curves" in bpy.types.Curves.bl_rna.functions else 'CURVE'
+
 FANDISK = REPO.parent / "shared" / "data" / "meshes" / "fandisk.off"
 KEYS = {'BOOLEAN': np.bool_, 'INT': np.int32}
 
@@ -78,7 +80,7 @@ def test_cube_has_twelve_feature_edges_eight_nodes_six_patches(addon, capfd):
     assert sorted(patches) == list(range(6))  # each face its own patch
     assert support.topology(mesh) == before
     curve = curve_child(obj)
-    assert curve.type == 'CURVE' and curve.parent is obj and curve.name == "Cube feature lines"
+    assert curve.type == CURVE_TYPE and curve.parent is obj and curve.name == "Cube feature lines"
     assert support.curve_count(curve) == 12 and not cyclic_flags(curve).any()
     assert curve.data.materials[0].name == "surfvol feature lines"
     out = capfd.readouterr().out
@@ -296,3 +298,14 @@ def test_undo_and_redo_in_a_window_session(addon, tmp_path):
     # factory startup scene has a "Cube" already.
     assert steps == [["operator", "Cube.001", attributes, 1], ["undo", "Cube.001", [], 0],
                      ["redo", "Cube.001", attributes, 1]]
+
+
+def test_replacing_the_curve_object_again_and_again_is_stable(addon):
+    # Regression: curve_io's Curves (4.1+) once set the "curve_type" attribute, which left
+    # Blender 4.3's cached type counts stale; replacing the child then crashed Blender in
+    # most runs within a few replacements.
+    obj = subdivided_cube(2)
+    for radius in np.linspace(0.01, 0.05, 8):
+        feature_lines(curve_radius=radius)
+        bpy.context.view_layer.update()
+    assert support.curve_count(curve_child(obj)) == 12
