@@ -127,7 +127,7 @@ def main():
         lines_obj = mesh_object("c) feature lines", vertices, triangles, 2 * SPACING)
         bpy.context.view_layer.objects.active = lines_obj
         start = time.perf_counter()
-        result = bpy.ops.surfvol.feature_lines(pipeline='CREASE', mark_freestyle=True, curve_radius=0.006)
+        result = bpy.ops.surfvol.feature_lines(pipeline='CREASE', mark_freestyle=True, curve_radius=0.009)
         if result != {'FINISHED'}:
             sys.exit(f"feature_lines_demo: surfvol.feature_lines returned {result}")
         print(f"feature_lines_demo: surfvol.feature_lines on {len(triangles):,} triangles in "

@@ -61,8 +61,8 @@ def test_feature_lines_demo_renders_patches_and_lines(addon, tmp_path):
     left, middle, right = (panels[:, 150 * k:150 * (k + 1)].reshape(-1, 3) for k in range(3))
     red_left = np.mean((left[:, 0] > left[:, 1] + 0.25) & (left[:, 0] > left[:, 2] + 0.25))
     # The feature-line tubes: dark pixels that the same mesh without curves (middle) lacks.
-    dark_middle, dark_right = (np.mean(p.max(axis=1) < 0.08) for p in (middle, right))
+    dark_middle, dark_right = (np.mean(p.max(axis=1) < 0.16) for p in (middle, right))
     hues_right = len(np.unique(np.round(right[right.max(axis=1) > 0.3] * 4), axis=0))  # patch colours
-    # measured (Blender 3.4): 0.023, 0.0018 against 0.0, 27
-    assert red_left > 0.01 and dark_right > 0.001 > dark_middle and hues_right > 8, \
+    # measured: red 0.023-0.024, dark 0.012 (3.4: bevelled Curve) / 0.0058 (4.3: Curves strands) against 0.0
+    assert red_left > 0.01 and dark_right > 0.002 > dark_middle and hues_right > 8, \
         (red_left, dark_right, dark_middle, hues_right)
