@@ -16,7 +16,6 @@ Workbench, which need an OpenGL context (xvfb-run) even in background mode.
 import argparse
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import bpy
@@ -83,16 +82,7 @@ def main():
         torus.data.materials.append(curvature_material())
         scene = bpy.context.scene
         stage(scene)
-        image = args.out / "curvature_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"curvature_demo: rendered {image} with Cycles ({SAMPLES} samples, {RESOLUTION[0]}x{RESOLUTION[1]}) "
-              f"in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "curvature_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0  # no curvature_demo.blend1 next to it
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"curvature_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "curvature_demo")
 
 
 main()

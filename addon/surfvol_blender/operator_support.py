@@ -39,13 +39,17 @@ def unavailable_message(context):
     return None
 
 
+def poll_with_message(operator_class, message):
+    """An operator's poll(): True if `message` (why it cannot run) is None, else shows it and False."""
+    if message:
+        operator_class.poll_message_set(message)
+    return message is None
+
+
 class ActiveMeshOperator:
     """Mixin for operators on the active mesh in Object Mode: greys them out,
     with the reason as the tooltip, when unavailable_message() objects."""
 
     @classmethod
     def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context))

@@ -57,6 +57,8 @@ def test_in_object_menu_for_f3_search(addon):
     assert addon.package.curvature.menu_entry in entries
     assert addon.package.glyphs.menu_entry in entries
     assert addon.package.hatching.menu_entry in entries
+    assert addon.package.feature_lines.menu_entry in entries
+    assert addon.package.feature_lines.edit_menu_entry in bpy.types.VIEW3D_MT_edit_mesh_vertices._dyn_ui_initialize()
 
 
 def test_volume_operators_in_import_and_render_menus(addon):
@@ -70,7 +72,8 @@ def test_panel_in_sidebar_tab(addon):
     context = SimpleNamespace(active_object=None, region=SimpleNamespace(width=300),
                               preferences=bpy.context.preferences)
     layout = draw_panel(panel, context)
-    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.hatching",
+    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.feature_lines",
+                                        "surfvol.feature_edit", "surfvol.feature_edit", "surfvol.hatching",
                                         "surfvol.volume_isosurface", "surfvol.volume_raycast"]
 
 

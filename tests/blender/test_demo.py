@@ -1,4 +1,5 @@
-"""blend_examples/curvature_demo.py renders red (convex) and blue (saddle) curvature colours."""
+"""The scenes of blend_examples/ render what they show (curvature colours, focal curves, feature lines,
+error colours, hatching)."""
 import shutil
 import subprocess
 
@@ -98,3 +99,22 @@ def test_hatching_demo_draws_ink_on_white(addon, tmp_path):
     # Both models are drawn: ink in the left and in the right half of the picture.
     image = grey.reshape(225, 400)  # Blender's images start at the bottom row
     assert np.mean(image[:, :200] < 0.5) > 0.005 and np.mean(image[:, 200:] < 0.5) > 0.005
+
+
+FEATURES_DEMO = REPO / "blend_examples" / "feature_lines_demo.py"
+
+
+def test_feature_lines_demo_renders_patches_and_lines(addon, tmp_path):
+    run_demo(FEATURES_DEMO, addon, tmp_path, "--samples", "2", "--resolution", "450", "210")
+    assert (tmp_path / "feature_lines_demo.blend").is_file()
+    rgb = image_pixels(tmp_path / "feature_lines_demo.png")[:, :3]
+    # Image rows run bottom to top; the panels are the thirds along x.
+    panels = rgb.reshape(210, 450, 3)
+    left, middle, right = (panels[:, 150 * k:150 * (k + 1)].reshape(-1, 3) for k in range(3))
+    red_left = np.mean((left[:, 0] > left[:, 1] + 0.25) & (left[:, 0] > left[:, 2] + 0.25))
+    # The feature-line tubes: dark pixels that the same mesh without curves (middle) lacks.
+    dark_middle, dark_right = (np.mean(p.max(axis=1) < 0.16) for p in (middle, right))
+    hues_right = len(np.unique(np.round(right[right.max(axis=1) > 0.3] * 4), axis=0))  # patch colours
+    # measured: red 0.023-0.024, dark 0.012 (3.4: bevelled Curve) / 0.0058 (4.3: Curves strands) against 0.0
+    assert red_left > 0.01 and dark_right > 0.002 > dark_middle and hues_right > 8, \
+        (red_left, dark_right, dark_middle, hues_right)
