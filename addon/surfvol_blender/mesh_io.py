@@ -6,10 +6,12 @@ attribute that the viewport and renderer use) are handled where they occur.
 """
 from dataclasses import dataclass
 
+import bpy
 import numpy as np
 
 # foreach_set key per attribute data type, and the value shape per vertex.
-_ATTRIBUTE_KEYS = {"FLOAT": ("value", ()), "FLOAT_VECTOR": ("vector", (3,)), "FLOAT_COLOR": ("color", (4,))}
+_ATTRIBUTE_KEYS = {"FLOAT": ("value", (), np.float32), "FLOAT_VECTOR": ("vector", (3,), np.float32),
+                   "FLOAT_COLOR": ("color", (4,), np.float32), "INT": ("value", (), np.int32)}
 
 
 class TopologyChanged(Exception):
@@ -28,6 +30,7 @@ class TriangleMesh:
     vertices: np.ndarray  # (n, 3) float64
     triangles: np.ndarray  # (m, 3) int32, Blender's loop triangles
     corner_normals: np.ndarray | None  # (3m, 3) float64, the normals of the triangles' corners, or None
+    non_triangles: int = 0  # faces with more than 3 corners (quads, n-gons), split into several triangles
 
 
 def _read(collection, key, count, components, dtype):
@@ -45,12 +48,13 @@ def _loop_normals(mesh):
     return _read(mesh.loops, "normal", count, 3, np.float32)
 
 
-def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
+def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals, same_vertices=True):
     """The object's mesh as a TriangleMesh, its topology untouched.
 
-    With `use_modifiers` the mesh is evaluated (modifiers, shape keys); the
-    result must then have the vertices of ``obj.data`` in the same order, else
-    TopologyChanged is raised. N-gons are triangulated the way Blender draws
+    With `use_modifiers` the mesh is evaluated (modifiers, shape keys); with
+    `same_vertices` the result must then have the vertices of ``obj.data`` in
+    the same order, else TopologyChanged is raised (results are stored on
+    them); without it any modifier is fine (exporters). N-gons are triangulated the way Blender draws
     them (loop triangles of a temporary copy). `corner_normals` also reads the
     normals of the triangles' corners.
     """
@@ -58,7 +62,7 @@ def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
     mesh = source.to_mesh()
     try:
         count = len(mesh.vertices)
-        if count != len(obj.data.vertices):
+        if same_vertices and count != len(obj.data.vertices):
             raise TopologyChanged(count, len(obj.data.vertices))
         mesh.calc_loop_triangles()
         triangle_count = len(mesh.loop_triangles)
@@ -70,31 +74,76 @@ def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
         if corner_normals:
             loops = _read(mesh.loop_triangles, "loops", triangle_count * 3, 1, np.uint32)
             normals = _loop_normals(mesh)[loops].astype(np.float64)
-        return TriangleMesh(vertices, triangles, normals)
+        sizes = _read(mesh.polygons, "loop_total", len(mesh.polygons), 1, np.int32)
+        return TriangleMesh(vertices, triangles, normals, int(np.count_nonzero(sizes > 3)))
     finally:
         source.to_mesh_clear()
 
 
-def write_point_attributes(mesh, attributes):
-    """Stores {name: (data_type, values)} as POINT attributes of `mesh`.
+def read_triangle_faces(mesh):
+    """(n, 3) float64 positions and (m, 3) int32 corners of the faces of `mesh`,
+    which must all be triangles (face i is triangle i)."""
+    vertices = _read(mesh.vertices, "co", len(mesh.vertices), 3, np.float32).astype(np.float64)
+    corners = _read(mesh.loops, "vertex_index", len(mesh.loops), 1, np.uint32).view(np.int32)
+    starts = _read(mesh.polygons, "loop_start", len(mesh.polygons), 1, np.uint32).view(np.int32)
+    return vertices, corners[starts[:, None] + np.arange(3)]
 
-    data_type is 'FLOAT', 'FLOAT_VECTOR' or 'FLOAT_COLOR'; values has one row
-    per vertex. An existing attribute of that name with another type or domain
-    is replaced.
+
+def write_point_attributes(mesh, attributes):
+    """Stores {name: (data_type, values)} as POINT attributes of `mesh` (see write_attributes)."""
+    write_attributes(mesh, 'POINT', attributes)
+
+
+def write_attributes(mesh, domain, attributes):
+    """Stores {name: (data_type, values)} as attributes of `mesh` on `domain`
+    ('POINT', 'FACE' or 'CORNER').
+
+    data_type is 'FLOAT', 'FLOAT_VECTOR', 'FLOAT_COLOR' or 'INT'; values has
+    one row per element of the domain. An existing attribute of that name
+    with another type or domain is replaced.
     """
+    count = {'POINT': len(mesh.vertices), 'FACE': len(mesh.polygons), 'CORNER': len(mesh.loops)}[domain]
     for name, (data_type, values) in attributes.items():
-        key, shape = _ATTRIBUTE_KEYS[data_type]
-        values = np.ascontiguousarray(values, dtype=np.float32)
-        if values.shape != (len(mesh.vertices), *shape):
-            raise ValueError(f"attribute {name!r}: {values.shape} values for {len(mesh.vertices)} vertices")
+        key, shape, dtype = _ATTRIBUTE_KEYS[data_type]
+        values = np.ascontiguousarray(values, dtype=dtype)
+        if values.shape != (count, *shape):
+            raise ValueError(f"attribute {name!r}: {values.shape} values for {count} {domain} elements")
         attribute = mesh.attributes.get(name)
-        if attribute is not None and (attribute.data_type != data_type or attribute.domain != 'POINT'):
+        if attribute is not None and (attribute.data_type != data_type or attribute.domain != domain):
             mesh.attributes.remove(attribute)
             attribute = None
         if attribute is None:
-            attribute = mesh.attributes.new(name, data_type, 'POINT')
+            attribute = mesh.attributes.new(name, data_type, domain)
         attribute.data.foreach_set(key, values.ravel())
     mesh.update()
+
+
+def corner_faces(mesh):
+    """(loops,) int32: the face of every face corner."""
+    starts = _read(mesh.polygons, "loop_start", len(mesh.polygons), 1, np.int32)
+    sizes = _read(mesh.polygons, "loop_total", len(mesh.polygons), 1, np.int32)
+    faces = np.empty(len(mesh.loops), np.int32)
+    # Corner starts[f] + k belongs to face f, for k < sizes[f].
+    offsets = np.arange(len(mesh.loops)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    faces[np.repeat(starts, sizes) + offsets] = np.repeat(np.arange(len(sizes), dtype=np.int32), sizes)
+    return faces
+
+
+def new_triangle_mesh(name, vertices, triangles):
+    """A new mesh datablock with the (n, 3) vertices and (m, 3) triangles, edges computed."""
+    mesh = bpy.data.meshes.new(name)
+    count = len(triangles)
+    mesh.vertices.add(len(vertices))
+    mesh.vertices.foreach_set("co", np.ascontiguousarray(vertices, np.float32).ravel())
+    mesh.loops.add(3 * count)
+    mesh.loops.foreach_set("vertex_index", np.ascontiguousarray(triangles, np.int32).ravel())
+    mesh.polygons.add(count)
+    mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * count, 3, dtype=np.int32))
+    # Blender < 4.0 stores the corner count per face; 4.0+ derives it from the starts (read-only).
+    if not bpy.types.MeshPolygon.bl_rna.properties["loop_total"].is_readonly:
+        mesh.polygons.foreach_set("loop_total", np.full(count, 3, np.int32))
+    mesh.update(calc_edges=True)
+    return mesh
 
 
 def show_color_attribute(mesh, name):

@@ -6,6 +6,6 @@ Each module listed here provides
 - ``draw_panel(layout, context)``: its part of the "surfvol" sidebar tab.
 Adding a capability is one line here; __init__ and panel need no change.
 """
-from . import curvature, glyphs
+from . import connectivity, curvature, glyphs
 
-MODULES = (curvature, glyphs)
+MODULES = (curvature, glyphs, connectivity)

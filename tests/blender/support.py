@@ -1,12 +1,17 @@
 """Helpers for the Blender tests: test meshes and attribute access as numpy arrays."""
+import json
+import shutil
+import subprocess
 from pathlib import Path
 
 import bpy
 import numpy as np
+import pytest
 
 ATTRIBUTES = {"curv_k1": 'FLOAT', "curv_k2": 'FLOAT', "curv_mean": 'FLOAT', "curv_gauss": 'FLOAT',
               "curv_dir1": 'FLOAT_VECTOR', "curv_dir2": 'FLOAT_VECTOR', "curv_color": 'FLOAT_COLOR'}
 _KEYS = {'FLOAT': ("value", 1), 'FLOAT_VECTOR': ("vector", 3), 'FLOAT_COLOR': ("color", 4)}
+UNDO_SESSION = Path(__file__).with_name("undo_session.py")
 
 
 def point_attribute(mesh, name):
@@ -107,3 +112,20 @@ def curvature_glyphs(**properties):
     result = bpy.ops.surfvol.curvature_glyphs(**properties)
     assert result == {'FINISHED'}, result
     return glyphs(bpy.context.active_object)
+
+
+def run_undo_session(addon, tmp_path, *scenario):
+    """The steps that undo_session.py recorded for `scenario` (arguments after the result path)."""
+    xvfb_run = shutil.which("xvfb-run")
+    if xvfb_run is None:
+        pytest.fail("xvfb-run not found: the undo test needs Blender with a window (apt-get install xvfb)",
+                    pytrace=False)
+    result = tmp_path / "undo.json"
+    # The user directories (environment) are this session's, so the installed add-on is found.
+    command = [xvfb_run, "-a", "-s", "-screen 0 1280x720x24", bpy.app.binary_path, "--factory-startup",
+               "--python-exit-code", "1", "--python", str(UNDO_SESSION), "--", addon.name, str(result), *scenario]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=180)
+    assert result.exists(), f"exit code {process.returncode}\n{process.stdout}\n{process.stderr}"
+    outcome = json.loads(result.read_text())
+    assert outcome["error"] is None, outcome["error"]
+    return outcome["steps"]

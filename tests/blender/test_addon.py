@@ -64,7 +64,8 @@ def test_panel_in_sidebar_tab(addon):
     context = SimpleNamespace(active_object=None, region=SimpleNamespace(width=300),
                               preferences=bpy.context.preferences)
     layout = draw_panel(panel, context)
-    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs"]
+    assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.stripify",
+                                        "surfvol.import_svc", "surfvol.export_svc"]
 
 
 def test_panel_offers_the_viewport_colour_after_a_run(addon):

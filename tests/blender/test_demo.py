@@ -46,3 +46,22 @@ def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
     green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
     red = np.mean((rgb[:, 0] > rgb[:, 1] + 0.15) & (rgb[:, 0] > rgb[:, 2] + 0.15))
     assert green > 0.03 and red > 0.02, (green, red)
+
+
+STRIPIFY_DEMO = REPO / "blend_examples" / "stripify_demo.py"
+
+
+def test_stripify_demo_renders_many_strip_colours(addon, tmp_path):
+    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+               "--python", str(STRIPIFY_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
+               "--samples", "4", "--resolution", "400", "300"]
+    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    assert (tmp_path / "stripify_demo.blend").is_file()
+    rgb = image_pixels(tmp_path / "stripify_demo.png")[:, :3]
+    high, low = rgb.max(axis=1), rgb.min(axis=1)
+    coloured = (high - low) > 0.25 * np.maximum(high, 1e-6)  # saturated: a strip, not the grey background
+    hue = np.arctan2(np.sqrt(3) * (rgb[:, 1] - rgb[:, 2]), 2 * rgb[:, 0] - rgb[:, 1] - rgb[:, 2])[coloured]
+    bins = np.bincount(((hue + np.pi) / (2 * np.pi) * 24).astype(int) % 24, minlength=24)
+    assert np.mean(coloured) > 0.15, np.mean(coloured)
+    assert np.count_nonzero(bins > 0.01 * len(hue)) >= 18, bins  # strips of every hue, not one colour

@@ -1,0 +1,113 @@
+"""Stripification demo: the triangle strips of thesis Section 4.4 on fandisk.
+
+    blender --background --factory-startup --python-exit-code 1 \\
+        --python blend_examples/stripify_demo.py -- --addon dist/surfvol_blender.zip --out build/demo
+
+--addon is an add-on zip made by tools/package_addon.py (legacy or extension
+layout) or an add-on folder that carries its native module; it is enabled from
+a temporary copy, as in curvature_demo.py.
+
+Reads ../shared/data/meshes/fandisk.off (12,946 triangles), runs
+surfvol.stripify (optimal extension), shows strip_color (one hue per strip,
+darker towards the strip's end) through a material Attribute node, flat
+shaded, and writes <out>/stripify_demo.png and .blend (Cycles on the CPU: no
+GPU or X server needed).
+"""
+import argparse
+import math
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import bpy
+from mathutils import Vector
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import demo_support  # noqa: E402 (next to this script)
+
+MESH = Path(__file__).resolve().parents[2] / "shared" / "data" / "meshes" / "fandisk.off"
+VIEW_DIRECTION = Vector((-1.0, -1.6, 1.0)).normalized()  # from the object's centre towards the camera
+
+
+def parse_arguments():
+    parser = argparse.ArgumentParser(prog="stripify_demo.py", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser.add_argument("--mesh", type=Path, default=MESH, help="OFF/PLY/OBJ mesh (default: fandisk)")
+    parser.add_argument("--samples", type=int, default=16, help="Cycles samples")
+    parser.add_argument("--resolution", type=int, nargs=2, default=(800, 600), metavar=("X", "Y"))
+    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+
+
+def strip_material():
+    """Base colour from the strip_color attribute; matte, so the hues stay readable."""
+    material = bpy.data.materials.new("Strips")
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_type = 'GEOMETRY'
+    attribute.attribute_name = "strip_color"
+    attribute.location = (-300, 300)
+    shader = nodes["Principled BSDF"]
+    shader.inputs["Roughness"].default_value = 0.8
+    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
+    return material
+
+
+def look_at(obj, target):
+    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
+
+
+def stage(scene, obj, samples, resolution):
+    """Camera framing the object's bounding sphere, a sun, the studio world."""
+    corners = [obj.matrix_world @ Vector(corner) for corner in obj.bound_box]
+    centre = sum(corners, Vector()) / 8
+    radius = max((corner - centre).length for corner in corners)
+    bpy.ops.object.camera_add()
+    camera = bpy.context.active_object
+    camera.data.lens = 50
+    half_angle = math.atan(camera.data.sensor_width / (2 * camera.data.lens)) * min(resolution) / max(resolution)
+    camera.location = centre + VIEW_DIRECTION * (radius / math.sin(half_angle))
+    look_at(camera, centre)
+    scene.camera = camera
+    bpy.ops.object.light_add(type='SUN', location=centre + Vector((1, -2, 3)))
+    sun = bpy.context.active_object
+    sun.data.energy = 3.0
+    look_at(sun, centre)
+    demo_support.studio_world(scene)
+    demo_support.cycles_settings(scene, samples, resolution)
+
+
+def main():
+    args = parse_arguments()
+    args.out.mkdir(parents=True, exist_ok=True)
+    if not args.mesh.is_file():
+        sys.exit(f"stripify_demo: mesh not found: {args.mesh}")
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with tempfile.TemporaryDirectory(prefix="surfvol-demo-") as directory:
+        addon = demo_support.enable_addon(args.addon, Path(directory), "stripify_demo")
+        vertices, triangles = addon.native.module.read_mesh(str(args.mesh))
+        obj = bpy.data.objects.new(args.mesh.stem, addon.mesh_io.new_triangle_mesh(args.mesh.stem, vertices,
+                                                                                  triangles))
+        bpy.context.collection.objects.link(obj)
+        bpy.context.view_layer.objects.active = obj
+        result = bpy.ops.surfvol.stripify(extension='OPTIMAL')
+        if result != {'FINISHED'}:
+            sys.exit(f"stripify_demo: surfvol.stripify returned {result}")
+        obj.data.materials.append(strip_material())
+        scene = bpy.context.scene
+        stage(scene, obj, args.samples, tuple(args.resolution))
+        image = args.out / "stripify_demo.png"
+        scene.render.filepath = str(image)
+        start = time.perf_counter()
+        bpy.ops.render.render(write_still=True)
+        print(f"stripify_demo: rendered {image} with Cycles ({args.samples} samples, "
+              f"{args.resolution[0]}x{args.resolution[1]}) in {time.perf_counter() - start:.1f} s")
+        blend = args.out / "stripify_demo.blend"
+        bpy.context.preferences.filepaths.save_version = 0  # no .blend1 next to it
+        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+        print(f"stripify_demo: saved {blend}")
+
+
+main()
