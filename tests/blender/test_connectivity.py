@@ -1,5 +1,6 @@
 """.svc export/import and surfvol.stripify (addon/surfvol_blender/connectivity.py)."""
 import re
+import zlib
 
 import bpy
 import numpy as np
@@ -120,8 +121,9 @@ def test_modifiers_are_applied_on_export_if_asked(addon, tmp_path):
     export(tmp_path / "without.svc", position_bits=0, use_modifiers=False)
     with_modifiers = len(import_svc(tmp_path / "with.svc").data.polygons)
     without = len(import_svc(tmp_path / "without.svc").data.polygons)
-    # 16 x 8 sphere: 112 quads and 32 triangles = 256 triangles; subdivided once: 576 quads = 1152 triangles.
-    assert (without, with_modifiers) == (256, 1152)
+    # 16 x 8 sphere: 96 quads and 32 triangles = 224 triangles; subdivided once, every quad becomes 4 quads
+    # and every triangle 3: 480 quads = 960 triangles.
+    assert (without, with_modifiers) == (224, 960)
 
 
 def test_file_without_positions_puts_the_vertices_at_the_origin(addon, surfvol, tmp_path, capfd):
@@ -145,10 +147,10 @@ def nothing_created(before):
 
 
 @pytest.mark.parametrize("damage, message", [
-    (lambda data: data[:len(data) // 2], "checksum|truncated|short|end"),
-    (lambda data: data[:20] + bytes([data[20] ^ 0x10]) + data[21:], "checksum"),
-    (lambda data: b"PLY " + data[4:], "magic|not a .svc"),
-    (lambda data: b"", "empty|short|truncated|magic"),
+    (lambda data: data[:len(data) // 2], r"checksum mismatch \(truncated or damaged\)"),
+    (lambda data: data[:20] + bytes([data[20] ^ 0x10]) + data[21:], "checksum mismatch"),
+    (lambda data: b"PLY " + data[4:], "not a .svc file"),
+    (lambda data: b"", "not a .svc file"),
 ])
 def test_corrupt_file_is_refused_and_nothing_created(addon, surfvol, tmp_path, damage, message):
     support.torus(1.0, 0.25, 24, 8)
@@ -160,6 +162,24 @@ def test_corrupt_file_is_refused_and_nothing_created(addon, surfvol, tmp_path, d
     with pytest.raises(RuntimeError, match=r"surfvol: cannot import bad\.svc: .*") as error:
         bpy.ops.surfvol.import_svc(filepath=str(bad))
     assert re.search(message, str(error.value), re.IGNORECASE), str(error.value)
+    assert nothing_created(before)
+
+
+@pytest.mark.parametrize("byte, message", [
+    (45, r"invalid connectivity code at node \d+ \(postorder\)"),  # inside the arithmetic-coded payload
+    (13, r"connectivity stream, byte 1 \(coder\): unknown coder"),
+])
+def test_damage_behind_a_valid_checksum_is_found_by_the_decoder(addon, surfvol, tmp_path, byte, message):
+    shared_mesh(addon, surfvol, "eight")
+    good = tmp_path / "good.svc"
+    export(good)
+    body = bytearray(good.read_bytes()[:-4])
+    body[byte] ^= 0x01
+    bad = tmp_path / "bad.svc"
+    bad.write_bytes(bytes(body) + zlib.crc32(body).to_bytes(4, "little"))
+    before = (set(bpy.data.objects), set(bpy.data.meshes))
+    with pytest.raises(RuntimeError, match=r"surfvol: cannot import bad\.svc: " + message):
+        bpy.ops.surfvol.import_svc(filepath=str(bad))
     assert nothing_created(before)
 
 
