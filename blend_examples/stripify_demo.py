@@ -35,7 +35,7 @@ def parse_arguments():
     parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
     parser.add_argument("--out", required=True, type=Path, help="output directory")
     parser.add_argument("--mesh", type=Path, default=MESH, help="OFF/PLY/OBJ mesh (default: fandisk)")
-    parser.add_argument("--samples", type=int, default=16, help="Cycles samples")
+    parser.add_argument("--samples", type=int, default=32, help="Cycles samples")
     parser.add_argument("--resolution", type=int, nargs=2, default=(800, 600), metavar=("X", "Y"))
     return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
@@ -68,12 +68,15 @@ def stage(scene, obj, samples, resolution):
     camera = bpy.context.active_object
     camera.data.lens = 50
     half_angle = math.atan(camera.data.sensor_width / (2 * camera.data.lens)) * min(resolution) / max(resolution)
-    camera.location = centre + VIEW_DIRECTION * (radius / math.sin(half_angle))
+    # The bounding sphere fits the frame at radius / sin(half angle); the mesh fills
+    # only part of its sphere, so come a little closer.
+    camera.location = centre + VIEW_DIRECTION * (0.8 * radius / math.sin(half_angle))
     look_at(camera, centre)
     scene.camera = camera
-    bpy.ops.object.light_add(type='SUN', location=centre + Vector((1, -2, 3)))
+    # Light from behind the camera's right shoulder: every face the camera sees is lit.
+    bpy.ops.object.light_add(type='SUN', location=centre + VIEW_DIRECTION * radius + Vector((radius, 0, radius)))
     sun = bpy.context.active_object
-    sun.data.energy = 3.0
+    sun.data.energy = 2.5
     look_at(sun, centre)
     demo_support.studio_world(scene)
     demo_support.cycles_settings(scene, samples, resolution)
