@@ -59,13 +59,10 @@ def strip_colors(strip_id, strip_index):
     hue = (strip_id * 0.6180339887498949) % 1.0
     saturation = 0.7
     value = 1.0 - 0.45 * strip_index / np.maximum(length - 1, 1)
-    # HSV to RGB, vectorised (colorsys.hsv_to_rgb per element).
-    sector = np.floor(hue * 6.0).astype(np.int64) % 6
-    f = hue * 6.0 - np.floor(hue * 6.0)
-    p, q, t = value * (1 - saturation), value * (1 - saturation * f), value * (1 - saturation * (1 - f))
-    rgb = np.select([sector[:, None] == k for k in range(6)],
-                    [np.stack(c, axis=1) for c in ((value, t, p), (q, value, p), (p, value, t),
-                                                    (p, q, value), (t, p, value), (value, p, q))])
+    # HSV to RGB for whole arrays: channel c is v (1 - s clamp(min(k, 4 - k), 0, 1)),
+    # k = (n + 6 h) mod 6 with n = 5, 3, 1 for red, green, blue.
+    k = (np.array([5.0, 3.0, 1.0]) + 6.0 * hue[:, None]) % 6.0
+    rgb = value[:, None] * (1.0 - saturation * np.clip(np.minimum(k, 4.0 - k), 0.0, 1.0))
     return np.column_stack([rgb, np.ones(len(strip_id))]).astype(np.float32)
 
 
@@ -121,7 +118,7 @@ class SURFVOL_OT_export_svc(bpy.types.Operator, ExportHelper):
         self.report({'INFO'}, f"surfvol: exported {obj.name!r} to {path.name}: {_plural(len(mesh.vertices), 'vertex', 'vertices')}, "
                     f"{_plural(len(mesh.triangles), 'triangle')}{_triangulated_note(mesh)}; connectivity "
                     f"{encoded.bits_per_vertex:.3f} bits per vertex ({self.coder.lower()}, payload "
-                    f"{encoded.payload_bits / vertices:.3f}), {_plural(encoded.nodes, 'strip')}, "
+                    f"{encoded.payload_bits / vertices:.3f}), {_plural(encoded.nodes, 'zig-zag strip')}, "
                     f"{_plural(encoded.splits, 'split')}; file {path.stat().st_size:,} bytes ({positions}) in "
                     f"{format_duration(time.perf_counter() - start)}")
         return {'FINISHED'}
