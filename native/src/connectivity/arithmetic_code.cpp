@@ -17,19 +17,6 @@
 namespace surfvol::detail {
 namespace {
 
-constexpr int kHistoryBits = 8;
-
-// The FIXED bits, each coded with the model of the bits before it.
-class HistoryModel {
- public:
-  BitModel& model() { return models_[history_]; }
-  void push(bool bit) { history_ = uint32_t(((history_ << 1) | (bit ? 1 : 0)) & ((1u << kHistoryBits) - 1)); }
-
- private:
-  BitModel models_[1u << kHistoryBits];
-  uint32_t history_ = 0;
-};
-
 class ArithmeticNodeReader final : public StripNodeReader {
  public:
   ArithmeticNodeReader(std::span<const uint8_t> payload, StripTraversal order) : rc_(payload), order_(order) {}

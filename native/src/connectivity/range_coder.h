@@ -72,6 +72,19 @@ class RangeEncoder {
   }
 };
 
+// The bit-history context of F&AC (arithmetic_code.cpp): every bit is coded
+// with the adaptive model chosen by the 8 bits before it.
+class HistoryModel {
+ public:
+  static constexpr int history_bits = 8;
+  BitModel& model() { return models_[history_]; }
+  void push(bool bit) { history_ = uint32_t(((history_ << 1) | (bit ? 1 : 0)) & ((1u << history_bits) - 1)); }
+
+ private:
+  BitModel models_[1u << history_bits];
+  uint32_t history_ = 0;
+};
+
 class RangeDecoder {
  public:
   explicit RangeDecoder(std::span<const uint8_t> bytes) : p_(bytes.data()), end_(bytes.data() + bytes.size()) {

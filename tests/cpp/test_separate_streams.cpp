@@ -1,0 +1,135 @@
+// Separate tree and strip-length streams (Table 4.2): the traversals against
+// an independent recursive implementation, the raw sizes, and the coded
+// sizes on the shared meshes.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <numeric>
+#include <random>
+
+#include "connectivity_support.h"
+#include "surfvol/connectivity_streams.h"
+#include "surfvol/errors.h"
+
+namespace surfvol {
+namespace {
+
+// Recursively, from the preorder: node i's left child is i + 1, its right
+// child follows the left subtree (no right subtree at a split).
+struct Recursive {
+  const StripTree& t;
+  std::vector<uint32_t> pre, in, post, depth_of;
+  std::vector<std::vector<uint32_t>> levels;  // per component
+
+  bool split(uint32_t v) const {
+    for (const auto& s : t.splits)
+      if (s.node == v) return true;
+    return false;
+  }
+  // Returns the node after v's subtree.
+  uint32_t walk(uint32_t v, uint32_t depth, std::vector<std::vector<uint32_t>>& by_depth) {
+    if (by_depth.size() <= depth) by_depth.resize(depth + 1);
+    by_depth[depth].push_back(v);
+    pre.push_back(v);
+    uint32_t next = v + 1;
+    if (t.children[v] & strip_children::left_bit) next = walk(next, depth + 1, by_depth);
+    in.push_back(v);
+    if ((t.children[v] & strip_children::right_bit) && !split(v)) next = walk(next, depth + 1, by_depth);
+    post.push_back(v);
+    return next;
+  }
+  explicit Recursive(const StripTree& tree) : t(tree) {
+    uint32_t start = 0;
+    std::vector<uint32_t> level;
+    for (const auto& c : t.components) {
+      std::vector<std::vector<uint32_t>> by_depth;
+      EXPECT_EQ(walk(start, 0, by_depth), start + c.nodes);
+      // Breadth first with the left child first = by depth, then preorder within a depth.
+      for (const auto& d : by_depth) level.insert(level.end(), d.begin(), d.end());
+      start += c.nodes;
+    }
+    levels.push_back(level);
+  }
+};
+
+void expect_orders(const StripTree& tree, const std::string& what) {
+  const Recursive r(tree);
+  EXPECT_EQ(strip_node_order(tree, StripNodeOrder::Preorder), r.pre) << what;
+  EXPECT_EQ(strip_node_order(tree, StripNodeOrder::Inorder), r.in) << what;
+  EXPECT_EQ(strip_node_order(tree, StripNodeOrder::Postorder), r.post) << what;
+  EXPECT_EQ(strip_node_order(tree, StripNodeOrder::LevelOrder), r.levels[0]) << what;
+  std::vector<uint32_t> identity(tree.num_nodes());
+  std::iota(identity.begin(), identity.end(), 0u);
+  EXPECT_EQ(r.pre, identity) << what;
+}
+
+TEST(SeparateStreams, TraversalsMatchARecursiveWalkOnRandomTrees) {
+  std::mt19937 rng(7);
+  for (int i = 0; i < 200; ++i) {
+    const StripTree tree = test::random_planar_tree(rng, 1 + rng() % 60, i % 2 == 0);
+    expect_orders(tree, "random tree " + std::to_string(i));
+  }
+}
+
+TEST(SeparateStreams, TraversalsMatchARecursiveWalkOnMeshesWithSplits) {
+  for (const char* name : {"eight", "turbine", "mech-holes-shark", "rotor"}) {  // genus 2, 11; holes
+    const StripTree tree = encode_strip_tree(test::shared_mesh(name).view()).tree;
+    ASSERT_FALSE(tree.splits.empty()) << name;
+    expect_orders(tree, name);
+  }
+}
+
+TEST(SeparateStreams, HandWorkedTree) {
+  // S(1) with left L(1) -> E(1) leaf, and right R(2) -> E(1): preorder 0 1 2 3 4.
+  //        0
+  //      1   3
+  //     2      4
+  StripTree t;
+  t.lengths = {1, 1, 1, 2, 1};
+  t.children = {strip_children::S, strip_children::L, strip_children::E, strip_children::R, strip_children::E};
+  t.components = {{5, false}};
+  t.num_vertices = 7;
+  ASSERT_NO_THROW(validate_strip_tree(t));
+  EXPECT_EQ(strip_node_order(t, StripNodeOrder::Inorder), (std::vector<uint32_t>{2, 1, 0, 3, 4}));
+  EXPECT_EQ(strip_node_order(t, StripNodeOrder::Postorder), (std::vector<uint32_t>{2, 1, 4, 3, 0}));
+  EXPECT_EQ(strip_node_order(t, StripNodeOrder::LevelOrder), (std::vector<uint32_t>{0, 1, 3, 2, 4}));
+  const SeparateStreamSizes s = separate_stream_sizes(t);
+  EXPECT_EQ(s.raw_zaks, 11u);  // 1 1 1 0 0 0 1 0 1 0 0
+  EXPECT_EQ(s.raw_letters, 10u);
+  EXPECT_EQ(s.raw_unary_lengths, 6u);
+}
+
+TEST(SeparateStreams, InvalidTreesAreRefused) {
+  StripTree t;
+  t.lengths = {2};
+  t.children = {strip_children::L};  // needs a left child
+  t.components = {{1, false}};
+  EXPECT_THROW(strip_node_order(t, StripNodeOrder::Inorder), ParseError);
+  EXPECT_THROW(separate_stream_sizes(t), ParseError);
+}
+
+TEST(SeparateStreams, RawSizesAndCodedSizesOnEverySharedMesh) {
+  const auto paths = test::shared_mesh_paths();
+  ASSERT_EQ(paths.size(), 17u) << "shared meshes missing under " SURFVOL_SHARED_DATA;
+  for (const std::string& path : paths) {
+    const StripTree tree = encode_strip_tree(test::mesh_at(path).view()).tree;
+    const SeparateStreamSizes s = separate_stream_sizes(tree);
+    const std::size_t n = tree.num_nodes(), t = std::accumulate(tree.lengths.begin(), tree.lengths.end(), std::size_t(0));
+    EXPECT_EQ(s.raw_zaks, 2 * n + tree.components.size()) << path;
+    EXPECT_EQ(s.raw_letters, 2 * n) << path;
+    EXPECT_EQ(s.raw_unary_lengths, t) << path;
+    // Adaptive coding of these streams never costs more than the raw bits
+    // plus the coder's start-up (8 models per context to learn) and flush.
+    for (std::size_t bits : {s.tree_letters_preorder, s.tree_letters_postorder})
+      EXPECT_LT(bits, s.raw_letters + 64) << path;
+    EXPECT_LT(s.tree_zaks_preorder, s.raw_zaks + 64) << path;
+    for (std::size_t bits : {s.lengths_preorder, s.lengths_inorder, s.lengths_postorder, s.lengths_level_order})
+      EXPECT_LT(bits, t + 64) << path;
+    // Huffman of the lengths: at least one bit per node, at most unary's t bits.
+    EXPECT_GE(s.lengths_huffman_preorder, n) << path;
+    EXPECT_LE(s.lengths_huffman_preorder, t) << path;
+  }
+}
+
+}  // namespace
+}  // namespace surfvol
