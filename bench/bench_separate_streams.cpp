@@ -1,7 +1,9 @@
-// Table 4.2 on the shared meshes: the strip tree and the strip lengths coded
-// as separate streams in every traversal (surfvol/connectivity_streams.h),
-// beside the interwoven F&AC symbols of Table 4.1. Bits per vertex. Prints a
-// markdown table for docs/connectivity.md. Sizes only (deterministic), no timing.
+// Tables 4.2 and 4.3 on the shared meshes (surfvol/connectivity_streams.h):
+// the strip tree and the strip lengths coded as separate streams in every
+// traversal, beside the interwoven F&AC symbols of Table 4.1; then
+// tree-first transmission with offsets into the legal lengths against
+// strip-lengths-first (FIXED / F&AC). Bits per vertex. Prints markdown
+// tables for docs/connectivity.md. Sizes only (deterministic), no timing.
 //
 //   bench_separate_streams [MESH.off ...]   (default: ../shared/data/meshes/*.off)
 #include <algorithm>
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
       if (e.path().extension() == ".off") paths.push_back(e.path().string());
     std::sort(paths.begin(), paths.end());
   }
+  std::vector<std::string> table_43;
   std::printf("| mesh | V | t_pre,1 | t_pre,2 | t_post,2 | s_pre,H | s_pre | s_post | s_in | s_level | best sum | "
               "F&AC interwoven |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& path : paths) {
@@ -40,6 +43,19 @@ int main(int argc, char** argv) {
                 bpv(s.tree_letters_preorder), bpv(s.tree_letters_postorder), bpv(s.lengths_huffman_preorder),
                 bpv(s.lengths_preorder), bpv(s.lengths_postorder), bpv(s.lengths_inorder), bpv(s.lengths_level_order),
                 bpv(best_tree + best_lengths), bpv(interwoven.payload_bits));
+    const TreeFirstSizes first = tree_first_sizes(e.tree);
+    ConnectivityStreamSizes fixed, lengths_first;
+    write_connectivity_stream(e.tree, {ConnectivityCoder::Fixed, StripTraversal::Postorder}, &fixed);
+    write_connectivity_stream(e.tree, {ConnectivityCoder::Arithmetic, StripTraversal::Postorder}, &lengths_first);
+    char row[512];
+    std::snprintf(row, sizeof row, "| %s | %.1f%% | %.1f%% | %.2f | %.2f | %.2f | %.2f |\n",
+                  std::filesystem::path(path).stem().c_str(), 100.0 * double(first.one_choice) / double(e.tree.num_nodes()),
+                  100.0 * double(first.two_choices) / double(e.tree.num_nodes()), bpv(first.huffman),
+                  bpv(first.arithmetic), bpv(fixed.payload_bits), bpv(lengths_first.payload_bits));
+    table_43.push_back(row);
   }
+  std::printf("\n| mesh | nodes with 1 legal length | with 2 | tree first post,H | tree first post (AC) | "
+              "lengths first (FIXED) | lengths first (F&AC) |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& row : table_43) std::printf("%s", row.c_str());
   return 0;
 }

@@ -131,5 +131,88 @@ TEST(SeparateStreams, RawSizesAndCodedSizesOnEverySharedMesh) {
   }
 }
 
+// Tree first (4.3.4): the legal sets agree with the validator. Every
+// length is inside its set, and the first length beyond it (same parity
+// class) makes validate_strip_tree refuse the tree at that node.
+void expect_legal_sets_match_the_validator(const StripTree& tree, const std::string& what, std::size_t probes) {
+  const LegalLengths legal = legal_lengths(tree);
+  std::vector<std::size_t> closed_roots;
+  std::size_t start = 0;
+  for (const auto& c : tree.components) {
+    if (c.closed) closed_roots.push_back(start);
+    start += c.nodes;
+  }
+  const std::size_t n = tree.num_nodes(), step = std::max<std::size_t>(1, n / probes);
+  for (std::size_t v = 0; v < n; ++v) {
+    ASSERT_GE(legal.count[v], 1u) << what << " node " << v;
+    ASSERT_LT(legal.offset[v], legal.count[v]) << what << " node " << v;
+    if (v % step != 0 || std::find(closed_roots.begin(), closed_roots.end(), v) != closed_roots.end()) continue;
+    const uint8_t c = tree.children[v];
+    // The largest legal length and the next one of the same class.
+    const uint32_t count = legal.count[v];
+    const uint32_t largest = c == strip_children::L ? 2 * count - 1 : c == strip_children::R ? (count == 1 ? 1 : 2 * (count - 1)) : count;
+    const uint32_t beyond = c == strip_children::L ? largest + 2 : c == strip_children::R ? (largest == 1 ? 2 : largest + 2) : largest + 1;
+    StripTree broken = tree;
+    broken.lengths[v] = beyond;
+    try {
+      validate_strip_tree(broken);
+      ADD_FAILURE() << what << ": node " << v << " accepts length " << beyond << " beyond its " << count << " legal lengths";
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("at node " + std::to_string(v) + " "), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(TreeFirst, LegalSetsAgreeWithTheValidatorOnRandomTrees) {
+  std::mt19937 rng(11);
+  for (int i = 0; i < 100; ++i)
+    expect_legal_sets_match_the_validator(test::random_planar_tree(rng, 1 + rng() % 80, i % 2 == 0),
+                                          "random tree " + std::to_string(i), 1000);
+}
+
+TEST(TreeFirst, LegalSetsAgreeWithTheValidatorOnEverySharedMesh) {
+  const auto paths = test::shared_mesh_paths();
+  ASSERT_EQ(paths.size(), 17u) << "shared meshes missing under " SURFVOL_SHARED_DATA;
+  for (const std::string& path : paths)
+    expect_legal_sets_match_the_validator(encode_strip_tree(test::mesh_at(path).view()).tree, test::stem(path), 40);
+}
+
+TEST(TreeFirst, LeavesAndLNodesAboveLeavesAreFree) {
+  // The hand-worked tree of HandWorkedTree: leaves 2 and 4 ({1}), L-node 1
+  // above a leaf ({1}), R-node 3 above a leaf ({1, 2}), root S with
+  // b_l = 4, b_r = 3: lengths 1..4.
+  StripTree t;
+  t.lengths = {1, 1, 1, 2, 1};
+  t.children = {strip_children::S, strip_children::L, strip_children::E, strip_children::R, strip_children::E};
+  t.components = {{5, false}};
+  t.num_vertices = 7;
+  const LegalLengths legal = legal_lengths(t);
+  EXPECT_EQ(legal.count, (std::vector<uint32_t>{4, 1, 1, 2, 1}));
+  EXPECT_EQ(legal.offset, (std::vector<uint32_t>{0, 0, 0, 1, 0}));
+  const TreeFirstSizes s = tree_first_sizes(t);
+  EXPECT_EQ(s.one_choice, 3u);
+  EXPECT_EQ(s.two_choices, 1u);
+}
+
+TEST(TreeFirst, ClosedRootsHaveOneLegalLength) {
+  const StripTree tree = encode_strip_tree(test::shared_mesh("fandisk").view()).tree;
+  ASSERT_TRUE(tree.components[0].closed);
+  EXPECT_EQ(legal_lengths(tree).count[0], 1u);
+}
+
+TEST(TreeFirst, OffsetsCostLessThanLengthsOnEverySharedMesh) {
+  // The same tree bits, the lengths replaced by offsets into smaller sets:
+  // the arithmetic-coded pairs beat the separate streams' best tree plus
+  // unary postorder lengths.
+  for (const std::string& path : test::shared_mesh_paths()) {
+    const StripTree tree = encode_strip_tree(test::mesh_at(path).view()).tree;
+    const TreeFirstSizes first = tree_first_sizes(tree);
+    const SeparateStreamSizes separate = separate_stream_sizes(tree);
+    EXPECT_LT(first.arithmetic, separate.tree_letters_postorder + separate.lengths_postorder) << path;
+    const auto leaves = std::count(tree.children.begin(), tree.children.end(), strip_children::E);
+    EXPECT_GE(first.one_choice, std::size_t(leaves)) << path;  // leaves have the set {1}
+  }
+}
+
 }  // namespace
 }  // namespace surfvol

@@ -50,3 +50,35 @@ struct SeparateStreamSizes {
 SeparateStreamSizes separate_stream_sizes(const StripTree& tree);
 
 }  // namespace surfvol
+
+namespace surfvol {
+
+// Tree-first transmission (thesis 4.3.4, Table 4.3): in postorder, each node
+// sends its children code (b_l b_r) and then, instead of its strip length,
+// the length's offset in the set of lengths Theorem 4.2 allows there given
+// its subtrees: (i) s <= b_l + b_r - 3 (b = 2n - t + 2 - 2 splits of a
+// subtree, b_r = 0 at a split; a closed component's root must leave exactly
+// 3), (ii) L-nodes odd, R-nodes 1 or even. Leaves, L-nodes above a leaf and
+// closed roots have one legal length and cost no length bits.
+//
+// Strip-lengths-first transmission (4.3.5: the length, then only the child
+// bits its parity leaves open) is the FIXED code of connectivity.h, and F&AC
+// is its arithmetic-coded form.
+struct LegalLengths {
+  std::vector<uint32_t> count;   // legal lengths at each node (preorder index), >= 1
+  std::vector<uint32_t> offset;  // the node's length's place among them, < count
+};
+
+// Throws ParseError for invalid trees.
+LegalLengths legal_lengths(const StripTree& tree);
+
+struct TreeFirstSizes {
+  std::size_t arithmetic = 0;  // "post": children bits and offsets (truncated unary) through the F&AC coder, bits
+  std::size_t huffman = 0;     // "post,H": Huffman code of the pairs (offset, children), payload bits
+  std::size_t huffman_table = 0;
+  std::size_t one_choice = 0, two_choices = 0;  // nodes whose length costs nothing / one bit
+};
+
+TreeFirstSizes tree_first_sizes(const StripTree& tree);
+
+}  // namespace surfvol

@@ -7,6 +7,7 @@
 
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
+#include "connectivity/strip_traversal.h"
 #include "surfvol/connectivity_streams.h"
 #include "surfvol/errors.h"
 
@@ -14,12 +15,6 @@ namespace surfvol {
 namespace {
 
 constexpr int32_t kNone = -1;
-
-bool is_split(const StripTree& tree, std::size_t v) {
-  const auto it = std::lower_bound(tree.splits.begin(), tree.splits.end(), v,
-                                   [](const StripTree::Split& s, std::size_t x) { return s.node < x; });
-  return it != tree.splits.end() && it->node == v;
-}
 
 // Children of every node (preorder indices; kNone where there is none) and
 // the component roots. In preorder a node's successor is its left child if
@@ -42,7 +37,7 @@ TreeShape tree_shape(const StripTree& tree) {
       if (i > start) {
         const std::size_t p = i - 1;
         const bool p_left = tree.children[p] & strip_children::left_bit;
-        const bool p_right = (tree.children[p] & strip_children::right_bit) && !is_split(tree, p);
+        const bool p_right = (tree.children[p] & strip_children::right_bit) && !detail::find_split(tree, p);
         if (p_left) {
           shape.left[p] = int32_t(i);
         } else if (p_right) {
@@ -53,7 +48,7 @@ TreeShape tree_shape(const StripTree& tree) {
         }
       }
       if ((tree.children[i] & strip_children::left_bit) && (tree.children[i] & strip_children::right_bit) &&
-          !is_split(tree, i))
+          !detail::find_split(tree, i))
         waiting.push_back(uint32_t(i));
     }
     start += c.nodes;

@@ -47,11 +47,7 @@ StripSequence strip_sequence(const StripTree& tree, StripTraversal order) {
   }
   out.splits = tree.splits;
   std::vector<uint32_t> position(n);  // preorder index -> postorder index
-  auto is_split = [&](std::size_t v) {
-    const auto it = std::lower_bound(tree.splits.begin(), tree.splits.end(), v,
-                                     [](const StripTree::Split& s, std::size_t x) { return s.node < x; });
-    return it != tree.splits.end() && it->node == v;
-  };
+  auto is_split = [&](std::size_t v) { return find_split(tree, v) != nullptr; };
   struct Frame {
     std::size_t node;
     uint8_t state;

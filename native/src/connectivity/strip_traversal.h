@@ -1,11 +1,19 @@
 // Internal: a strip tree's nodes in the order a stream carries them.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include "surfvol/connectivity.h"
 
 namespace surfvol::detail {
+
+// The split at node `v` (tree.splits is sorted by node), or nullptr.
+inline const StripTree::Split* find_split(const StripTree& tree, std::size_t v) {
+  const auto it = std::lower_bound(tree.splits.begin(), tree.splits.end(), v,
+                                   [](const StripTree::Split& s, std::size_t x) { return s.node < x; });
+  return it != tree.splits.end() && it->node == v ? &*it : nullptr;
+}
 
 struct StripSequence {
   std::vector<uint32_t> lengths;

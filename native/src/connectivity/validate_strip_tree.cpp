@@ -28,11 +28,6 @@ void validate_strip_tree(const StripTree& tree) {
     detail::SubtreeCounts left, right;
     const StripTree::Split* split;
   };
-  auto find_split = [&](std::size_t v) -> const StripTree::Split* {
-    const auto it = std::lower_bound(tree.splits.begin(), tree.splits.end(), v,
-                                     [](const StripTree::Split& s, std::size_t x) { return s.node < x; });
-    return it != tree.splits.end() && it->node == v ? &*it : nullptr;
-  };
   std::vector<Frame> stack;
   std::size_t next = 0;
   uint64_t vertices = tree.isolated_vertices;
@@ -52,7 +47,7 @@ void validate_strip_tree(const StripTree& tree) {
       if (f.state == 1) {
         f.state = 2;
         if (c & strip_children::right_bit) {
-          f.split = find_split(f.node);
+          f.split = detail::find_split(tree, f.node);
           if (!f.split) {
             stack.push_back({next++, 0, {}, {}, nullptr});
             continue;
