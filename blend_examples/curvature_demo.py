@@ -17,11 +17,9 @@ import argparse
 import math
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import bpy
-from mathutils import Vector
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import demo_support  # noqa: E402 (next to this script)
@@ -50,37 +48,18 @@ def build_torus():
     return torus
 
 
-def curvature_material():
-    """Base colour from the curv_color attribute (Attribute node, Geometry type)."""
-    material = bpy.data.materials.new("Curvature")
-    material.use_nodes = True
-    nodes = material.node_tree.nodes
-    attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_type = 'GEOMETRY'
-    attribute.attribute_name = "curv_color"
-    attribute.location = (-300, 300)
-    shader = nodes["Principled BSDF"]
-    shader.inputs["Roughness"].default_value = 0.45
-    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
-    return material
-
-
-def look_at(obj, target):
-    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
-
-
 def stage(scene):
     """Camera, lights, world and render settings."""
     bpy.ops.object.camera_add(location=(0.0, -3.6, 2.9))
     camera = bpy.context.active_object
     camera.data.lens = 40
-    look_at(camera, (0.0, 0.0, -0.05))
+    demo_support.look_at(camera, (0.0, 0.0, -0.05))
     scene.camera = camera
     bpy.ops.object.light_add(type='SUN', location=(2, -2, 4))
     sun = bpy.context.active_object
     sun.data.energy = 3.0
     sun.data.angle = math.radians(10)
-    look_at(sun, (0, 0, 0))
+    demo_support.look_at(sun, (0, 0, 0))
     demo_support.studio_world(scene)
     demo_support.cycles_settings(scene, SAMPLES, RESOLUTION)
 
@@ -95,19 +74,10 @@ def main():
         result = bpy.ops.surfvol.curvature(normals='AREA', color_by='GAUSS', color_percentile=COLOR_PERCENTILE)
         if result != {'FINISHED'}:
             sys.exit(f"curvature_demo: surfvol.curvature returned {result}")
-        torus.data.materials.append(curvature_material())
+        torus.data.materials.append(demo_support.attribute_material("Curvature", "curv_color", roughness=0.45))
         scene = bpy.context.scene
         stage(scene)
-        image = args.out / "curvature_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"curvature_demo: rendered {image} with Cycles ({SAMPLES} samples, {RESOLUTION[0]}x{RESOLUTION[1]}) "
-              f"in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "curvature_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0  # no curvature_demo.blend1 next to it
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"curvature_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "curvature_demo")
 
 
 main()

@@ -1,10 +1,12 @@
 """What the example scripts share: enabling the add-on from a zip or folder
 without installing it, and the studio world and Cycles settings they render with."""
 import sys
+import time
 import zipfile
 
 import addon_utils
 import bpy
+from mathutils import Vector
 
 
 def unpack_addon(path, directory):
@@ -54,3 +56,37 @@ def cycles_settings(scene, samples, resolution):
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = 'PNG'
     scene.view_settings.view_transform = 'Standard'  # show the colours as they are (not Filmic/AgX)
+
+
+def attribute_material(name, attribute_name, roughness):
+    """A material whose base colour is the colour attribute `attribute_name` (Attribute node, Geometry type)."""
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_type = 'GEOMETRY'
+    attribute.attribute_name = attribute_name
+    attribute.location = (-300, 300)
+    shader = nodes["Principled BSDF"]
+    shader.inputs["Roughness"].default_value = roughness
+    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
+    return material
+
+
+def look_at(obj, target):
+    """Turns a camera or light at `obj` towards the point `target`."""
+    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
+
+
+def render_and_save(scene, out, name):
+    """Renders `scene` to <out>/<name>.png and saves the scene as <out>/<name>.blend, saying so."""
+    image = out / f"{name}.png"
+    scene.render.filepath = str(image)
+    start = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    print(f"{name}: rendered {image} with Cycles ({scene.cycles.samples} samples, {scene.render.resolution_x}x"
+          f"{scene.render.resolution_y}) in {time.perf_counter() - start:.1f} s")
+    blend = out / f"{name}.blend"
+    bpy.context.preferences.filepaths.save_version = 0  # no <name>.blend1 next to it
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
+    print(f"{name}: saved {blend}")

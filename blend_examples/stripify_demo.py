@@ -17,7 +17,6 @@ import argparse
 import math
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import bpy
@@ -40,25 +39,6 @@ def parse_arguments():
     return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
 
-def strip_material():
-    """Base colour from the strip_color attribute; matte, so the hues stay readable."""
-    material = bpy.data.materials.new("Strips")
-    material.use_nodes = True
-    nodes = material.node_tree.nodes
-    attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_type = 'GEOMETRY'
-    attribute.attribute_name = "strip_color"
-    attribute.location = (-300, 300)
-    shader = nodes["Principled BSDF"]
-    shader.inputs["Roughness"].default_value = 0.8
-    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
-    return material
-
-
-def look_at(obj, target):
-    obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
-
-
 def stage(scene, obj, samples, resolution):
     """Camera framing the object's bounding sphere, a sun, the studio world."""
     corners = [obj.matrix_world @ Vector(corner) for corner in obj.bound_box]
@@ -71,13 +51,13 @@ def stage(scene, obj, samples, resolution):
     # The bounding sphere fits the frame at radius / sin(half angle); the mesh fills
     # only part of its sphere, so come a little closer.
     camera.location = centre + VIEW_DIRECTION * (0.8 * radius / math.sin(half_angle))
-    look_at(camera, centre)
+    demo_support.look_at(camera, centre)
     scene.camera = camera
     # Light from behind the camera's right shoulder: every face the camera sees is lit.
     bpy.ops.object.light_add(type='SUN', location=centre + VIEW_DIRECTION * radius + Vector((radius, 0, radius)))
     sun = bpy.context.active_object
     sun.data.energy = 2.5
-    look_at(sun, centre)
+    demo_support.look_at(sun, centre)
     demo_support.studio_world(scene)
     demo_support.cycles_settings(scene, samples, resolution)
 
@@ -98,19 +78,10 @@ def main():
         result = bpy.ops.surfvol.stripify(extension='OPTIMAL')
         if result != {'FINISHED'}:
             sys.exit(f"stripify_demo: surfvol.stripify returned {result}")
-        obj.data.materials.append(strip_material())
+        obj.data.materials.append(demo_support.attribute_material("Strips", "strip_color", roughness=0.8))
         scene = bpy.context.scene
         stage(scene, obj, args.samples, tuple(args.resolution))
-        image = args.out / "stripify_demo.png"
-        scene.render.filepath = str(image)
-        start = time.perf_counter()
-        bpy.ops.render.render(write_still=True)
-        print(f"stripify_demo: rendered {image} with Cycles ({args.samples} samples, "
-              f"{args.resolution[0]}x{args.resolution[1]}) in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "stripify_demo.blend"
-        bpy.context.preferences.filepaths.save_version = 0  # no .blend1 next to it
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
-        print(f"stripify_demo: saved {blend}")
+        demo_support.render_and_save(scene, args.out, "stripify_demo")
 
 
 main()

@@ -21,7 +21,7 @@ from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from . import mesh_io, native
-from .operator_support import format_duration, unavailable_message
+from .operator_support import format_duration, poll_with_message, unavailable_message
 
 # Public API (docs/blender.md): the attributes surfvol.stripify writes.
 STRIP_ID = "strip_id"  # FACE, INT: the strip of each triangle, 0 .. strips - 1
@@ -90,15 +90,7 @@ class SURFVOL_OT_export_svc(bpy.types.Operator, ExportHelper):
     @classmethod
     def poll(cls, context):
         # Reading only: a mesh linked from a library is fine.
-        message = native.problem
-        obj = context.active_object
-        if message is None and (obj is None or obj.type != 'MESH'):
-            message = "The active object must be a mesh"
-        if message is None and context.mode != 'OBJECT':
-            message = "Switch to Object Mode first"
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context, changes_mesh=False))
 
     def execute(self, context):
         obj = context.active_object
@@ -136,12 +128,7 @@ class SURFVOL_OT_import_svc(bpy.types.Operator, ImportHelper):
 
     @classmethod
     def poll(cls, context):
-        message = native.problem
-        if message is None and context.mode != 'OBJECT':
-            message = "Switch to Object Mode first"
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context, active_mesh=False))
 
     def execute(self, context):
         start = time.perf_counter()
@@ -198,10 +185,7 @@ class SURFVOL_OT_stripify(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context))
 
     def execute(self, context):
         obj = context.active_object

@@ -6,7 +6,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty
 
 from . import mesh_io, native
-from .operator_support import ProgressForwarder, format_duration, unavailable_message
+from .operator_support import ProgressForwarder, format_duration, poll_with_message, unavailable_message
 
 # Public API: the attributes the operator writes (see docs/blender.md).
 SCALAR_ATTRIBUTES = {"k1": "curv_k1", "k2": "curv_k2", "mean": "curv_mean", "gauss": "curv_gauss"}
@@ -71,10 +71,7 @@ class SURFVOL_OT_curvature(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context))
 
     def execute(self, context):
         obj = context.active_object

@@ -12,7 +12,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from . import curve_io, mesh_io, native
-from .operator_support import ProgressForwarder, format_duration, unavailable_message
+from .operator_support import ProgressForwarder, format_duration, poll_with_message, unavailable_message
 
 # Public API (docs/blender.md): one child object per kind, named "<object> <label>",
 # with the custom property GLYPH_PROPERTY = kind.
@@ -109,10 +109,7 @@ class SURFVOL_OT_curvature_glyphs(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        message = unavailable_message(context)
-        if message:
-            cls.poll_message_set(message)
-        return message is None
+        return poll_with_message(cls, unavailable_message(context))
 
     def execute(self, context):
         obj = context.active_object

@@ -25,15 +25,27 @@ class ProgressForwarder:
         self.window_manager.progress_end()
 
 
-def unavailable_message(context):
-    """Why the operator cannot run on `context`, or None if it can."""
+def unavailable_message(context, *, active_mesh=True, changes_mesh=True):
+    """Why the operator cannot run on `context`, or None if it can.
+
+    `active_mesh`: it works on the active object, which must be a mesh;
+    `changes_mesh`: it changes that mesh, which must not be linked from a library.
+    """
     if native.module is None:
         return native.problem
     obj = context.active_object
-    if obj is None or obj.type != 'MESH':
+    if active_mesh and (obj is None or obj.type != 'MESH'):
         return "The active object must be a mesh"
     if context.mode != 'OBJECT':
         return "Switch to Object Mode first"
-    if obj.data.library is not None:
+    if active_mesh and changes_mesh and obj.data.library is not None:
         return f"The mesh {obj.data.name!r} is linked from a library and cannot be changed"
     return None
+
+
+def poll_with_message(operator_class, message):
+    """An operator's poll result for `message` (from unavailable_message); the
+    message becomes the greyed-out operator's tooltip."""
+    if message:
+        operator_class.poll_message_set(message)
+    return message is None

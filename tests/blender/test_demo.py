@@ -19,11 +19,16 @@ def image_pixels(path):
         bpy.data.images.remove(image)
 
 
-def test_demo_renders_both_signs(addon, tmp_path):
+def run_demo(script, addon, out, *options):
+    """Runs a blend_examples script headless with the test's add-on zip; fails with its output."""
     command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path)]
+               "--python", str(script), "--", "--addon", str(addon.zip), "--out", str(out), *options]
     process = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+
+
+def test_demo_renders_both_signs(addon, tmp_path):
+    run_demo(DEMO, addon, tmp_path)
     assert (tmp_path / "curvature_demo.blend").is_file()
     assert not (tmp_path / "curvature_demo.blend1").exists()
     rgb = image_pixels(tmp_path / "curvature_demo.png")[:, :3]
@@ -36,11 +41,7 @@ GLYPHS_DEMO = REPO / "blend_examples" / "curvature_glyphs_demo.py"
 
 
 def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
-    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(GLYPHS_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
-               "--samples", "2", "--resolution", "400", "225"]
-    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
-    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    run_demo(GLYPHS_DEMO, addon, tmp_path, "--samples", "2", "--resolution", "400", "225")
     assert (tmp_path / "curvature_glyphs_demo.blend").is_file()
     rgb = image_pixels(tmp_path / "curvature_glyphs_demo.png")[:, :3]
     green = np.mean((rgb[:, 1] > rgb[:, 0] + 0.15) & (rgb[:, 1] > rgb[:, 2] + 0.15))
@@ -52,11 +53,7 @@ STRIPIFY_DEMO = REPO / "blend_examples" / "stripify_demo.py"
 
 
 def test_stripify_demo_renders_many_strip_colours(addon, tmp_path):
-    command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(STRIPIFY_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
-               "--samples", "4", "--resolution", "400", "300"]
-    process = subprocess.run(command, capture_output=True, text=True, timeout=300)
-    assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+    run_demo(STRIPIFY_DEMO, addon, tmp_path, "--samples", "4", "--resolution", "400", "300")
     assert (tmp_path / "stripify_demo.blend").is_file()
     rgb = image_pixels(tmp_path / "stripify_demo.png")[:, :3]
     high, low = rgb.max(axis=1), rgb.min(axis=1)

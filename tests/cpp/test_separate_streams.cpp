@@ -79,16 +79,21 @@ TEST(SeparateStreams, TraversalsMatchARecursiveWalkOnMeshesWithSplits) {
   }
 }
 
-TEST(SeparateStreams, HandWorkedTree) {
-  // S(1) with left L(1) -> E(1) leaf, and right R(2) -> E(1): preorder 0 1 2 3 4.
-  //        0
-  //      1   3
-  //     2      4
+// S(1) with left L(1) -> E(1) leaf, and right R(2) -> E(1): preorder 0 1 2 3 4.
+//        0
+//      1   3
+//     2      4
+StripTree hand_worked_tree() {
   StripTree t;
   t.lengths = {1, 1, 1, 2, 1};
   t.children = {strip_children::S, strip_children::L, strip_children::E, strip_children::R, strip_children::E};
   t.components = {{5, false}};
   t.num_vertices = 7;
+  return t;
+}
+
+TEST(SeparateStreams, HandWorkedTree) {
+  const StripTree t = hand_worked_tree();
   ASSERT_NO_THROW(validate_strip_tree(t));
   EXPECT_EQ(strip_node_order(t, StripNodeOrder::Inorder), (std::vector<uint32_t>{2, 1, 0, 3, 4}));
   EXPECT_EQ(strip_node_order(t, StripNodeOrder::Postorder), (std::vector<uint32_t>{2, 1, 4, 3, 0}));
@@ -181,11 +186,7 @@ TEST(TreeFirst, LeavesAndLNodesAboveLeavesAreFree) {
   // The hand-worked tree of HandWorkedTree: leaves 2 and 4 ({1}), L-node 1
   // above a leaf ({1}), R-node 3 above a leaf ({1, 2}), root S with
   // b_l = 4, b_r = 3: lengths 1..4.
-  StripTree t;
-  t.lengths = {1, 1, 1, 2, 1};
-  t.children = {strip_children::S, strip_children::L, strip_children::E, strip_children::R, strip_children::E};
-  t.components = {{5, false}};
-  t.num_vertices = 7;
+  const StripTree t = hand_worked_tree();
   const LegalLengths legal = legal_lengths(t);
   EXPECT_EQ(legal.count, (std::vector<uint32_t>{4, 1, 1, 2, 1}));
   EXPECT_EQ(legal.offset, (std::vector<uint32_t>{0, 0, 0, 1, 0}));
