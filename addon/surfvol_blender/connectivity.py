@@ -29,7 +29,9 @@ STRIP_INDEX = "strip_index"  # FACE, INT: place of the triangle in its strip, 0 
 STRIP_COLOR = "strip_color"  # CORNER, FLOAT_COLOR: a hue per strip, darker towards the strip's end
 
 CODERS = (
-    ('ARITHMETIC', "F&AC (arithmetic)", "FIXED bits through an adaptive binary arithmetic coder: smallest files"),
+    ('ARITHMETIC', "F&AC (arithmetic)", "FIXED bits through an adaptive binary arithmetic coder"),
+    ('TREE_FIRST', "Tree First", "Child bits, then the length's offset among the legal lengths, arithmetic coded "
+     "(thesis 4.3.4): the smallest files; needs the postorder traversal"),
     ('HUFFMAN', "HC (Huffman)", "Huffman code of the node symbols 4 length + children"),
     ('FIXED', "FIXED", "Fixed code: length in unary, then the open child bits; under 4 bits per vertex"),
 )

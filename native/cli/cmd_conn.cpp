@@ -10,7 +10,10 @@ namespace surfvol::cli {
 namespace {
 
 const char* coder_name(ConnectivityCoder c) {
-  return c == ConnectivityCoder::Fixed ? "fixed" : c == ConnectivityCoder::Huffman ? "huffman" : "arithmetic";
+  return c == ConnectivityCoder::Fixed       ? "fixed"
+         : c == ConnectivityCoder::Huffman    ? "huffman"
+         : c == ConnectivityCoder::Arithmetic ? "arithmetic"
+                                              : "tree_first";
 }
 
 const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
@@ -18,10 +21,11 @@ const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preor
 int run_conn_encode(Args args) {
   const bool as_json = args.flag("--json");
   SvcOptions options;
-  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic"}))
-    options.stream.coder = *c == "fixed"     ? ConnectivityCoder::Fixed
-                           : *c == "huffman" ? ConnectivityCoder::Huffman
-                                             : ConnectivityCoder::Arithmetic;
+  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first"}))
+    options.stream.coder = *c == "fixed"        ? ConnectivityCoder::Fixed
+                           : *c == "huffman"    ? ConnectivityCoder::Huffman
+                           : *c == "arithmetic" ? ConnectivityCoder::Arithmetic
+                                                : ConnectivityCoder::TreeFirst;
   if (const auto t = args.choice("--traversal", {"preorder", "postorder"}))
     options.stream.traversal = *t == "preorder" ? StripTraversal::Preorder : StripTraversal::Postorder;
   if (const auto b = args.integer("--position-bits", 0)) {

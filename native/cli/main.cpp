@@ -16,7 +16,7 @@ constexpr const char* kUsage =
     "      per-vertex curvature tensor (normal-based estimation, thesis 3.2) of a mesh\n"
     "      (OFF, OBJ, PLY, STL). -o writes a binary PLY with vertex properties\n"
     "      curv_k1 curv_k2 curv_mean curv_gauss curv_dir1_{x,y,z} curv_dir2_{x,y,z}.\n"
-    "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic] [--traversal preorder|postorder]\n"
+    "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic|tree_first] [--traversal preorder|postorder]\n"
     "                         [--position-bits N] [--json]\n"
     "      lossless connectivity code with zig-zag strips (thesis 4) and positions quantized to N\n"
     "      bits per coordinate (default 16, 0: none) in a .svc file; reports bits per vertex.\n"

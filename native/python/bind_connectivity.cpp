@@ -11,7 +11,8 @@ ConnectivityCoder parse_coder(const std::string& s) {
   if (s == "fixed") return ConnectivityCoder::Fixed;
   if (s == "huffman") return ConnectivityCoder::Huffman;
   if (s == "arithmetic") return ConnectivityCoder::Arithmetic;
-  throw InvalidInput("coder must be 'fixed', 'huffman' or 'arithmetic', got '" + s + "'");
+  if (s == "tree_first") return ConnectivityCoder::TreeFirst;
+  throw InvalidInput("coder must be 'fixed', 'huffman', 'arithmetic' or 'tree_first', got '" + s + "'");
 }
 
 StripTraversal parse_traversal(const std::string& s) {
@@ -27,7 +28,10 @@ StripExtension parse_extension(const std::string& s) {
 }
 
 const char* coder_name(ConnectivityCoder c) {
-  return c == ConnectivityCoder::Fixed ? "fixed" : c == ConnectivityCoder::Huffman ? "huffman" : "arithmetic";
+  return c == ConnectivityCoder::Fixed       ? "fixed"
+         : c == ConnectivityCoder::Huffman    ? "huffman"
+         : c == ConnectivityCoder::Arithmetic ? "arithmetic"
+                                              : "tree_first";
 }
 
 std::vector<uint8_t> bytes_of(const py::bytes& b) {
@@ -120,8 +124,8 @@ void bind_connectivity(py::module_& m) {
       py::arg("traversal") = "postorder",
       R"(Lossless connectivity code with divide-and-conquer zig-zag strips (thesis 4).
 
-coder: 'fixed', 'huffman' or 'arithmetic'; traversal: 'preorder' or
-'postorder' (which decoder reads it). The mesh must be an oriented manifold
+coder: 'fixed', 'huffman', 'arithmetic' or 'tree_first' (postorder only);
+traversal: 'preorder' or 'postorder' (which decoder reads it). The mesh must be an oriented manifold
 (any genus, holes, components). Positions are not coded; reorder them with
 vertex_order to match decode_connectivity.)");
 

@@ -182,10 +182,13 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
   std::vector<Mesh> meshes{test::shared_mesh("eight"), test::grid_disk(6, 7), test::shared_mesh("rotor"),
                            test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3})};
   std::vector<std::vector<uint8_t>> streams;
-  for (const Mesh& m : meshes)
+  for (const Mesh& m : meshes) {
     for (ConnectivityCoder coder : kCoders)
       for (StripTraversal order : kTraversals)
         streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, order}));
+    streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,
+                                                {ConnectivityCoder::TreeFirst, StripTraversal::Postorder}));
+  }
   std::mt19937 rng(seed);
   long rejected = 0, accepted = 0;
   const auto start = std::chrono::steady_clock::now();

@@ -215,5 +215,58 @@ TEST(TreeFirst, OffsetsCostLessThanLengthsOnEverySharedMesh) {
   }
 }
 
+TEST(TreeFirstStream, RoundTripOnEverySharedMesh) {
+  const auto paths = test::shared_mesh_paths();
+  ASSERT_EQ(paths.size(), 17u) << "shared meshes missing under " SURFVOL_SHARED_DATA;
+  for (const std::string& path : paths) {
+    const Mesh& m = test::mesh_at(path);
+    const StripTreeEncoding e = encode_strip_tree(m.view());
+    ConnectivityStreamSizes sizes;
+    const std::vector<uint8_t> stream =
+        write_connectivity_stream(e.tree, {ConnectivityCoder::TreeFirst, StripTraversal::Postorder}, &sizes);
+    EXPECT_TRUE(test::same_connectivity(m.view(), e, decode_connectivity_stream(stream))) << path;
+    EXPECT_EQ(sizes.payload_bits, tree_first_sizes(e.tree).arithmetic) << path;
+    // Smaller than F&AC on every shared mesh (docs/connectivity.md, Table 4.3).
+    ConnectivityStreamSizes fac;
+    write_connectivity_stream(e.tree, {ConnectivityCoder::Arithmetic, StripTraversal::Postorder}, &fac);
+    EXPECT_LE(sizes.payload_bits, fac.payload_bits) << path;
+  }
+}
+
+TEST(TreeFirstStream, RoundTripOnRandomTreesAndSmallMeshes) {
+  std::mt19937 rng(5);
+  for (int i = 0; i < 200; ++i) {
+    const StripTree tree = test::random_planar_tree(rng, 1 + rng() % 50, i % 2 == 0);
+    const std::vector<uint8_t> stream =
+        write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Postorder});
+    std::vector<int32_t> expected;
+    try {
+      expected = decode_strip_tree(tree, StripTraversal::Postorder).triangles;
+    } catch (const ParseError&) {  // Theorem 4.2 admits double edges (docs): refused by every coder alike
+      EXPECT_THROW(decode_connectivity_stream(stream), ParseError) << "random tree " << i;
+      continue;
+    }
+    EXPECT_EQ(decode_connectivity_stream(stream).triangles, expected) << "random tree " << i;
+  }
+  const Mesh tetrahedron = test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3});  // closed, valence 3 everywhere
+  const StripTreeEncoding e = encode_strip_tree(tetrahedron.view());
+  EXPECT_TRUE(test::same_connectivity(tetrahedron.view(), e, decode_connectivity_stream(write_connectivity_stream(
+                                                                   e.tree, {ConnectivityCoder::TreeFirst,
+                                                                            StripTraversal::Postorder}))));
+}
+
+TEST(TreeFirstStream, NeedsPostorder) {
+  const StripTree tree = encode_strip_tree(test::shared_mesh("eight").view()).tree;
+  EXPECT_THROW(write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Preorder}), InvalidInput);
+  std::vector<uint8_t> stream = write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Postorder});
+  stream[2] = uint8_t(StripTraversal::Preorder);
+  try {
+    decode_connectivity_stream(stream);
+    ADD_FAILURE() << "a preorder tree-first stream was accepted";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("tree-first streams are in postorder"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace surfvol

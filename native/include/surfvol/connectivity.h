@@ -113,7 +113,10 @@ DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal trav
 // Table 4.1): Fixed (FIXED: length in unary, then the child bits that its
 // parity leaves open; < 4 bits per vertex for planar meshes), Huffman (HC) and
 // Arithmetic (F&AC: the FIXED bits through an adaptive binary range coder).
-enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2 };
+// TreeFirst (4.3.4, Table 4.3; postorder only): the child bits, then the
+// length's offset among the lengths Theorem 4.2 allows given the subtrees,
+// through the same range coder (connectivity_streams.h).
+enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3 };
 
 struct ConnectivityStreamOptions {
   ConnectivityCoder coder = ConnectivityCoder::Arithmetic;

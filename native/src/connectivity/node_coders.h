@@ -20,6 +20,9 @@ struct CodedNodes {
 CodedNodes encode_nodes_fixed(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
 CodedNodes encode_nodes_huffman(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
 CodedNodes encode_nodes_arithmetic(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
+// Tree first (tree_first_code.cpp): needs the postorder sequence (strip_traversal.h) and the components.
+struct StripSequence;
+CodedNodes encode_nodes_tree_first(const StripSequence& postorder, const std::vector<StripTree::Component>& components);
 
 // Readers over a payload; they throw ParseError naming the node (in
 // `order`) when the payload ends early or holds an impossible symbol. The
@@ -27,5 +30,7 @@ CodedNodes encode_nodes_arithmetic(std::span<const uint32_t> lengths, std::span<
 std::unique_ptr<StripNodeReader> fixed_node_reader(std::span<const uint8_t> payload, StripTraversal order);
 std::unique_ptr<StripNodeReader> huffman_node_reader(std::span<const uint8_t> payload, StripTraversal order);
 std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t> payload, StripTraversal order);
+// Postorder only; `layout` (components, splits) must outlive the reader.
+std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
 
 }  // namespace surfvol::detail

@@ -1,6 +1,16 @@
 // Tree-first transmission with offsets into the legal strip lengths (thesis
-// 4.3.4, Table 4.3): the legal set of every node from its subtrees' sizes, in
-// one postorder pass, and the two codes of the (children, offset) pairs.
+// 4.3.4, Table 4.3), as the stream coder TreeFirst (postorder only): every
+// node sends its two child bits, then the offset of its length in the set
+// Theorem 4.2 leaves legal given its subtrees, in truncated unary, all
+// through the F&AC range coder and its history contexts.
+//
+// In postorder a node's subtrees come before it, so encoder and decoder keep
+// the same stack of subtree sizes (n, t, splits) and find the same set. The
+// decoder checks everything it relies on (a subtree for every child bit, a
+// non-empty set, the length within the triangles left) and names the node
+// otherwise; the postorder decoder then checks the rest as for any coder.
+#include <algorithm>
+
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
 #include "connectivity/strip_decoders.h"
@@ -8,78 +18,204 @@
 #include "surfvol/connectivity_streams.h"
 
 namespace surfvol {
-LegalLengths legal_lengths(const StripTree& tree) {
-  const std::vector<uint32_t> post = strip_node_order(tree, StripNodeOrder::Postorder);  // validates
-  LegalLengths out{std::vector<uint32_t>(tree.num_nodes()), std::vector<uint32_t>(tree.num_nodes())};
-  // Postorder evaluation: a node's finished subtrees are on top of the stack, right above left.
-  std::vector<detail::SubtreeCounts> stack;
-  std::vector<bool> root_of_closed(tree.num_nodes(), false);
-  std::size_t start = 0;
-  for (const StripTree::Component& c : tree.components) {
-    root_of_closed[start] = c.closed;
-    start += c.nodes;
+namespace detail {
+namespace {
+
+// The legal lengths at one node: how many there are, and the offset <-> length maps.
+struct LegalSet {
+  uint8_t children = 0;
+  int64_t max = 0;  // largest length Theorem 4.2 (i) allows
+  bool closed_root = false;
+
+  uint32_t count() const {
+    if (max < 1) return 0;
+    if (closed_root) return 1;  // must leave exactly the removed triangle's 3 edges: s = max
+    if (children == strip_children::L) return uint32_t((max + 1) / 2);  // odd
+    if (children == strip_children::R) return uint32_t(1 + max / 2);    // 1 or even
+    return uint32_t(max);
   }
-  for (uint32_t v : post) {
-    const uint8_t c = tree.children[v];
-    const bool split = (c & strip_children::right_bit) && detail::find_split(tree, v) != nullptr;
-    detail::SubtreeCounts left, right;
-    if ((c & strip_children::right_bit) && !split) {
-      right = stack.back();
-      stack.pop_back();
-    }
-    if (c & strip_children::left_bit) {
-      left = stack.back();
-      stack.pop_back();
-    }
-    // Largest s with boundary_after(s) >= 3 (Theorem 4.2 (i)).
-    const int64_t max = detail::boundary_after(0, left, right, split) - 3;
-    const uint32_t s = tree.lengths[v];
-    if (root_of_closed[v]) {  // must leave exactly the removed triangle's 3 edges: s = max
-      out.count[v] = 1;
-      out.offset[v] = 0;
-    } else if (c == strip_children::L) {  // odd
-      out.count[v] = uint32_t((max + 1) / 2);
-      out.offset[v] = (s - 1) / 2;
-    } else if (c == strip_children::R) {  // 1 or even
-      out.count[v] = uint32_t(1 + max / 2);
-      out.offset[v] = s == 1 ? 0 : s / 2;
-    } else {
-      out.count[v] = uint32_t(max);
-      out.offset[v] = s - 1;
-    }
-    stack.push_back({1 + left.nodes + right.nodes, s + left.triangles + right.triangles,
-                     left.splits + right.splits + (split ? 1 : 0)});
+  uint32_t offset(uint32_t s) const {
+    if (closed_root) return 0;
+    if (children == strip_children::L) return (s - 1) / 2;
+    if (children == strip_children::R) return s == 1 ? 0 : s / 2;
+    return s - 1;
   }
-  return out;
+  uint32_t length(uint32_t offset) const {
+    if (closed_root) return uint32_t(max);
+    if (children == strip_children::L) return 2 * offset + 1;
+    if (children == strip_children::R) return offset == 0 ? 1 : 2 * offset;
+    return offset + 1;
+  }
+};
+
+// The sizes of the finished subtrees, in postorder: a node's right subtree
+// is on top, its left one below. Components are separate trees.
+class SubtreeStack {
+ public:
+  // The legal set of a node with children code `c`; false if a subtree is missing.
+  bool open(uint8_t c, bool split, bool closed_root, LegalSet& set) {
+    right_ = left_ = {};
+    if ((c & strip_children::right_bit) && !split && !pop(right_)) return false;
+    if ((c & strip_children::left_bit) && !pop(left_)) return false;
+    split_ = split;
+    set = {c, boundary_after(0, left_, right_, split) - 3, closed_root};
+    return true;
+  }
+  void close(uint32_t length) {
+    stack_.push_back({1 + left_.nodes + right_.nodes, length + left_.triangles + right_.triangles,
+                      left_.splits + right_.splits + (split_ ? 1 : 0)});
+  }
+  void new_component() { stack_.clear(); }
+
+ private:
+  std::vector<SubtreeCounts> stack_;
+  SubtreeCounts left_, right_;
+  bool split_ = false;
+
+  bool pop(SubtreeCounts& out) {
+    if (stack_.empty()) return false;
+    out = stack_.back();
+    stack_.pop_back();
+    return true;
+  }
+};
+
+// Where components start and end in stream order, and which nodes are splits.
+class PostorderLayout {
+ public:
+  PostorderLayout(const std::vector<StripTree::Component>& components, const std::vector<StripTree::Split>& splits)
+      : components_(components), splits_(splits) {}
+  // Call for nodes 0, 1, 2, ...: true at the first node of a component.
+  bool starts_component(std::size_t index) {
+    if (index < end_) return false;
+    end_ += components_[component_++].nodes;
+    closed_ = components_[component_ - 1].closed;
+    return true;
+  }
+  bool is_root(std::size_t index) const { return index + 1 == end_; }
+  bool closed_root(std::size_t index) const { return closed_ && is_root(index); }
+  bool is_split(std::size_t index) {
+    while (next_split_ < splits_.size() && splits_[next_split_].node < index) ++next_split_;
+    return next_split_ < splits_.size() && splits_[next_split_].node == index;
+  }
+
+ private:
+  const std::vector<StripTree::Component>& components_;
+  const std::vector<StripTree::Split>& splits_;
+  std::size_t component_ = 0, end_ = 0, next_split_ = 0;
+  bool closed_ = false;
+};
+
+class TreeFirstNodeReader final : public StripNodeReader {
+ public:
+  TreeFirstNodeReader(std::span<const uint8_t> payload, const StripStreamLayout& layout)
+      : rc_(payload), layout_(layout.components, layout.splits) {}
+
+  StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
+    constexpr StripTraversal order = StripTraversal::Postorder;
+    if (layout_.starts_component(index)) subtrees_.new_component();
+    const bool left = bit(), right = bit();
+    const auto c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
+    LegalSet set;
+    if (!subtrees_.open(c, right && layout_.is_split(index), layout_.closed_root(index), set))
+      fail_node(order, index, "a child bit names a submesh that was not decoded");
+    const uint32_t count = set.count();
+    if (count == 0) fail_node(order, index, "no strip length is legal here (Theorem 4.2 (i))");
+    uint32_t offset = 0;
+    while (offset + 1 < count && bit()) {
+      ++offset;
+      if (rc_.exhausted()) break;  // a run of ones past the input: bounded by the payload
+    }
+    const uint32_t length = set.length(offset);
+    if (rc_.exhausted()) fail_node(order, index, "the tree-first payload ends inside this node");
+    if (length > max_length)
+      fail_node(order, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
+                                  " (triangles left)");
+    subtrees_.close(length);
+    return {length, c};
+  }
+
+ private:
+  RangeDecoder rc_;
+  HistoryModel m_;
+  PostorderLayout layout_;
+  SubtreeStack subtrees_;
+
+  bool bit() {
+    const bool b = rc_.decode(m_.model());
+    m_.push(b);
+    return b;
+  }
+};
+
+// Visits the nodes of a valid postorder sequence with their legal sets.
+template <class Visit>
+void for_each_legal_set(const StripSequence& post, const std::vector<StripTree::Component>& components, Visit visit) {
+  PostorderLayout layout(components, post.splits);
+  SubtreeStack subtrees;
+  for (std::size_t i = 0; i < post.lengths.size(); ++i) {
+    if (layout.starts_component(i)) subtrees.new_component();
+    const uint8_t c = post.children[i];
+    LegalSet set;
+    subtrees.open(c, (c & strip_children::right_bit) && layout.is_split(i), layout.closed_root(i), set);  // valid tree
+    visit(i, set);
+    subtrees.close(post.lengths[i]);
+  }
 }
 
-TreeFirstSizes tree_first_sizes(const StripTree& tree) {
-  const LegalLengths legal = legal_lengths(tree);
-  const std::vector<uint32_t> post = strip_node_order(tree, StripNodeOrder::Postorder);
-  TreeFirstSizes sizes;
-  detail::RangeEncoder rc;
-  detail::HistoryModel m;
+}  // namespace
+
+CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<StripTree::Component>& components) {
+  RangeEncoder rc;
+  HistoryModel m;
   auto put = [&](bool bit) {
     rc.encode(m.model(), bit);
     m.push(bit);
   };
-  std::vector<uint32_t> symbols(post.size());  // offset + 1 as the "length" of an HC symbol
-  std::vector<uint8_t> children(post.size());
-  for (std::size_t i = 0; i < post.size(); ++i) {
-    const uint32_t v = post[i], count = legal.count[v], offset = legal.offset[v];
-    const uint8_t c = tree.children[v];
-    put(c & strip_children::left_bit);
-    put(c & strip_children::right_bit);
-    // Truncated unary: offset ones, then a zero unless it is the last legal value.
+  for_each_legal_set(post, components, [&](std::size_t i, const LegalSet& set) {
+    put(set.children & strip_children::left_bit);
+    put(set.children & strip_children::right_bit);
+    const uint32_t offset = set.offset(post.lengths[i]), count = set.count();
     for (uint32_t k = 0; k < offset; ++k) put(true);
-    if (offset + 1 < count) put(false);
+    if (offset + 1 < count) put(false);  // truncated unary: no end mark after the last legal value
+  });
+  CodedNodes coded;
+  coded.bytes = rc.finish();
+  coded.payload_bits = 8 * coded.bytes.size();
+  return coded;
+}
+
+std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout) {
+  return std::make_unique<TreeFirstNodeReader>(payload, layout);
+}
+
+}  // namespace detail
+
+LegalLengths legal_lengths(const StripTree& tree) {
+  validate_strip_tree(tree);
+  const detail::StripSequence post = detail::strip_sequence(tree, StripTraversal::Postorder);
+  const std::vector<uint32_t> preorder_index = strip_node_order(tree, StripNodeOrder::Postorder);
+  LegalLengths out{std::vector<uint32_t>(tree.num_nodes()), std::vector<uint32_t>(tree.num_nodes())};
+  detail::for_each_legal_set(post, tree.components, [&](std::size_t i, const detail::LegalSet& set) {
+    out.count[preorder_index[i]] = set.count();
+    out.offset[preorder_index[i]] = set.offset(post.lengths[i]);
+  });
+  return out;
+}
+
+TreeFirstSizes tree_first_sizes(const StripTree& tree) {
+  validate_strip_tree(tree);
+  const detail::StripSequence post = detail::strip_sequence(tree, StripTraversal::Postorder);
+  TreeFirstSizes sizes;
+  std::vector<uint32_t> symbols(post.lengths.size());  // offset + 1 as the "length" of an HC symbol
+  detail::for_each_legal_set(post, tree.components, [&](std::size_t i, const detail::LegalSet& set) {
+    const uint32_t count = set.count();
     sizes.one_choice += count == 1;
     sizes.two_choices += count == 2;
-    symbols[i] = offset + 1;
-    children[i] = c;
-  }
-  sizes.arithmetic = 8 * rc.finish().size();
-  const detail::CodedNodes huffman = detail::encode_nodes_huffman(symbols, children);
+    symbols[i] = set.offset(post.lengths[i]) + 1;
+  });
+  sizes.arithmetic = detail::encode_nodes_tree_first(post, tree.components).payload_bits;
+  const detail::CodedNodes huffman = detail::encode_nodes_huffman(symbols, post.children);
   sizes.huffman = huffman.payload_bits;
   sizes.huffman_table = huffman.table_bits;
   return sizes;
