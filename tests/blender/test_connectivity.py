@@ -165,16 +165,17 @@ def test_corrupt_file_is_refused_and_nothing_created(addon, surfvol, tmp_path, d
     assert nothing_created(before)
 
 
-@pytest.mark.parametrize("byte, message", [
-    (45, r"invalid connectivity code at node \d+ \(postorder\)"),  # inside the arithmetic-coded payload
-    (13, r"connectivity stream, byte 1 \(coder\): unknown coder"),
+@pytest.mark.parametrize("byte, flip, message", [
+    (45, 0x01, r"invalid connectivity code at node \d+ \(postorder\)"),  # inside the arithmetic-coded payload
+    (13, 0x04, r"connectivity stream, byte 1 \(coder\): unknown coder 6"),  # coder 2 (F&AC) -> 6
+    (13, 0x01, r"invalid connectivity code at node \d+ \(postorder\)"),  # F&AC payload read as tree first (3)
 ])
-def test_damage_behind_a_valid_checksum_is_found_by_the_decoder(addon, surfvol, tmp_path, byte, message):
+def test_damage_behind_a_valid_checksum_is_found_by_the_decoder(addon, surfvol, tmp_path, byte, flip, message):
     shared_mesh(addon, surfvol, "eight")
     good = tmp_path / "good.svc"
     export(good)
     body = bytearray(good.read_bytes()[:-4])
-    body[byte] ^= 0x01
+    body[byte] ^= flip
     bad = tmp_path / "bad.svc"
     bad.write_bytes(bytes(body) + zlib.crc32(body).to_bytes(4, "little"))
     before = (set(bpy.data.objects), set(bpy.data.meshes))
