@@ -2,7 +2,8 @@
 // the strip tree and the strip lengths coded as separate streams in every
 // traversal, beside the interwoven F&AC symbols of Table 4.1; then
 // tree-first transmission with offsets into the legal lengths against
-// strip-lengths-first (FIXED / F&AC). Bits per vertex. Prints markdown
+// strip-lengths-first (FIXED / F&AC); then valence-3 clearance (4.3.6)
+// before tree-first coding. Bits per vertex. Prints markdown
 // tables for docs/connectivity.md. Sizes only (deterministic), no timing.
 //
 //   bench_separate_streams [MESH.off ...]   (default: ../shared/data/meshes/*.off)
@@ -14,6 +15,7 @@
 
 #include "surfvol/connectivity.h"
 #include "surfvol/connectivity_streams.h"
+#include "surfvol/errors.h"
 #include "surfvol/mesh.h"
 
 int main(int argc, char** argv) {
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
       if (e.path().extension() == ".off") paths.push_back(e.path().string());
     std::sort(paths.begin(), paths.end());
   }
-  std::vector<std::string> table_43;
+  std::vector<std::string> table_43, table_436;
   std::printf("| mesh | V | t_pre,1 | t_pre,2 | t_post,2 | s_pre,H | s_pre | s_post | s_in | s_level | best sum | "
               "F&AC interwoven |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& path : paths) {
@@ -53,9 +55,26 @@ int main(int argc, char** argv) {
                   100.0 * double(first.two_choices) / double(e.tree.num_nodes()), bpv(first.huffman),
                   bpv(first.arithmetic), bpv(fixed.payload_bits), bpv(lengths_first.payload_bits));
     table_43.push_back(row);
+    const ValenceThreeClearance cleared = clear_valence_three(mesh.view());
+    std::string restricted = "n/a";
+    try {
+      const std::size_t bits = tree_first_bits_without_valence_three(cleared.encoding.tree);
+      char cell[128];
+      std::snprintf(cell, sizeof cell, "%.3f | %.3f | %.3f", bpv(bits), bpv(cleared.reinsertion_bits),
+                    bpv(bits + cleared.reinsertion_bits));
+      restricted = cell;
+    } catch (const InvalidInput&) {
+      restricted = "n/a (a valence-3 vertex is left) | | ";
+    }
+    std::snprintf(row, sizeof row, "| %s | %zu | %zu | %.3f | %s |\n", std::filesystem::path(path).stem().c_str(),
+                  cleared.removed, cleared.kept, bpv(first.arithmetic), restricted.c_str());
+    table_436.push_back(row);
   }
   std::printf("\n| mesh | nodes with 1 legal length | with 2 | tree first post,H | tree first post (AC) | "
               "lengths first (FIXED) | lengths first (F&AC) |\n|---|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& row : table_43) std::printf("%s", row.c_str());
+  std::printf("\n| mesh | valence-3 removed | left | tree first | cleared: tree first, restricted sets | "
+              "re-insertion | sum |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& row : table_436) std::printf("%s", row.c_str());
   return 0;
 }

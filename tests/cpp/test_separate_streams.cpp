@@ -3,7 +3,9 @@
 // sizes on the shared meshes.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <functional>
+#include <set>
 #include <numeric>
 #include <random>
 
@@ -266,6 +268,85 @@ TEST(TreeFirstStream, NeedsPostorder) {
   } catch (const ParseError& e) {
     EXPECT_NE(std::string(e.what()).find("tree-first streams are in postorder"), std::string::npos) << e.what();
   }
+}
+
+// Valence-3 clearance (4.3.6).
+TEST(ValenceThree, WithoutInteriorValenceThreeLNodesHaveLength1AndRNodesAtMost2) {
+  // The thesis' observation, on every shared mesh that has no interior valence-3 vertex.
+  std::size_t meshes = 0;
+  for (const std::string& path : test::shared_mesh_paths()) {
+    const ValenceThreeClearance c = clear_valence_three(test::mesh_at(path).view());
+    if (c.removed != 0 || c.kept != 0) continue;
+    ++meshes;
+    const StripTree& tree = c.encoding.tree;
+    for (std::size_t v = 0; v < tree.num_nodes(); ++v) {
+      if (tree.children[v] == strip_children::L) EXPECT_EQ(tree.lengths[v], 1u) << path << " node " << v;
+      if (tree.children[v] == strip_children::R) EXPECT_LE(tree.lengths[v], 2u) << path << " node " << v;
+    }
+    EXPECT_NO_THROW(tree_first_bits_without_valence_three(tree)) << path;
+    EXPECT_EQ(c.reinsertion_bits, 8u) << path;  // just the count 0
+  }
+  EXPECT_EQ(meshes, 10u);  // the other 7 have 1-21 interior valence-3 vertices
+}
+
+TEST(ValenceThree, ClearanceUndoesInsertedVertices) {
+  // A grid disk with a vertex inserted into every 7th interior triangle (a 1-to-3 split).
+  Mesh m = test::grid_disk(8, 9);
+  const std::size_t original = m.triangles.size() / 3;
+  std::vector<int32_t> triangles;
+  std::set<std::array<int32_t, 3>> expected;
+  std::size_t inserted = 0;
+  for (std::size_t t = 0; t < original; ++t) {
+    const int32_t a = m.triangles[3 * t], b = m.triangles[3 * t + 1], c = m.triangles[3 * t + 2];
+    std::array<int32_t, 3> key{a, b, c};
+    std::rotate(key.begin(), std::min_element(key.begin(), key.end()), key.end());
+    expected.insert(key);
+    if (t % 7 == 3) {
+      const auto v = int32_t(m.positions.size() / 3);
+      m.positions.insert(m.positions.end(), {double(v), 1.0, 0.0});
+      triangles.insert(triangles.end(), {a, b, v, b, c, v, c, a, v});
+      ++inserted;
+    } else {
+      triangles.insert(triangles.end(), {a, b, c});
+    }
+  }
+  m.triangles = triangles;
+  const ValenceThreeClearance c = clear_valence_three(m.view());
+  EXPECT_EQ(c.removed, inserted);
+  EXPECT_EQ(c.kept, 0u);
+  std::set<std::array<int32_t, 3>> got;
+  for (std::size_t t = 0; t < c.triangles.size() / 3; ++t) {
+    std::array<int32_t, 3> key{c.triangles[3 * t], c.triangles[3 * t + 1], c.triangles[3 * t + 2]};
+    std::rotate(key.begin(), std::min_element(key.begin(), key.end()), key.end());
+    got.insert(key);
+  }
+  EXPECT_EQ(got, expected);  // the grid again, orientation kept
+  EXPECT_EQ(c.encoding.tree.isolated_vertices, inserted);
+  EXPECT_NO_THROW(tree_first_bits_without_valence_three(c.encoding.tree));
+  EXPECT_GT(c.reinsertion_bits, 8u);
+}
+
+TEST(ValenceThree, RestrictedSetsRefuseTreesThatNeedValenceThree) {
+  // The tetrahedron: every vertex has valence 3, nothing can be removed
+  // (its neighbours would drop to valence 2).
+  const Mesh tetrahedron = test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3});
+  const ValenceThreeClearance c = clear_valence_three(tetrahedron.view());
+  EXPECT_EQ(c.removed, 0u);
+  EXPECT_EQ(c.kept, 4u);
+  const StripTree tree = encode_strip_tree(tetrahedron.view()).tree;
+  const bool long_l_or_r = [&] {
+    for (std::size_t v = 0; v < tree.num_nodes(); ++v)
+      if ((tree.children[v] == strip_children::L && tree.lengths[v] > 1) ||
+          (tree.children[v] == strip_children::R && tree.lengths[v] > 2))
+        return true;
+    return false;
+  }();
+  if (long_l_or_r)
+    EXPECT_THROW(tree_first_bits_without_valence_three(tree), InvalidInput);
+  else
+    EXPECT_NO_THROW(tree_first_bits_without_valence_three(tree));
+  const Mesh bad = test::mesh_of({0, 1, 2, 0, 1, 3});  // edge 0-1 twice the same way
+  EXPECT_THROW(clear_valence_three(bad.view()), InvalidInput);
 }
 
 }  // namespace

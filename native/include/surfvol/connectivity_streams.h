@@ -82,3 +82,35 @@ struct TreeFirstSizes {
 TreeFirstSizes tree_first_sizes(const StripTree& tree);
 
 }  // namespace surfvol
+
+namespace surfvol {
+
+// Valence-3 clearance (thesis 4.3.6). A strip wraps around a vertex, and so
+// gives an L-node a length above 1 or an R-node one above 2, only where an
+// interior vertex has valence 3 (all its triangles in the strip). Removing
+// such vertices first (their 3 triangles become one) lets a tree-first code
+// shrink the legal sets to {1} for L-nodes and {1, 2} for R-nodes. The
+// decoder then has to put the vertices back: their count, then the cheaper of
+// one flag per triangle of the cleared mesh in decoded order (arithmetic
+// coded, one adaptive model) and the numbers of the triangles that get a
+// vertex (ceil(log2 t) bits each), and a bit for which. One pass: a vertex
+// is removed only if its fan is untouched by the pass so far, its interior
+// neighbours keep valence >= 3 (boundary ones >= 1) and no triangle on them
+// exists yet. Vertices left with valence 3 (also new ones) count as `kept`.
+struct ValenceThreeClearance {
+  std::vector<int32_t> triangles;   // the cleared mesh, same vertices (removed ones become unused)
+  std::size_t removed = 0;          // vertices removed
+  std::size_t kept = 0;             // interior valence-3 vertices of the cleared mesh
+  StripTreeEncoding encoding;       // of the cleared mesh (encode_strip_tree)
+  std::size_t reinsertion_bits = 0; // count, choice and flags or numbers, in bits
+};
+
+// Same input requirements as encode_strip_tree.
+ValenceThreeClearance clear_valence_three(MeshView mesh);
+
+// tree_first_sizes(tree).arithmetic with the sets of a mesh without
+// interior valence-3 vertices ({1} for L-nodes, {1, 2} for R-nodes); throws
+// InvalidInput naming the node if the tree has a longer L- or R-node.
+std::size_t tree_first_bits_without_valence_three(const StripTree& tree);
+
+}  // namespace surfvol

@@ -22,7 +22,9 @@ CodedNodes encode_nodes_huffman(std::span<const uint32_t> lengths, std::span<con
 CodedNodes encode_nodes_arithmetic(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
 // Tree first (tree_first_code.cpp): needs the postorder sequence (strip_traversal.h) and the components.
 struct StripSequence;
-CodedNodes encode_nodes_tree_first(const StripSequence& postorder, const std::vector<StripTree::Component>& components);
+// `no_valence_three`: the sets of valence-3 clearance (4.3.6); throws InvalidInput for a node outside them.
+CodedNodes encode_nodes_tree_first(const StripSequence& postorder, const std::vector<StripTree::Component>& components,
+                                   bool no_valence_three = false);
 
 // Readers over a payload; they throw ParseError naming the node (in
 // `order`) when the payload ends early or holds an impossible symbol. The

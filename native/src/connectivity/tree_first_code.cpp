@@ -16,6 +16,7 @@
 #include "connectivity/strip_decoders.h"
 #include "connectivity/strip_traversal.h"
 #include "surfvol/connectivity_streams.h"
+#include "surfvol/errors.h"
 
 namespace surfvol {
 namespace detail {
@@ -26,12 +27,13 @@ struct LegalSet {
   uint8_t children = 0;
   int64_t max = 0;  // largest length Theorem 4.2 (i) allows
   bool closed_root = false;
+  bool no_valence_three = false;  // 4.3.6: L-nodes only 1, R-nodes only 1 or 2
 
   uint32_t count() const {
     if (max < 1) return 0;
     if (closed_root) return 1;  // must leave exactly the removed triangle's 3 edges: s = max
-    if (children == strip_children::L) return uint32_t((max + 1) / 2);  // odd
-    if (children == strip_children::R) return uint32_t(1 + max / 2);    // 1 or even
+    if (children == strip_children::L) return no_valence_three ? 1 : uint32_t((max + 1) / 2);  // odd
+    if (children == strip_children::R) return std::min<uint32_t>(no_valence_three ? 2 : UINT32_MAX, uint32_t(1 + max / 2));
     return uint32_t(max);
   }
   uint32_t offset(uint32_t s) const {
@@ -165,17 +167,22 @@ void for_each_legal_set(const StripSequence& post, const std::vector<StripTree::
 
 }  // namespace
 
-CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<StripTree::Component>& components) {
+CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<StripTree::Component>& components,
+                                   bool no_valence_three) {
   RangeEncoder rc;
   HistoryModel m;
   auto put = [&](bool bit) {
     rc.encode(m.model(), bit);
     m.push(bit);
   };
-  for_each_legal_set(post, components, [&](std::size_t i, const LegalSet& set) {
+  for_each_legal_set(post, components, [&](std::size_t i, LegalSet set) {
+    set.no_valence_three = no_valence_three;
     put(set.children & strip_children::left_bit);
     put(set.children & strip_children::right_bit);
     const uint32_t offset = set.offset(post.lengths[i]), count = set.count();
+    if (offset >= count)
+      throw InvalidInput("strip tree node " + std::to_string(i) + " (postorder) has length " +
+                         std::to_string(post.lengths[i]) + ", which needs a valence-3 vertex");
     for (uint32_t k = 0; k < offset; ++k) put(true);
     if (offset + 1 < count) put(false);  // truncated unary: no end mark after the last legal value
   });
@@ -214,11 +221,17 @@ TreeFirstSizes tree_first_sizes(const StripTree& tree) {
     sizes.two_choices += count == 2;
     symbols[i] = set.offset(post.lengths[i]) + 1;
   });
-  sizes.arithmetic = detail::encode_nodes_tree_first(post, tree.components).payload_bits;
+  sizes.arithmetic = detail::encode_nodes_tree_first(post, tree.components, false).payload_bits;
   const detail::CodedNodes huffman = detail::encode_nodes_huffman(symbols, post.children);
   sizes.huffman = huffman.payload_bits;
   sizes.huffman_table = huffman.table_bits;
   return sizes;
+}
+
+std::size_t tree_first_bits_without_valence_three(const StripTree& tree) {
+  validate_strip_tree(tree);
+  const detail::StripSequence post = detail::strip_sequence(tree, StripTraversal::Postorder);
+  return detail::encode_nodes_tree_first(post, tree.components, true).payload_bits;
 }
 
 }  // namespace surfvol
