@@ -47,21 +47,6 @@ def build_torus():
     return torus
 
 
-def curvature_material():
-    """Base colour from the curv_color attribute (Attribute node, Geometry type)."""
-    material = bpy.data.materials.new("Curvature")
-    material.use_nodes = True
-    nodes = material.node_tree.nodes
-    attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_type = 'GEOMETRY'
-    attribute.attribute_name = "curv_color"
-    attribute.location = (-300, 300)
-    shader = nodes["Principled BSDF"]
-    shader.inputs["Roughness"].default_value = 0.45
-    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
-    return material
-
-
 def stage(scene):
     """Camera, lights, world and render settings."""
     demo_support.camera_and_sun(scene, (0.0, -3.6, 2.9), 40, (0.0, 0.0, -0.05), (2, -2, 4), 10)
@@ -79,7 +64,7 @@ def main():
         result = bpy.ops.surfvol.curvature(normals='AREA', color_by='GAUSS', color_percentile=COLOR_PERCENTILE)
         if result != {'FINISHED'}:
             sys.exit(f"curvature_demo: surfvol.curvature returned {result}")
-        torus.data.materials.append(curvature_material())
+        torus.data.materials.append(demo_support.attribute_material("Curvature", "curv_color", roughness=0.45))
         scene = bpy.context.scene
         stage(scene)
         demo_support.render_and_save(scene, args.out, "curvature_demo")

@@ -63,6 +63,21 @@ def look_at(obj, target):
     obj.rotation_euler = (Vector(target) - obj.location).to_track_quat('-Z', 'Y').to_euler()
 
 
+def attribute_material(name, attribute_name, roughness):
+    """A material whose base colour is the colour attribute `attribute_name` (Attribute node, Geometry type)."""
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_type = 'GEOMETRY'
+    attribute.attribute_name = attribute_name
+    attribute.location = (-300, 300)
+    shader = nodes["Principled BSDF"]
+    shader.inputs["Roughness"].default_value = roughness
+    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
+    return material
+
+
 def camera_and_sun(scene, camera_location, lens, target, sun_location, sun_angle_degrees):
     """The scene camera at `camera_location` looking at `target`, and a sun (energy 3) aimed at the origin."""
     bpy.ops.object.camera_add(location=camera_location)

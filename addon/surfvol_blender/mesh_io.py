@@ -13,7 +13,7 @@ import numpy as np
 _ATTRIBUTE_KEYS = {"FLOAT": ("value", (), np.float32), "FLOAT_VECTOR": ("vector", (3,), np.float32),
                    "FLOAT_COLOR": ("color", (4,), np.float32), "INT": ("value", (), np.int32),
                    "BOOLEAN": ("value", (), np.bool_)}
-_DOMAINS = {'POINT': "vertices", 'EDGE': "edges", 'FACE': "polygons"}
+_DOMAINS = {'POINT': "vertices", 'EDGE': "edges", 'FACE': "polygons", 'CORNER': "loops"}
 
 
 class TopologyChanged(Exception):
@@ -33,6 +33,7 @@ class TriangleMesh:
     triangles: np.ndarray  # (m, 3) int32, Blender's loop triangles
     corner_normals: np.ndarray | None  # (3m, 3) float64, the normals of the triangles' corners, or None
     polygons: np.ndarray  # (m,) int32: the polygon (face) each triangle belongs to
+    non_triangles: int = 0  # faces with more than 3 corners (quads, n-gons), split into several triangles
 
 
 def _read(collection, key, count, components, dtype):
@@ -50,20 +51,22 @@ def _loop_normals(mesh):
     return _read(mesh.loops, "normal", count, 3, np.float32)
 
 
-def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
+def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals, same_vertices=True):
     """The object's mesh as a TriangleMesh, its topology untouched.
 
-    With `use_modifiers` the mesh is evaluated (modifiers, shape keys); the
-    result must then have the vertices of ``obj.data`` in the same order, else
-    TopologyChanged is raised. N-gons are triangulated the way Blender draws
-    them (loop triangles of a temporary copy). `corner_normals` also reads the
+    With `use_modifiers` the mesh is evaluated (modifiers, shape keys); with
+    `same_vertices` the result must then have the vertices of ``obj.data`` in
+    the same order, else TopologyChanged is raised (results are stored on
+    them); without it any modifier is fine (exporters). N-gons are
+    triangulated the way Blender draws them (loop triangles of a temporary
+    copy). `corner_normals` also reads the
     normals of the triangles' corners.
     """
     source = obj.evaluated_get(depsgraph) if use_modifiers else obj
     mesh = source.to_mesh()
     try:
         count = len(mesh.vertices)
-        if count != len(obj.data.vertices):
+        if same_vertices and count != len(obj.data.vertices):
             raise TopologyChanged(count, len(obj.data.vertices))
         mesh.calc_loop_triangles()
         triangle_count = len(mesh.loop_triangles)
@@ -76,14 +79,24 @@ def read_triangles(obj, depsgraph, *, use_modifiers, corner_normals):
         if corner_normals:
             loops = _read(mesh.loop_triangles, "loops", triangle_count * 3, 1, np.uint32)
             normals = _loop_normals(mesh)[loops].astype(np.float64)
-        return TriangleMesh(vertices, triangles, normals, polygons)
+        sizes = _read(mesh.polygons, "loop_total", len(mesh.polygons), 1, np.int32)
+        return TriangleMesh(vertices, triangles, normals, polygons, int(np.count_nonzero(sizes > 3)))
     finally:
         source.to_mesh_clear()
 
 
+def read_triangle_faces(mesh):
+    """(n, 3) float64 positions and (m, 3) int32 corners of the faces of `mesh`,
+    which must all be triangles (face i is triangle i)."""
+    vertices = _read(mesh.vertices, "co", len(mesh.vertices), 3, np.float32).astype(np.float64)
+    corners = _read(mesh.loops, "vertex_index", len(mesh.loops), 1, np.uint32).view(np.int32)
+    starts = _read(mesh.polygons, "loop_start", len(mesh.polygons), 1, np.uint32).view(np.int32)
+    return vertices, corners[starts[:, None] + np.arange(3)]
+
+
 def write_attribute(mesh, name, data_type, domain, values):
-    """Stores `values` (one row per element of `domain`: 'POINT', 'EDGE' or
-    'FACE') as attribute `name` of `data_type` ('FLOAT', 'FLOAT_VECTOR',
+    """Stores `values` (one row per element of `domain`: 'POINT', 'EDGE',
+    'FACE' or 'CORNER') as attribute `name` of `data_type` ('FLOAT', 'FLOAT_VECTOR',
     'FLOAT_COLOR', 'INT', 'BOOLEAN'). An existing attribute of that name with
     another type or domain is replaced. Call mesh.update() afterwards."""
     key, shape, dtype = _ATTRIBUTE_KEYS[data_type]
@@ -100,6 +113,13 @@ def write_attribute(mesh, name, data_type, domain, values):
     attribute.data.foreach_set(key, values.ravel())
 
 
+def write_attributes(mesh, domain, attributes):
+    """Stores {name: (data_type, values)} as attributes on `domain` (see write_attribute), then updates the mesh."""
+    for name, (data_type, values) in attributes.items():
+        write_attribute(mesh, name, data_type, domain, values)
+    mesh.update()
+
+
 def read_attribute(mesh, name, data_type, domain):
     """The values of attribute `name` if it exists with that type and domain, else None."""
     attribute = mesh.attributes.get(name)
@@ -114,9 +134,7 @@ def read_attribute(mesh, name, data_type, domain):
 
 def write_point_attributes(mesh, attributes):
     """Stores {name: (data_type, values)} as POINT attributes of `mesh` (see write_attribute)."""
-    for name, (data_type, values) in attributes.items():
-        write_attribute(mesh, name, data_type, 'POINT', values)
-    mesh.update()
+    write_attributes(mesh, 'POINT', attributes)
 
 
 def read_edges(mesh):
@@ -137,6 +155,17 @@ def edge_indices(edges, pairs, vertex_count):
     sorted_keys = edge_keys[order]
     at = np.minimum(np.searchsorted(sorted_keys, wanted), len(sorted_keys) - 1)
     return np.where(sorted_keys[at] == wanted, order[at], -1)
+
+
+def corner_faces(mesh):
+    """(loops,) int32: the face of every face corner."""
+    starts = _read(mesh.polygons, "loop_start", len(mesh.polygons), 1, np.int32)
+    sizes = _read(mesh.polygons, "loop_total", len(mesh.polygons), 1, np.int32)
+    faces = np.empty(len(mesh.loops), np.int32)
+    # Corner starts[f] + k belongs to face f, for k < sizes[f].
+    offsets = np.arange(len(mesh.loops)) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    faces[np.repeat(starts, sizes) + offsets] = np.repeat(np.arange(len(sizes), dtype=np.int32), sizes)
+    return faces
 
 
 def show_color_attribute(mesh, name):
@@ -162,7 +191,8 @@ def new_triangle_mesh(name, vertices, triangles, normals=None):
     mesh.vertices.add(len(vertices))
     mesh.vertices.foreach_set("co", vertices.ravel())
     mesh.loops.add(3 * len(triangles))
-    mesh.loops.foreach_set("vertex_index", triangles.ravel())
+    # uint32 like the RNA properties: foreach_set then copies without a per-item conversion.
+    mesh.loops.foreach_set("vertex_index", triangles.ravel().view(np.uint32))
     mesh.polygons.add(len(triangles))
     mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * len(triangles), 3, dtype=np.int32))
     if not bpy.types.MeshPolygon.bl_rna.properties["loop_total"].is_readonly:  # Blender < 4.0 needs it set

@@ -6,6 +6,6 @@ Each module listed here provides
 - ``draw_panel(layout, context)``: its part of the "surfvol" sidebar tab.
 Adding a capability is one line here; __init__ and panel need no change.
 """
-from . import curvature, feature_lines, glyphs, hatching, volume
+from . import connectivity, curvature, feature_lines, glyphs, hatching, volume
 
-MODULES = (curvature, glyphs, feature_lines, hatching, volume)
+MODULES = (curvature, glyphs, feature_lines, hatching, connectivity, volume)

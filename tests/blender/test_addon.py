@@ -74,6 +74,7 @@ def test_panel_in_sidebar_tab(addon):
     layout = draw_panel(panel, context)
     assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.feature_lines",
                                         "surfvol.feature_edit", "surfvol.feature_edit", "surfvol.hatching",
+                                        "surfvol.stripify", "surfvol.import_svc", "surfvol.export_svc",
                                         "surfvol.volume_isosurface", "surfvol.volume_raycast"]
 
 

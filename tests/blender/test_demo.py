@@ -1,5 +1,5 @@
 """The scenes of blend_examples/ render what they show (curvature colours, focal curves, feature lines,
-error colours, hatching)."""
+error colours, hatching, strip colours)."""
 import shutil
 import subprocess
 
@@ -118,3 +118,18 @@ def test_feature_lines_demo_renders_patches_and_lines(addon, tmp_path):
     # measured: red 0.023-0.024, dark 0.012 (3.4: bevelled Curve) / 0.0058 (4.3: Curves strands) against 0.0
     assert red_left > 0.01 and dark_right > 0.002 > dark_middle and hues_right > 8, \
         (red_left, dark_right, dark_middle, hues_right)
+
+
+STRIPIFY_DEMO = REPO / "blend_examples" / "stripify_demo.py"
+
+
+def test_stripify_demo_renders_many_strip_colours(addon, tmp_path):
+    run_demo(STRIPIFY_DEMO, addon, tmp_path, "--samples", "4", "--resolution", "400", "300")
+    assert (tmp_path / "stripify_demo.blend").is_file()
+    rgb = image_pixels(tmp_path / "stripify_demo.png")[:, :3]
+    high, low = rgb.max(axis=1), rgb.min(axis=1)
+    coloured = (high - low) > 0.25 * np.maximum(high, 1e-6)  # saturated: a strip, not the grey background
+    hue = np.arctan2(np.sqrt(3) * (rgb[:, 1] - rgb[:, 2]), 2 * rgb[:, 0] - rgb[:, 1] - rgb[:, 2])[coloured]
+    bins = np.bincount(((hue + np.pi) / (2 * np.pi) * 24).astype(int) % 24, minlength=24)
+    assert np.mean(coloured) > 0.15, np.mean(coloured)
+    assert np.count_nonzero(bins > 0.01 * len(hue)) >= 18, bins  # strips of every hue, not one colour

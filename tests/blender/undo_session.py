@@ -1,16 +1,16 @@
-"""Undo/redo of a surfvol operator on a new mesh primitive, run by
-support.undo_session in a Blender with a window (under Xvfb): in background
-mode Blender has no undo stack.
+"""Undo/redo of a surfvol operator, run by support.undo_session in a Blender
+with a window (under Xvfb): in background mode Blender has no undo stack.
 
-    blender --factory-startup --python undo_session.py -- ADDON_MODULE OPERATOR PRIMITIVE RESULT_JSON
+    blender --factory-startup --python undo_session.py -- ADDON_MODULE OPERATOR PRIMITIVE RESULT_JSON [KEY=VALUE ...]
 
-OPERATOR is e.g. "curvature" for bpy.ops.surfvol.curvature, PRIMITIVE e.g.
-"torus" for bpy.ops.mesh.primitive_torus_add. Writes
-{"steps": [[step, objects, attributes], ...], "error": traceback or null}
-(before, operator, undo, redo; the scene's object names and the active
-mesh's attribute names after each) to RESULT_JSON, then exits (sys.exit:
-wm.quit_blender waits for an event loop turn that, in Blender 4.x without
-input events, never comes).
+OPERATOR is e.g. "curvature" for bpy.ops.surfvol.curvature, run with the
+string properties KEY=VALUE (e.g. filepath=ring.svc); PRIMITIVE e.g. "torus"
+for a new bpy.ops.mesh.primitive_torus_add to run it on, or "none". Writes
+{"steps": [[step, objects, attributes, faces], ...], "error": traceback or null}
+(before, operator, undo, redo; the scene's object names, the active mesh's
+attribute names and face count after each) to RESULT_JSON, then exits
+(sys.exit: wm.quit_blender waits for an event loop turn that, in Blender 4.x
+without input events, never comes).
 """
 import json
 import sys
@@ -20,18 +20,21 @@ import bpy
 
 
 def state():
-    """The scene's object names and the active mesh's attribute names."""
+    """The scene's object names, the active mesh's attribute names and its number of faces."""
     obj = bpy.context.active_object
-    return sorted(o.name for o in bpy.data.objects), sorted(a.name for a in obj.data.attributes)
+    mesh = obj.data if obj is not None and obj.type == 'MESH' else None
+    attributes = sorted(a.name for a in mesh.attributes) if mesh else []
+    return sorted(o.name for o in bpy.data.objects), attributes, len(mesh.polygons) if mesh else 0
 
 
-def run(addon_module, operator, primitive):
+def run(addon_module, operator, primitive, properties):
     assert bpy.ops.preferences.addon_enable(module=addon_module) == {'FINISHED'}
-    getattr(bpy.ops.mesh, f"primitive_{primitive}_add")()
-    bpy.ops.ed.undo_push(message="Mesh")
+    if primitive != "none":
+        getattr(bpy.ops.mesh, f"primitive_{primitive}_add")()
+    bpy.ops.ed.undo_push(message="Setup")
     steps = [("before", *state())]
     # execution context, undo=True: push an undo step like a click in the UI does
-    assert getattr(bpy.ops.surfvol, operator)('EXEC_DEFAULT', True) == {'FINISHED'}
+    assert getattr(bpy.ops.surfvol, operator)('EXEC_DEFAULT', True, **properties) == {'FINISHED'}
     steps.append(("operator", *state()))
     bpy.ops.ed.undo()
     steps.append(("undo", *state()))
@@ -41,10 +44,11 @@ def run(addon_module, operator, primitive):
 
 
 def main():
-    addon_module, operator, primitive, result_path = sys.argv[sys.argv.index("--") + 1:]
+    addon_module, operator, primitive, result_path, *options = sys.argv[sys.argv.index("--") + 1:]
+    properties = dict(option.split("=", 1) for option in options)
     result = {"steps": None, "error": None}
     try:
-        result["steps"] = run(addon_module, operator, primitive)
+        result["steps"] = run(addon_module, operator, primitive, properties)
     except Exception:
         result["error"] = traceback.format_exc()
     with open(result_path, "w") as out:
