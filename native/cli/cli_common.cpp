@@ -95,6 +95,19 @@ std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& 
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+std::optional<NormalWeighting> normals_option(Args& args) {
+  const auto n = args.choice("--normals", {"area", "angle"});
+  if (!n) return std::nullopt;
+  return *n == "area" ? NormalWeighting::Area : NormalWeighting::Angle;
+}
+
+Mesh read_input_mesh(const std::string& path, double& seconds) {
+  const auto t0 = Clock::now();
+  Mesh mesh = read_mesh(path);
+  seconds = seconds_since(t0);
+  return mesh;
+}
+
 json summary(const std::vector<double>& values) {
   double lo = INFINITY, hi = -INFINITY, sum = 0;
   std::size_t finite = 0;

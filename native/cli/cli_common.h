@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "surfvol/mesh.h"
 #include "surfvol/progress.h"
 
 namespace surfvol::cli {
@@ -45,6 +46,12 @@ class Args {
 std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option);
 
 double seconds_since(Clock::time_point t0);
+
+// --normals area|angle: how vertex normals are estimated, if given.
+std::optional<NormalWeighting> normals_option(Args& args);
+
+// The input mesh, and the seconds reading it took.
+Mesh read_input_mesh(const std::string& path, double& seconds);
 
 // {"min", "max", "mean"} over the finite values (nulls if there are none).
 json summary(const std::vector<double>& values);

@@ -36,10 +36,9 @@ int run_conn_encode(Args args) {
   const std::string output = args.positional("output .svc file");
   args.finish();
   options.progress = progress_bar();
+  double t_read = 0;
+  const Mesh mesh = read_input_mesh(input, t_read);
   auto t0 = Clock::now();
-  const Mesh mesh = read_mesh(input);
-  const double t_read = seconds_since(t0);
-  t0 = Clock::now();
   EncodedConnectivity e;
   const std::vector<uint8_t> file = write_svc(mesh.view(), options, &e);
   const double t_encode = seconds_since(t0);

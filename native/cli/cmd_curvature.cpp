@@ -11,8 +11,7 @@ int run_curvature(Args args) {
   const bool as_json = args.flag("--json");
   const auto output = args.value("-o");
   CurvatureOptions options;
-  if (const auto n = args.choice("--normals", {"area", "angle"}))
-    options.normal_weighting = *n == "area" ? NormalWeighting::Area : NormalWeighting::Angle;
+  if (const auto n = normals_option(args)) options.normal_weighting = *n;
   if (const auto w = args.choice("--weights", {"uniform", "area"}))
     options.vertex_weighting = *w == "uniform" ? VertexWeighting::Uniform : VertexWeighting::Area;
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
@@ -20,10 +19,9 @@ int run_curvature(Args args) {
   args.finish();
   options.progress = progress_bar();
 
+  double t_read = 0;
+  const Mesh mesh = read_input_mesh(input, t_read);
   auto t0 = Clock::now();
-  const Mesh mesh = read_mesh(input);
-  const double t_read = seconds_since(t0);
-  t0 = Clock::now();
   const CurvatureResult r = vertex_curvature(mesh.view(), {}, options);
   const double t_curvature = seconds_since(t0);
   double t_write = 0;

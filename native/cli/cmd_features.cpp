@@ -36,10 +36,9 @@ int run_features(Args args) {
   args.finish();
   options.progress = progress_bar();
 
+  double t_read = 0;
+  const Mesh mesh = read_input_mesh(input, t_read);
   auto t0 = Clock::now();
-  const Mesh mesh = read_mesh(input);
-  const double t_read = seconds_since(t0);
-  t0 = Clock::now();
   FeatureResult r;
   std::vector<double> strength;  // per vertex: what was thresholded
   json seconds = {{"read", t_read}};

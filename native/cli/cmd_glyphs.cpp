@@ -25,17 +25,15 @@ int run_glyphs(Args args) {
   options.gauss = !args.flag("--no-gauss");
   options.mean = !args.flag("--no-mean");
   options.directions = !args.flag("--no-directions");
-  if (const auto n = args.choice("--normals", {"area", "angle"}))
-    options.normal_weighting = *n == "area" ? NormalWeighting::Area : NormalWeighting::Angle;
+  if (const auto n = normals_option(args)) options.normal_weighting = *n;
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   const std::string input = args.positional("input mesh");
   args.finish();
   options.progress = progress_bar();
 
+  double t_read = 0;
+  const Mesh mesh = read_input_mesh(input, t_read);
   auto t0 = Clock::now();
-  const Mesh mesh = read_mesh(input);
-  const double t_read = seconds_since(t0);
-  t0 = Clock::now();
   CurvatureGlyphs glyphs;
   if (per_vertex) {
     CurvatureOptions curvature_options;

@@ -54,9 +54,8 @@ int run_hatch(Args args) {
   if (!pdf && !ends_with(*output, ".svg")) throw UsageError("-o must end in .svg or .pdf, got '" + *output + "'");
   if (light) ho.light = *light;
 
-  auto t0 = Clock::now();
-  const Mesh mesh = read_mesh(input);
-  const double t_read = seconds_since(t0);
+  double t_read = 0;
+  const Mesh mesh = read_input_mesh(input, t_read);
   // Default: the bounding box framed from the three-quarter view (or --view).
   ho.camera = view ? frame_bounding_box(mesh.view(), width, height, fov.value_or(35), ortho, *view)
                    : frame_bounding_box(mesh.view(), width, height, fov.value_or(35), ortho);
@@ -65,7 +64,7 @@ int run_hatch(Args args) {
   if (up) ho.camera.up = *up;
   if (ortho_height) ho.camera.ortho_height = *ortho_height;
 
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   const CurvatureResult curvature = vertex_curvature(mesh.view(), {});
   const double t_curvature = seconds_since(t0);
   t0 = Clock::now();
