@@ -130,8 +130,10 @@ TEST(Stripify, OptimalIsNeverWorseThanGreedyAndBothBeatThePlainStrips) {
 
 TEST(Stripify, ThesisBoundAndSavingsOnTheSharedMeshes) {
   // Section 4.4: c_max = t + v - 1 vertices for a planar mesh (about 3/2 t,
-  // a saving of 1/2), 56-59% saved in the thesis' experiments. Measured
-  // here (docs/connectivity.md): at least 55% on every shared mesh.
+  // a saving of 1/2), 56-59% saved in the thesis' experiments; the issue
+  // asks for 56% on every mesh. Measured here (docs/connectivity.md): 56.5%
+  // (elk) to 65.7% (blade) with the optimal extension and joined ends; the
+  // thesis' greedy rule alone gets 54.9-65.4%.
   for (const std::string& path : test::shared_mesh_paths()) {
     const Mesh& m = test::mesh_at(path);
     const StripTreeEncoding e = encode_strip_tree(m.view());
@@ -140,7 +142,7 @@ TEST(Stripify, ThesisBoundAndSavingsOnTheSharedMeshes) {
     if (e.tree.splits.empty() && e.tree.components.size() == 1) {
       EXPECT_LE(s.cost, t + v - 1) << path;
     }
-    EXPECT_GE(1.0 - double(s.cost) / double(3 * t), 0.55) << path;
+    EXPECT_GE(1.0 - double(s.cost) / double(3 * t), 0.56) << path;
   }
 }
 

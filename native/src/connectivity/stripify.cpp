@@ -31,7 +31,12 @@
 // edge to the next triangle does not contain the last vertex sent.
 #include <algorithm>
 #include <array>
+#include <numeric>
+#include <queue>
+#include <span>
+#include <tuple>
 
+#include "halfedge_table.h"
 #include "surfvol/connectivity.h"
 #include "surfvol/errors.h"
 
@@ -49,10 +54,13 @@ struct ChainTriangle {
 class Stripifier {
  public:
   Stripifier(MeshView mesh, const StripTreeEncoding& e, StripExtension extension)
-      : mesh_(mesh), e_(e), tree_(e.tree), extension_(extension) {
+      : mesh_(mesh), e_(e), tree_(e.tree), extension_(extension), halfedges_(mesh) {
     const std::size_t n = tree_.num_nodes();
     node_position_.resize(n);
     subtree_.resize(n);
+    link_.assign(mesh.num_triangles(), {-1, -1});
+    path_.resize(mesh.num_triangles());
+    std::iota(path_.begin(), path_.end(), int32_t(0));
     out_.face_strip.assign(mesh.num_triangles(), -1);
     out_.face_strip_index.assign(mesh.num_triangles(), -1);
   }
@@ -84,6 +92,8 @@ class Stripifier {
         build_chain(start, removed);
       }
     }
+    if (extension_ == StripExtension::Optimal) join_path_ends();
+    emit_paths();
     return std::move(out_);
   }
 
@@ -98,6 +108,13 @@ class Stripifier {
   std::vector<std::array<int64_t, 3>> best_;
   std::vector<std::pair<uint32_t, int64_t>> pending_;  // chain starts: node, removed triangle or -1
   std::vector<ChainTriangle> chain_;
+  detail::HalfedgeTable halfedges_;
+  // The strips as paths of faces: per face the half-edges (at most two)
+  // across which its path goes on, and a union-find of the faces' paths.
+  std::vector<std::array<int32_t, 2>> link_;
+  std::vector<int32_t> path_;
+  std::vector<int32_t> heads_;  // per path built from the tree: its first face
+  std::vector<int32_t> scratch_;
   Stripification out_;
 
   bool is_split(uint32_t v) const {
@@ -131,11 +148,6 @@ class Stripifier {
       subtree_[v] = uint32_t(next - v);
       stack.pop_back();
     }
-  }
-
-  int32_t corner(uint32_t position, int k) const {
-    const std::size_t f = std::size_t(e_.face_order[position]);
-    return mesh_.triangles[3 * f + std::size_t((k + e_.face_rotation[position]) % 3)];
   }
 
   // Continuing from node v (entered with `in`) across turn j into a child:
@@ -263,40 +275,162 @@ class Stripifier {
       last = c.child_in;
       v = chosen;
     }
-    emit_chain();
+    heads_.push_back(e_.face_order[chain_[0].position]);
+    for (std::size_t i = 0; i + 1 < chain_.size(); ++i) {
+      const ChainTriangle& t = chain_[i];
+      const int32_t f = e_.face_order[t.position];
+      link(3 * f + (t.exit_edge + e_.face_rotation[t.position]) % 3);
+    }
   }
 
-  void emit_chain() {
-    if (out_.strips > 0) out_.indices.push_back(Stripification::restart_index);
-    const auto strip = int32_t(out_.strips++);
-    auto place = [&](const ChainTriangle& t, int32_t index) {
-      const std::size_t f = std::size_t(e_.face_order[t.position]);
-      out_.face_strip[f] = strip;
-      out_.face_strip_index[f] = index;
-    };
-    // First triangle: its vertices rotated so that the exit edge comes last.
-    const ChainTriangle& first = chain_[0];
-    const int k = first.exit_edge == 3 ? 1 : first.exit_edge;
-    for (int i : {k + 2, k, k + 1}) out_.indices.push_back(corner(first.position, i % 3));
-    place(first, 0);
-    out_.cost += 3;
-    for (std::size_t i = 1; i < chain_.size(); ++i) {
-      const ChainTriangle& t = chain_[i];
-      const int32_t apex = corner(t.position, 2);
-      if (t.exit_edge != 3) {
-        // The exit edge holds the apex and one vertex of the entry edge; if
-        // that is not the last vertex sent, pivot on the one before it.
-        const int32_t kept = corner(t.position, t.exit_edge == 1 ? 1 : 0);
-        const std::size_t size = out_.indices.size();
-        if (kept != out_.indices[size - 1]) {
-          out_.indices.push_back(out_.indices[size - 2]);
-          ++out_.swaps;
-          ++out_.cost;
+  int32_t twin(int32_t h) const { return halfedges_.twin[std::size_t(h)]; }
+  int32_t origin(int32_t h) const { return mesh_.triangles[std::size_t(h)]; }
+  bool is_end(int32_t f) const { return link_[std::size_t(f)][1] < 0; }
+  int32_t find(int32_t f) {
+    while (path_[std::size_t(f)] != f) f = path_[std::size_t(f)] = path_[std::size_t(path_[std::size_t(f)])];
+    return f;
+  }
+  // Joins the path through half-edge h's face to the one across h.
+  void link(int32_t h) {
+    const int32_t f = h / 3, g = twin(h) / 3;
+    for (auto [face, edge] : {std::pair{f, h}, std::pair{g, twin(h)}}) {
+      auto& l = link_[std::size_t(face)];
+      (l[0] < 0 ? l[0] : l[1]) = edge;
+    }
+    path_[std::size_t(find(f))] = find(g);
+  }
+
+  // Walks a path from its end face f, at most `steps` faces on: the faces'
+  // exit half-edges are appended to `exits`.
+  void walk(int32_t f, std::size_t steps, std::vector<int32_t>& exits) const {
+    for (int32_t entry = -1; steps-- > 0;) {
+      const auto& l = link_[std::size_t(f)];
+      const int32_t exit = l[0] >= 0 && l[0] != entry ? l[0] : l[1] != entry ? l[1] : -1;
+      if (exit < 0) return;
+      exits.push_back(exit);
+      entry = twin(exit);
+      f = entry / 3;
+    }
+  }
+
+  // Sends a path as one OpenGL strip: its first face, then each face's exit
+  // half-edge (into the next face). Returns the swaps. Every face sends its
+  // apex, preceded by the second-to-last vertex where its exit edge does not
+  // hold the last vertex sent; the first one is rotated so that its exit
+  // edge comes last, which keeps its orientation.
+  std::size_t send(int32_t first, std::span<const int32_t> exits, std::vector<int32_t>& out) const {
+    const int32_t h = exits.empty() ? 3 * first + 1 : exits[0];
+    const int32_t next = detail::next_halfedge(h);
+    for (int32_t v : {origin(detail::next_halfedge(next)), origin(h), origin(next)}) out.push_back(v);
+    std::size_t swaps = 0;
+    for (std::size_t i = 1; i <= exits.size(); ++i) {
+      const int32_t entry = twin(exits[i - 1]);
+      if (i < exits.size()) {
+        const int32_t exit = exits[i];
+        const int32_t kept = exit == detail::next_halfedge(entry) ? origin(exit) : origin(entry);
+        if (kept != out.back()) {
+          out.push_back(out[out.size() - 2]);
+          ++swaps;
         }
       }
-      out_.indices.push_back(apex);
-      ++out_.cost;
-      place(t, int32_t(i));
+      out.push_back(origin(detail::prev_halfedge(entry)));
+    }
+    return swaps;
+  }
+  std::size_t cost(int32_t first, std::span<const int32_t> exits) {
+    scratch_.clear();
+    return 3 + exits.size() + send(first, exits, scratch_);
+  }
+
+  // The change in vertices sent if the path ending in h's face continues
+  // across h into the path that starts there. A swap depends on the turns
+  // of its face and of the two before it, so the last three faces of one
+  // path and the first three of the other decide it exactly (in this
+  // direction; reversed, only a path's first face can differ, by one).
+  int64_t join_gain(int32_t h) {
+    std::vector<int32_t> tail, head, joined;
+    const int32_t f = h / 3, g = twin(h) / 3;
+    walk(f, 2, tail);
+    int32_t tail_first = tail.empty() ? f : twin(tail.back()) / 3;
+    std::reverse(tail.begin(), tail.end());
+    for (int32_t& x : tail) x = twin(x);
+    walk(g, 2, head);
+    joined = tail;
+    joined.push_back(h);
+    joined.insert(joined.end(), head.begin(), head.end());
+    return int64_t(cost(tail_first, joined)) - int64_t(cost(tail_first, tail)) - int64_t(cost(g, head));
+  }
+
+  // Beyond the thesis: two strips whose end faces share an edge become one
+  // (the tree links only a node's strip to its children's). Greedily, the
+  // best gain first; gains of short paths change as they grow, so each is
+  // checked again when it comes up.
+  void join_path_ends() {
+    using Candidate = std::pair<int64_t, int32_t>;  // gain (negative: fewer vertices), half-edge
+    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+    auto joinable = [&](int32_t h) {
+      const int32_t f = h / 3, t = twin(h);
+      if (t < 0 || !is_end(f) || !is_end(t / 3)) return false;
+      const auto& l = link_[std::size_t(f)];
+      return l[0] != h && find(f) != find(t / 3);
+    };
+    for (int32_t h = 0; h < int32_t(3 * mesh_.num_triangles()); ++h)
+      if (joinable(h))
+        if (const int64_t gain = join_gain(h); gain < 0) queue.push({gain, h});
+    while (!queue.empty()) {
+      const auto [gain, h] = queue.top();
+      queue.pop();
+      if (!joinable(h)) continue;
+      const int64_t now = join_gain(h);
+      if (now != gain) {
+        if (now < 0) queue.push({now, h});
+        continue;
+      }
+      link(h);
+    }
+  }
+
+  // Each path once, from the first face of the first strip in it (the
+  // tree's order) or, for joined paths, from whichever end costs less.
+  void emit_paths() {
+    std::vector<int32_t> exits, back;
+    std::vector<uint8_t> sent(mesh_.num_triangles(), 0);
+    for (int32_t first : heads_) {
+      if (sent[std::size_t(find(first))]) continue;
+      sent[std::size_t(find(first))] = 1;
+      if (!is_end(first)) {
+        // Joined at both sides: walk to an end.
+        exits.clear();
+        walk(first, mesh_.num_triangles(), exits);
+        first = twin(exits.back()) / 3;
+      }
+      exits.clear();
+      walk(first, mesh_.num_triangles(), exits);
+      if (extension_ == StripExtension::Optimal && !exits.empty()) {
+        back.assign(exits.rbegin(), exits.rend());
+        for (int32_t& x : back) x = twin(x);
+        const int32_t last = twin(exits.back()) / 3;
+        if (cost(last, back) < cost(first, exits)) {
+          first = last;
+          exits.swap(back);
+        }
+      }
+      emit_path(first, exits);
+    }
+  }
+
+  void emit_path(int32_t first, std::span<const int32_t> exits) {
+    if (out_.strips > 0) out_.indices.push_back(Stripification::restart_index);
+    const auto strip = int32_t(out_.strips++);
+    const std::size_t begin = out_.indices.size();
+    out_.swaps += send(first, exits, out_.indices);
+    out_.cost += out_.indices.size() - begin;
+    int32_t f = first;
+    for (std::size_t i = 0;; ++i) {
+      out_.face_strip[std::size_t(f)] = strip;
+      out_.face_strip_index[std::size_t(f)] = int32_t(i);
+      if (i == exits.size()) break;
+      f = twin(exits[i]) / 3;
     }
   }
 };
