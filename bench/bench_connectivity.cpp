@@ -175,6 +175,7 @@ int main(int argc, char** argv) {
   struct StripRow {
     std::string name;
     std::size_t t, ours_greedy, ours_optimal, strips, swaps, meshopt_restart, meshopt_degenerate, ours_joined;
+    double greedy_ms, optimal_ms;
   };
   std::vector<StripRow> strip_rows;
   for (const std::string& path : paths) {
@@ -204,20 +205,22 @@ int main(int argc, char** argv) {
                 payload[2], best_stream, 8.0 * double(draco.connectivity_bytes) / v,
                 8.0 * double(meshopt.index_codec_bytes) / v, t / encode_s / 1e6, t / decode_s / 1e6,
                 t / draco.encode_s / 1e6, t / draco.decode_s / 1e6);
-    const Stripification greedy = stripify(view, e, StripExtension::Greedy);
-    const Stripification optimal = stripify(view, e, StripExtension::Optimal);
+    Stripification greedy, optimal;
+    const double greedy_s = best_of(repeat, [&] { greedy = stripify(view, e, StripExtension::Greedy); });
+    const double optimal_s = best_of(repeat, [&] { optimal = stripify(view, e, StripExtension::Optimal); });
     strip_rows.push_back({name, view.num_triangles(), greedy.cost, optimal.cost, optimal.strips, optimal.swaps,
-                          meshopt.strip_restart, meshopt.strip_degenerate, join_strips(optimal).size()});
+                          meshopt.strip_restart, meshopt.strip_degenerate, join_strips(optimal).size(),
+                          1e3 * greedy_s, 1e3 * optimal_s});
   }
   std::printf("\nStripification: vertices sent and saving against 3 per triangle.\n\n");
-  std::printf("| mesh | T | greedy (4.4) | optimal | strips | swaps | meshopt restart | meshopt degenerate | ours joined |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | T | greedy (4.4) | optimal | strips | swaps | meshopt restart | meshopt degenerate | ours joined | ms greedy / optimal |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const StripRow& r : strip_rows) {
     auto pct = [&](std::size_t cost) { return 100.0 * (1.0 - double(cost) / double(3 * r.t)); };
-    std::printf("| %s | %zu | %zu (%.1f%%) | %zu (%.1f%%) | %zu | %zu | %zu (%.1f%%) | %zu (%.1f%%) | %zu (%.1f%%) |\n",
+    std::printf("| %s | %zu | %zu (%.1f%%) | %zu (%.1f%%) | %zu | %zu | %zu (%.1f%%) | %zu (%.1f%%) | %zu (%.1f%%) | %.2f / %.2f |\n",
                 r.name.c_str(), r.t, r.ours_greedy, pct(r.ours_greedy), r.ours_optimal, pct(r.ours_optimal), r.strips,
                 r.swaps, r.meshopt_restart, pct(r.meshopt_restart), r.meshopt_degenerate, pct(r.meshopt_degenerate),
-                r.ours_joined, pct(r.ours_joined));
+                r.ours_joined, pct(r.ours_joined), r.greedy_ms, r.optimal_ms);
   }
   return 0;
 }
