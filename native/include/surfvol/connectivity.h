@@ -223,7 +223,9 @@ enum class StripExtension {
   Greedy,
   // The cheapest choice at every node (continue into the left child, the
   // right one or neither) over the whole tree, by dynamic programming over
-  // the turn each node is entered with. Beyond the thesis; never worse.
+  // the turn each node is entered with; then strips whose end faces share
+  // an edge are joined where that saves vertices, and every strip is sent
+  // from its cheaper end. Beyond the thesis; never worse.
   Optimal,
 };
 
