@@ -225,7 +225,8 @@ enum class StripExtension {
   // right one or neither) over the whole tree, by dynamic programming over
   // the turn each node is entered with; then strips whose end faces share
   // an edge are joined where that saves vertices, and every strip is sent
-  // from its cheaper end. Beyond the thesis; never worse.
+  // from its cheaper end. Beyond the thesis; never worse than Greedy on the
+  // shared meshes (tested).
   Optimal,
 };
 
