@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 #include "surfaces.h"
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
 #include "surfvol/errors.h"
+#include "surfvol/fishbone_hatching.h"
 #include "surfvol/frame_buffer.h"
 #include "surfvol/vector_drawing.h"
 
@@ -393,4 +395,185 @@ TEST(SilhouetteContours, SphereOutlineIsOneClosedCircleAndTorusTwo) {
   EXPECT_NEAR(radii[0], 60, 1.5);   // R - r
   EXPECT_NEAR(radii[1], 140, 1.5);  // R + r
   EXPECT_THROW(silhouette_contours(FrameBuffer{}), InvalidInput);
+}
+
+// Line art, approach 2 (fishbone_hatching.h).
+namespace {
+
+struct Fishbone {
+  FrameBuffer fb;
+  DrawingCamera camera;
+  FishboneResult res;
+};
+
+// The cylinder x^2 + y^2 = 1, 0 <= z <= 3 seen from -y (orthographic, 75 pixels per unit): image x = world x,
+// image y = 150 - 75 (z - 1.5); the axis is vertical in the image, the circles horizontal.
+Fishbone cylinder_from_the_side(const FishboneOptions& o, double ambient = 0) {
+  const test::Sampled cyl = test::cylinder(1, 3, 128, 48);
+  Fishbone f;
+  f.camera = ortho_camera({0, -5, 1.5}, {0, 0, 1});
+  f.camera.target = {0, 0, 1.5};
+  f.camera.ortho_height = 4;
+  FrameBufferOptions fo;
+  fo.camera = f.camera;
+  fo.ambient = ambient;
+  f.fb = render_frame_buffer(cyl.mesh.view(), curvature_of(cyl), fo);
+  f.res = fishbone_hatching(f.fb, f.camera, o);
+  return f;
+}
+
+// Sum over the strokes of a layer of edge length times black width.
+double ink(const Drawing& d, StrokeLayer layer) {
+  double s = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != layer) continue;
+    for (uint32_t i = d.offsets[k] + 1; i < d.offsets[k + 1]; ++i)
+      s += 0.5 * (d.widths[i] + d.widths[i - 1]) *
+           std::hypot(d.points[2 * i] - d.points[2 * i - 2], d.points[2 * i + 1] - d.points[2 * i - 1]);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(Fishbone, OnACylinderRibsAreCirclesAndTheBackboneIsTheAxis) {
+  FishboneOptions o;
+  const Fishbone f = cylinder_from_the_side(o);
+  ASSERT_EQ(f.res.num_regions, 1);
+  const Drawing& d = f.res.drawing;
+  // Backbone: vertical, through the middle, long.
+  const auto& b = f.res.backbones;
+  ASSERT_EQ(b.size(), 1u);
+  double worst_backbone = 0;
+  for (std::size_t i = 1; i < b.num_points(); ++i)
+    worst_backbone = std::max(worst_backbone, std::atan2(std::abs(b.points[2 * i] - b.points[2 * i - 2]),
+                                                         std::abs(b.points[2 * i + 1] - b.points[2 * i - 1])));
+  EXPECT_LT(worst_backbone, 2 * M_PI / 180);
+  EXPECT_NEAR(f.res.starts[0][0], 150, 2);
+  EXPECT_GT(b.num_points() * o.h, 0.9 * 225);  // most of the cylinder's 225 pixels height
+  // Ribs: horizontal, constant edge length h, spaced w apart along the backbone.
+  std::vector<double> heights;
+  double worst_rib = 0, worst_edge = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != StrokeLayer::Hatch) continue;
+    EXPECT_EQ(d.bands[k], o.w);
+    heights.push_back(d.points[2 * d.offsets[k] + 1]);
+    for (uint32_t i = d.offsets[k] + 1; i < d.offsets[k + 1]; ++i) {
+      const double dx = d.points[2 * i] - d.points[2 * i - 2], dy = d.points[2 * i + 1] - d.points[2 * i - 1];
+      worst_rib = std::max(worst_rib, std::atan2(std::abs(dy), std::abs(dx)));
+      worst_edge = std::max(worst_edge, std::abs(std::hypot(dx, dy) - o.h));
+    }
+  }
+  EXPECT_LT(worst_rib, 2 * M_PI / 180);
+  EXPECT_LT(worst_edge, 1e-9);
+  ASSERT_GT(heights.size(), 50u);
+  std::sort(heights.begin(), heights.end());
+  for (std::size_t i = 1; i < heights.size(); ++i) EXPECT_NEAR(heights[i] - heights[i - 1], o.w, 0.1);
+  // 3D points lie on the cylinder.
+  for (std::size_t i = 0; i < d.num_points(); ++i)
+    EXPECT_NEAR(std::hypot(d.points3d[3 * i], d.points3d[3 * i + 1]), 1, 0.01);
+  EXPECT_GE(d.count(StrokeLayer::Silhouette), 1u);
+}
+
+TEST(Fishbone, WidthsAreClampedDarkerIsMoreInkAndCrossHatchesOnlyBelowCmin) {
+  FishboneOptions o;
+  o.c_min = 0.6;
+  o.c_max = 0.9;
+  double previous = INFINITY;
+  for (double ambient : {0.0, 0.2, 0.4, 0.7}) {
+    const Fishbone f = cylinder_from_the_side(o, ambient);
+    const Drawing& d = f.res.drawing;
+    const double total = ink(d, StrokeLayer::Hatch) + ink(d, StrokeLayer::CrossHatch);
+    EXPECT_LT(total, previous) << ambient;
+    previous = total;
+    for (std::size_t k = 0; k < d.size(); ++k)
+      for (uint32_t i = d.offsets[k]; i < d.offsets[k + 1]; ++i) {
+        const double x = d.points[2 * i], y = d.points[2 * i + 1];
+        const float c = f.fb.grey[std::size_t(y) * 300 + std::size_t(x)];
+        if (d.layers[k] == StrokeLayer::Hatch) {
+          EXPECT_GE(d.widths[i], (1 - o.c_max) * o.w - 1e-9);
+          EXPECT_LE(d.widths[i], (1 - o.c_min) * o.w + 1e-9);
+        } else if (d.layers[k] == StrokeLayer::CrossHatch) {
+          EXPECT_EQ(d.bands[k], 0);
+          EXPECT_LT(c, o.c_min + 0.02) << x << " " << y;  // bilinear grey vs the pixel's
+          EXPECT_GT(d.widths[i], 0);
+          EXPECT_LE(d.widths[i], o.c_min * o.w + 1e-9);
+        }
+      }
+    // Head light on a cylinder: grey = n.v = sqrt(1 - x^2) below c_min only for |x| > 0.8, 15 pixels each side.
+    if (ambient == 0) EXPECT_GE(d.count(StrokeLayer::CrossHatch), 4u);
+    if (ambient >= 0.7) EXPECT_EQ(d.count(StrokeLayer::CrossHatch), 0u);  // grey >= ambient > c_min
+  }
+  o.cross_hatching = false;
+  EXPECT_EQ(cylinder_from_the_side(o).res.drawing.count(StrokeLayer::CrossHatch), 0u);
+}
+
+TEST(Fishbone, BitReversedOrderIsAPermutationWithEvenlySpacedPrefixes) {
+  EXPECT_EQ(bit_reversed_order(8), (std::vector<uint32_t>{0, 4, 2, 6, 1, 5, 3, 7}));
+  for (uint32_t n : {1u, 2u, 5u, 64u, 100u, 1000u}) {
+    std::vector<uint32_t> order = bit_reversed_order(n);
+    std::vector<uint32_t> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<uint32_t> all(n);
+    std::iota(all.begin(), all.end(), 0u);
+    EXPECT_EQ(sorted, all) << n;
+  }
+  // The thesis' levels: the first half drawn are the lines 2i, then 4i + 1, then 8i + 3, ...
+  const uint32_t n = 1024;
+  const std::vector<uint32_t> order = bit_reversed_order(n);
+  uint32_t start = 0;
+  for (uint32_t k = 1; (1u << k) <= n; ++k) {
+    const uint32_t count = n >> k;
+    for (uint32_t j = start; j < start + count; ++j)
+      EXPECT_EQ(order[j] % (1u << k), (1u << (k - 1)) - 1) << k << " " << j;
+    start += count;
+  }
+  // Every prefix of 2^k lines is evenly spaced, n / 2^k apart.
+  for (uint32_t m = 1; m <= n; m *= 2) {
+    std::vector<uint32_t> prefix(order.begin(), order.begin() + m);
+    std::sort(prefix.begin(), prefix.end());
+    for (uint32_t i = 1; i < m; ++i) EXPECT_EQ(prefix[i] - prefix[i - 1], n / m);
+  }
+}
+
+TEST(Fishbone, DrawsRibsInBitReversedOrderAndWritesBandsToSvg) {
+  FishboneOptions o;
+  o.cross_hatching = o.silhouettes = false;
+  const Fishbone f = cylinder_from_the_side(o);
+  const Drawing& d = f.res.drawing;
+  std::vector<double> heights;
+  for (std::size_t k = 0; k < d.size(); ++k) heights.push_back(d.points[2 * d.offsets[k] + 1]);
+  ASSERT_EQ(heights.size(), f.res.rib_counts[0]);
+  std::vector<double> sorted = heights;
+  std::sort(sorted.begin(), sorted.end());
+  const std::vector<uint32_t> order = bit_reversed_order(uint32_t(heights.size()));
+  // Rib 0 is at one end of the backbone, whichever way it was traced.
+  const bool downwards = heights[0] == sorted[0];
+  for (std::size_t j = 0; j < heights.size(); ++j)
+    EXPECT_EQ(heights[j], sorted[downwards ? order[j] : heights.size() - 1 - order[j]]) << j;
+  // SVG: per stroke one white band path and one black path per edge.
+  const std::string svg = svg_string(d);
+  EXPECT_EQ(count_of(svg, "stroke=\"#ffffff\""), d.size());
+  EXPECT_EQ(count_of(svg, "<path"), d.size() + (d.num_points() - d.size()));
+  EXPECT_EQ(count_of(pdf_string(d), "1.000 1.000 1.000 RG"), d.size());
+}
+
+TEST(Fishbone, StartPointsAndRejectBadInput) {
+  FishboneOptions o;
+  o.start_points = {{120, 100}};
+  const Fishbone f = cylinder_from_the_side(o);
+  EXPECT_EQ(f.res.starts[0][0], 120);
+  EXPECT_EQ(f.res.starts[0][1], 100);
+  for (auto bad : {+[](FishboneOptions& b) { b.w = 0; }, +[](FishboneOptions& b) { b.h = -1; },
+                   +[](FishboneOptions& b) { b.c_min = 0.9; }, +[](FishboneOptions& b) { b.c_max = 1.5; },
+                   +[](FishboneOptions& b) { b.spacing = NAN; }, +[](FishboneOptions& b) { b.min_region_pixels = 0; },
+                   +[](FishboneOptions& b) { b.direction_break_degrees = 0; }}) {
+    FishboneOptions b;
+    bad(b);
+    EXPECT_THROW(fishbone_hatching(f.fb, f.camera, b), InvalidInput);
+  }
+  DrawingCamera other = f.camera;
+  other.width = 200;
+  EXPECT_THROW(fishbone_hatching(f.fb, other, o), InvalidInput);
+  EXPECT_THROW(fishbone_hatching(FrameBuffer{}, f.camera, o), InvalidInput);
 }

@@ -104,6 +104,10 @@ struct Drawing {
   std::vector<double> world_widths;         // per point: the same width in world units at the point's depth
   std::vector<uint32_t> offsets{0};
   std::vector<StrokeLayer> layers;          // per stroke
+  // Per stroke (or empty: none): width in pixels of a white band drawn under
+  // the stroke just before it, so that it erases what earlier strokes left
+  // there (the white bands of the fishbone tone mapping, thesis 3.5.2).
+  std::vector<double> bands;
 
   std::size_t size() const { return offsets.size() - 1; }
   std::size_t num_points() const { return depth.size(); }

@@ -6,9 +6,9 @@
 // scan conversion interpolates them, perspective-correctly). And silhouettes
 // as the zero contour of n·v, extracted by marching squares.
 //
-// Not yet implemented from Section 3.5.2: filtering of the buffers,
-// segmentation, Coons-patch direction fields, fishbone strokes and their tone
-// mapping.
+// The fishbone strokes, segmentation and tone mapping built on it are in
+// fishbone_hatching.h. Not implemented from Section 3.5.2: filtering of the
+// buffers and Coons-patch direction fields.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -37,6 +37,7 @@ struct FrameBuffer {
   std::vector<float> depth;       // view depth
   std::vector<int32_t> triangle;  // the visible triangle
   std::vector<float> normal;      // 3 per pixel: interpolated unit normal (world space)
+  std::vector<float> position;    // 3 per pixel: the visible surface point (world space, 0 on the background)
   std::vector<float> dir1, dir2;  // 2 per pixel: unit image-space directions of the projected
                                   // principal directions (k1, k2); the vertex directions are
                                   // sign-aligned per triangle before interpolation. Zero where

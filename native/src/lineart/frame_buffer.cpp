@@ -51,6 +51,7 @@ FrameBuffer render_frame_buffer(MeshView mesh, const CurvatureResult& c, const F
   });
   // Pass 2: interpolate the attributes of the visible points only.
   fb.normal.assign(3 * pixels, 0);
+  fb.position.assign(3 * pixels, 0);
   fb.dir1.assign(2 * pixels, 0);
   fb.dir2.assign(2 * pixels, 0);
   fb.n_dot_v.assign(pixels, -1);
@@ -77,7 +78,10 @@ FrameBuffer render_frame_buffer(MeshView mesh, const CurvatureResult& c, const F
       d2 += w * (b.dot(ref2) < 0 ? -b : b);
     }
     if (nrm.norm() > 0) nrm.normalize();
-    for (int k = 0; k < 3; ++k) fb.normal[3 * i + std::size_t(k)] = float(nrm[k]);
+    for (int k = 0; k < 3; ++k) {
+      fb.normal[3 * i + std::size_t(k)] = float(nrm[k]);
+      fb.position[3 * i + std::size_t(k)] = float(p[k]);
+    }
     const auto sp = proj.project(arr(p));
     const auto e1 = image_direction(proj, p, sp, d1, eps), e2 = image_direction(proj, p, sp, d2, eps);
     fb.dir1[2 * i] = e1[0], fb.dir1[2 * i + 1] = e1[1];

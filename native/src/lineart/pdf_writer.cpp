@@ -1,6 +1,7 @@
 // A minimal PDF 1.4 writer for line drawings: catalog, pages, one page, one
 // uncompressed content stream of stroked paths, and a cross-reference table
 // with the byte offset of every object (PDF 1.4 reference, Section 3.4).
+#include <array>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,15 +22,18 @@ std::string pdf_string(const Drawing& d, const VectorDrawingOptions& o) {
   content += "1 J 1 j\n";  // round caps and joins
   for (std::size_t k = 0; k < d.size(); ++k) {
     const auto c = detail::parse_color(detail::layer_color(o, d.layers[k]));
-    std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f RG %.3f w\n", c[0], c[1], c[2], detail::mean_width(d, k));
-    content += buf;
-    for (uint32_t i = d.offsets[k]; i < d.offsets[k + 1]; ++i) {
-      // PDF's y axis points up; the drawing's down.
-      std::snprintf(buf, sizeof buf, "%.2f %.2f %s\n", d.points[2 * i], d.height - d.points[2 * i + 1],
-                    i == d.offsets[k] ? "m" : "l");
+    const auto path = [&](uint32_t a, uint32_t b, double width, const std::array<double, 3>& colour) {
+      std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f RG %.3f w\n", colour[0], colour[1], colour[2], width);
       content += buf;
-    }
-    content += "S\n";
+      for (uint32_t i = a; i < b; ++i) {
+        // PDF's y axis points up; the drawing's down.
+        std::snprintf(buf, sizeof buf, "%.2f %.2f %s\n", d.points[2 * i], d.height - d.points[2 * i + 1], i == a ? "m" : "l");
+        content += buf;
+      }
+      content += "S\n";
+    };
+    if (detail::band_width(d, k) > 0) path(d.offsets[k], d.offsets[k + 1], detail::band_width(d, k), {1, 1, 1});
+    detail::stroke_paths(d, k, [&](uint32_t a, uint32_t b, double width) { path(a, b, width, c); });
   }
   std::vector<std::string> objects;
   objects.push_back("<< /Type /Catalog /Pages 2 0 R >>");

@@ -32,13 +32,17 @@ std::string svg_string(const Drawing& d, const VectorDrawingOptions& o) {
          "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
     for (std::size_t k = 0; k < d.size(); ++k) {
       if (d.layers[k] != layer) continue;
-      std::snprintf(buf, sizeof buf, "<path stroke-width=\"%.3g\" d=\"", detail::mean_width(d, k));
-      s += buf;
-      for (uint32_t i = d.offsets[k]; i < d.offsets[k + 1]; ++i) {
-        std::snprintf(buf, sizeof buf, "%s%.2f %.2f", i == d.offsets[k] ? "M" : " L", d.points[2 * i], d.points[2 * i + 1]);
+      const auto path = [&](uint32_t a, uint32_t b, double width, const char* colour) {
+        std::snprintf(buf, sizeof buf, "<path%s stroke-width=\"%.3g\" d=\"", colour, width);
         s += buf;
-      }
-      s += "\"/>\n";
+        for (uint32_t i = a; i < b; ++i) {
+          std::snprintf(buf, sizeof buf, "%s%.2f %.2f", i == a ? "M" : " L", d.points[2 * i], d.points[2 * i + 1]);
+          s += buf;
+        }
+        s += "\"/>\n";
+      };
+      if (detail::band_width(d, k) > 0) path(d.offsets[k], d.offsets[k + 1], detail::band_width(d, k), " stroke=\"#ffffff\"");
+      detail::stroke_paths(d, k, [&](uint32_t a, uint32_t b, double width) { path(a, b, width, ""); });
     }
     s += "</g>\n";
   }

@@ -36,10 +36,27 @@ inline double mean_width(const Drawing& d, std::size_t stroke) {
   return s / double(d.offsets[stroke + 1] - d.offsets[stroke]);
 }
 
+inline double band_width(const Drawing& d, std::size_t stroke) { return d.bands.empty() ? 0 : d.bands[stroke]; }
+
+// Calls emit(first point, last point, width) for the paths of one stroke: the
+// whole polyline at its mean width, or, for a stroke with a white band, one
+// path per edge at the edge's mean width (its black portion varies along the
+// stroke with the tone, and SVG and PDF have one width per path).
+template <class Emit>
+void stroke_paths(const Drawing& d, std::size_t stroke, Emit&& emit) {
+  const uint32_t a = d.offsets[stroke], b = d.offsets[stroke + 1];
+  if (band_width(d, stroke) <= 0) {
+    emit(a, b, mean_width(d, stroke));
+    return;
+  }
+  for (uint32_t i = a; i + 1 < b; ++i) emit(i, i + 2, 0.5 * (d.widths[i] + d.widths[i + 1]));
+}
+
 inline void validate_drawing(const Drawing& d) {
   const std::size_t n = d.num_points();
   if (d.points.size() != 2 * n || d.widths.size() != n || d.offsets.empty() || d.offsets.back() != n ||
-      d.layers.size() != d.size() || d.width <= 0 || d.height <= 0)
+      d.layers.size() != d.size() || (!d.bands.empty() && d.bands.size() != d.size()) || d.width <= 0 ||
+      d.height <= 0)
     throw InvalidInput("drawing: inconsistent arrays or non-positive size");
 }
 
