@@ -1,6 +1,8 @@
-// surfvol hatch IN -o OUT.svg|OUT.pdf [--json] [--features] [camera, lighting and line options]:
-// line-art approach 1 (thesis 3.5.1) headless — lines of curvature traced
-// once, tone-mapped for one view, written as SVG or PDF.
+// surfvol hatch IN -o OUT.svg|OUT.pdf [--json] [--approach curvature-lines|fishbone] [--features]
+// [camera, lighting and line options]: line art headless, written as SVG or
+// PDF — approach 1 (thesis 3.5.1, default): lines of curvature traced once and
+// tone-mapped for one view; approach 2 (3.5.2): fishbone hatching from the
+// enhanced frame buffer.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -9,6 +11,8 @@
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
 #include "surfvol/features.h"
+#include "surfvol/fishbone_hatching.h"
+#include "surfvol/frame_buffer.h"
 #include "surfvol/mesh.h"
 #include "surfvol/vector_drawing.h"
 
@@ -43,16 +47,30 @@ int run_hatch(Args args) {
   if (const auto x = args.number("--highlight")) ho.highlight = *x;
   if (const auto x = args.number("--cross-threshold")) ho.cross_threshold = *x;
   if (const auto x = args.number("--silhouette-band")) ho.silhouette_band = *x;
-  if (const auto x = args.number("--stroke-width")) ho.stroke_width = *x;
+  const auto stroke_width = args.number("--stroke-width");
+  if (stroke_width) ho.stroke_width = *stroke_width;
   ho.cross_hatching = !args.flag("--no-cross");
   ho.silhouettes = !args.flag("--no-silhouettes");
   const bool features = args.flag("--features");
+  const std::string approach = args.value("--approach").value_or("curvature-lines");
+  FishboneOptions fo;
+  if (stroke_width) fo.w = *stroke_width;
+  if (const auto x = args.number("--edge-length")) fo.h = *x;
+  if (const auto x = args.number("--spacing")) fo.spacing = *x;
+  if (const auto x = args.number("--c-min")) fo.c_min = *x;
+  if (const auto x = args.number("--c-max")) fo.c_max = *x;
+  fo.cross_hatching = ho.cross_hatching;
+  fo.silhouettes = ho.silhouettes;
   const std::string input = args.positional("input mesh");
   args.finish();
   if (!output) throw UsageError("hatch needs -o OUT.svg or OUT.pdf");
   const bool pdf = ends_with(*output, ".pdf");
   if (!pdf && !ends_with(*output, ".svg")) throw UsageError("-o must end in .svg or .pdf, got '" + *output + "'");
   if (light) ho.light = *light;
+  if (approach != "curvature-lines" && approach != "fishbone")
+    throw UsageError("--approach must be curvature-lines or fishbone, got '" + approach + "'");
+  const bool fishbone = approach == "fishbone";
+  if (fishbone && features) throw UsageError("--features is for --approach curvature-lines");
 
   double t_read = 0;
   const Mesh mesh = read_input_mesh(input, t_read);
@@ -67,24 +85,39 @@ int run_hatch(Args args) {
   auto t0 = Clock::now();
   const CurvatureResult curvature = vertex_curvature(mesh.view(), {});
   const double t_curvature = seconds_since(t0);
-  t0 = Clock::now();
-  lo.progress = progress_bar();
-  const CurvatureLines lines = curvature_lines(mesh.view(), curvature, lo);
-  const double t_lines = seconds_since(t0);
-  double t_features = 0;
-  if (features) {
-    // The feature lines of max |k| with the defaults of `surfvol features` (thesis 3.4).
+  CurvatureLines lines;
+  Drawing drawing;
+  double t_lines = 0, t_features = 0, t_hatch = 0;
+  int regions = 0;
+  if (fishbone) {
     t0 = Clock::now();
-    std::vector<double> strength(curvature.k1.size());
-    for (std::size_t i = 0; i < strength.size(); ++i)
-      strength[i] = std::max(std::abs(curvature.k1[i]), std::abs(curvature.k2[i]));
-    const FeatureResult f = feature_lines(mesh.view(), strength, FeatureOptions{});
-    for (std::size_t e = 0; e + 1 < f.graph.edges.size(); e += 2) ho.feature_edges.push_back({f.graph.edges[e], f.graph.edges[e + 1]});
-    t_features = seconds_since(t0);
+    FrameBufferOptions fbo;
+    fbo.camera = ho.camera;
+    fbo.light = ho.light;
+    fbo.ambient = ho.ambient;
+    FishboneResult res = fishbone_hatching(render_frame_buffer(mesh.view(), curvature, fbo), ho.camera, fo);
+    t_hatch = seconds_since(t0);
+    regions = res.num_regions;
+    drawing = std::move(res.drawing);
+  } else {
+    t0 = Clock::now();
+    lo.progress = progress_bar();
+    lines = curvature_lines(mesh.view(), curvature, lo);
+    t_lines = seconds_since(t0);
+    if (features) {
+      // The feature lines of max |k| with the defaults of `surfvol features` (thesis 3.4).
+      t0 = Clock::now();
+      std::vector<double> strength(curvature.k1.size());
+      for (std::size_t i = 0; i < strength.size(); ++i)
+        strength[i] = std::max(std::abs(curvature.k1[i]), std::abs(curvature.k2[i]));
+      const FeatureResult f = feature_lines(mesh.view(), strength, FeatureOptions{});
+      for (std::size_t e = 0; e + 1 < f.graph.edges.size(); e += 2) ho.feature_edges.push_back({f.graph.edges[e], f.graph.edges[e + 1]});
+      t_features = seconds_since(t0);
+    }
+    t0 = Clock::now();
+    drawing = hatch_curvature_lines(mesh.view(), lines, ho);
+    t_hatch = seconds_since(t0);
   }
-  t0 = Clock::now();
-  const Drawing drawing = hatch_curvature_lines(mesh.view(), lines, ho);
-  const double t_hatch = seconds_since(t0);
   t0 = Clock::now();
   if (pdf)
     write_pdf(*output, drawing);
@@ -99,6 +132,7 @@ int run_hatch(Args args) {
               {"input", input},
               {"output", *output},
               {"format", pdf ? "pdf" : "svg"},
+              {"approach", approach},
               {"vertices", mesh.view().num_vertices()},
               {"triangles", mesh.view().num_triangles()},
               {"camera",
@@ -115,11 +149,20 @@ int run_hatch(Args args) {
                 {"points", drawing.num_points()}}},
               {"seconds",
                {{"read", t_read}, {"curvature", t_curvature}, {"lines", t_lines}, {"features", t_features}, {"hatch", t_hatch}, {"write", t_write}}}};
+  if (fishbone) {
+    out.erase("lines");
+    out["regions"] = regions;
+  }
   if (as_json) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::cout << input << ": " << lines.size() << " lines of curvature in " << t_lines << " s, " << drawing.size()
+  std::cout << input << ": ";
+  if (fishbone)
+    std::cout << regions << " fishbone regions in " << t_hatch << " s, ";
+  else
+    std::cout << lines.size() << " lines of curvature in " << t_lines << " s, ";
+  std::cout << drawing.size()
             << " strokes (" << out["strokes"]["silhouettes"] << " silhouette, " << out["strokes"]["hatches"]
             << " hatch, " << out["strokes"]["cross_hatches"] << " cross hatch) written to " << *output << "\n";
   return 0;

@@ -7,6 +7,7 @@
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
 #include "surfvol/errors.h"
+#include "surfvol/fishbone_hatching.h"
 #include "surfvol/frame_buffer.h"
 #include "surfvol/lineart_camera.h"
 #include "surfvol/vector_drawing.h"
@@ -97,6 +98,9 @@ void bind_lineart(py::module_& m) {
       .def_property_readonly("world_widths", [](const Drawing& d) { return copy_numpy(d.world_widths, {py::ssize_t(d.num_points())}); },
                              "(p,) stroke widths in world units at each point's depth")
       .def_property_readonly("offsets", [](const Drawing& d) { return copy_numpy(d.offsets, {py::ssize_t(d.offsets.size())}); })
+      .def_property_readonly("bands", [](const Drawing& d) {
+        return copy_numpy(d.bands.empty() ? std::vector<double>(d.size(), 0.0) : d.bands, {py::ssize_t(d.size())});
+      }, "(strokes,) width of the white band drawn under each stroke first (fishbone hatches; 0: none)")
       .def_property_readonly("layers", [](const Drawing& d) {
         return to_numpy(as_bytes(d.layers), {py::ssize_t(d.layers.size())});
       })
@@ -255,6 +259,73 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
       py::arg("frame_buffer"), py::arg("level") = 0.0,
       "The contour n.v = level of a FrameBuffer by marching squares: (points (p, 2) in pixels, offsets);\n"
       "closed contours repeat their first point.");
+
+  m.def("bit_reversed_order", &bit_reversed_order, py::arg("count"),
+        "The drawing order of `count` fishbone ribs: order[j] is the rib drawn j-th (bit-reversed j, thesis 3.5.2).");
+
+  m.def(
+      "fishbone_hatching",
+      [](const py::object& vertices, const py::object& triangles, const py::object& curvature, const py::object& eye,
+         const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
+         int height, const py::object& light, double ambient, double w, double h, double spacing, double c_min,
+         double c_max, bool cross_hatching, bool silhouettes, double silhouette_width, double direction_break_degrees,
+         double depth_break, int min_region_pixels, const py::object& start_points) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        FrameBufferOptions fbo;
+        fbo.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
+        if (!light.is_none()) fbo.light = as_vec3(light, "light");
+        fbo.ambient = ambient;
+        FishboneOptions o;
+        o.w = w;
+        o.h = h;
+        o.spacing = spacing;
+        o.c_min = c_min;
+        o.c_max = c_max;
+        o.cross_hatching = cross_hatching;
+        o.silhouettes = silhouettes;
+        o.silhouette_width = silhouette_width;
+        o.direction_break_degrees = direction_break_degrees;
+        o.depth_break = depth_break;
+        o.min_region_pixels = min_region_pixels;
+        if (!start_points.is_none()) {
+          const Doubles p = as_rows(start_points, "start_points", 2);
+          for (std::size_t k = 0; k + 1 < p.size(); k += 2) o.start_points.push_back({p.data()[k], p.data()[k + 1]});
+        }
+        std::optional<CurvatureResult> given = optional_curvature(curvature);
+        FishboneResult res;
+        {
+          py::gil_scoped_release release;
+          const FrameBuffer fb = render_frame_buffer(mesh.view(), given ? *given : vertex_curvature(mesh.view(), {}), fbo);
+          res = fishbone_hatching(fb, fbo.camera, o);
+        }
+        py::dict info;
+        info["regions"] = res.num_regions;
+        info["labels"] = to_numpy(std::move(res.labels), {fbo.camera.height, fbo.camera.width});
+        std::vector<double> starts;
+        for (const auto& p : res.starts) starts.insert(starts.end(), {p[0], p[1]});
+        info["starts"] = to_numpy(std::move(starts), {py::ssize_t(res.starts.size()), 2});
+        info["backbones"] = py::make_tuple(copy_numpy(res.backbones.points, {py::ssize_t(res.backbones.num_points()), 2}),
+                                           copy_numpy(res.backbones.offsets, {py::ssize_t(res.backbones.offsets.size())}));
+        info["rib_counts"] = copy_numpy(res.rib_counts, {py::ssize_t(res.rib_counts.size())});
+        return py::make_tuple(std::move(res.drawing), info);
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("curvature") = py::none(), py::kw_only(),
+      py::arg("eye") = py::none(), py::arg("target") = py::none(), py::arg("up") = py::none(), py::arg("fov") = 35.0,
+      py::arg("orthographic") = false, py::arg("ortho_height") = 0.0, py::arg("width") = 800, py::arg("height") = 600,
+      py::arg("light") = py::none(), py::arg("ambient") = 0.0, py::arg("w") = 4.0, py::arg("h") = 2.0,
+      py::arg("spacing") = 0.0, py::arg("c_min") = 0.3, py::arg("c_max") = 0.9, py::arg("cross_hatching") = true,
+      py::arg("silhouettes") = true, py::arg("silhouette_width") = 1.5, py::arg("direction_break_degrees") = 30.0,
+      py::arg("depth_break") = 0.02, py::arg("min_region_pixels") = 200, py::arg("start_points") = py::none(),
+      R"(Line-art approach 2 (thesis 3.5.2): fishbone hatching from the enhanced frame buffer
+(surfvol.frame_buffer with the same camera and lighting). The foreground is split into regions
+by the n.v zero contour, depth jumps (> depth_break relative) and turns of the max-curvature
+direction (> direction_break_degrees); per region a backbone along the min-curvature field from
+start_points (pixels; default the pixel nearest the centroid) and ribs every `spacing` pixels
+(0: w) along the max-curvature field, polygons of edge length h pixels. Each rib has constant width
+w with black portion (1 - c) w (Drawing.widths) over a white band w (Drawing.bands), c clamped to
+[c_min, c_max], ribs in bit-reversed order; cross hatches (layer 2) along the min field where
+c < c_min, width (c_min - c) w, no band. Returns (Drawing, info) with info regions, labels
+(height, width; -1 none), starts (regions, 2), backbones (points, offsets), rib_counts.)");
 }
 
 }  // namespace surfvol::bind

@@ -12,14 +12,16 @@
 // components of at least min_region_pixels pixels are the regions.
 //
 // Fishbone per region: the start point is the given one inside the region or
-// the region's pixel nearest its centroid; the backbone is traced from it
+// the region's pixel nearest its centroid among those at least half the
+// region's largest inner distance away from its boundary; the backbone is traced from it
 // both ways along the min-curvature field (dir2), the ribs from samples at
 // arc-length spacing `spacing` on the backbone both ways along the
 // max-curvature field (dir1). Tracing: midpoint rule with step h on the
 // field interpolated bilinearly from the region's pixels (signs aligned with
 // the travel direction), so every polygon has constant edge length h; a
 // trace stops where it would leave the region, the field vanishes or turns by
-// more than 90 degrees in one step.
+// more than 90 degrees in one step, or where it closes (back within h of its
+// start; then it is not traced backwards).
 //
 // Tone mapping (thesis): every rib point has the grey value c of its pixel
 // clamped to [c_min, c_max]; the rib is a stroke of constant width w of

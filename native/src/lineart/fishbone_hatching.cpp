@@ -68,11 +68,12 @@ struct Sampler {
   }
 };
 
-// Traces from p along the field until it leaves region r; the points after p
-// (edge length h).
+// Traces from p along the field until it leaves region r or closes (comes
+// back within h of p); the points after p (edge length h).
 std::vector<P2> trace(const Sampler& s, const std::vector<float>& field, P2 p, P2 along, int r, double h,
-                      std::size_t max_steps) {
+                      std::size_t max_steps, bool* closed = nullptr) {
   std::vector<P2> out;
+  const P2 origin = p;
   for (std::size_t step = 0; step < max_steps; ++step) {
     const auto d0 = s.direction(field, p, r, along);
     if (!d0) break;
@@ -82,6 +83,10 @@ std::vector<P2> trace(const Sampler& s, const std::vector<float>& field, P2 p, P
     if (!d1 || (*d1)[0] * along[0] + (*d1)[1] * along[1] <= 0) break;
     const P2 next{p[0] + h * (*d1)[0], p[1] + h * (*d1)[1]};
     if (s.label_at(next) != r) break;
+    if (step > 2 && std::hypot(next[0] - origin[0], next[1] - origin[1]) < h) {
+      if (closed) *closed = true;
+      break;
+    }
     out.push_back(next);
     along = *d1;
     p = next;
@@ -94,10 +99,14 @@ std::vector<P2> trace_both(const Sampler& s, const std::vector<float>& field, co
                            std::size_t max_steps) {
   const std::size_t i = std::size_t(std::floor(p[1])) * std::size_t(s.fb.width) + std::size_t(std::floor(p[0]));
   const P2 d{field[2 * i], field[2 * i + 1]};
-  std::vector<P2> back = trace(s, field, p, {-d[0], -d[1]}, r, h, max_steps);
-  std::vector<P2> line(back.rbegin(), back.rend());
-  line.push_back(p);
-  const std::vector<P2> fwd = trace(s, field, p, d, r, h, max_steps);
+  bool closed = false;
+  std::vector<P2> line{p};
+  const std::vector<P2> fwd = trace(s, field, p, d, r, h, max_steps, &closed);
+  if (!closed) {  // a closed line is complete without the backward half
+    const std::vector<P2> back = trace(s, field, p, {-d[0], -d[1]}, r, h, max_steps);
+    line.assign(back.rbegin(), back.rend());
+    line.push_back(p);
+  }
   line.insert(line.end(), fwd.begin(), fwd.end());
   return line;
 }
@@ -288,12 +297,35 @@ FishboneResult fishbone_hatching(const FrameBuffer& fb, const DrawingCamera& cam
       auto& a = sums[std::size_t(res.labels[i])];
       a[0] += double(i % width) + 0.5, a[1] += double(i / width) + 0.5, a[2] += 1;
     }
+  // Chamfer distance (in pixels) to the nearest pixel outside the own region:
+  // the automatic start is the pixel nearest the centroid among those at
+  // least half the region's largest distance from its boundary, so that the
+  // backbone does not start on the boundary of a ring or a thin region.
+  std::vector<double> inner(fb.size(), 0);
+  const std::size_t height = std::size_t(fb.height);
+  const auto relax = [&](std::size_t i, long dx, long dy, double cost) {
+    const long x = long(i % width) + dx, y = long(i / width) + dy;
+    const bool outside = x < 0 || y < 0 || x >= fb.width || y >= fb.height;
+    const std::size_t j = outside ? 0 : std::size_t(y) * width + std::size_t(x);
+    const double dj = outside || res.labels[j] != res.labels[i] ? 0 : inner[j];
+    inner[i] = std::min(inner[i], dj + cost);
+  };
+  for (std::size_t i = 0; i < fb.size(); ++i)
+    if (res.labels[i] >= 0) {
+      inner[i] = std::numeric_limits<double>::infinity();
+      relax(i, -1, 0, 1), relax(i, 0, -1, 1), relax(i, -1, -1, M_SQRT2), relax(i, 1, -1, M_SQRT2);
+    }
+  for (std::size_t i = width * height; i-- > 0;)
+    if (res.labels[i] >= 0) relax(i, 1, 0, 1), relax(i, 0, 1, 1), relax(i, 1, 1, M_SQRT2), relax(i, -1, 1, M_SQRT2);
+  std::vector<double> deepest(regions, 0);
+  for (std::size_t i = 0; i < fb.size(); ++i)
+    if (res.labels[i] >= 0) deepest[std::size_t(res.labels[i])] = std::max(deepest[std::size_t(res.labels[i])], inner[i]);
   std::vector<uint8_t> given(regions, 0);
   for (std::size_t r = 0; r < regions; ++r) given[r] = !std::isnan(res.starts[r][0]);
   std::vector<double> best(regions, std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < fb.size(); ++i) {
     const int r = res.labels[i];
-    if (r < 0 || given[std::size_t(r)]) continue;
+    if (r < 0 || given[std::size_t(r)] || inner[i] < 0.5 * deepest[std::size_t(r)]) continue;
     const auto& a = sums[std::size_t(r)];
     const double x = double(i % width) + 0.5, y = double(i / width) + 0.5;
     const double dist = std::hypot(x - a[0] / a[2], y - a[1] / a[2]);

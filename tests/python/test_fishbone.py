@@ -1,0 +1,112 @@
+"""Line art, approach 2: surfvol.fishbone_hatching (thesis 3.5.2), its SVG/PDF and `surfvol hatch --approach fishbone`."""
+import json
+import re
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+import surfvol
+from surfaces import torus
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+@pytest.fixture(scope="module")
+def torus_mesh():
+    pts, tris, nrm, _, _ = torus(1.0, 0.4, 160, 64)
+    return pts, tris, surfvol.curvature(pts, tris, nrm)
+
+
+def _rendered_ink(drawing, tmp_path):
+    pdftoppm = shutil.which("pdftoppm")
+    assert pdftoppm, "pdftoppm missing: apt-get install poppler-utils (tools/setup.sh)"
+    (tmp_path / "f.pdf").write_bytes(drawing.pdf())
+    p = subprocess.run([pdftoppm, "-gray", "-r", "72", str(tmp_path / "f.pdf"), str(tmp_path / "f")],
+                       capture_output=True, text=True)
+    assert p.returncode == 0 and p.stderr == "", p.stderr
+    data = (tmp_path / "f-1.pgm").read_bytes()
+    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
+    w, h = int(header.group(1)), int(header.group(2))
+    assert (w, h) == (drawing.width, drawing.height)
+    return 1 - np.frombuffer(data[header.end():], np.uint8).reshape(h, w) / 255.0
+
+
+def _box_blur(image, r):
+    padded = np.pad(image, r + 1, mode="edge").cumsum(0).cumsum(1)
+    w = 2 * r + 1
+    return (padded[w:, w:] - padded[:-w, w:] - padded[w:, :-w] + padded[:-w, :-w])[:image.shape[0], :image.shape[1]] / w**2
+
+
+def test_fishbone_on_a_torus_from_above(torus_mesh):
+    pts, tris, c = torus_mesh
+    camera = dict(eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True, ortho_height=3, width=300,
+                  height=300)
+    d, info = surfvol.fishbone_hatching(pts, tris, c, **camera)
+    assert info["regions"] >= 1 and info["labels"].shape == (300, 300)
+    hatches = d.layers == 1
+    assert hatches.sum() == info["rib_counts"].sum() > 50
+    assert np.all(d.bands[hatches] == 4.0) and np.all(d.bands[~hatches] == 0)
+    # Seen from above the max-curvature lines are radial: every rib edge points away from the centre.
+    ribs = np.flatnonzero(hatches)
+    cosines = []
+    for k in ribs:
+        p = d.points[d.offsets[k]:d.offsets[k + 1]]
+        e = np.diff(p, axis=0)
+        r = 0.5 * (p[1:] + p[:-1]) - 150
+        cosines.append(np.abs((e * r).sum(1)) / (np.linalg.norm(e, axis=1) * np.linalg.norm(r, axis=1)))
+    assert np.mean(np.concatenate(cosines)) > np.cos(np.radians(5))
+    # Points3d lie on the torus.
+    q = d.points3d
+    assert np.abs(np.hypot(np.hypot(q[:, 0], q[:, 1]) - 1, q[:, 2]) - 0.4).max() < 0.01
+    root = ET.fromstring(d.svg())
+    assert len(root.find(f"{SVG}g[@id='hatches']").findall(f"{SVG}path[@stroke='#ffffff']")) == hatches.sum()
+
+
+def test_rendered_ink_matches_the_clamped_tone(torus_mesh, tmp_path):
+    """The thesis' tone mapping: blurred ink of the rendered PDF against 1 - clamp(c, c_min, c_max)."""
+    pts, tris, c = torus_mesh
+    w, h, light = 480, 360, (1, -0.5, 1.5)
+    c_min, c_max = 0.2, 0.9
+    d, info = surfvol.fishbone_hatching(pts, tris, c, width=w, height=h, light=light, c_min=c_min, c_max=c_max,
+                                        silhouettes=False, cross_hatching=False)
+    ink = _rendered_ink(d, tmp_path)
+    fb = surfvol.frame_buffer(pts, tris, c, width=w, height=h, light=light)
+    interior = _box_blur((info["labels"] >= 0).astype(float), 8) > 0.999
+    assert interior.sum() > 10000
+    blurred, target = _box_blur(ink, 8)[interior], 1 - np.clip(fb.grey[interior], c_min, c_max)
+    error = np.abs(blurred - target).mean()
+    print(f"mean absolute error {error:.3f}")
+    assert error < 0.1
+
+
+def test_bit_reversed_order_and_bad_input(torus_mesh):
+    assert list(surfvol.bit_reversed_order(8)) == [0, 4, 2, 6, 1, 5, 3, 7]
+    assert sorted(surfvol.bit_reversed_order(100)) == list(range(100))
+    pts, tris, c = torus_mesh
+    for bad in (dict(w=0), dict(c_min=0.9, c_max=0.5), dict(h=float("nan")), dict(start_points=[[1, 2, 3]])):
+        with pytest.raises(surfvol.InvalidInput):
+            surfvol.fishbone_hatching(pts, tris, c, width=64, height=48, **bad)
+    d, info = surfvol.fishbone_hatching(pts, tris, c, width=300, height=300, start_points=[[150, 150]])
+    assert len(d) > 0
+
+
+def test_cli_hatch_fishbone(cli, meshes, tmp_path):
+    out = tmp_path / "fandisk.svg"
+    p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), "--approach", "fishbone",
+                        "--c-min", "0.4", "--json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout)
+    assert r["approach"] == "fishbone" and r["regions"] >= 1 and "lines" not in r
+    s = r["strokes"]
+    assert s["hatches"] > 50 and s["silhouettes"] > 0 and s["cross_hatches"] > 0
+    white = ET.parse(out).getroot().findall(f".//{SVG}path[@stroke='#ffffff']")
+    assert len(white) == s["hatches"]
+    for bad in (["--approach", "lic"], ["--approach", "fishbone", "--features"]):
+        p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), *bad], capture_output=True,
+                           text=True)
+        assert p.returncode == 2, (bad, p.stderr)
+    p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), "--approach", "fishbone",
+                        "--c-min", "0.95"], capture_output=True, text=True)
+    assert p.returncode == 1 and "c_min" in p.stderr
