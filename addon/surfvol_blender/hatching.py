@@ -5,6 +5,11 @@ lines once per mesh (surfvol.curvature_lines, cached here per mesh state and
 options) and tone-maps them for the scene camera (surfvol.hatch). This file
 reads the mesh and the camera, and writes the strokes into the layers of a
 Grease Pencil object through the grease_pencil adapter (GPv2 and GPv3).
+
+Approach 2 (fishbone hatching, Section 3.5.2): surfvol.fishbone_hatching per
+view from the enhanced frame buffer. Grease Pencil gets the black portions of
+the ribs only (their white bands, which SVG/PDF export draws, have no
+Grease Pencil counterpart here).
 """
 import time
 
@@ -108,16 +113,31 @@ def draw_hatching(context, source, settings):
     # World space: the camera is in world space, and so are the strokes.
     m = np.array(source.matrix_world, dtype=np.float64)
     vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
-    key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
-    lines, feature_edges = _precomputed(surfvol, key, vertices, mesh.triangles, settings)
     scene = context.scene
     camera, camera_label = _scene_camera(scene, vertices, surfvol)
-    drawing = surfvol.hatch(vertices, mesh.triangles, lines, light=_light(scene, settings["light"]),
-                            highlight=1 - settings["c_max"], cross_threshold=1 - settings["c_min"],
-                            cross_hatching=settings["cross_hatching"], silhouettes=settings["silhouettes"],
-                            stroke_width=settings["w"], silhouette_width=1.5 * settings["w"],
-                            feature_edges=feature_edges if settings["feature_lines"] else None, **camera)
+    if settings["approach"] == 'FISHBONE':
+        drawing, _ = surfvol.fishbone_hatching(vertices, mesh.triangles, light=_light(scene, settings["light"]),
+                                               w=settings["w"], c_min=settings["c_min"], c_max=settings["c_max"],
+                                               cross_hatching=settings["cross_hatching"],
+                                               silhouettes=settings["silhouettes"], silhouette_width=1.5 * settings["w"],
+                                               **camera)
+    else:
+        key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
+        drawing = _curvature_line_drawing(surfvol, key, vertices, mesh.triangles, settings, scene, camera)
+    return _write_drawing(scene, source, settings, drawing), drawing, camera_label
 
+
+def _curvature_line_drawing(surfvol, key, vertices, triangles, settings, scene, camera):
+    lines, feature_edges = _precomputed(surfvol, key, vertices, triangles, settings)
+    return surfvol.hatch(vertices, triangles, lines, light=_light(scene, settings["light"]),
+                         highlight=1 - settings["c_max"], cross_threshold=1 - settings["c_min"],
+                         cross_hatching=settings["cross_hatching"], silhouettes=settings["silhouettes"],
+                         stroke_width=settings["w"], silhouette_width=1.5 * settings["w"],
+                         feature_edges=feature_edges if settings["feature_lines"] else None, **camera)
+
+
+def _write_drawing(scene, source, settings, drawing):
+    """Creates or updates the Grease Pencil object of `source` with the strokes of `drawing`."""
     obj = hatching_object(source)
     if obj is None:
         data = grease_pencil.new_data(f"{source.name} Hatching")
@@ -142,13 +162,13 @@ def draw_hatching(context, source, settings):
         np.cumsum(sizes, out=layer_offsets[1:])
         take = np.repeat(starts - layer_offsets[:-1], sizes) + np.arange(layer_offsets[-1], dtype=np.int64)
         grease_pencil.write_strokes(layer, frame, points[take], layer_offsets, radii[take], material)
-    return obj, drawing, camera_label
+    return obj
 
 
 class SURFVOL_OT_hatching(ActiveMeshOperator, bpy.types.Operator):
     """Pen-and-ink line art of the active mesh for the scene camera as a Grease Pencil object: lines of curvature \
-drawn to a length matching the tone, silhouettes, hidden lines removed (thesis 3.5.1). Not yet implemented: \
-approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2)"""
+drawn to a length matching the tone, silhouettes, hidden lines removed (thesis 3.5.1), or fishbone hatching \
+from an enhanced frame buffer (thesis 3.5.2)"""
 
     bl_idname = "surfvol.hatching"
     bl_label = "Hatching"
@@ -156,9 +176,13 @@ approach 2, fishbone hatching from an enhanced frame buffer (thesis 3.5.2)"""
 
     approach: EnumProperty(
         name="Approach",
-        description="How strokes are made (approach 2 of thesis 3.5.2, fishbone hatching, is not implemented yet)",
+        description="How strokes are made",
         items=(('CURVATURE_LINES', "Lines of Curvature",
-                "Approach 1 (thesis 3.5.1): precomputed lines of curvature, drawn to a tone-dependent length"),),
+                "Approach 1 (thesis 3.5.1): precomputed lines of curvature, drawn to a tone-dependent length"),
+               ('FISHBONE', "Fishbone",
+                "Approach 2 (thesis 3.5.2): per image region a backbone along the min and ribs along the max "
+                "curvature direction, constant width w with black portion (1 - c) w, c clamped to [c min, c max], "
+                "in bit-reversed order (density, point spacing and feature lines are for approach 1)")),
         default='CURVATURE_LINES',
     )
     density: FloatProperty(name="Density", description="Line density: separation of the lines is 2% of the "

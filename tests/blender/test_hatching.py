@@ -65,6 +65,27 @@ def test_torus_hatching_makes_the_layers_and_strokes(addon):
     assert len(strokes(gp, "feature lines")[1]) == 1  # off by default
 
 
+def test_fishbone_hatching_of_a_torus(addon):
+    """Approach 2: the same layers; ribs on the torus with black widths (1 - c) w, c in [c_min, c_max]."""
+    torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 640, 480, 100
+    scene_camera()
+    gp = hatch(torus, approach='FISHBONE', w=3.0, c_min=0.3, c_max=0.9)
+    adapter = addon.package.grease_pencil
+    assert [adapter.layer_name(layer) for layer in gp.data.layers] == LAYERS
+    points, offsets, radii = strokes(gp, "hatches")
+    assert len(offsets) - 1 > 30
+    rho = np.hypot(points[:, 0], points[:, 1])
+    assert np.abs(np.hypot(rho - 1.0, points[:, 2]) - 0.4).max() < 0.02
+    assert np.all(radii > 0)
+    assert len(strokes(gp, "silhouettes")[1]) > 1 and len(strokes(gp, "cross hatches")[1]) > 1
+    assert gp[addon.package.hatching.SETTINGS_PROPERTY]["approach"] == 'FISHBONE'
+    # Without cross hatching and silhouettes those layers are empty (updated in place).
+    gp = hatch(torus, approach='FISHBONE', cross_hatching=False, silhouettes=False)
+    assert len(strokes(gp, "cross hatches")[1]) == 1 and len(strokes(gp, "silhouettes")[1]) == 1
+
+
 def test_feature_lines_of_a_cube(addon):
     bpy.ops.mesh.primitive_cube_add(size=2.0)
     cube = bpy.context.active_object
@@ -130,6 +151,6 @@ def test_frame_change_handler_is_off_by_default_and_redraws_when_on(addon):
 
 def test_refuses_non_meshes_and_declares_undo(addon):
     assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_hatching.bl_options
-    assert "not yet implemented: approach 2" in bpy.types.SURFVOL_OT_hatching.__doc__.lower()
+    assert "not yet implemented" not in bpy.types.SURFVOL_OT_hatching.__doc__.lower()
     bpy.ops.object.empty_add()
     assert not bpy.ops.surfvol.hatching.poll()

@@ -220,7 +220,7 @@ FishboneResult fishbone_hatching(const FrameBuffer& fb, const DrawingCamera& cam
   FishboneResult res;
   res.labels = segment(fb, o, res.num_regions);
   const Sampler s{fb, res.labels};
-  const std::size_t width = std::size_t(fb.width), max_steps = std::size_t(4 * (fb.width + fb.height) / o.h) + 1;
+  const std::size_t width = std::size_t(fb.width);
   const double spacing = o.spacing > 0 ? o.spacing : o.w;
   Drawing& d = res.drawing;
   d.width = fb.width;
@@ -332,8 +332,18 @@ FishboneResult fishbone_hatching(const FrameBuffer& fb, const DrawingCamera& cam
     if (dist < best[std::size_t(r)]) best[std::size_t(r)] = dist, res.starts[std::size_t(r)] = {x, y};
   }
 
+  // Traces are capped at the region's bounding-box half perimeter each way:
+  // near umbilics and in noisy fields streamlines can spiral inside a region.
+  std::vector<std::array<double, 4>> box(regions, {INFINITY, INFINITY, -INFINITY, -INFINITY});
+  for (std::size_t i = 0; i < fb.size(); ++i)
+    if (res.labels[i] >= 0) {
+      auto& b = box[std::size_t(res.labels[i])];
+      const double x = double(i % width), y = double(i / width);
+      b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x + 1), std::max(b[3], y + 1)};
+    }
   for (std::size_t r = 0; r < regions; ++r) {
     const int ri = int(r);
+    const std::size_t max_steps = std::size_t((box[r][2] - box[r][0] + box[r][3] - box[r][1]) / o.h) + 1;
     const P2 start = res.starts[r];
     // Backbone along the min-curvature field.
     const std::vector<P2> backbone = trace_both(s, fb.dir2, start, ri, o.h, max_steps);
