@@ -65,6 +65,15 @@ class SuperSpline {
   // (., j, k): lo[i], hi[i] (num_cubes()[0] each), without storing them.
   void row_ranges(int j, int k, double* lo, double* hi) const;
 
+  // The least and largest of the 27 data values (ghost layer included) that
+  // cube (i, j, k) of row (., j, k) is built from: lo[i], hi[i]. Every
+  // coefficient is an affine combination of them whose negative weights sum
+  // to at most kNegativeWeightSum, so it lies in
+  // [lo - w (hi - lo), hi + w (hi - lo)] with w = kNegativeWeightSum: a bound
+  // for skipping cubes at a few operations per cube (row_ranges costs ~25 ns).
+  void row_sample_ranges(int j, int k, double* lo, double* hi) const;
+  static constexpr double kNegativeWeightSum = 1.0 / 16;
+
   // s(p) and ∇s(p) at a world point. Outside the closed domain (or for
   // non-finite p) value and gradient are NaN. On the shared faces of
   // tetrahedra the piece chosen by type6::locate_tetrahedron is used; the

@@ -4,13 +4,14 @@
 // Section 8.5, (8.7)-(8.8)), empty-space skipping by the coefficient ranges
 // (the convex hull test of Section 8.5) and normals from ∇s (7.6).
 //
-// Three passes:
-//   1. the min-max structure: which cubes can hold the surface;
-//   2. per row of cubes in parallel, marching tetrahedra over the active
-//      cubes; triangles are emitted as keys of the Δ edges their corners lie
+// Two passes:
+//   1. per row of cubes in parallel, marching tetrahedra over the active
+//      cubes (those whose coefficient range holds the iso-value; most
+//      others are skipped by the range of their data values before any
+//      coefficient is computed); triangles are emitted as keys of the Δ edges their corners lie
 //      on (an edge is identified by its midpoint on the lattice of quarter
 //      cube steps, which no other edge or vertex of Δ shares);
-//   3. the distinct keys become vertices, numbered by the row that owns
+//   2. the distinct keys become vertices, numbered by the row that owns
 //      them (hash tables per row, no global sort); each vertex is computed
 //      once from its key: the edge's three coefficients, the root, ∇s there.
 // Sign decisions and roots only use coefficients that neighbouring cubes
@@ -162,35 +163,52 @@ class Extractor {
     return std::size_t(c[1]) + std::size_t(n_[1]) * std::size_t(c[2]);
   }
 
-  // Pass 2 for the cubes of row (., j, k): triangle corner keys appended to `out`.
-  void extract_row(int j, int k, const std::vector<float>& lo, const std::vector<float>& hi, std::vector<uint64_t>& out,
-                   std::size_t& active, std::size_t& caps) const {
+  // Pass 1 for the cubes of row (., j, k): triangle corner keys appended to `out`.
+  // A cube is skipped first by the range of its 27 data values widened by
+  // the negative weights (SuperSpline::row_sample_ranges), which costs a few
+  // operations; the others get their coefficients and are decided by the
+  // exact coefficient range (the convex hull test), so the set of active
+  // cubes is the one the min-max structure gives.
+  void extract_row(int j, int k, std::vector<uint64_t>& out, std::size_t& active, std::size_t& caps) const {
+    thread_local std::vector<double> lo, hi;
+    lo.resize(std::size_t(n_[0]));
+    hi.resize(std::size_t(n_[0]));
+    s_.row_sample_ranges(j, k, lo.data(), hi.data());
     double a[65];
     for (int i = 0; i < n_[0]; ++i) {
-      const std::size_t c =
-          std::size_t(i) + std::size_t(n_[0]) * (std::size_t(j) + std::size_t(n_[1]) * std::size_t(k));
-      const bool all_inside = double(lo[c]) > o_.iso, all_outside = double(hi[c]) < o_.iso;
+      // The widening, plus rounding slack for the coefficients' few dozen floating-point operations.
+      const double lo_data = lo[std::size_t(i)], hi_data = hi[std::size_t(i)];
+      const double margin = SuperSpline::kNegativeWeightSum * (hi_data - lo_data) * (1 + 1e-9) +
+                            1e-12 * std::max(std::abs(lo_data), std::abs(hi_data));
       const bool boundary = o_.close_boundary && (i == 0 || j == 0 || k == 0 || i == n_[0] - 1 ||
                                                   j == n_[1] - 1 || k == n_[2] - 1);
-      if (all_outside || (all_inside && !boundary)) continue;
+      if (hi_data + margin < o_.iso) continue;  // all outside
+      bool all_inside = lo_data - margin > o_.iso;
+      if (all_inside && !boundary) continue;
       const Lattice centre{4 * int64_t(i) + 2, 4 * int64_t(j) + 2, 4 * int64_t(k) + 2};
       if (!all_inside) {
-        ++active;
         s_.cube_coefficients(i, j, k, a);
+        const auto [least, largest] = std::minmax_element(a, a + 65);
+        if (*largest < o_.iso) continue;
+        all_inside = *least > o_.iso;
+        if (all_inside && !boundary) continue;
+      }
+      if (!all_inside) {
+        ++active;
         for (int t = 0; t < type6::kTetrahedraPerCube; ++t) march(t, centre, a, out);
       }
       if (boundary) caps += cap(i, j, k, centre, all_inside, a, out);
     }
   }
 
-  // The coefficients of the last cube pass 3 needed: consecutive vertices of
+  // The coefficients of the last cube pass 2 needed: consecutive vertices of
   // a row mostly share their cube.
   struct CubeCache {
     std::array<int, 3> cube{-1, -1, -1};
     double a[65];
   };
 
-  // Pass 3: the vertex of key k, its unit normal.
+  // Pass 2: the vertex of key k, its unit normal.
   void vertex(uint64_t k, double* p, double* normal, CubeCache& cache) const {
     const Lattice M = decode(k);
     int r[3], zeros = 0, odd = 0;
@@ -335,14 +353,13 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
     if (!options.progress) return ProgressCallback();
     return ProgressCallback([&, from, to](double f) { return options.progress(from + (to - from) * f); });
   };
-  const CubeRanges ranges = coefficient_ranges(spline, options.threads, stage(0.0, 0.25));
   const Extractor x(spline, options);
 
-  // Pass 2: per row of cubes, each into its own buffer, so that the output
+  // Pass 1: per row of cubes, each into its own buffer, so that the output
   // order does not depend on the threads. Every key has an owner row (the
   // row of the cube holding its edge, Extractor::owner_row), which is
   // certain to emit it too; a row numbers the keys it owns in order of first
-  // use and leaves the others for pass 3.
+  // use and leaves the others for pass 2.
   struct RowOutput {
     KeyTable owned;
     std::vector<uint64_t> corners;  // 3 per triangle: owned id (high bit clear) or foreign key (high bit set)
@@ -358,8 +375,7 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
         for (std::size_t r = begin; r < end; ++r) {
           RowOutput& out = rows[r];
           corner_keys.clear();
-          x.extract_row(int(r % std::size_t(n[1])), int(r / std::size_t(n[1])), ranges.min, ranges.max, corner_keys,
-                        out.active, out.caps);
+          x.extract_row(int(r % std::size_t(n[1])), int(r / std::size_t(n[1])), corner_keys, out.active, out.caps);
           out.corners.resize(corner_keys.size());
           for (std::size_t c = 0; c < corner_keys.size(); ++c) {
             const uint64_t k = corner_keys[c];
@@ -367,9 +383,9 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
           }
         }
       },
-      stage(0.25, 0.7));
+      stage(0.0, 0.7));
 
-  // Pass 3: vertices numbered row by row; foreign corners looked up in their owner's table.
+  // Pass 2: vertices numbered row by row; foreign corners looked up in their owner's table.
   IsosurfaceMesh mesh;
   std::vector<std::size_t> first_vertex(num_rows + 1, 0), first_corner(num_rows + 1, 0);
   for (std::size_t r = 0; r < num_rows; ++r) {

@@ -193,6 +193,30 @@ void SuperSpline::row_ranges(int j, int k, double* lo, double* hi) const {
   super_spline_row_ranges(rows, cubes_[0], lo, hi, scratch.data());
 }
 
+void SuperSpline::row_sample_ranges(int j, int k, double* lo, double* hi) const {
+  const float* rows[9];
+  sample_rows(j, k, rows);
+  // Separable: the range of the nine samples at each column, then of three columns.
+  thread_local std::vector<float> column_lo, column_hi;
+  const std::size_t columns = dims_[0];
+  column_lo.resize(columns);
+  column_hi.resize(columns);
+  for (std::size_t x = 0; x < columns; ++x) {
+    float l = rows[0][x], h = rows[0][x];
+    for (int r = 1; r < 9; ++r) {
+      l = std::min(l, rows[r][x]);
+      h = std::max(h, rows[r][x]);
+    }
+    column_lo[x] = l;
+    column_hi[x] = h;
+  }
+  for (int i = 0; i < cubes_[0]; ++i) {
+    const std::size_t x = std::size_t(i);
+    lo[i] = std::min({column_lo[x], column_lo[x + 1], column_lo[x + 2]});
+    hi[i] = std::max({column_hi[x], column_hi[x + 1], column_hi[x + 2]});
+  }
+}
+
 void SuperSpline::sample_rows(int j, int k, const float* rows[9]) const {
   if (j < 0 || k < 0 || j >= cubes_[1] || k >= cubes_[2])
     throw InvalidInput("row (" + std::to_string(j) + ", " + std::to_string(k) + ") is outside the " +
