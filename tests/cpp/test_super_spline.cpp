@@ -439,6 +439,48 @@ TEST(SuperSpline, CoefficientRangesBoundTheSpline) {
   EXPECT_NE(row_buffer_stride(256) % 64, 0u);
 }
 
+// The bound iso-surface extraction skips cubes by before computing any
+// coefficient: each coefficient is an affine combination of the 27 data
+// values whose negative weights sum to kNegativeWeightSum (1/16, attained),
+// so it lies in the data range widened by 1/16 of its width.
+TEST(SuperSpline, SampleRangesWidenedByTheNegativeWeightsBoundTheCoefficients) {
+  double worst = 0;
+  for (int c = 0; c < 65; ++c) {
+    double weight_sum = 0, negative = 0;
+    for (int d = 0; d < 27; ++d) {
+      std::array<double, 27> stencil{};
+      stencil[std::size_t(d)] = 1;
+      std::array<double, 65> a;
+      super_spline_cube_coefficients(stencil, a);
+      weight_sum += a[std::size_t(c)];
+      negative += std::max(-a[std::size_t(c)], 0.0);
+    }
+    EXPECT_NEAR(weight_sum, 1.0, 1e-14) << "coefficient " << c;
+    worst = std::max(worst, negative);
+  }
+  EXPECT_NEAR(worst, SuperSpline::kNegativeWeightSum, 1e-15);
+  const Volume v = random_volume({9, 5, 6}, {1, 0.5, 2}, 20);
+  for (auto boundary : {VolumeBoundary::Clamp, VolumeBoundary::Linear, VolumeBoundary::Interior}) {
+    const SuperSpline s(v, {boundary});
+    const auto n = s.num_cubes();
+    std::vector<double> lo(static_cast<std::size_t>(n[0])), hi(static_cast<std::size_t>(n[0]));
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j) {
+        s.row_sample_ranges(j, k, lo.data(), hi.data());
+        for (int i = 0; i < n[0]; ++i) {
+          double a[65];
+          s.cube_coefficients(i, j, k, a);
+          const double l = lo[std::size_t(i)], h = hi[std::size_t(i)], widen = SuperSpline::kNegativeWeightSum * (h - l);
+          ASSERT_LE(l, h);
+          for (double x : a) {
+            EXPECT_GE(x, l - widen - 1e-12);
+            EXPECT_LE(x, h + widen + 1e-12);
+          }
+        }
+      }
+  }
+}
+
 TEST(NodalSuperSpline, StoresFourCoefficientsPerCubeAndEvaluatesAsTheFullSpline) {
   // The memory option of Section 8.3: only a_v and a_e, 4 n^3 coefficients.
   for (const VolumeBoundary boundary : {VolumeBoundary::Clamp, VolumeBoundary::Interior, VolumeBoundary::Linear}) {
