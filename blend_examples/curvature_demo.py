@@ -13,7 +13,6 @@ Attribute node, and writes <out>/curvature_demo.png and .blend. Renders with
 Cycles on the CPU: it needs neither a GPU nor an X server, unlike Eevee and
 Workbench, which need an OpenGL context (xvfb-run) even in background mode.
 """
-import argparse
 import sys
 import tempfile
 from pathlib import Path
@@ -33,10 +32,7 @@ SAMPLES = 32
 
 
 def parse_arguments():
-    parser = argparse.ArgumentParser(prog="curvature_demo.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
-    parser.add_argument("--out", required=True, type=Path, help="output directory")
-    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    return demo_support.parse_arguments(demo_support.argument_parser(__file__, __doc__))
 
 
 def build_torus():

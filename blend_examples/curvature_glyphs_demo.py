@@ -17,7 +17,6 @@ has 3,000 triangles rather than the protocol's 20,000 so that single
 triangles stay visible. Writes <out>/curvature_glyphs_demo.png and .blend
 (Cycles on the CPU: no GPU or X server needed).
 """
-import argparse
 import sys
 import tempfile
 from pathlib import Path
@@ -39,12 +38,7 @@ SPACING = (3.3, 4.3)  # panel pitch in x and y
 
 
 def parse_arguments():
-    parser = argparse.ArgumentParser(prog="curvature_glyphs_demo.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
-    parser.add_argument("--out", required=True, type=Path, help="output directory")
-    parser.add_argument("--samples", type=int, default=16, help="Cycles samples")
-    parser.add_argument("--resolution", type=int, nargs=2, default=(1200, 675), metavar=("X", "Y"))
-    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    return demo_support.parse_arguments(demo_support.argument_parser(__file__, __doc__, samples=16, resolution=(1200, 675)))
 
 
 def mesh_object(name, test_mesh, location):

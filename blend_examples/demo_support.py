@@ -1,13 +1,34 @@
 """What the example scripts share: enabling the add-on from a zip or folder
 without installing it, and the studio world and Cycles settings they render with."""
+import argparse
 import math
 import sys
 import time
 import zipfile
+from pathlib import Path
 
 import addon_utils
 import bpy
 from mathutils import Vector
+
+
+def argument_parser(script, doc, *, samples=None, resolution=None):
+    """The command line every scene takes: --addon and --out, and --samples
+    (Cycles samples per pixel) and --resolution X Y with the scene's defaults
+    where it has them. Scenes add their own options to it."""
+    parser = argparse.ArgumentParser(prog=Path(script).name, description=doc.split("\n\n")[0])
+    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    if samples is not None:
+        parser.add_argument("--samples", type=int, default=samples, help="Cycles samples per pixel")
+    if resolution is not None:
+        parser.add_argument("--resolution", type=int, nargs=2, default=resolution, metavar=("X", "Y"))
+    return parser
+
+
+def parse_arguments(parser):
+    """The scene's arguments: those after Blender's own, behind "--"."""
+    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
 
 def unpack_addon(path, directory):

@@ -17,7 +17,6 @@ show what the core computed on the way (surfvol.feature_lines_from_curvature
 returns strength and region per input vertex). Writes
 <out>/feature_lines_demo.png and .blend (Cycles on the CPU).
 """
-import argparse
 import colorsys
 import math
 import sys
@@ -40,13 +39,9 @@ RED = (0.85, 0.08, 0.05)
 
 
 def parse_arguments():
-    parser = argparse.ArgumentParser(prog="feature_lines_demo.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
-    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser = demo_support.argument_parser(__file__, __doc__, samples=16, resolution=(900, 420))
     parser.add_argument("--mesh", type=Path, default=DEFAULT_MESH, help="mesh file (OFF, OBJ, PLY, STL)")
-    parser.add_argument("--samples", type=int, default=16, help="Cycles samples")
-    parser.add_argument("--resolution", type=int, nargs=2, default=(900, 420), metavar=("X", "Y"))
-    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    return demo_support.parse_arguments(parser)
 
 
 def mesh_object(name, vertices, triangles, x):

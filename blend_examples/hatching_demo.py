@@ -15,9 +15,9 @@ same scene is rendered a second time with Blender's own Line Art modifier
 (contours and creases; the meshes flat white) instead of the hatching.
 Workbench renders the Grease Pencil, which needs an OpenGL context: run under
 xvfb-run. Writes <out>/hatching_demo.png, hatching_demo_lineart.png and
-hatching_demo_lineart.blend (both drawings, the hatching hidden from render).
+hatching_demo_lineart.blend (both drawings, the hatching hidden from render);
+with --approach FISHBONE (thesis 3.5.2) only <out>/hatching_demo_fishbone.png.
 """
-import argparse
 import sys
 import tempfile
 import time
@@ -38,11 +38,11 @@ MODELS = [  # file, location, rotation (degrees about x and z), target size (bou
 
 
 def parse_arguments():
-    parser = argparse.ArgumentParser(prog="hatching_demo.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
-    parser.add_argument("--out", required=True, type=Path, help="output directory")
-    parser.add_argument("--resolution", type=int, nargs=2, default=(800, 450), metavar=("X", "Y"))
-    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    parser = demo_support.argument_parser(__file__, __doc__, resolution=(800, 450))
+    parser.add_argument("--approach", choices=("CURVATURE_LINES", "FISHBONE"), default="CURVATURE_LINES",
+                        help="surfvol.hatching's approach (FISHBONE: thesis 3.5.2, writes hatching_demo_fishbone.png "
+                        "and no Line Art comparison)")
+    return demo_support.parse_arguments(parser)
 
 
 def load(surfvol, name, location, rotation, size):
@@ -113,16 +113,19 @@ def main():
             bpy.context.view_layer.objects.active = obj
             start = time.perf_counter()
             result = bpy.ops.surfvol.hatching(light='SUN', density=1.6, w=1.2, c_min=0.35, c_max=0.9,
-                                              feature_lines=features)
+                                              feature_lines=features, approach=args.approach)
             if result != {'FINISHED'}:
                 sys.exit(f"hatching_demo: surfvol.hatching failed on {name}: {result}")
             print(f"hatching_demo: {name}: {len(obj.data.polygons)} triangles hatched in "
                   f"{time.perf_counter() - start:.2f} s")
             obj.hide_render = True  # the strokes are hidden-line removed already
-        image = args.out / "hatching_demo.png"
+        fishbone = args.approach == "FISHBONE"
+        image = args.out / ("hatching_demo_fishbone.png" if fishbone else "hatching_demo.png")
         scene.render.filepath = str(image)
         bpy.ops.render.render(write_still=True)
         print(f"hatching_demo: rendered {image}")
+        if fishbone:
+            return
         blender_line_art(scene, [obj for obj in scene.objects if obj.type == 'MESH'])
         demo_support.render_and_save(scene, args.out, "hatching_demo_lineart")
 

@@ -13,7 +13,6 @@ darker towards the strip's end) through a material Attribute node, flat
 shaded, and writes <out>/stripify_demo.png and .blend (Cycles on the CPU: no
 GPU or X server needed).
 """
-import argparse
 import math
 import sys
 import tempfile
@@ -30,13 +29,9 @@ VIEW_DIRECTION = Vector((-1.0, -1.6, 1.0)).normalized()  # from the object's cen
 
 
 def parse_arguments():
-    parser = argparse.ArgumentParser(prog="stripify_demo.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
-    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser = demo_support.argument_parser(__file__, __doc__, samples=32, resolution=(800, 600))
     parser.add_argument("--mesh", type=Path, default=MESH, help="OFF/PLY/OBJ mesh (default: fandisk)")
-    parser.add_argument("--samples", type=int, default=32, help="Cycles samples")
-    parser.add_argument("--resolution", type=int, nargs=2, default=(800, 600), metavar=("X", "Y"))
-    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    return demo_support.parse_arguments(parser)
 
 
 def stage(scene, obj, samples, resolution):

@@ -13,7 +13,6 @@ errors come from the native module (surfvol.marschner_lobb, rainbow_colors)
 and are stored as the point attributes volume_error and volume_error_color.
 Writes <out>/volume_demo.png and .blend; renders with Cycles on the CPU.
 """
-import argparse
 import sys
 import tempfile
 import time
@@ -35,12 +34,7 @@ MODELS = (("TRILINEAR", "CLAMP", "Trilinear", -1.15), ("SUPER_SPLINE", "INTERIOR
 
 
 def parse_arguments():
-    parser = argparse.ArgumentParser(prog="volume_demo.py", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--addon", required=True, type=Path, help="add-on zip or folder")
-    parser.add_argument("--out", required=True, type=Path, help="output directory")
-    parser.add_argument("--samples", type=int, default=24, help="Cycles samples per pixel")
-    parser.add_argument("--resolution", type=int, nargs=2, default=(800, 400), metavar=("X", "Y"))
-    return parser.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    return demo_support.parse_arguments(demo_support.argument_parser(__file__, __doc__, samples=24, resolution=(800, 400)))
 
 
 def error_material():
