@@ -55,24 +55,10 @@ def mesh_object(name, vertices, triangles, x):
     return obj
 
 
-def colour_material(name, attribute_name):
-    """Base colour from a (POINT or FACE) vector attribute, read by an Attribute node."""
-    material = bpy.data.materials.new(name)
-    material.use_nodes = True
-    nodes = material.node_tree.nodes
-    attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_type = 'GEOMETRY'
-    attribute.attribute_name = attribute_name
-    shader = nodes["Principled BSDF"]
-    shader.inputs["Roughness"].default_value = 0.5
-    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
-    return material
-
-
 def set_colours(obj, name, domain, rgb):
     attribute = obj.data.attributes.new(name, 'FLOAT_VECTOR', domain)
     attribute.data.foreach_set("vector", np.ascontiguousarray(rgb, np.float32).ravel())
-    obj.data.materials.append(colour_material(obj.name, name))
+    obj.data.materials.append(demo_support.attribute_material(obj.name, name, roughness=0.5))
 
 
 def patch_colours(count):

@@ -37,19 +37,6 @@ def parse_arguments():
     return demo_support.parse_arguments(demo_support.argument_parser(__file__, __doc__, samples=24, resolution=(800, 400)))
 
 
-def error_material():
-    material = bpy.data.materials.new("Volume error")
-    material.use_nodes = True
-    nodes = material.node_tree.nodes
-    attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_type = 'GEOMETRY'
-    attribute.attribute_name = COLOR_ATTRIBUTE
-    shader = nodes["Principled BSDF"]
-    shader.inputs["Roughness"].default_value = 0.5
-    material.node_tree.links.new(attribute.outputs["Color"], shader.inputs["Base Color"])
-    return material
-
-
 def colour_by_error(addon, obj):
     """Stores |f(v) - ISO| and its colour on the vertices; returns (max, mean) error."""
     surfvol = addon.native.module
@@ -79,7 +66,7 @@ def main():
         surfvol = addon.native.module
         volume_path = (args.out / f"marschner_lobb_{SAMPLES_PER_AXIS}.nrrd").resolve()
         surfvol.write_nrrd(str(volume_path), surfvol.marschner_lobb_volume(SAMPLES_PER_AXIS))
-        material = error_material()
+        material = demo_support.attribute_material("Volume error", COLOR_ATTRIBUTE, roughness=0.5)
         for model, boundary, label, offset in MODELS:
             result = bpy.ops.surfvol.volume_isosurface(filepath=str(volume_path), iso=ISO, mid_range=False,
                                                        model=model, boundary=boundary)

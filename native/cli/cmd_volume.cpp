@@ -30,6 +30,14 @@ double required_iso(Args& args, const char* command) {
   return *iso;
 }
 
+// The input volume, and the seconds reading it took (as read_input_mesh).
+Volume read_input_volume(const std::string& path, double& seconds) {
+  const auto t0 = Clock::now();
+  Volume volume = read_volume(path);
+  seconds = seconds_since(t0);
+  return volume;
+}
+
 int run_volume_iso(Args args) {
   const bool as_json = args.flag("--json");
   const auto output = args.value("-o");
@@ -42,10 +50,9 @@ int run_volume_iso(Args args) {
   args.finish();
   options.progress = progress_bar();
 
+  double t_read = 0;
+  const Volume volume = read_input_volume(input, t_read);
   auto t0 = Clock::now();
-  const Volume volume = read_volume(input);
-  const double t_read = seconds_since(t0);
-  t0 = Clock::now();
   const SuperSpline spline(volume, so);
   const double t_spline = seconds_since(t0);
   t0 = Clock::now();
@@ -120,10 +127,9 @@ int run_volume_render(Args args) {
   args.finish();
   options.progress = progress_bar();
 
+  double t_read = 0;
+  const Volume volume = read_input_volume(input, t_read);
   auto t0 = Clock::now();
-  const Volume volume = read_volume(input);
-  const double t_read = seconds_since(t0);
-  t0 = Clock::now();
   const SuperSpline spline(volume, so);
   const SuperSplineRaycaster caster(spline, options.threads);
   const double t_prepare = seconds_since(t0);

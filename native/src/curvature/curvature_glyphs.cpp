@@ -11,6 +11,7 @@
 #include <tuple>
 #include <utility>
 
+#include "common/given_normals.h"
 #include "common/parallel.h"
 #include "common/vec3.h"
 #include "surfvol/errors.h"
@@ -186,12 +187,8 @@ CurvatureGlyphs triangle_curvature_glyphs(MeshView mesh, std::span<const double>
   validate_mesh(mesh);
   check_options(options);
   std::vector<double> estimated;
-  if (normals_in.empty()) {
-    estimated = vertex_normals(mesh, options.normal_weighting, options.threads);
-    normals_in = estimated;
-  } else {
-    validate_vertex_normals(mesh, normals_in);
-  }
+  normals_in = detail::given_or_estimated_normals(mesh, normals_in, options.normal_weighting, options.threads,
+                                                  estimated);
   // Automatic scales from the per-vertex averages of the same tensors.
   CurvatureOptions co;
   co.min_alignment = options.min_alignment;

@@ -24,6 +24,7 @@
 #include <limits>
 
 #include "common/curvature_frame.h"
+#include "common/given_normals.h"
 #include "common/parallel.h"
 #include "common/vec3.h"
 #include "common/vertex_corners.h"
@@ -217,12 +218,8 @@ TriangleSamples sample_triangle_curvature(MeshView mesh, std::span<const double>
                                           const CurvatureOptions& options) {
   validate_mesh(mesh);
   std::vector<double> estimated;
-  if (normals_in.empty()) {
-    estimated = vertex_normals(mesh, options.normal_weighting, options.threads);
-    normals_in = estimated;
-  } else {
-    validate_vertex_normals(mesh, normals_in);
-  }
+  normals_in = detail::given_or_estimated_normals(mesh, normals_in, options.normal_weighting, options.threads,
+                                                  estimated);
   const std::size_t s = triangle_ids.size();
   if (barycentric.size() != 3 * s)
     throw InvalidInput("barycentric must hold 3 values per sample (" + std::to_string(3 * s) + "), got " +

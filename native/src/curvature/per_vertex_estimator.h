@@ -162,6 +162,17 @@ inline Eigen::Matrix2d frame_hessian(const Eigen::VectorXd& solution, Eigen::Ind
   return W.transpose() * whitened * W;
 }
 
+// The work arrays of a fit over gathered rings (QF, QT), kept per chunk of
+// vertices by for_each_vertex_fit: the rings and their ends, the samples and
+// the least-squares system.
+struct RingFitScratch {
+  std::vector<uint32_t> ring;
+  std::vector<std::size_t> ring_ends;
+  HeightSamples samples;
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b, solution;
+};
+
 // Runs fit(v, scratch, result) for every vertex in parallel; `fit` stores
 // its estimate with store_principal and returns the outcome. `Scratch` is
 // default-constructed once per chunk of vertices, so fits can keep their

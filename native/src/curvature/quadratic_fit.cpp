@@ -23,13 +23,7 @@ using detail::V3;
 
 namespace {
 
-struct Scratch {
-  std::vector<uint32_t> ring;
-  std::vector<std::size_t> ring_ends;
-  detail::HeightSamples samples;
-  Eigen::MatrixXd A;
-  Eigen::VectorXd b, solution;
-};
+using Scratch = detail::RingFitScratch;
 
 // Fits the quadratic to the first `count` vertices of s.ring; `truncated`
 // accepts an ill-conditioned system through solve_truncated. H receives the

@@ -36,13 +36,7 @@ using detail::V3;
 
 namespace {
 
-struct Scratch {
-  std::vector<uint32_t> ring;
-  std::vector<std::size_t> ring_ends;
-  detail::HeightSamples samples;
-  Eigen::MatrixXd A;
-  Eigen::VectorXd b, solution;
-};
+using Scratch = detail::RingFitScratch;
 
 struct Taylor {
   Eigen::Vector2d gradient = Eigen::Vector2d::Zero();  // (f_u, f_v)
