@@ -1,5 +1,6 @@
 """Tone fidelity of line-art approach 1 (docs/lineart.md, "Tone"): the blurred ink of the rendered PDF against the
-target darkness 1 - grey of the frame buffer, for line densities 1, 2, 3 on a torus.
+target darkness 1 - grey of the frame buffer, for line densities 1, 2, 3 on a torus, with the tone-calibrated stroke
+width (the default, stroke_width 0) and with the fixed width 1 pixel.
 
     SURFVOL_BUILD=build/host /usr/bin/python3 bench/lineart_tone.py      (needs pdftoppm, poppler-utils)
 """
@@ -38,16 +39,19 @@ def main():
     target = (1 - fb.grey)[interior]
     diagonal = float(np.linalg.norm(pts.max(0) - pts.min(0)))
     print(f"torus 240x96, {W}x{H}, box blur radius {BLUR}, {interior.sum()} interior pixels, mean target {target.mean():.3f}")
-    print("| density | lines | mean ink | MAE | correlation |")
-    print("|---:|---:|---:|---:|---:|")
+    print("| density | lines | stroke width | mean ink | MAE | correlation |")
+    print("|---:|---:|---|---:|---:|---:|")
     with tempfile.TemporaryDirectory() as directory:
         for density in (1, 2, 3):
             lines = surfvol.curvature_lines(pts, tris, c, separation=0.02 * diagonal / density)
-            drawing = surfvol.hatch(pts, tris, lines, width=W, height=H, light=LIGHT, silhouettes=False,
-                                    silhouette_band=0, highlight=0.0, cross_threshold=0.5)
-            ink = _box_blur(rendered_ink(drawing, Path(directory)), BLUR)[interior]
-            print(f"| {density} | {len(lines)} | {ink.mean():.3f} | {np.abs(ink - target).mean():.3f} | "
-                  f"{np.corrcoef(ink, target)[0, 1]:.3f} |")
+            for stroke_width in (0.0, 1.0):
+                drawing = surfvol.hatch(pts, tris, lines, width=W, height=H, light=LIGHT, silhouettes=False,
+                                        silhouette_band=0, highlight=0.0, cross_threshold=0.5,
+                                        stroke_width=stroke_width)
+                ink = _box_blur(rendered_ink(drawing, Path(directory)), BLUR)[interior]
+                label = "calibrated" if stroke_width == 0 else f"{stroke_width:g} px"
+                print(f"| {density} | {len(lines)} | {label} | {ink.mean():.3f} | {np.abs(ink - target).mean():.3f} | "
+                      f"{np.corrcoef(ink, target)[0, 1]:.3f} |")
 
 
 main()

@@ -112,7 +112,7 @@ def main():
             bpy.context.view_layer.update()
             bpy.context.view_layer.objects.active = obj
             start = time.perf_counter()
-            result = bpy.ops.surfvol.hatching(light='SUN', density=1.6, w=1.2, c_min=0.35, c_max=0.9,
+            result = bpy.ops.surfvol.hatching(light='SUN', density=3, w=1.2, c_min=0.35, c_max=0.9,
                                               feature_lines=features, approach=args.approach)
             if result != {'FINISHED'}:
                 sys.exit(f"hatching_demo: surfvol.hatching failed on {name}: {result}")

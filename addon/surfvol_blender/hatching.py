@@ -29,7 +29,7 @@ SOURCE_PROPERTY = "surfvol_hatching_source"
 SETTINGS_PROPERTY = "surfvol_hatching"
 LAYERS = ("silhouettes", "hatches", "cross hatches", "feature lines")
 MATERIAL_NAME = "surfvol ink"
-_SETTINGS = ("density", "w", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines", "light",
+_SETTINGS = ("density", "w", "tone_width", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines", "light",
              "use_modifiers", "animate", "approach")
 _CACHE = {}  # (object name, mesh state, density, h) -> (surfvol.CurvatureLines, feature edges (k, 2))
 _CACHE_SIZE = 4
@@ -132,7 +132,8 @@ def _curvature_line_drawing(surfvol, key, vertices, triangles, settings, scene, 
     return surfvol.hatch(vertices, triangles, lines, light=_light(scene, settings["light"]),
                          highlight=1 - settings["c_max"], cross_threshold=1 - settings["c_min"],
                          cross_hatching=settings["cross_hatching"], silhouettes=settings["silhouettes"],
-                         stroke_width=settings["w"], silhouette_width=1.5 * settings["w"],
+                         stroke_width=0.0 if settings["tone_width"] else settings["w"],
+                         silhouette_width=1.5 * settings["w"],
                          feature_edges=feature_edges if settings["feature_lines"] else None, **camera)
 
 
@@ -186,9 +187,12 @@ from an enhanced frame buffer (thesis 3.5.2)"""
         default='CURVATURE_LINES',
     )
     density: FloatProperty(name="Density", description="Line density: separation of the lines is 2% of the "
-                           "bounding box diagonal divided by this", default=1.0, min=0.1, max=10.0)
+                           "bounding box diagonal divided by this", default=3.0, min=0.1, max=10.0)
     w: FloatProperty(name="Stroke Width", description="Width w of a hatch at full darkness, in pixels of the render "
                      "resolution (silhouettes: 1.5 w)", default=1.5, min=0.05, max=50.0)
+    tone_width: BoolProperty(name="Width from Spacing", description="Lines of curvature: the width of a hatch at "
+                             "full darkness is the spacing of the lines on screen, so that the drawing's ink matches "
+                             "the tone (Stroke Width then applies to silhouettes and feature lines only)", default=True)
     h: FloatProperty(name="Point Spacing", description="Spacing h of the stroke points in % of the bounding box "
                      "diagonal; 0: automatic (half the mean edge length)", default=0.0, min=0.0, max=10.0)
     c_min: FloatProperty(name="c min", description="Grey value below which cross hatches are added "

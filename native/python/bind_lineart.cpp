@@ -137,7 +137,7 @@ void bind_lineart(py::module_& m) {
       py::arg("min_family") = true, py::arg("progress") = py::none(),
       R"(Lines of curvature (thesis 3.5.1): streamlines of the principal direction fields
 from random seeds. curvature: a CurvatureResult (None: surfvol.curvature of the mesh).
-Lengths 0 are automatic: separation 2% and max_length 25% of the bounding box
+Lengths 0 are automatic: separation 2% and max_length 10% of the bounding box
 diagonal, step half the mean edge length, min_length = separation. Lines stop where
 |k1 - k2| * diagonal < umbilic, at boundaries, at max_length and closer than
 separation/2 to another line of their family.)");
@@ -203,14 +203,18 @@ separation/2 to another line of their family.)");
       py::arg("ortho_height") = 0.0, py::arg("width") = 800, py::arg("height") = 600, py::arg("light") = py::none(),
       py::arg("ambient") = 0.0, py::arg("highlight") = 0.15, py::arg("cross_hatching") = true,
       py::arg("cross_threshold") = 0.6, py::arg("silhouette_band") = 0.2, py::arg("silhouettes") = true,
-      py::arg("stroke_width") = 1.0, py::arg("min_width") = 0.4, py::arg("silhouette_width") = 1.5,
+      py::arg("stroke_width") = 0.0, py::arg("min_width") = 0.4, py::arg("silhouette_width") = 1.5,
       py::arg("depth_tolerance") = 0.0, py::arg("feature_edges") = py::none(),
       R"(A line drawing of `lines` (surfvol.curvature_lines of the same mesh) for one view.
 Camera: unset eye/target/up/ortho_height come from surfvol.frame_camera. light: direction
-towards the light (None: head light). Max-curvature lines are drawn to the fraction
-(d - highlight)/(1 - highlight) of their length, d = 1 - (ambient + (1 - ambient) max(0, n.l)),
-min-curvature lines (cross hatches) to (d - cross_threshold)/(1 - cross_threshold);
-max lines seeded where |n.v| < silhouette_band are drawn in full. Hidden parts are removed
+towards the light (None: head light). Each family puts down ink matching the tone
+t = (d - highlight)/(1 - highlight), d = 1 - (ambient + (1 - ambient) max(0, n.l)) at the
+line's seed, by drawing the line to a fraction of its length (thesis 3.5.1); with cross
+hatching the max-curvature lines carry the tone up to d = cross_threshold and the
+min-curvature lines (cross hatches) the rest. stroke_width 0 (default): the width at
+darkness 1 is the lines' local screen spacing, so the blurred drawing reproduces the tone
+(see curvature_lines.h); > 0: that many pixels. Max lines seeded where |n.v| <
+silhouette_band are drawn in full. Hidden parts are removed
 with a depth buffer. feature_edges: (k, 2) vertex pairs (e.g. surfvol.feature_lines(...)["edges"])
 drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
 

@@ -48,7 +48,7 @@ def strokes(gp_object, layer):
 def test_torus_hatching_makes_the_layers_and_strokes(addon):
     torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
     scene_camera()
-    gp = hatch(torus)
+    gp = hatch(torus, tone_width=False)
     adapter = addon.package.grease_pencil
     assert gp.type == adapter.OBJECT_TYPE
     assert gp.name == f"{torus.name} Hatching"
@@ -63,6 +63,20 @@ def test_torus_hatching_makes_the_layers_and_strokes(addon):
     _, s_offsets, s_radii = strokes(gp, "silhouettes")
     assert len(s_offsets) > 1 and s_radii.max() > radii.max()
     assert len(strokes(gp, "feature lines")[1]) == 1  # off by default
+
+
+def test_tone_width_follows_the_line_spacing(addon):
+    """Width from Spacing (the default): a hatch at full darkness is as wide as the lines' spacing on screen, so
+    doubling the density halves the widths; Stroke Width then does not matter for hatches."""
+    torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
+    scene_camera()
+    median = {}
+    for density, w in ((3.0, 1.5), (6.0, 1.5), (6.0, 4.0)):
+        _, _, radii = strokes(hatch(torus, density=density, w=w), "hatches")
+        assert len(radii) > 100
+        median[density, w] = np.median(radii)
+    assert median[6.0, 1.5] / median[3.0, 1.5] == pytest.approx(0.5, abs=0.1)
+    assert median[6.0, 4.0] == pytest.approx(median[6.0, 1.5], rel=1e-6)
 
 
 def test_fishbone_hatching_of_a_torus(addon):

@@ -215,6 +215,7 @@ TEST(Hatching, DarkerLightDrawsLongerStrokesAndAllPointsAreInTheImage) {
   HatchOptions o;
   o.camera = frame_bounding_box(torus.mesh.view(), 640, 480);
   o.silhouette_band = 0;  // tone only
+  o.stroke_width = 1;     // fixed, to check the width range
   double previous = INFINITY;
   for (double ambient : {0.0, 0.3, 0.6, 0.9}) {
     o.ambient = ambient;
@@ -240,6 +241,36 @@ TEST(Hatching, DarkerLightDrawsLongerStrokesAndAllPointsAreInTheImage) {
   EXPECT_GT(total_length(back, StrokeLayer::CrossHatch), 2 * total_length(head, StrokeLayer::CrossHatch));
   o.cross_hatching = false;
   EXPECT_EQ(hatch_curvature_lines(torus.mesh.view(), lines, o).count(StrokeLayer::CrossHatch), 0u);
+}
+
+TEST(Hatching, CalibratedWidthIsTheScreenSpacingOfTheLines) {
+  // stroke_width 0: the width at darkness 1 is the lines' spacing on screen, so
+  // halving the separation halves the widths, and they stay within the cap.
+  const test::Sampled torus = test::torus(1, 0.4, 160, 64, 3);
+  const CurvatureResult curvature = curvature_of(torus);
+  HatchOptions o;
+  o.camera = frame_bounding_box(torus.mesh.view(), 640, 480);
+  o.silhouette_band = 0;
+  o.min_width = 1;  // width independent of the tone
+  std::vector<double> median_width;
+  for (double separation : {0.08, 0.04}) {
+    CurvatureLineOptions lo;
+    lo.separation = separation;
+    const Drawing d = hatch_curvature_lines(torus.mesh.view(), curvature_lines(torus.mesh.view(), curvature, lo), o);
+    std::vector<double> w;
+    for (std::size_t s = 0; s < d.size(); ++s)
+      if (d.layers[s] == StrokeLayer::Hatch) w.insert(w.end(), d.widths.begin() + d.offsets[s], d.widths.begin() + d.offsets[s + 1]);
+    ASSERT_GT(w.size(), 100u);
+    for (double x : w) {
+      ASSERT_GT(x, 0);
+      ASSERT_LE(x, kMaxCalibratedWidth);
+    }
+    std::nth_element(w.begin(), w.begin() + std::ptrdiff_t(w.size() / 2), w.end());
+    median_width.push_back(w[w.size() / 2]);
+  }
+  EXPECT_NEAR(median_width[1] / median_width[0], 0.5, 0.1);
+  o.stroke_width = -1;
+  EXPECT_THROW(hatch_curvature_lines(torus.mesh.view(), CurvatureLines{}, o), InvalidInput);
 }
 
 TEST(Hatching, SilhouettePriorityDrawsLinesNearTheContourInFull) {

@@ -158,8 +158,9 @@ def _box_blur(image, r):
 
 
 def test_blurred_ink_follows_the_target_tone(tmp_path):
-    """Approach 1 maps tone to drawn length: the blurred ink of the rendered PDF correlates with the darkness
-    of the frame buffer's shading (measured 0.78-0.87 for densities 1-3 on a 240x96 torus, docs/lineart.md)."""
+    """Approach 1 maps tone to drawn length with the width calibrated by the lines' screen spacing: the blurred
+    ink of the rendered PDF matches the darkness of the frame buffer's shading (the issue: mean absolute error
+    at most 0.1) and correlates with it (docs/lineart.md, "Tone")."""
     import shutil
     pts, tris, nrm, _, _ = torus(1.0, 0.4, 160, 64)
     c = surfvol.curvature(pts, tris, nrm)
@@ -178,5 +179,7 @@ def test_blurred_ink_follows_the_target_tone(tmp_path):
     blurred, target = _box_blur(ink, 6)[interior], 1 - fb.grey[interior]
     assert interior.sum() > 10000
     correlation = np.corrcoef(blurred, target)[0, 1]
-    print(f"correlation {correlation:.3f}")
-    assert correlation > 0.7
+    error = np.abs(blurred - target).mean()
+    print(f"correlation {correlation:.3f}, mean absolute error {error:.3f}")
+    assert correlation > 0.8
+    assert error <= 0.1

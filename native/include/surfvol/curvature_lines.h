@@ -24,11 +24,23 @@
 //
 // Hatching (hatch_curvature_lines), per view: Lambert lighting (a light
 // direction, or a head light at the eye) gives the intensity I at each seed,
-// darkness d = 1 - I. A max-curvature line (layer Hatch) is drawn to the
-// fraction (d - highlight) / (1 - highlight) of its arc length on both sides of
-// its seed, none for d <= highlight. With cross hatching a min-curvature line
-// (layer CrossHatch) is drawn to the fraction (d - cross_threshold) /
-// (1 - cross_threshold), i.e. only in the darkest parts. Lines whose seed is
+// darkness d = 1 - I, and the tone t = (d - highlight) / (1 - highlight)
+// (0 for d <= highlight) is the ink a family should put down. The thesis draws
+// each line to a fraction of its arc length (on both sides of its seed); here
+// the fraction is the ink divided by the relative width the line has there
+// (min_width + (1 - min_width) d), so that thin light strokes are drawn longer
+// and the ink stays linear in the tone. Without cross hatching a max-curvature
+// line (layer Hatch) puts down t. With it, max lines put down at most
+// t_c = the tone at d = cross_threshold and a min-curvature line (layer
+// CrossHatch) the rest, (t - t_c) / (1 - t_c) = (d - cross_threshold) /
+// (1 - cross_threshold), so that the two layers together cover
+// 1 - (1 - t_c)(1 - that) = t. The ink is the stroke width over the spacing of
+// the lines on screen: stroke_width 0 (the default) makes the width at
+// darkness 1 that spacing, so that a fully drawn family covers the surface and
+// the blurred drawing reproduces the tone; the spacing is the family's mean
+// world spacing (surface area over total line length) across the line at the
+// point, projected to the screen, so lines seen at a grazing angle get thinner
+// as they crowd together. Lines whose seed is
 // near the silhouette (|n·v| < silhouette_band) get priority: max lines are drawn
 // in full, to accentuate the contour. Visibility: every point is tested
 // against the depth buffer (lineart_camera.h) and must face the viewer; a
@@ -57,7 +69,7 @@ enum class LineFamily : uint8_t {
 
 struct CurvatureLineOptions {
   // Lengths; 0 chooses them from the mesh: separation 2% of the bounding box
-  // diagonal, max_length 25% of it (the whole line, both sides of the seed),
+  // diagonal, max_length 10% of it (the whole line, both sides of the seed),
   // step half the mean edge length (capped at separation / 2),
   // min_length = separation.
   double separation = 0, max_length = 0, step = 0, min_length = 0;
@@ -125,8 +137,10 @@ struct HatchOptions {
   double cross_threshold = 0.6;   // darkness above which min-curvature lines are drawn
   double silhouette_band = 0.2;   // |n·v| below this at the seed: drawn in full (0: off)
   bool silhouettes = true;
-  double stroke_width = 1.0;      // pixels: the width at darkness 1
-  double min_width = 0.4;         // fraction of stroke_width at darkness 0 (linear in between)
+  // Pixels: the width at darkness 1; 0: the local screen spacing of the
+  // lines (tone-calibrated, see above), at most kMaxCalibratedWidth pixels.
+  double stroke_width = 0;
+  double min_width = 0.4;         // fraction of the width at darkness 0 (linear in between)
   double silhouette_width = 1.5;  // pixels
   // Depth test tolerance in view units; 0: 0.5% of the bounding box diagonal.
   double depth_tolerance = 0;
@@ -140,6 +154,10 @@ struct HatchOptions {
 // test uses face normals. `mesh` must be the mesh the lines were traced on.
 // Throws InvalidInput for a bad camera or mesh.
 Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const HatchOptions& options);
+
+// The cap of the tone-calibrated stroke width (stroke_width 0), in pixels:
+// close-ups of sparse lines would otherwise turn into blots.
+inline constexpr double kMaxCalibratedWidth = 12;
 
 // The darkness 1 - I used by hatch_curvature_lines at a point with unit
 // normal n, for the given projection and options.

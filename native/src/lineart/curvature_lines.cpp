@@ -26,7 +26,7 @@ using detail::V3;
 
 namespace {
 
-constexpr double kAutoSeparation = 0.02, kAutoMaxLength = 0.25;
+constexpr double kAutoSeparation = 0.02, kAutoMaxLength = 0.1;
 constexpr double kMinCoherence = 0.5;  // |Σ λ_i s_i d_i| below this: directions cancel (singularity)
 constexpr double kTestFraction = 0.5;  // stop at separation/2 of another line
 constexpr double kSelfGap = 2.0;       // own points further than 2 separations along the line count

@@ -1,10 +1,11 @@
 // The per-view part of line-art approach 1 (thesis Section 3.5.1): tone
-// mapping by drawn arc length, hidden-line removal against a depth buffer,
+// mapping by drawn arc length (calibrated by the lines' screen spacing), hidden-line removal against a depth buffer,
 // silhouette priority, the silhouette edges and given feature edges. See
 // curvature_lines.h.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -137,6 +138,35 @@ void draw_edge_chains(MeshView mesh, const std::vector<std::array<int32_t, 2>>& 
   }
 }
 
+// Per family (Max, Min) the mean world spacing of its lines: surface area over
+// total line length, exact for evenly spaced parallel lines; 0 without lines.
+std::array<double, 2> family_spacing(MeshView mesh, const CurvatureLines& lines) {
+  auto x = [&](int32_t v) { return detail::vec3_at(mesh.positions, std::size_t(v)); };
+  double area = 0;
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const V3 a = x(mesh.triangles[3 * t]), b = x(mesh.triangles[3 * t + 1]), c = x(mesh.triangles[3 * t + 2]);
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  std::array<double, 2> length{0, 0};
+  for (std::size_t line = 0; line < lines.size(); ++line)
+    length[std::size_t(lines.family[line])] +=
+        lines.arc[lines.lines.offsets[line + 1] - 1] - lines.arc[lines.lines.offsets[line]];
+  return {length[0] > 0 ? area / length[0] : 0, length[1] > 0 ? area / length[1] : 0};
+}
+
+// The screen distance, across the line's screen direction, to the neighbouring
+// line `spacing` away on the surface (tangent and normal need not be unit).
+double screen_spacing(const Projection& proj, const V3& p, const V3& tangent, const V3& normal, double spacing) {
+  const V3 across = normal.cross(tangent);
+  const auto s0 = proj.project(arr(p));
+  if (!(across.norm() > 0) || !(tangent.norm() > 0)) return spacing / proj.pixel_size(s0[2]);
+  const auto s1 = proj.project(arr(p + across.normalized() * spacing));
+  const auto s2 = proj.project(arr(p + tangent.normalized() * spacing));
+  const double ax = s1[0] - s0[0], ay = s1[1] - s0[1], tx = s2[0] - s0[0], ty = s2[1] - s0[1];
+  const double along = std::hypot(tx, ty);
+  return along > 0 ? std::abs(ax * ty - ay * tx) / along : std::hypot(ax, ay);
+}
+
 }  // namespace
 
 std::size_t Drawing::count(StrokeLayer layer) const { return std::size_t(std::count(layers.begin(), layers.end(), layer)); }
@@ -160,8 +190,9 @@ Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const 
     throw InvalidInput("hatch_curvature_lines: highlight and cross_threshold must be in [0, 1)");
   if (!(o.ambient >= 0 && o.ambient <= 1) || !(o.min_width >= 0 && o.min_width <= 1))
     throw InvalidInput("hatch_curvature_lines: ambient and min_width must be in [0, 1]");
-  if (!(o.stroke_width > 0) || !(o.silhouette_width > 0) || o.depth_tolerance < 0)
-    throw InvalidInput("hatch_curvature_lines: stroke widths must be positive, depth_tolerance >= 0");
+  if (!(o.stroke_width >= 0) || !(o.silhouette_width > 0) || o.depth_tolerance < 0)
+    throw InvalidInput("hatch_curvature_lines: stroke_width must be >= 0 (0: calibrated), silhouette_width > 0, "
+                       "depth_tolerance >= 0");
 
   for (std::size_t e = 0; e < o.feature_edges.size(); ++e)
     for (int32_t v : o.feature_edges[e])
@@ -182,17 +213,28 @@ Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const 
 
   const auto point = [&](std::size_t i) { return V3(lines.lines.points[3 * i], lines.lines.points[3 * i + 1], lines.lines.points[3 * i + 2]); };
   const auto normal = [&](std::size_t i) { return V3(lines.normals[3 * i], lines.normals[3 * i + 1], lines.normals[3 * i + 2]); };
+  const std::array<double, 2> spacing = family_spacing(mesh, lines);
+  // The width relative to the width at darkness 1.
+  const auto relative_width = [&](double dark) { return o.min_width + (1 - o.min_width) * dark; };
+  // The stroke width in pixels at p.
+  const auto width_at = [&](const V3& p, const V3& unit_normal, const V3& tangent, double family_spacing) {
+    const double dark = std::clamp(hatch_darkness(arr(p), arr(unit_normal), proj, o), 0.0, 1.0);
+    const double full = o.stroke_width > 0
+                            ? o.stroke_width
+                            : std::min(kMaxCalibratedWidth, screen_spacing(proj, p, tangent, unit_normal, family_spacing));
+    return full * relative_width(dark);
+  };
   // Emits a point if visible and facing the viewer, else ends the stroke.
-  const auto emit = [&](const V3& p, const V3& nrm, StrokeLayer layer) {
+  const auto emit = [&](const V3& p, const V3& nrm, const V3& tangent, double family_spacing, StrokeLayer layer) {
     const auto s = proj.project(arr(p));
     const V3 unit = nrm.normalized();
     if (unit.dot(vec(proj.to_viewer(arr(p)))) > 0 && depth.visible(s[0], s[1], s[2], tolerance)) {
-      const double dark = std::clamp(hatch_darkness(arr(p), arr(unit), proj, o), 0.0, 1.0);
-      writer.add(s, p, o.stroke_width * (o.min_width + (1 - o.min_width) * dark));
+      writer.add(s, p, width_at(p, unit, tangent, family_spacing));
     } else {
       writer.end(layer);
     }
   };
+  const double hatch_cap = std::clamp((o.cross_threshold - o.highlight) / (1 - o.highlight), 0.0, 1.0);
   for (std::size_t line = 0; line < lines.size(); ++line) {
     const std::size_t first = lines.lines.offsets[line], last = lines.lines.offsets[line + 1];
     const std::size_t seed = lines.seed_points[line];
@@ -201,22 +243,36 @@ Drawing hatch_curvature_lines(MeshView mesh, const CurvatureLines& lines, const 
     const bool max_family = lines.family[line] == LineFamily::Max;
     if (!max_family && !o.cross_hatching) continue;
     const StrokeLayer layer = max_family ? StrokeLayer::Hatch : StrokeLayer::CrossHatch;
-    const double threshold = max_family ? o.highlight : o.cross_threshold;
-    double fraction = std::clamp((dark - threshold) / (1 - threshold), 0.0, 1.0);
+    const double tone = std::clamp((dark - o.highlight) / (1 - o.highlight), 0.0, 1.0);
+    const double ink = !max_family ? std::clamp((dark - o.cross_threshold) / (1 - o.cross_threshold), 0.0, 1.0)
+                       : o.cross_hatching ? std::min(tone, hatch_cap)
+                                          : tone;
+    double fraction = std::min(1.0, ink / relative_width(std::clamp(dark, 0.0, 1.0)));
     if (max_family && std::abs(ns.dot(vec(proj.to_viewer(arr(ps))))) < o.silhouette_band) fraction = 1;
-    if (fraction <= 0) continue;
-    const double lo = fraction * lines.arc[first], hi = fraction * lines.arc[last - 1];
+    if (!(fraction > 0)) continue;
+    const double family_spacing = spacing[std::size_t(lines.family[line])];
+    const auto tangent_at = [&](std::size_t i) -> V3 { return point(std::min(i + 1, last - 1)) - point(i > first ? i - 1 : i); };
+    // Round caps add a disc of the stroke width w: a stroke of length l inks
+    // about w l + (pi/4) w^2, so each end is pulled in by (pi/8) w (in world
+    // units at the seed) for the ink to stay at the fraction of the line.
+    const double cap = std::numbers::pi / 8 * width_at(ps, ns.normalized(), tangent_at(seed), family_spacing) *
+                       proj.pixel_size(proj.project(arr(ps))[2]);
+    const double lo = std::min(0.0, fraction * lines.arc[first] + cap);
+    const double hi = std::max(0.0, fraction * lines.arc[last - 1] - cap);
+    if (hi - lo <= 0) continue;
     // The part of the polyline with arc in [lo, hi], ends interpolated.
     for (std::size_t i = first; i < last; ++i) {
       const double a = lines.arc[i];
       if (i > first && lines.arc[i - 1] < lo && a > lo) {
         const double w = (lo - lines.arc[i - 1]) / (a - lines.arc[i - 1]);
-        emit((1 - w) * point(i - 1) + w * point(i), (1 - w) * normal(i - 1) + w * normal(i), layer);
+        emit((1 - w) * point(i - 1) + w * point(i), (1 - w) * normal(i - 1) + w * normal(i), point(i) - point(i - 1),
+             family_spacing, layer);
       }
-      if (a >= lo && a <= hi) emit(point(i), normal(i), layer);
+      if (a >= lo && a <= hi) emit(point(i), normal(i), tangent_at(i), family_spacing, layer);
       if (i > first && lines.arc[i - 1] < hi && a > hi) {
         const double w = (hi - lines.arc[i - 1]) / (a - lines.arc[i - 1]);
-        emit((1 - w) * point(i - 1) + w * point(i), (1 - w) * normal(i - 1) + w * normal(i), layer);
+        emit((1 - w) * point(i - 1) + w * point(i), (1 - w) * normal(i - 1) + w * normal(i), point(i) - point(i - 1),
+             family_spacing, layer);
       }
     }
     writer.end(layer);
