@@ -20,34 +20,12 @@
 #include "surfvol/curvature.h"
 #include "surfvol/curvature_lines.h"
 #include "surfvol/mesh.h"
+#include "bench_timing.h"
 
 using namespace surfvol;
-using Clock = std::chrono::steady_clock;
 
-namespace {
-
-// Median of the wall-clock times and of the process CPU times (the CPU time
-// is the better number on a shared machine; the phases run on one thread,
-// except vertex_curvature).
-struct Seconds {
-  double wall, cpu;
-};
-
-Seconds median_seconds(int runs, const std::function<void()>& f) {
-  std::vector<double> wall, cpu;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = Clock::now();
-    const std::clock_t c0 = std::clock();
-    f();
-    cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
-    wall.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-  }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
-}
-
-}  // namespace
+using bench::median_seconds;
+using bench::Seconds;
 
 int main(int argc, char** argv) {
   int runs = 5;

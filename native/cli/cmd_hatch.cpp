@@ -59,6 +59,9 @@ int run_hatch(Args args) {
   if (const auto x = args.number("--spacing")) fo.spacing = *x;
   if (const auto x = args.number("--c-min")) fo.c_min = *x;
   if (const auto x = args.number("--c-max")) fo.c_max = *x;
+  // Regions end at creases sharper than this (0: no crease patches).
+  const double crease_degrees = args.number("--crease-degrees").value_or(30);
+  const std::string filter = args.value("--filter").value_or("gaussian");
   fo.cross_hatching = ho.cross_hatching;
   fo.silhouettes = ho.silhouettes;
   const std::string input = args.positional("input mesh");
@@ -70,6 +73,8 @@ int run_hatch(Args args) {
   if (approach != "curvature-lines" && approach != "fishbone")
     throw UsageError("--approach must be curvature-lines or fishbone, got '" + approach + "'");
   const bool fishbone = approach == "fishbone";
+  if (filter != "gaussian" && filter != "median" && filter != "none")
+    throw UsageError("--filter must be gaussian, median or none, got '" + filter + "'");
   if (fishbone && features) throw UsageError("--features is for --approach curvature-lines");
 
   double t_read = 0;
@@ -95,6 +100,8 @@ int run_hatch(Args args) {
     fbo.camera = ho.camera;
     fbo.light = ho.light;
     fbo.ambient = ho.ambient;
+    fbo.filter = filter == "median" ? BufferFilter::Median : filter == "none" ? BufferFilter::None : BufferFilter::Gaussian;
+    if (crease_degrees != 0) fo.face_patches = crease_patches(mesh.view(), crease_degrees);
     FishboneResult res = fishbone_hatching(render_frame_buffer(mesh.view(), curvature, fbo), ho.camera, fo);
     t_hatch = seconds_since(t0);
     regions = res.num_regions;

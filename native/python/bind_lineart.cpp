@@ -43,6 +43,13 @@ std::optional<CurvatureResult> optional_curvature(const py::object& curvature) {
   return from_python(curvature.cast<const PyCurvatureResult&>());
 }
 
+BufferFilter parse_filter(const std::string& s) {
+  if (s == "none") return BufferFilter::None;
+  if (s == "gaussian") return BufferFilter::Gaussian;
+  if (s == "median") return BufferFilter::Median;
+  throw InvalidInput("filter must be 'none', 'gaussian' or 'median', got '" + s + "'");
+}
+
 // The camera of surfvol.hatch / surfvol.frame_buffer: the default framing with the given overrides.
 DrawingCamera make_camera(MeshView mesh, const py::object& eye, const py::object& target, const py::object& up,
                           double fov, bool orthographic, double ortho_height, int width, int height) {
@@ -226,18 +233,22 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
       .def_property_readonly("dir1", [](const FrameBuffer& f) { return copy_numpy(f.dir1, {f.height, f.width, 2}); })
       .def_property_readonly("dir2", [](const FrameBuffer& f) { return copy_numpy(f.dir2, {f.height, f.width, 2}); })
       .def_property_readonly("n_dot_v", [](const FrameBuffer& f) { return copy_numpy(f.n_dot_v, {f.height, f.width}); })
-      .def_property_readonly("grey", [](const FrameBuffer& f) { return copy_numpy(f.grey, {f.height, f.width}); });
+      .def_property_readonly("grey", [](const FrameBuffer& f) { return copy_numpy(f.grey, {f.height, f.width}); })
+      .def_property_readonly("anisotropy",
+                             [](const FrameBuffer& f) { return copy_numpy(f.anisotropy, {f.height, f.width}); });
 
   m.def(
       "frame_buffer",
       [](const py::object& vertices, const py::object& triangles, const py::object& curvature, const py::object& eye,
          const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
-         int height, const py::object& light, double ambient) {
+         int height, const py::object& light, double ambient, const std::string& filter, double filter_radius) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         FrameBufferOptions o;
         o.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
         if (!light.is_none()) o.light = as_vec3(light, "light");
         o.ambient = ambient;
+        o.filter = parse_filter(filter);
+        o.filter_radius = filter_radius;
         std::optional<CurvatureResult> given = optional_curvature(curvature);
         py::gil_scoped_release release;
         return render_frame_buffer(mesh.view(), given ? *given : vertex_curvature(mesh.view(), {}), o);
@@ -245,9 +256,12 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
       py::arg("vertices"), py::arg("triangles"), py::arg("curvature") = py::none(), py::kw_only(),
       py::arg("eye") = py::none(), py::arg("target") = py::none(), py::arg("up") = py::none(), py::arg("fov") = 35.0,
       py::arg("orthographic") = false, py::arg("ortho_height") = 0.0, py::arg("width") = 800, py::arg("height") = 600,
-      py::arg("light") = py::none(), py::arg("ambient") = 0.0,
+      py::arg("light") = py::none(), py::arg("ambient") = 0.0, py::arg("filter") = "gaussian",
+      py::arg("filter_radius") = 1.0,
       "Per-pixel depth, normal, principal directions and grey shading for one view (thesis 3.5.2); camera and\n"
-      "lighting as in surfvol.hatch. curvature: a CurvatureResult (None: surfvol.curvature of the mesh).");
+      "lighting as in surfvol.hatch. curvature: a CurvatureResult (None: surfvol.curvature of the mesh).\n"
+      "filter: 'gaussian' (sigma filter_radius pixels), 'median' (window 2 round(filter_radius) + 1) or\n"
+      "'none', applied to normals, directions and grey (the thesis' noise removal).");
 
   m.def(
       "silhouette_contours",
@@ -260,6 +274,22 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
       "The contour n.v = level of a FrameBuffer by marching squares: (points (p, 2) in pixels, offsets);\n"
       "closed contours repeat their first point.");
 
+  m.def(
+      "crease_patches",
+      [](const py::object& vertices, const py::object& triangles, double crease_degrees) {
+        const MeshArrays mesh = as_mesh(vertices, triangles);
+        std::vector<int32_t> patches;
+        {
+          py::gil_scoped_release release;
+          patches = crease_patches(mesh.view(), crease_degrees);
+        }
+        const auto m = py::ssize_t(patches.size());
+        return to_numpy(std::move(patches), {m});
+      },
+      py::arg("vertices"), py::arg("triangles"), py::arg("crease_degrees") = 30.0,
+      "Per triangle its patch: triangles connected across edges whose face normals turn by less than\n"
+      "crease_degrees (the fishbone regions end at patch boundaries).");
+
   m.def("bit_reversed_order", &bit_reversed_order, py::arg("count"),
         "The drawing order of `count` fishbone ribs: order[j] is the rib drawn j-th (bit-reversed j, thesis 3.5.2).");
 
@@ -269,12 +299,16 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
          const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
          int height, const py::object& light, double ambient, double w, double h, double spacing, double c_min,
          double c_max, bool cross_hatching, bool silhouettes, double silhouette_width, double direction_break_degrees,
-         double depth_break, int min_region_pixels, const py::object& start_points) {
+         double depth_break, int min_region_pixels, const py::object& start_points, const py::object& crease_degrees,
+         const py::object& face_patches, const std::string& filter, double filter_radius, bool synthetic_fields,
+         double umbilic, uint32_t key_rib_every, const py::object& key_points) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         FrameBufferOptions fbo;
         fbo.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
         if (!light.is_none()) fbo.light = as_vec3(light, "light");
         fbo.ambient = ambient;
+        fbo.filter = parse_filter(filter);
+        fbo.filter_radius = filter_radius;
         FishboneOptions o;
         o.w = w;
         o.h = h;
@@ -287,14 +321,36 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
         o.direction_break_degrees = direction_break_degrees;
         o.depth_break = depth_break;
         o.min_region_pixels = min_region_pixels;
+        o.synthetic_fields = synthetic_fields;
+        o.umbilic = umbilic;
+        o.key_rib_every = key_rib_every;
+        if (!key_points.is_none()) {
+          const Doubles p = as_rows(key_points, "key_points", 2);
+          for (std::size_t k = 0; k + 1 < p.size(); k += 2) o.key_points.push_back({p.data()[k], p.data()[k + 1]});
+        }
         if (!start_points.is_none()) {
           const Doubles p = as_rows(start_points, "start_points", 2);
           for (std::size_t k = 0; k + 1 < p.size(); k += 2) o.start_points.push_back({p.data()[k], p.data()[k + 1]});
         }
+        if (!face_patches.is_none()) {
+          const auto a = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(face_patches);
+          if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != mesh.view().num_triangles())
+            throw InvalidInput("face_patches must be one integer per triangle (" +
+                               std::to_string(mesh.view().num_triangles()) + ")");
+          for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+            if (a.data()[k] < -1 || a.data()[k] > INT32_MAX)
+              throw InvalidInput("face_patches[" + std::to_string(k) + "] is not a patch id (>= -1)");
+            o.face_patches.push_back(int32_t(a.data()[k]));
+          }
+        }
+        std::optional<double> crease;
+        if (face_patches.is_none() && !crease_degrees.is_none()) crease = crease_degrees.cast<double>();
         std::optional<CurvatureResult> given = optional_curvature(curvature);
         FishboneResult res;
         {
           py::gil_scoped_release release;
+          if (crease)
+            o.face_patches = crease_patches(mesh.view(), *crease);
           const FrameBuffer fb = render_frame_buffer(mesh.view(), given ? *given : vertex_curvature(mesh.view(), {}), fbo);
           res = fishbone_hatching(fb, fbo.camera, o);
         }
@@ -307,6 +363,7 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
         info["backbones"] = py::make_tuple(copy_numpy(res.backbones.points, {py::ssize_t(res.backbones.num_points()), 2}),
                                            copy_numpy(res.backbones.offsets, {py::ssize_t(res.backbones.offsets.size())}));
         info["rib_counts"] = copy_numpy(res.rib_counts, {py::ssize_t(res.rib_counts.size())});
+        info["synthetic"] = to_bool_numpy(std::move(res.synthetic));
         return py::make_tuple(std::move(res.drawing), info);
       },
       py::arg("vertices"), py::arg("triangles"), py::arg("curvature") = py::none(), py::kw_only(),
@@ -316,16 +373,25 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
       py::arg("spacing") = 0.0, py::arg("c_min") = 0.3, py::arg("c_max") = 0.9, py::arg("cross_hatching") = true,
       py::arg("silhouettes") = true, py::arg("silhouette_width") = 1.5, py::arg("direction_break_degrees") = 30.0,
       py::arg("depth_break") = 0.02, py::arg("min_region_pixels") = 200, py::arg("start_points") = py::none(),
+      py::arg("crease_degrees") = 30.0, py::arg("face_patches") = py::none(), py::arg("filter") = "gaussian",
+      py::arg("filter_radius") = 1.0, py::arg("synthetic_fields") = false, py::arg("umbilic") = 0.2,
+      py::arg("key_rib_every") = 0, py::arg("key_points") = py::none(),
       R"(Line-art approach 2 (thesis 3.5.2): fishbone hatching from the enhanced frame buffer
 (surfvol.frame_buffer with the same camera and lighting). The foreground is split into regions
-by the n.v zero contour, depth jumps (> depth_break relative) and turns of the max-curvature
-direction (> direction_break_degrees); per region a backbone along the min-curvature field from
+by the n.v zero contour, depth jumps (> depth_break relative), turns of the max-curvature
+direction (> direction_break_degrees) and patch boundaries: face_patches (one id per triangle,
+e.g. surfvol.feature_lines_from_curvature(...)["face_patch"]) or, if None, surfvol.crease_patches(v, t,
+crease_degrees) (None: no patches); filter/filter_radius as in surfvol.frame_buffer; per region a backbone along the min-curvature field from
 start_points (pixels; default the pixel nearest the centroid) and ribs every `spacing` pixels
 (0: w) along the max-curvature field, polygons of edge length h pixels. Each rib has constant width
 w with black portion (1 - c) w (Drawing.widths) over a white band w (Drawing.bands), c clamped to
 [c_min, c_max], ribs in bit-reversed order; cross hatches (layer 2) along the min field where
-c < c_min, width (c_min - c) w, no band. Returns (Drawing, info) with info regions, labels
-(height, width; -1 none), starts (regions, 2), backbones (points, offsets), rib_counts.)");
+c < c_min, width (c_min - c) w, no band. synthetic_fields: pixels with |k1 - k2| x diagonal < umbilic
+(FrameBuffer.anisotropy) form their own regions, hatched along a bilinear Coons-patch field.
+key_rib_every (> 0) or key_points (pixels, snapped to the backbone's rib samples): only key ribs
+are traced, the others blended from their [E0, {alpha_i}] shapes (thesis 3.5.2).
+Returns (Drawing, info) with info regions, labels (height, width; -1 none), starts (regions, 2),
+backbones (points, offsets), rib_counts, synthetic (per region: Coons field used).)");
 }
 
 }  // namespace surfvol::bind

@@ -1,9 +1,14 @@
 // Line art, approach 1 (curvature_lines.h, lineart_camera.h, vector_drawing.h).
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numeric>
+#include <set>
 #include <string>
 
 #include "surfaces.h"
@@ -323,6 +328,7 @@ TEST(FrameBuffer, SphereCoverageNormalsAndShading) {
   const test::Sampled sphere = closed_sphere(96, 48);
   FrameBufferOptions o;
   o.camera = ortho_camera({0, -5, 0}, {0, 0, 1});
+  o.filter = BufferFilter::None;  // the rasterized values themselves (filtered grey is not exactly filtered n·v)
   const FrameBuffer fb = render_frame_buffer(sphere.mesh.view(), curvature_of(sphere), o);
   std::size_t covered = 0;
   for (std::size_t i = 0; i < fb.size(); ++i) {
@@ -576,4 +582,309 @@ TEST(Fishbone, StartPointsAndRejectBadInput) {
   other.width = 200;
   EXPECT_THROW(fishbone_hatching(f.fb, other, o), InvalidInput);
   EXPECT_THROW(fishbone_hatching(FrameBuffer{}, f.camera, o), InvalidInput);
+}
+
+TEST(CreasePatches, CubeHasSixPatchesSphereOne) {
+  Mesh cube;
+  cube.positions = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1};
+  cube.triangles = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                    1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  const std::vector<int32_t> p = crease_patches(cube.view(), 30);
+  ASSERT_EQ(p.size(), 12u);
+  EXPECT_EQ(std::set<int32_t>(p.begin(), p.end()).size(), 6u);
+  for (std::size_t t = 0; t < 12; t += 2) EXPECT_EQ(p[t], p[t + 1]);  // the two triangles of a face
+  // Above the cube's 90 degrees everything is one patch.
+  const std::vector<int32_t> one = crease_patches(cube.view(), 91);
+  EXPECT_EQ(std::set<int32_t>(one.begin(), one.end()).size(), 1u);
+  const test::Sampled sphere = closed_sphere(64, 32);
+  const std::vector<int32_t> q = crease_patches(sphere.mesh.view(), 30);
+  EXPECT_EQ(std::set<int32_t>(q.begin(), q.end()).size(), 1u);
+  EXPECT_THROW(crease_patches(cube.view(), 0), InvalidInput);
+  EXPECT_THROW(crease_patches(cube.view(), NAN), InvalidInput);
+}
+
+// The fandisk (a CAD part with sharp edges) from the default view: without
+// patches it is one region (its vertex directions are smooth across the
+// creases), with crease patches it splits, and the region boundaries run
+// along creases: where two 4-adjacent pixels carry different region labels,
+// the face normals of their visible triangles turn by more than 30 degrees
+// (the crease angle) or the depth jumps.
+TEST(Fishbone, CreasePatchesSplitTheFandiskAlongItsSharpEdges) {
+  const auto path = std::filesystem::path(SURFVOL_SHARED_DATA) / "meshes" / "fandisk.off";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  const Mesh mesh = read_mesh(path.string());
+  const CurvatureResult c = vertex_curvature(mesh.view(), {});
+  FrameBufferOptions fo;
+  fo.camera = frame_bounding_box(mesh.view());
+  const FrameBuffer fb = render_frame_buffer(mesh.view(), c, fo);
+  FishboneOptions o;
+  const FishboneResult plain = fishbone_hatching(fb, fo.camera, o);
+  EXPECT_EQ(plain.num_regions, 1);
+  o.face_patches = crease_patches(mesh.view(), 30);
+  const FishboneResult split = fishbone_hatching(fb, fo.camera, o);
+  EXPECT_GE(split.num_regions, 5);
+  EXPECT_EQ(split.rib_counts.size(), std::size_t(split.num_regions));
+  const auto face_normal = [&](int32_t t) {
+    const auto at = [&](int k) {
+      const auto v = std::size_t(mesh.triangles[3 * std::size_t(t) + std::size_t(k)]);
+      return Eigen::Vector3d(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]);
+    };
+    return Eigen::Vector3d((at(1) - at(0)).cross(at(2) - at(0)).normalized());
+  };
+  std::size_t pairs = 0, at_creases = 0;
+  const auto w = std::size_t(fb.width);
+  for (std::size_t i = 0; i < fb.size(); ++i)
+    for (const std::size_t j : {i % w + 1 < w ? i + 1 : SIZE_MAX, i + w}) {
+      if (j >= fb.size() || split.labels[i] < 0 || split.labels[j] < 0 || split.labels[i] == split.labels[j]) continue;
+      ++pairs;
+      const bool crease = face_normal(fb.triangle[i]).dot(face_normal(fb.triangle[j])) < std::cos(M_PI / 6);
+      const bool jump = std::abs(fb.depth[i] - fb.depth[j]) > o.depth_break * std::min(fb.depth[i], fb.depth[j]);
+      at_creases += crease || jump;
+    }
+  ASSERT_GT(pairs, 100u);
+  EXPECT_GT(double(at_creases) / double(pairs), 0.9) << at_creases << " of " << pairs;
+  // More regions, more backbones: hatching now covers the flat faces separately.
+  EXPECT_GT(split.drawing.count(StrokeLayer::Hatch), plain.drawing.count(StrokeLayer::Hatch));
+  FishboneOptions bad = o;
+  bad.face_patches.resize(10);
+  EXPECT_THROW(fishbone_hatching(fb, fo.camera, bad), InvalidInput);
+}
+
+// Filtering of the frame buffer: per-pixel noise on the directions (random
+// rotations and random signs) and on the grey of a torus seen from above is
+// reduced by both filters, the sign flips alone change nothing (directions
+// are filtered in the double-angle form), and the background stays.
+TEST(FrameBufferFilter, RemovesPixelNoiseAndIgnoresDirectionSigns) {
+  const test::Sampled t = test::torus(1, 0.4, 160, 64);
+  FrameBufferOptions o;
+  o.camera = ortho_camera({0, 0, 5}, {0, 1, 0});
+  o.filter = BufferFilter::None;
+  const FrameBuffer clean = render_frame_buffer(t.mesh.view(), curvature_of(t), o);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-0.5, 0.5), shade(-0.1, 0.1);
+  FrameBuffer noisy = clean, flipped = clean;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    if (clean.triangle[i] < 0) continue;
+    const double a = angle(rng), ca = std::cos(a), sa = std::sin(a), sign = rng() % 2 ? 1 : -1;
+    const float x = clean.dir1[2 * i], y = clean.dir1[2 * i + 1];
+    noisy.dir1[2 * i] = float(sign * (ca * x - sa * y)), noisy.dir1[2 * i + 1] = float(sign * (sa * x + ca * y));
+    noisy.grey[i] = float(std::clamp(clean.grey[i] + shade(rng), 0.0, 1.0));
+    flipped.dir1[2 * i] = float(sign * x), flipped.dir1[2 * i + 1] = float(sign * y);
+  }
+  // Mean angle (degrees) of dir1 against the clean one, and mean |grey difference|,
+  // over pixels whose 5x5 neighbourhood is foreground.
+  const auto errors = [&](const FrameBuffer& f) {
+    double angle_sum = 0, grey_sum = 0;
+    std::size_t count = 0;
+    for (int y = 2; y < clean.height - 2; ++y)
+      for (int x = 2; x < clean.width - 2; ++x) {
+        bool inside = true;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) inside &= clean.triangle[std::size_t((y + dy) * clean.width + x + dx)] >= 0;
+        if (!inside) continue;
+        const auto i = std::size_t(y * clean.width + x);
+        const double c = std::abs(f.dir1[2 * i] * clean.dir1[2 * i] + f.dir1[2 * i + 1] * clean.dir1[2 * i + 1]);
+        angle_sum += std::acos(std::min(1.0, c)) * 180 / M_PI;
+        grey_sum += std::abs(f.grey[i] - clean.grey[i]);
+        ++count;
+      }
+    return std::array<double, 2>{angle_sum / double(count), grey_sum / double(count)};
+  };
+  const auto before = errors(noisy);
+  EXPECT_GT(before[0], 12);  // uniform in ±0.5 rad: 14.3 degrees on average
+  for (const BufferFilter filter : {BufferFilter::Gaussian, BufferFilter::Median}) {
+    FrameBuffer f = noisy;
+    filter_frame_buffer(f, o.camera, filter, 1);
+    const auto after = errors(f);
+    EXPECT_LT(after[0], 0.6 * before[0]) << int(filter);
+    EXPECT_LT(after[1], 0.6 * before[1]) << int(filter);
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (clean.triangle[i] < 0) ASSERT_EQ(f.grey[i], 1.0f);
+  }
+  FrameBuffer g = flipped, reference = clean;
+  filter_frame_buffer(g, o.camera, BufferFilter::Gaussian, 1);
+  filter_frame_buffer(reference, o.camera, BufferFilter::Gaussian, 1);
+  EXPECT_LT(errors(g)[0], 1e-2 + errors(reference)[0]);
+  // The default (Gaussian) keeps the clean torus's directions radial: filtering is mild.
+  EXPECT_LT(errors(reference)[0], 1.0);
+  FrameBuffer same = clean;
+  filter_frame_buffer(same, o.camera, BufferFilter::None, 1);
+  EXPECT_EQ(same.dir1, clean.dir1);
+  EXPECT_THROW(filter_frame_buffer(same, o.camera, BufferFilter::Gaussian, 0), InvalidInput);
+}
+
+// Coons-patch direction field on an ellipse (semi-axes 80 and 40 pixels,
+// turned by 30 degrees): smooth, dir1 follows the boundary where it is the
+// patch's lower or upper curve, dir2 straight across; on a rectangle dir1 is
+// constant along its long side.
+TEST(CoonsField, SmoothAndInterpolatesTheBoundaryDirections) {
+  const int W = 240, H = 200;
+  const double a = 80, b = 40, phi = M_PI / 6, cx = 120, cy = 100;
+  std::vector<int32_t> labels(std::size_t(W * H), -1);
+  const auto local = [&](double x, double y) {
+    const double dx = x - cx, dy = y - cy;
+    return std::array<double, 2>{dx * std::cos(phi) + dy * std::sin(phi), -dx * std::sin(phi) + dy * std::cos(phi)};
+  };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const auto q = local(x + 0.5, y + 0.5);
+      if (q[0] * q[0] / (a * a) + q[1] * q[1] / (b * b) <= 1) labels[std::size_t(y * W + x)] = 3;
+    }
+  std::vector<float> d1(2 * labels.size(), 0), d2(2 * labels.size(), 0);
+  coons_direction_field(labels, W, H, 3, d1, d2);
+  double worst_step = 0, worst_boundary = 0;
+  std::size_t boundary = 0;
+  for (int y = 1; y < H - 1; ++y)
+    for (int x = 1; x < W - 1; ++x) {
+      const auto i = std::size_t(y * W + x);
+      if (labels[i] != 3) continue;
+      EXPECT_NEAR(std::hypot(d1[2 * i], d1[2 * i + 1]), 1, 1e-5);
+      const auto q = local(x + 0.5, y + 0.5);
+      for (const std::size_t j : {i + 1, i + std::size_t(W)})
+        if (labels[j] == 3 && std::abs(q[0]) < 0.7 * a)
+          worst_step = std::max(worst_step, std::acos(std::min(1.0, double(std::abs(d1[2 * i] * d1[2 * j] + d1[2 * i + 1] * d1[2 * j + 1])))));
+      // A boundary pixel (a 4-neighbour outside) away from the ends: dir1 against the ellipse's tangent there.
+      const bool edge = labels[i - 1] != 3 || labels[i + 1] != 3 || labels[i - std::size_t(W)] != 3 || labels[i + std::size_t(W)] != 3;
+      if (!edge || std::abs(q[0]) > 0.7 * a) continue;
+      const double t = std::atan2(q[1] / b, q[0] / a);
+      const double tx = -a * std::sin(t), ty = b * std::cos(t);  // tangent in the ellipse frame
+      const double gx = tx * std::cos(phi) - ty * std::sin(phi), gy = tx * std::sin(phi) + ty * std::cos(phi);
+      const double c = std::abs(d1[2 * i] * gx + d1[2 * i + 1] * gy) / std::hypot(gx, gy);
+      worst_boundary = std::max(worst_boundary, std::acos(std::min(1.0, c)));
+      ++boundary;
+    }
+  EXPECT_GT(boundary, 100u);
+  EXPECT_LT(worst_step * 180 / M_PI, 3.0);
+  EXPECT_LT(worst_boundary * 180 / M_PI, 8.0);
+  // dir2: across the long axis everywhere (the PCA axis of the pixels is within 0.6 degrees of phi).
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] == 3) ASSERT_NEAR(std::abs(d2[2 * i] * std::cos(phi) + d2[2 * i + 1] * std::sin(phi)), 0, 0.01);
+  // Pixels of other regions are untouched.
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] != 3) ASSERT_EQ(d1[2 * i], 0.0f);
+  // A rectangle 150 x 60: a constant field along its long side.
+  std::vector<int32_t> rect(std::size_t(W * H), -1);
+  for (int y = 70; y < 130; ++y)
+    for (int x = 40; x < 190; ++x) rect[std::size_t(y * W + x)] = 0;
+  coons_direction_field(rect, W, H, 0, d1, d2);
+  for (std::size_t i = 0; i < rect.size(); ++i)
+    if (rect[i] == 0) ASSERT_GT(std::abs(d1[2 * i]), std::cos(0.5 * M_PI / 180)) << i;
+  EXPECT_THROW(coons_direction_field(rect, W, H, 7, d1, d2), InvalidInput);
+  EXPECT_THROW(coons_direction_field(rect, W, H + 1, 0, d1, d2), InvalidInput);
+}
+
+// A sphere (umbilic everywhere): its arbitrary directions break it into
+// fragments; with synthetic fields it is one region hatched along a Coons field.
+TEST(Fishbone, SyntheticFieldsHatchASphere) {
+  const test::Sampled sphere = closed_sphere(96, 48);
+  FrameBufferOptions fo;
+  fo.camera = ortho_camera({0, -5, 0}, {0, 0, 1});
+  const FrameBuffer fb = render_frame_buffer(sphere.mesh.view(), curvature_of(sphere), fo);
+  std::size_t front = 0;
+  for (std::size_t i = 0; i < fb.size(); ++i) front += fb.triangle[i] >= 0;
+  FishboneOptions o;
+  const auto covered = [&](const FishboneResult& r) {
+    std::size_t c = 0;
+    for (int32_t l : r.labels) c += l >= 0;
+    return double(c) / double(front);
+  };
+  o.synthetic_fields = true;
+  const FishboneResult synthetic = fishbone_hatching(fb, fo.camera, o);
+  ASSERT_EQ(synthetic.num_regions, 1);
+  EXPECT_EQ(synthetic.synthetic[0], 1);
+  EXPECT_GT(covered(synthetic), 0.9);
+  EXPECT_GT(synthetic.rib_counts[0], 40u);  // the disc is 200 pixels across, ribs every w = 4
+  // Ribs stay inside the disc and are smooth (no turn over 30 degrees between edges).
+  const Drawing& d = synthetic.drawing;
+  double worst_turn = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != StrokeLayer::Hatch) continue;
+    for (uint32_t i = d.offsets[k] + 2; i < d.offsets[k + 1]; ++i) {
+      const double ax = d.points[2 * i - 2] - d.points[2 * i - 4], ay = d.points[2 * i - 1] - d.points[2 * i - 3];
+      const double bx = d.points[2 * i] - d.points[2 * i - 2], by = d.points[2 * i + 1] - d.points[2 * i - 1];
+      worst_turn = std::max(worst_turn, std::acos(std::clamp((ax * bx + ay * by) / (std::hypot(ax, ay) * std::hypot(bx, by)), -1.0, 1.0)));
+    }
+  }
+  EXPECT_LT(worst_turn * 180 / M_PI, 30.0);
+  o.synthetic_fields = false;
+  const FishboneResult natural = fishbone_hatching(fb, fo.camera, o);
+  EXPECT_LT(covered(natural), covered(synthetic));
+}
+
+// Key ribs and blended ribs (thesis 3.5.2): the [E0, {alpha_i}] shape
+// reproduces its polygon; blending interpolates orientation and angles.
+TEST(RibBlending, ShapeRoundTripAndInterpolation) {
+  // A polygon of edge length 2 on a circle of radius 20 (constant turning angle 0.1 rad).
+  std::vector<std::array<double, 2>> arc{{0, 0}};
+  double heading = 0.3;
+  for (int i = 0; i < 30; ++i) {
+    arc.push_back({arc.back()[0] + 2 * std::cos(heading), arc.back()[1] + 2 * std::sin(heading)});
+    heading += 0.1;
+  }
+  const RibShape a = rib_shape(arc);
+  ASSERT_EQ(a.alpha.size(), 29u);
+  for (double x : a.alpha) EXPECT_NEAR(x, 0.1, 1e-12);
+  const auto back = rib_polygon(arc[0], a);
+  ASSERT_EQ(back.size(), arc.size());
+  for (std::size_t i = 0; i < arc.size(); ++i) EXPECT_NEAR(std::hypot(back[i][0] - arc[i][0], back[i][1] - arc[i][1]), 0, 1e-9);
+  // b: a straight rib of 10 edges along +y.
+  RibShape b;
+  b.e0 = {0, 2};
+  b.alpha.assign(9, 0.0);
+  const RibShape g0 = blend_ribs(a, b, 0), g1 = blend_ribs(a, b, 1), half = blend_ribs(a, b, 0.5);
+  EXPECT_EQ(g0.alpha, a.alpha);
+  EXPECT_NEAR(g1.e0[0], 0, 1e-12);
+  EXPECT_NEAR(g1.e0[1], 2, 1e-12);
+  EXPECT_EQ(g1.alpha.size(), 9u);
+  ASSERT_EQ(half.alpha.size(), 19u);  // round(0.5 * 29 + 0.5 * 9)
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(half.alpha[i], 0.05, 1e-12);
+  for (std::size_t i = 9; i < 19; ++i) EXPECT_NEAR(half.alpha[i], 0.1, 1e-12);  // a's angles continue
+  // G0: between the orientations 0.3 rad and pi/2, length h.
+  const double angle = std::atan2(half.e0[1], half.e0[0]);
+  EXPECT_NEAR(angle, 0.5 * (0.3 + M_PI / 2), 1e-9);
+  EXPECT_NEAR(std::hypot(half.e0[0], half.e0[1]), 2, 1e-12);
+  EXPECT_TRUE(blend_ribs(RibShape{}, RibShape{}, 0.3).alpha.empty());
+  EXPECT_EQ(blend_ribs(a, RibShape{}, 0.3).alpha, a.alpha);
+  EXPECT_EQ(blend_ribs(a, RibShape{}, 0.7).e0[0], 0);
+  EXPECT_THROW(blend_ribs(a, b, 1.5), InvalidInput);
+}
+
+// On the cylinder, blending between key ribs every 8 samples gives the same
+// straight horizontal ribs as tracing them all: equally many, edge length h,
+// and each blended rib within 0.5 pixel of its own backbone sample's height.
+TEST(Fishbone, KeyRibsAndBlendedRibsOnACylinder) {
+  FishboneOptions o;
+  o.cross_hatching = false;
+  const Fishbone traced = cylinder_from_the_side(o);
+  o.key_rib_every = 8;
+  const Fishbone blended = cylinder_from_the_side(o);
+  ASSERT_EQ(blended.res.num_regions, 1);
+  const Drawing& d = blended.res.drawing;
+  EXPECT_NEAR(double(d.count(StrokeLayer::Hatch)), double(traced.res.drawing.count(StrokeLayer::Hatch)), 1);
+  double worst_dy = 0, worst_edge = 0, length = 0, traced_length = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != StrokeLayer::Hatch) continue;
+    const double y0 = d.points[2 * d.offsets[k] + 1];
+    for (uint32_t i = d.offsets[k] + 1; i < d.offsets[k + 1]; ++i) {
+      worst_dy = std::max(worst_dy, std::abs(d.points[2 * i + 1] - y0));
+      const double e = std::hypot(d.points[2 * i] - d.points[2 * i - 2], d.points[2 * i + 1] - d.points[2 * i - 1]);
+      worst_edge = std::max(worst_edge, std::abs(e - o.h));
+      length += e;
+    }
+  }
+  traced_length = total_length(traced.res.drawing, StrokeLayer::Hatch);
+  EXPECT_LT(worst_dy, 0.5);
+  EXPECT_LT(worst_edge, 1e-6);
+  EXPECT_NEAR(length / traced_length, 1, 0.05);
+  // Picked key points: the two given ones bound the blended ribs; outside them no ribs.
+  o.key_rib_every = 0;
+  o.key_points = {{150, 80}, {150, 220}};
+  const Fishbone picked = cylinder_from_the_side(o);
+  for (std::size_t k = 0; k < picked.res.drawing.size(); ++k)
+    if (picked.res.drawing.layers[k] == StrokeLayer::Hatch) {
+      const double y = picked.res.drawing.points[2 * picked.res.drawing.offsets[k] + 1];
+      EXPECT_GT(y, 78);
+      EXPECT_LT(y, 222);
+    }
+  EXPECT_NEAR(double(picked.res.rib_counts[0]), 140.0 / o.w + 1, 3);
 }

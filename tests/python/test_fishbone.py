@@ -92,6 +92,31 @@ def test_bit_reversed_order_and_bad_input(torus_mesh):
     assert len(d) > 0
 
 
+def test_regions_end_at_creases_of_the_fandisk(meshes):
+    """Crease-aware segmentation: crease patches (default 30 degrees) or the feature graph's patches."""
+    v, t = surfvol.read_mesh(str(meshes / "fandisk.off"))
+    c = surfvol.curvature(v, t)
+    _, plain = surfvol.fishbone_hatching(v, t, c, crease_degrees=None)
+    assert plain["regions"] == 1
+    d, split = surfvol.fishbone_hatching(v, t, c)
+    assert split["regions"] >= 5 and len(split["rib_counts"]) == split["regions"]
+    patches = surfvol.crease_patches(v, t, 30)
+    assert patches.shape == (len(t),) and patches.min() == 0
+    # Every region lies on one crease patch (pixels of a region show triangles of one patch).
+    fb = surfvol.frame_buffer(v, t, c)
+    labels = split["labels"]
+    for r in range(split["regions"]):
+        assert len(np.unique(patches[fb.triangle[labels == r]])) == 1, r
+    # The feature lines of thesis 3.4 (their graph's patches) split it as well.
+    features = surfvol.feature_lines_from_curvature(v, t)
+    _, by_features = surfvol.fishbone_hatching(v, t, c, face_patches=features["face_patch"])
+    assert by_features["regions"] >= 5
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.fishbone_hatching(v, t, c, face_patches=np.zeros(5, int))
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.crease_patches(v, t, -1)
+
+
 def test_cli_hatch_fishbone(cli, meshes, tmp_path):
     out = tmp_path / "fandisk.svg"
     p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), "--approach", "fishbone",
@@ -110,3 +135,64 @@ def test_cli_hatch_fishbone(cli, meshes, tmp_path):
     p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), "--approach", "fishbone",
                         "--c-min", "0.95"], capture_output=True, text=True)
     assert p.returncode == 1 and "c_min" in p.stderr
+
+
+def test_frame_buffer_filter_options(torus_mesh):
+    pts, tris, c = torus_mesh
+    kw = dict(eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True, ortho_height=3, width=200, height=200)
+    raw = surfvol.frame_buffer(pts, tris, c, filter="none", **kw)
+    default = surfvol.frame_buffer(pts, tris, c, **kw)
+    median = surfvol.frame_buffer(pts, tris, c, filter="median", **kw)
+    fg = raw.triangle >= 0
+    assert np.array_equal(fg, default.triangle >= 0) and np.all(default.grey[~fg] == 1)
+    # Mild on a clean field: directions within 2 degrees, grey within 0.02 (mean).
+    for f in (default, median):
+        cos = np.abs((f.dir1[fg] * raw.dir1[fg]).sum(-1))
+        assert np.degrees(np.arccos(np.minimum(cos, 1))).mean() < 2
+        assert np.abs(f.grey[fg] - raw.grey[fg]).mean() < 0.02
+    assert not np.array_equal(default.grey, raw.grey)
+    assert raw.anisotropy.shape == (200, 200) and raw.anisotropy[fg].min() > 0.2  # a torus has no umbilics
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.frame_buffer(pts, tris, c, filter="box", **kw)
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.fishbone_hatching(pts, tris, c, filter_radius=0, **kw)
+
+
+def test_synthetic_fields_on_a_plane():
+    """A flat square (umbilic: k1 = k2 = 0) gets hatched only with synthetic (Coons) fields."""
+    n = 40
+    x, y = np.meshgrid(np.linspace(-1, 1, n + 1), np.linspace(-0.6, 0.6, n + 1))
+    pts = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
+    idx = np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+    a, b, c_, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel()
+    tris = np.concatenate([np.column_stack([a, b, d]), np.column_stack([a, d, c_])]).astype(np.int32)
+    kw = dict(eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True, ortho_height=1.6, width=300,
+              height=200, light=(0.3, 0.2, 1), c_max=0.95, crease_degrees=None)
+    d, info = surfvol.fishbone_hatching(pts, tris, synthetic_fields=True, **kw)
+    assert info["regions"] == 1 and info["synthetic"].tolist() == [True]
+    ribs = d.layers == 1
+    assert ribs.sum() > 20
+    # The plane is wider than high: ribs run along x, straight.
+    for k in np.flatnonzero(ribs):
+        e = np.diff(d.points[d.offsets[k]:d.offsets[k + 1]], axis=0)
+        assert np.all(np.abs(e[:, 1]) < 0.05 * np.abs(e[:, 0])), k
+
+
+def test_key_ribs_and_blended_ribs(torus_mesh):
+    """Seen from above the torus's ribs are radial; blended between key ribs every 8 samples they stay radial."""
+    pts, tris, c = torus_mesh
+    camera = dict(eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True, ortho_height=3, width=300,
+                  height=300, cross_hatching=False)
+    traced, _ = surfvol.fishbone_hatching(pts, tris, c, **camera)
+    d, info = surfvol.fishbone_hatching(pts, tris, c, key_rib_every=8, **camera)
+    ribs = np.flatnonzero(d.layers == 1)
+    assert abs(len(ribs) - (traced.layers == 1).sum()) <= 0.05 * len(ribs) + 2
+    cosines = []
+    for k in ribs:
+        p = d.points[d.offsets[k]:d.offsets[k + 1]]
+        e = np.diff(p, axis=0)
+        r = 0.5 * (p[1:] + p[:-1]) - 150
+        cosines.append(np.abs((e * r).sum(1)) / (np.linalg.norm(e, axis=1) * np.linalg.norm(r, axis=1)))
+    assert np.mean(np.concatenate(cosines)) > np.cos(np.radians(5))
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.fishbone_hatching(pts, tris, c, key_points=[[np.nan, 1]], width=64, height=48)

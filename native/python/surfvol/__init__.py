@@ -32,6 +32,7 @@ from ._surfvol import (  # noqa: F401
     TriquadraticBSpline,
     Volume,
     bit_reversed_order,
+    crease_patches,
     cubic_fit_curvature,
     curvature,
     curvature_distance,

@@ -157,7 +157,17 @@ void validate(const FrameBuffer& fb, const DrawingCamera& camera, const Fishbone
                        ", c_max " + std::to_string(o.c_max));
   if (!(o.direction_break_degrees > 0 && o.direction_break_degrees <= 90) || !(o.depth_break > 0))
     throw InvalidInput("fishbone_hatching: direction_break_degrees must be in (0, 90], depth_break positive");
+  if (o.synthetic_fields && (fb.anisotropy.size() != n || !(o.umbilic >= 0) || !std::isfinite(o.umbilic)))
+    throw InvalidInput("fishbone_hatching: synthetic_fields needs the frame buffer's anisotropy and umbilic >= 0");
   if (o.min_region_pixels < 1) throw InvalidInput("fishbone_hatching: min_region_pixels must be at least 1");
+  if (!o.face_patches.empty())
+    for (std::size_t i = 0; i < n; ++i)
+      if (fb.triangle[i] >= 0 && std::size_t(fb.triangle[i]) >= o.face_patches.size())
+        throw InvalidInput("fishbone_hatching: face_patches has " + std::to_string(o.face_patches.size()) +
+                           " triangles, pixel " + std::to_string(i) + " shows triangle " +
+                           std::to_string(fb.triangle[i]));
+  for (const auto& p : o.key_points)
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) throw InvalidInput("fishbone_hatching: a key point is not finite");
   for (std::size_t k = 0; k < o.start_points.size(); ++k)
     if (!std::isfinite(o.start_points[k][0]) || !std::isfinite(o.start_points[k][1]))
       throw InvalidInput("fishbone_hatching: start point " + std::to_string(k) + " is not finite");
@@ -165,15 +175,22 @@ void validate(const FrameBuffer& fb, const DrawingCamera& camera, const Fishbone
 
 std::vector<int32_t> segment(const FrameBuffer& fb, const FishboneOptions& o, int& num_regions) {
   const std::size_t n = fb.size(), width = std::size_t(fb.width);
+  // Umbilic pixels (with synthetic fields) need no directions: theirs are arbitrary.
+  const auto umbilic = [&](std::size_t i) { return o.synthetic_fields && fb.anisotropy[i] < o.umbilic; };
   const auto usable = [&](std::size_t i) {
-    return fb.triangle[i] >= 0 && fb.n_dot_v[i] > 0 && (fb.dir1[2 * i] != 0 || fb.dir1[2 * i + 1] != 0) &&
-           (fb.dir2[2 * i] != 0 || fb.dir2[2 * i + 1] != 0);
+    return fb.triangle[i] >= 0 && fb.n_dot_v[i] > 0 &&
+           (umbilic(i) || ((fb.dir1[2 * i] != 0 || fb.dir1[2 * i + 1] != 0) &&
+                           (fb.dir2[2 * i] != 0 || fb.dir2[2 * i + 1] != 0)));
   };
   const double cos_break = std::cos(o.direction_break_degrees * M_PI / 180);
   const auto joined = [&](std::size_t i, std::size_t j) {
     if (!usable(j)) return false;
     const double zi = fb.depth[i], zj = fb.depth[j];
     if (std::abs(zi - zj) > o.depth_break * std::min(zi, zj)) return false;
+    if (!o.face_patches.empty() &&
+        o.face_patches[std::size_t(fb.triangle[i])] != o.face_patches[std::size_t(fb.triangle[j])])
+      return false;
+    if (umbilic(i) || umbilic(j)) return umbilic(i) == umbilic(j);  // umbilic areas are regions of their own
     return std::abs(fb.dir1[2 * i] * fb.dir1[2 * j] + fb.dir1[2 * i + 1] * fb.dir1[2 * j + 1]) >= cos_break;
   };
   std::vector<int32_t> parent(n);
@@ -220,6 +237,21 @@ FishboneResult fishbone_hatching(const FrameBuffer& fb, const DrawingCamera& cam
   FishboneResult res;
   res.labels = segment(fb, o, res.num_regions);
   const Sampler s{fb, res.labels};
+  // The direction fields traced: the frame buffer's, replaced by a Coons
+  // field in regions of umbilic pixels (segment keeps them apart).
+  res.synthetic.assign(std::size_t(res.num_regions), 0);
+  std::vector<float> synthetic1, synthetic2;
+  if (o.synthetic_fields) {
+    for (std::size_t i = 0; i < fb.size(); ++i)
+      if (res.labels[i] >= 0 && fb.anisotropy[i] < o.umbilic) res.synthetic[std::size_t(res.labels[i])] = 1;
+    if (std::find(res.synthetic.begin(), res.synthetic.end(), 1) != res.synthetic.end()) {
+      synthetic1 = fb.dir1, synthetic2 = fb.dir2;
+      for (int32_t r = 0; r < res.num_regions; ++r)
+        if (res.synthetic[std::size_t(r)]) coons_direction_field(res.labels, fb.width, fb.height, r, synthetic1, synthetic2);
+    }
+  }
+  const std::vector<float>& dir1 = synthetic1.empty() ? fb.dir1 : synthetic1;
+  const std::vector<float>& dir2 = synthetic2.empty() ? fb.dir2 : synthetic2;
   const std::size_t width = std::size_t(fb.width);
   const double spacing = o.spacing > 0 ? o.spacing : o.w;
   Drawing& d = res.drawing;
@@ -346,18 +378,73 @@ FishboneResult fishbone_hatching(const FrameBuffer& fb, const DrawingCamera& cam
     const std::size_t max_steps = std::size_t((box[r][2] - box[r][0] + box[r][3] - box[r][1]) / o.h) + 1;
     const P2 start = res.starts[r];
     // Backbone along the min-curvature field.
-    const std::vector<P2> backbone = trace_both(s, fb.dir2, start, ri, o.h, max_steps);
+    const std::vector<P2> backbone = trace_both(s, dir2, start, ri, o.h, max_steps);
     for (const P2& p : backbone) res.backbones.points.insert(res.backbones.points.end(), {p[0], p[1]});
     res.backbones.offsets.push_back(uint32_t(res.backbones.num_points()));
     std::size_t origin = 0;
     for (std::size_t i = 0; i < backbone.size(); ++i)
       if (backbone[i] == start) origin = i;
     const std::vector<P2> samples = resample(backbone, origin, spacing);
-    // Ribs along the max-curvature field, drawn in bit-reversed order.
+    // Ribs along the max-curvature field: traced (all, or the key ribs) ...
+    std::vector<uint8_t> is_key(samples.size(), 0);
+    bool picked = false;
+    for (const P2& q : o.key_points) {
+      if (s.label_at(q) != ri || samples.empty()) continue;
+      std::size_t nearest = 0;
+      for (std::size_t l = 1; l < samples.size(); ++l)
+        if (std::hypot(samples[l][0] - q[0], samples[l][1] - q[1]) <
+            std::hypot(samples[nearest][0] - q[0], samples[nearest][1] - q[1]))
+          nearest = l;
+      is_key[nearest] = 1, picked = true;
+    }
+    if (!picked)
+      for (std::size_t l = 0; l < samples.size(); ++l)
+        is_key[l] = o.key_rib_every == 0 || l % o.key_rib_every == 0 || l + 1 == samples.size();
+    std::vector<std::vector<P2>> ribs(samples.size());
+    std::vector<std::array<RibShape, 2>> shapes(samples.size());  // key ribs: forward and backward half
+    for (std::size_t l = 0; l < samples.size(); ++l) {
+      if (!is_key[l]) continue;
+      ribs[l] = trace_both(s, dir1, samples[l], ri, o.h, max_steps);
+      const auto at = std::size_t(std::find(ribs[l].begin(), ribs[l].end(), samples[l]) - ribs[l].begin());
+      shapes[l][0] = rib_shape({ribs[l].begin() + std::ptrdiff_t(at), ribs[l].end()});
+      shapes[l][1] = rib_shape({ribs[l].rend() - std::ptrdiff_t(at) - 1, ribs[l].rend()});
+      // The field's sign at the sample is arbitrary: half 0 must be the one
+      // to the left of the backbone for every key rib, or blending would mix
+      // opposite halves.
+      const P2& before = samples[l == 0 ? 0 : l - 1];
+      const P2& after = samples[std::min(samples.size() - 1, l + 1)];
+      const P2 tangent{after[0] - before[0], after[1] - before[1]};
+      const auto side = [&](const RibShape& r) { return tangent[0] * r.e0[1] - tangent[1] * r.e0[0]; };
+      const bool forward = shapes[l][0].e0 != std::array<double, 2>{0, 0};
+      if (forward ? side(shapes[l][0]) < 0 : side(shapes[l][1]) > 0)
+        std::swap(shapes[l][0], shapes[l][1]);
+    }
+    // ... and blended between the key ribs around them, cut where they leave the region.
+    std::size_t previous = SIZE_MAX;
+    for (std::size_t l = 0; l < samples.size(); ++l) {
+      if (is_key[l]) {
+        previous = l;
+        continue;
+      }
+      std::size_t next = l;
+      while (next < samples.size() && !is_key[next]) ++next;
+      if (previous == SIZE_MAX || next == samples.size()) continue;  // outside the first and last key rib
+      const double t = double(l - previous) / double(next - previous);
+      std::array<std::vector<P2>, 2> halves;
+      for (int k = 0; k < 2; ++k) {
+        for (const P2& p : rib_polygon(samples[l], blend_ribs(shapes[previous][std::size_t(k)], shapes[next][std::size_t(k)], t))) {
+          if (s.label_at(p) != ri) break;
+          halves[std::size_t(k)].push_back(p);
+        }
+      }
+      if (halves[0].empty()) continue;  // the sample itself is outside
+      ribs[l].assign(halves[1].rbegin(), halves[1].rend());
+      ribs[l].insert(ribs[l].end(), halves[0].begin() + 1, halves[0].end());
+    }
+    // Drawn in bit-reversed order.
     uint32_t drawn = 0;
     for (uint32_t l : bit_reversed_order(uint32_t(samples.size()))) {
-      for (const P2& p : trace_both(s, fb.dir1, samples[l], ri, o.h, max_steps))
-        add_point(p, ri, (1 - std::clamp(grey(p, ri), o.c_min, o.c_max)) * o.w);
+      for (const P2& p : ribs[l]) add_point(p, ri, (1 - std::clamp(grey(p, ri), o.c_min, o.c_max)) * o.w);
       const std::size_t before = d.size();
       end_stroke(StrokeLayer::Hatch, o.w);
       drawn += uint32_t(d.size() - before);
@@ -365,12 +452,12 @@ FishboneResult fishbone_hatching(const FrameBuffer& fb, const DrawingCamera& cam
     res.rib_counts.push_back(drawn);
     if (!o.cross_hatching) continue;
     // Cross hatches along the min-curvature field from the rib through the start, where c < c_min.
-    const std::vector<P2> key = trace_both(s, fb.dir1, start, ri, o.h, max_steps);
+    const std::vector<P2> key = trace_both(s, dir1, start, ri, o.h, max_steps);
     std::size_t key_origin = 0;
     for (std::size_t i = 0; i < key.size(); ++i)
       if (key[i] == start) key_origin = i;
     for (const P2& q : resample(key, key_origin, spacing)) {
-      for (const P2& p : trace_both(s, fb.dir2, q, ri, o.h, max_steps)) {
+      for (const P2& p : trace_both(s, dir2, q, ri, o.h, max_steps)) {
         const double c = grey(p, ri);
         if (c < o.c_min)
           add_point(p, ri, (o.c_min - c) * o.w);

@@ -56,6 +56,16 @@ FrameBuffer render_frame_buffer(MeshView mesh, const CurvatureResult& c, const F
   fb.dir2.assign(2 * pixels, 0);
   fb.n_dot_v.assign(pixels, -1);
   fb.grey.assign(pixels, 1);
+  fb.anisotropy.assign(pixels, 0);
+  if (c.k1.size() != n || c.k2.size() != n)
+    throw InvalidInput("render_frame_buffer: the curvature has " + std::to_string(c.k1.size()) + " k1 and " +
+                       std::to_string(c.k2.size()) + " k2 values, the mesh " + std::to_string(n) + " vertices");
+  std::array<double, 3> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t v = 0; v < n; ++v)
+    for (int k = 0; k < 3; ++k)
+      lo[std::size_t(k)] = std::min(lo[std::size_t(k)], mesh.positions[3 * v + std::size_t(k)]),
+      hi[std::size_t(k)] = std::max(hi[std::size_t(k)], mesh.positions[3 * v + std::size_t(k)]);
+  const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   HatchOptions lighting;
   lighting.light = o.light;
   lighting.ambient = o.ambient;
@@ -67,11 +77,13 @@ FrameBuffer render_frame_buffer(MeshView mesh, const CurvatureResult& c, const F
     if (t < 0) continue;
     const int32_t* tri = &mesh.triangles[3 * std::size_t(t)];
     V3 p = V3::Zero(), nrm = V3::Zero(), d1 = V3::Zero(), d2 = V3::Zero();
+    double spread = 0;
     const V3 ref1 = detail::vec3_at(c.dir1, std::size_t(tri[0])), ref2 = detail::vec3_at(c.dir2, std::size_t(tri[0]));
     for (int k = 0; k < 3; ++k) {
       const auto v = std::size_t(tri[k]);
       const double w = lambda[i][std::size_t(k)];
       p += w * detail::vec3_at(mesh.positions, v);
+      spread += w * std::abs(c.k1[v] - c.k2[v]);
       nrm += w * detail::vec3_at(c.normals, v);
       const V3 a = detail::vec3_at(c.dir1, v), b = detail::vec3_at(c.dir2, v);
       d1 += w * (a.dot(ref1) < 0 ? -a : a);  // directions have no sign: align to the first corner
@@ -88,8 +100,10 @@ FrameBuffer render_frame_buffer(MeshView mesh, const CurvatureResult& c, const F
     fb.dir2[2 * i] = e2[0], fb.dir2[2 * i + 1] = e2[1];
     const auto to_viewer = proj.to_viewer(arr(p));
     fb.n_dot_v[i] = float(nrm.dot(V3(to_viewer[0], to_viewer[1], to_viewer[2])));
+    fb.anisotropy[i] = std::isfinite(spread) ? float(spread * diagonal) : 0.0f;
     fb.grey[i] = float(std::clamp(1 - hatch_darkness(arr(p), arr(nrm), proj, lighting), 0.0, 1.0));
   }
+  filter_frame_buffer(fb, o.camera, o.filter, o.filter_radius);
   return fb;
 }
 
