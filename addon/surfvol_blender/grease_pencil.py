@@ -66,11 +66,13 @@ def ensure_material(data, name, color):
 
 def write_strokes(layer, frame_number, points, offsets, radii, material_index=0):
     """One new frame on `layer` with strokes points[offsets[i]:offsets[i+1]] (world units,
-    (p, 3)) and per-point radii (p,)."""
+    (p, 3)) and per-point radii (p,); material_index: one slot for all strokes or one per stroke.
+    Strokes are drawn in the given order (later ones over earlier ones)."""
     points = np.ascontiguousarray(points, dtype=np.float32).reshape(-1, 3)
     radii = np.ascontiguousarray(radii, dtype=np.float32).ravel()
     offsets = np.asarray(offsets, dtype=np.int64)
     sizes = np.diff(offsets)
+    materials = np.broadcast_to(np.asarray(material_index, dtype=np.int32), sizes.shape)
     frame = layer.frames.new(frame_number)
     if len(sizes) == 0:
         return frame
@@ -80,10 +82,10 @@ def write_strokes(layer, frame_number, points, offsets, radii, material_index=0)
         drawing.attributes["position"].data.foreach_set("vector", points.ravel())
         radius = drawing.attributes.get("radius") or drawing.attributes.new("radius", 'FLOAT', 'POINT')
         radius.data.foreach_set("value", radii)
-        if material_index:
+        if materials.any():
             material = (drawing.attributes.get("material_index")
                         or drawing.attributes.new("material_index", 'INT', 'CURVE'))
-            material.data.foreach_set("value", np.full(len(sizes), material_index, np.int32))
+            material.data.foreach_set("value", np.ascontiguousarray(materials))
         drawing.tag_positions_changed()
         return frame
     widths = 2 * _GPV2_WIDTH_UNITS * radii  # diameters in thousandths of a unit
@@ -91,13 +93,29 @@ def write_strokes(layer, frame_number, points, offsets, radii, material_index=0)
         a, b = offsets[k], offsets[k + 1]
         stroke = frame.strokes.new()
         stroke.display_mode = '3DSPACE'
-        stroke.material_index = material_index
+        stroke.material_index = int(materials[k])
         line_width = max(1, int(np.ceil(widths[a:b].max())))
         stroke.line_width = line_width
         stroke.points.add(int(size))
         stroke.points.foreach_set("co", points[a:b].ravel())
         stroke.points.foreach_set("pressure", widths[a:b] / line_width)
     return frame
+
+
+def stroke_materials(layer):
+    """The material slot of every stroke of the layer's frames, in drawing order (for tests and docs)."""
+    slots = []
+    for frame in layer.frames:
+        if IS_V3:
+            drawing = frame.drawing
+            count = len(drawing.strokes)
+            values = np.zeros(count, np.int32)
+            if "material_index" in drawing.attributes and count:
+                drawing.attributes["material_index"].data.foreach_get("value", values)
+            slots.append(values)
+        else:
+            slots.append(np.array([stroke.material_index for stroke in frame.strokes], np.int32))
+    return np.concatenate(slots) if slots else np.zeros(0, np.int32)
 
 
 def read_strokes(layer):

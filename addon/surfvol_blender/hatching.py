@@ -7,9 +7,10 @@ reads the mesh and the camera, and writes the strokes into the layers of a
 Grease Pencil object through the grease_pencil adapter (GPv2 and GPv3).
 
 Approach 2 (fishbone hatching, Section 3.5.2): surfvol.fishbone_hatching per
-view from the enhanced frame buffer. Grease Pencil gets the black portions of
-the ribs only (their white bands, which SVG/PDF export draws, have no
-Grease Pencil counterpart here).
+view from the enhanced frame buffer. As in the SVG/PDF output every rib is a
+white band of width w (material PAPER_MATERIAL_NAME) with its black portion
+drawn over it, rib after rib in the core's bit-reversed order, so that later
+ribs overpaint crowded earlier ones in Grease Pencil too.
 """
 import time
 
@@ -29,6 +30,7 @@ SOURCE_PROPERTY = "surfvol_hatching_source"
 SETTINGS_PROPERTY = "surfvol_hatching"
 LAYERS = ("silhouettes", "hatches", "cross hatches", "feature lines")
 MATERIAL_NAME = "surfvol ink"
+PAPER_MATERIAL_NAME = "surfvol paper"  # the white bands under the fishbone ribs
 _SETTINGS = ("density", "w", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines", "light",
              "use_modifiers", "animate", "approach")
 _CACHE = {}  # (object name, mesh state, density, h) -> (surfvol.CurvatureLines, feature edges (k, 2))
@@ -147,22 +149,45 @@ def _write_drawing(scene, source, settings, drawing):
         obj[SOURCE_PROPERTY] = source.name
     obj[SETTINGS_PROPERTY] = dict(settings)
     data = obj.data
-    material = grease_pencil.ensure_material(data, MATERIAL_NAME, (0.0, 0.0, 0.0, 1.0))
+    ink = grease_pencil.ensure_material(data, MATERIAL_NAME, (0.0, 0.0, 0.0, 1.0))
     frame = min(scene.frame_start, scene.frame_current)
     layers, offsets, points = drawing.layers, drawing.offsets, drawing.points3d
     radii = 0.5 * drawing.world_widths
+    band_radii = _band_radii(drawing)
+    paper = None
     for index, name in enumerate(LAYERS):
         layer = grease_pencil.ensure_layer(data, name)
         grease_pencil.clear_layer(layer)
-        # The points of this layer's strokes, gathered without a loop over strokes.
+        # Per stroke of this layer its white band first (where it has one), then its black portion;
+        # the points are gathered without a loop over strokes.
         chosen = np.flatnonzero(layers == index)
-        starts = offsets[chosen].astype(np.int64)
-        sizes = offsets[chosen + 1].astype(np.int64) - starts
+        banded = drawing.bands[chosen] > 0
+        if banded.any() and paper is None:
+            paper = grease_pencil.ensure_material(data, PAPER_MATERIAL_NAME, (1.0, 1.0, 1.0, 1.0))
+        source = np.repeat(chosen, 1 + banded)
+        is_band = np.zeros(len(source), bool)
+        is_band[np.cumsum(1 + banded) - 1 - banded] = banded  # the first of each pair
+        starts = offsets[source].astype(np.int64)
+        sizes = offsets[source + 1].astype(np.int64) - starts
         layer_offsets = np.zeros(len(sizes) + 1, np.int64)
         np.cumsum(sizes, out=layer_offsets[1:])
         take = np.repeat(starts - layer_offsets[:-1], sizes) + np.arange(layer_offsets[-1], dtype=np.int64)
-        grease_pencil.write_strokes(layer, frame, points[take], layer_offsets, radii[take], material)
+        point_is_band = np.repeat(is_band, sizes)
+        grease_pencil.write_strokes(layer, frame, points[take], layer_offsets,
+                                    np.where(point_is_band, band_radii[take], radii[take]),
+                                    np.where(is_band, paper or 0, ink))
     return obj
+
+
+def _band_radii(drawing):
+    """Per point the world radius of its stroke's white band (0 without one): the band's pixel width
+    times the point's world size of a pixel (world_widths / widths, both per point)."""
+    widths = np.asarray(drawing.widths, np.float64)
+    per_pixel = np.divide(drawing.world_widths, widths, out=np.zeros_like(widths), where=widths > 0)
+    if (widths <= 0).any() and (widths > 0).any():  # black portion 0 (c = 1): a typical pixel size instead
+        per_pixel[widths <= 0] = np.median(per_pixel[widths > 0])
+    sizes = np.diff(drawing.offsets.astype(np.int64))
+    return 0.5 * np.repeat(drawing.bands, sizes) * per_pixel
 
 
 class SURFVOL_OT_hatching(ActiveMeshOperator, bpy.types.Operator):

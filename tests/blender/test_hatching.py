@@ -80,6 +80,20 @@ def test_fishbone_hatching_of_a_torus(addon):
     # Pixels straddling an occlusion with a depth jump under depth_break (2 %) mix two surfaces: a few points.
     assert np.percentile(np.abs(np.hypot(rho - 1.0, points[:, 2]) - 0.4), 99) < 0.02
     assert np.all(radii > 0)
+    # White bands: every rib is a paper stroke of radius w/2 (in world units) followed by its black portion
+    # ((1 - c) w, c >= c_min = 0.3: at most 0.7 of the band) on the same points.
+    layer = gp.data.layers["hatches"]
+    slots = adapter.stroke_materials(layer)
+    names = [m.name for m in gp.data.materials]
+    paper, ink = names.index(addon.package.hatching.PAPER_MATERIAL_NAME), names.index("surfvol ink")
+    assert len(slots) == len(offsets) - 1 and len(slots) % 2 == 0
+    assert np.all(slots[0::2] == paper) and np.all(slots[1::2] == ink)
+    for k in range(0, len(slots), 2):
+        band, black = slice(offsets[k], offsets[k + 1]), slice(offsets[k + 1], offsets[k + 2])
+        assert np.allclose(points[band], points[black])
+        assert np.all(radii[black] <= 0.7 * radii[band] * (1 + 1e-3))
+    cross = adapter.stroke_materials(gp.data.layers["cross hatches"])
+    assert len(cross) > 0 and np.all(cross == ink)  # cross hatches: black portion only
     assert len(strokes(gp, "silhouettes")[1]) > 1 and len(strokes(gp, "cross hatches")[1]) > 1
     assert gp[addon.package.hatching.SETTINGS_PROPERTY]["approach"] == 'FISHBONE'
     # Without cross hatching and silhouettes those layers are empty (updated in place).
