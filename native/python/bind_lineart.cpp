@@ -301,7 +301,7 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
          double c_max, bool cross_hatching, bool silhouettes, double silhouette_width, double direction_break_degrees,
          double depth_break, int min_region_pixels, const py::object& start_points, const py::object& crease_degrees,
          const py::object& face_patches, const std::string& filter, double filter_radius, bool synthetic_fields,
-         double umbilic, uint32_t key_rib_every, const py::object& key_points) {
+         double umbilic, uint32_t key_rib_every, const py::object& key_points, const py::object& boundaries) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         FrameBufferOptions fbo;
         fbo.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
@@ -324,6 +324,12 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
         o.synthetic_fields = synthetic_fields;
         o.umbilic = umbilic;
         o.key_rib_every = key_rib_every;
+        if (!boundaries.is_none())
+          for (const py::handle line : boundaries) {
+            const Doubles p = as_rows(line, "boundaries[i]", 2);
+            o.boundaries.points.insert(o.boundaries.points.end(), p.data(), p.data() + p.size());
+            o.boundaries.offsets.push_back(uint32_t(o.boundaries.num_points()));
+          }
         if (!key_points.is_none()) {
           const Doubles p = as_rows(key_points, "key_points", 2);
           for (std::size_t k = 0; k + 1 < p.size(); k += 2) o.key_points.push_back({p.data()[k], p.data()[k + 1]});
@@ -375,7 +381,7 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
       py::arg("depth_break") = 0.02, py::arg("min_region_pixels") = 200, py::arg("start_points") = py::none(),
       py::arg("crease_degrees") = 30.0, py::arg("face_patches") = py::none(), py::arg("filter") = "gaussian",
       py::arg("filter_radius") = 1.0, py::arg("synthetic_fields") = false, py::arg("umbilic") = 0.2,
-      py::arg("key_rib_every") = 0, py::arg("key_points") = py::none(),
+      py::arg("key_rib_every") = 0, py::arg("key_points") = py::none(), py::arg("boundaries") = py::none(),
       R"(Line-art approach 2 (thesis 3.5.2): fishbone hatching from the enhanced frame buffer
 (surfvol.frame_buffer with the same camera and lighting). The foreground is split into regions
 by the n.v zero contour, depth jumps (> depth_break relative), turns of the max-curvature
@@ -390,6 +396,7 @@ c < c_min, width (c_min - c) w, no band. synthetic_fields: pixels with |k1 - k2|
 (FrameBuffer.anisotropy) form their own regions, hatched along a bilinear Coons-patch field.
 key_rib_every (> 0) or key_points (pixels, snapped to the backbone's rib samples): only key ribs
 are traced, the others blended from their [E0, {alpha_i}] shapes (thesis 3.5.2).
+boundaries: a list of (k, 2) polylines in pixels drawn by the user; regions end there.
 Returns (Drawing, info) with info regions, labels (height, width; -1 none), starts (regions, 2),
 backbones (points, offsets), rib_counts, synthetic (per region: Coons field used).)");
 }

@@ -888,3 +888,31 @@ TEST(Fishbone, KeyRibsAndBlendedRibsOnACylinder) {
     }
   EXPECT_NEAR(double(picked.res.rib_counts[0]), 140.0 / o.w + 1, 3);
 }
+
+// Drawn segment boundaries: a horizontal stroke across the cylinder (and
+// beyond its outline) splits it into two regions, one above and one below,
+// and no rib crosses it.
+TEST(Fishbone, DrawnBoundariesSplitRegions) {
+  FishboneOptions o;
+  o.cross_hatching = false;
+  o.boundaries.points = {40, 150.3, 150, 149.7, 260, 150.2};
+  o.boundaries.offsets = {0, 3};
+  const Fishbone f = cylinder_from_the_side(o);
+  ASSERT_EQ(f.res.num_regions, 2);
+  for (int x = 80; x < 220; ++x)  // the stroke passes through row 149 or 150 at every x
+    EXPECT_TRUE(f.res.labels[std::size_t(149 * 300 + x)] == -1 || f.res.labels[std::size_t(150 * 300 + x)] == -1) << x;
+  const Drawing& d = f.res.drawing;
+  std::size_t above = 0, below = 0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.layers[k] != StrokeLayer::Hatch) continue;
+    bool up = false, down = false;
+    for (uint32_t i = d.offsets[k]; i < d.offsets[k + 1]; ++i) (d.points[2 * i + 1] < 150 ? up : down) = true;
+    EXPECT_NE(up, down) << k;
+    above += up, below += down;
+  }
+  EXPECT_GT(above, 20u);
+  EXPECT_GT(below, 20u);
+  FishboneOptions bad = o;
+  bad.boundaries.offsets = {0, 5};
+  EXPECT_THROW(cylinder_from_the_side(bad), InvalidInput);
+}

@@ -128,7 +128,13 @@ def test_cli_hatch_fishbone(cli, meshes, tmp_path):
     assert s["hatches"] > 50 and s["silhouettes"] > 0 and s["cross_hatches"] > 0
     white = ET.parse(out).getroot().findall(f".//{SVG}path[@stroke='#ffffff']")
     assert len(white) == s["hatches"]
-    for bad in (["--approach", "lic"], ["--approach", "fishbone", "--features"]):
+    assert r["regions"] >= 5  # crease patches at 30 degrees by default
+    p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), "--approach", "fishbone",
+                        "--crease-degrees", "0", "--filter", "median", "--json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["regions"] == 1
+    for bad in (["--approach", "lic"], ["--approach", "fishbone", "--features"],
+                ["--approach", "fishbone", "--filter", "box"]):
         p = subprocess.run([cli, "hatch", str(meshes / "fandisk.off"), "-o", str(out), *bad], capture_output=True,
                            text=True)
         assert p.returncode == 2, (bad, p.stderr)
@@ -196,3 +202,18 @@ def test_key_ribs_and_blended_ribs(torus_mesh):
     assert np.mean(np.concatenate(cosines)) > np.cos(np.radians(5))
     with pytest.raises(surfvol.InvalidInput):
         surfvol.fishbone_hatching(pts, tris, c, key_points=[[np.nan, 1]], width=64, height=48)
+
+
+def test_drawn_boundaries_split_regions(torus_mesh):
+    """A user-drawn boundary (pixels) across the torus seen from above cuts its ring region in two."""
+    pts, tris, c = torus_mesh
+    camera = dict(eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True, ortho_height=3, width=300,
+                  height=300, cross_hatching=False)
+    _, one = surfvol.fishbone_hatching(pts, tris, c, **camera)
+    assert one["regions"] == 1
+    cut = [np.array([[150, 0], [150, 300]]), np.array([[0, 150.5], [300, 150.5]])]
+    _, four = surfvol.fishbone_hatching(pts, tris, c, boundaries=cut, **camera)
+    assert four["regions"] == 4
+    assert np.all(four["labels"][:, 150] == -1) and np.all(four["labels"][150, :] == -1)
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.fishbone_hatching(pts, tris, c, boundaries=[np.array([[0, np.inf], [1, 1]])], **camera)

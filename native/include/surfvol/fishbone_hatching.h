@@ -47,8 +47,9 @@
 // them in rib indices, each half (forward, backward from the backbone)
 // separately, and cut where they leave the region.
 //
-// Not implemented from the thesis: interactive segmentation and points
-// picked with the mouse (face_patches, start_points and key_points stand in).
+// Interactive editing of the thesis is replaced by options: drawn segment
+// boundaries (boundaries), picked start points and key ribs (start_points,
+// key_points).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -82,6 +83,7 @@ struct FishboneOptions {
   // without the direction test, since their directions are arbitrary), and
   // those regions are hatched along coons_direction_field.
   bool synthetic_fields = false;
+  double umbilic = 0.2;  // as CurvatureLineOptions::umbilic
   // Key ribs: every key_rib_every-th rib sample on a backbone (and the
   // last) is a key rib, the others are blended; 0: every rib is traced.
   // key_points (pixels) pick key ribs instead: each snaps to the nearest
@@ -89,7 +91,10 @@ struct FishboneOptions {
   // key points fall back to key_rib_every).
   uint32_t key_rib_every = 0;
   std::vector<std::array<double, 2>> key_points;
-  double umbilic = 0.2;  // as CurvatureLineOptions::umbilic
+  // Region boundaries drawn by the user (thesis: "the user can now simply
+  // draw the segment boundaries on the screen"), polylines in pixels: every
+  // pixel a segment passes through is left out, so regions end there.
+  ImagePolylines boundaries;
   // Start points in pixels (x, y); the first one in a region is its start.
   std::vector<std::array<double, 2>> start_points;
 };

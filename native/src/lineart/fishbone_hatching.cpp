@@ -166,6 +166,12 @@ void validate(const FrameBuffer& fb, const DrawingCamera& camera, const Fishbone
         throw InvalidInput("fishbone_hatching: face_patches has " + std::to_string(o.face_patches.size()) +
                            " triangles, pixel " + std::to_string(i) + " shows triangle " +
                            std::to_string(fb.triangle[i]));
+  if (o.boundaries.offsets.empty() || o.boundaries.offsets.front() != 0 ||
+      o.boundaries.offsets.back() != o.boundaries.num_points() || o.boundaries.points.size() % 2 != 0 ||
+      !std::is_sorted(o.boundaries.offsets.begin(), o.boundaries.offsets.end()))
+    throw InvalidInput("fishbone_hatching: boundaries: offsets must start at 0, rise and end at the point count");
+  for (double v : o.boundaries.points)
+    if (!std::isfinite(v)) throw InvalidInput("fishbone_hatching: a boundary point is not finite");
   for (const auto& p : o.key_points)
     if (!std::isfinite(p[0]) || !std::isfinite(p[1])) throw InvalidInput("fishbone_hatching: a key point is not finite");
   for (std::size_t k = 0; k < o.start_points.size(); ++k)
@@ -173,12 +179,30 @@ void validate(const FrameBuffer& fb, const DrawingCamera& camera, const Fishbone
       throw InvalidInput("fishbone_hatching: start point " + std::to_string(k) + " is not finite");
 }
 
+// Pixels under the drawn boundaries: each segment walked in steps of at
+// most 1/4 pixel, so a segment never jumps a pixel.
+std::vector<uint8_t> boundary_pixels(const FrameBuffer& fb, const ImagePolylines& lines) {
+  std::vector<uint8_t> cut(fb.size(), 0);
+  for (std::size_t k = 0; k < lines.size(); ++k)
+    for (uint32_t i = lines.offsets[k]; i + 1 < lines.offsets[k + 1]; ++i) {
+      const double x0 = lines.points[2 * i], y0 = lines.points[2 * i + 1];
+      const double x1 = lines.points[2 * i + 2], y1 = lines.points[2 * i + 3];
+      const auto steps = std::size_t(std::ceil(4 * std::hypot(x1 - x0, y1 - y0))) + 1;
+      for (std::size_t s = 0; s <= steps; ++s) {
+        const double t = double(s) / double(steps), x = std::floor(x0 + t * (x1 - x0)), y = std::floor(y0 + t * (y1 - y0));
+        if (x >= 0 && y >= 0 && x < fb.width && y < fb.height) cut[std::size_t(y) * std::size_t(fb.width) + std::size_t(x)] = 1;
+      }
+    }
+  return cut;
+}
+
 std::vector<int32_t> segment(const FrameBuffer& fb, const FishboneOptions& o, int& num_regions) {
   const std::size_t n = fb.size(), width = std::size_t(fb.width);
+  const std::vector<uint8_t> cut = boundary_pixels(fb, o.boundaries);
   // Umbilic pixels (with synthetic fields) need no directions: theirs are arbitrary.
   const auto umbilic = [&](std::size_t i) { return o.synthetic_fields && fb.anisotropy[i] < o.umbilic; };
   const auto usable = [&](std::size_t i) {
-    return fb.triangle[i] >= 0 && fb.n_dot_v[i] > 0 &&
+    return fb.triangle[i] >= 0 && fb.n_dot_v[i] > 0 && !cut[i] &&
            (umbilic(i) || ((fb.dir1[2 * i] != 0 || fb.dir1[2 * i + 1] != 0) &&
                            (fb.dir2[2 * i] != 0 || fb.dir2[2 * i + 1] != 0)));
   };
