@@ -43,18 +43,9 @@ Mesh load(const std::string& spec) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs = 5;
+  int runs = 0;
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
-      runs = std::max(1, std::atoi(argv[++i]));
-    else
-      meshes.emplace_back(argv[i]);
-  }
-  if (meshes.empty()) {
-    std::fprintf(stderr, "usage: bench_fishbone MESH... [--runs N]   (MESH: file or torus:TRIANGLES)\n");
-    return 2;
-  }
+  if (!bench::parse_arguments(argc, argv, "bench_fishbone MESH... [--runs N]   (MESH: file or torus:TRIANGLES)", runs, meshes)) return 2;
   std::printf("wall / CPU seconds, median of %d runs, 1920x1080\n", runs);
   std::printf("| mesh | triangles | curvature s | crease patches s | frame buffer s | fishbone s | total s | regions | strokes | points |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");

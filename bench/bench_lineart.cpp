@@ -28,18 +28,9 @@ using bench::median_seconds;
 using bench::Seconds;
 
 int main(int argc, char** argv) {
-  int runs = 5;
+  int runs = 0;
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
-      runs = std::max(1, std::atoi(argv[++i]));
-    else
-      meshes.emplace_back(argv[i]);
-  }
-  if (meshes.empty()) {
-    std::fprintf(stderr, "usage: bench_lineart MESH... [--runs N]\n");
-    return 2;
-  }
+  if (!bench::parse_arguments(argc, argv, "bench_lineart MESH... [--runs N]", runs, meshes)) return 2;
   std::printf("wall / CPU seconds, median of %d runs\n", runs);
   std::printf("| mesh | triangles | curvature s | lines s | lines (max/min) | points | hatch 1920x1080 s | strokes |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");

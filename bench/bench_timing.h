@@ -1,9 +1,13 @@
-// Median wall-clock and process CPU seconds of repeated runs, for the
-// line-art benchmarks (bench_lineart, bench_fishbone). The CPU time is the
-// better number on a shared machine.
+// Shared by the line-art benchmarks (bench_lineart, bench_fishbone): their
+// command line and the median wall-clock and process CPU seconds of repeated
+// runs (the CPU time is the better number on a shared machine).
 #pragma once
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
 #include <ctime>
 #include <functional>
 #include <vector>
@@ -26,6 +30,19 @@ inline Seconds median_seconds(int runs, const std::function<void()>& f) {
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
   return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+// `MESH... [--runs N]` (default 5 runs); false after printing `usage` when no mesh is given.
+inline bool parse_arguments(int argc, char** argv, const char* usage, int& runs, std::vector<std::string>& meshes) {
+  runs = 5;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      runs = std::max(1, std::atoi(argv[++i]));
+    else
+      meshes.emplace_back(argv[i]);
+  }
+  if (meshes.empty()) std::fprintf(stderr, "usage: %s\n", usage);
+  return !meshes.empty();
 }
 
 }  // namespace surfvol::bench

@@ -17,7 +17,7 @@ import time
 import bpy
 import numpy as np
 from bpy.app.handlers import persistent
-from bpy.props import BoolProperty, EnumProperty, FloatProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from . import grease_pencil, mesh_io, native
 from .operator_support import ActiveMeshOperator, format_duration
@@ -32,7 +32,9 @@ LAYERS = ("silhouettes", "hatches", "cross hatches", "feature lines")
 MATERIAL_NAME = "surfvol ink"
 PAPER_MATERIAL_NAME = "surfvol paper"  # the white bands under the fishbone ribs
 _SETTINGS = ("density", "w", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines", "light",
-             "use_modifiers", "animate", "approach")
+             "use_modifiers", "animate", "approach", "crease_angle", "synthetic_fields", "key_rib_every")
+# Fishbone settings added later: hatchings saved before them redraw with these (the core's defaults).
+_FISHBONE_DEFAULTS = {"crease_angle": 30.0, "synthetic_fields": False, "key_rib_every": 0}
 _CACHE = {}  # (object name, mesh state, density, h) -> (surfvol.CurvatureLines, feature edges (k, 2))
 _CACHE_SIZE = 4
 _AUTO_SEPARATION = 0.02  # of the bounding box diagonal at density 1 (the core's default)
@@ -118,11 +120,14 @@ def draw_hatching(context, source, settings):
     scene = context.scene
     camera, camera_label = _scene_camera(scene, vertices, surfvol)
     if settings["approach"] == 'FISHBONE':
+        fishbone = {**_FISHBONE_DEFAULTS, **settings}
         drawing, _ = surfvol.fishbone_hatching(vertices, mesh.triangles, light=_light(scene, settings["light"]),
                                                w=settings["w"], c_min=settings["c_min"], c_max=settings["c_max"],
                                                cross_hatching=settings["cross_hatching"],
                                                silhouettes=settings["silhouettes"], silhouette_width=1.5 * settings["w"],
-                                               **camera)
+                                               crease_degrees=fishbone["crease_angle"] or None,
+                                               synthetic_fields=bool(fishbone["synthetic_fields"]),
+                                               key_rib_every=int(fishbone["key_rib_every"]), **camera)
     else:
         key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
         drawing = _curvature_line_drawing(surfvol, key, vertices, mesh.triangles, settings, scene, camera)
@@ -226,6 +231,15 @@ from an enhanced frame buffer (thesis 3.5.2)"""
     feature_lines: BoolProperty(name="Feature Lines", description="Visible feature lines of max |curvature| "
                                 "(surfvol.feature_lines with its defaults, thesis 3.4: the top 15% of max |curvature|, thinned, "
                                 "which suits CAD parts more than smooth shapes)", default=False)
+    crease_angle: FloatProperty(name="Crease Angle", description="Fishbone: image regions also end at mesh edges "
+                                "whose faces meet at more than this angle in degrees (0: off)", default=30.0,
+                                min=0.0, max=180.0)
+    synthetic_fields: BoolProperty(name="Synthetic Fields", description="Fishbone: umbilic regions (flat or "
+                                   "spherical, no natural direction) are hatched along a Coons-patch field",
+                                   default=False)
+    key_rib_every: IntProperty(name="Key Rib Every", description="Fishbone: trace only every n-th rib (key ribs) "
+                               "and blend the ribs between them from their shapes; 0: trace every rib",
+                               default=0, min=0, max=64)
     light: EnumProperty(name="Light", items=(('HEAD', "Head Light", "Light from the camera"),
                                              ('SUN', "Sun", "The direction of the first sun lamp in the scene")),
                         default='HEAD')

@@ -96,6 +96,10 @@ def test_fishbone_hatching_of_a_torus(addon):
     assert len(cross) > 0 and np.all(cross == ink)  # cross hatches: black portion only
     assert len(strokes(gp, "silhouettes")[1]) > 1 and len(strokes(gp, "cross hatches")[1]) > 1
     assert gp[addon.package.hatching.SETTINGS_PROPERTY]["approach"] == 'FISHBONE'
+    # The fishbone options of the operator: no crease patches, synthetic fields, key ribs every 4.
+    gp = hatch(torus, approach='FISHBONE', w=3.0, crease_angle=0.0, synthetic_fields=True, key_rib_every=4)
+    assert len(strokes(gp, "hatches")[1]) - 1 > 30
+    assert gp[addon.package.hatching.SETTINGS_PROPERTY]["key_rib_every"] == 4
     # Without cross hatching and silhouettes those layers are empty (updated in place).
     gp = hatch(torus, approach='FISHBONE', cross_hatching=False, silhouettes=False)
     assert len(strokes(gp, "cross hatches")[1]) == 1 and len(strokes(gp, "silhouettes")[1]) == 1

@@ -39,6 +39,17 @@ def _box_blur(image, r):
     return (padded[w:, w:] - padded[:-w, w:] - padded[w:, :-w] + padded[:-w, :-w])[:image.shape[0], :image.shape[1]] / w**2
 
 
+def _mean_radial_cosine(d, strokes, centre=150):
+    """Mean |cos| between the edges of the strokes and the direction from the image centre (a torus from above)."""
+    cosines = []
+    for k in strokes:
+        p = d.points[d.offsets[k]:d.offsets[k + 1]]
+        e = np.diff(p, axis=0)
+        r = 0.5 * (p[1:] + p[:-1]) - centre
+        cosines.append(np.abs((e * r).sum(1)) / (np.linalg.norm(e, axis=1) * np.linalg.norm(r, axis=1)))
+    return np.mean(np.concatenate(cosines))
+
+
 def test_fishbone_on_a_torus_from_above(torus_mesh):
     pts, tris, c = torus_mesh
     camera = dict(eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), orthographic=True, ortho_height=3, width=300,
@@ -49,14 +60,7 @@ def test_fishbone_on_a_torus_from_above(torus_mesh):
     assert hatches.sum() == info["rib_counts"].sum() > 50
     assert np.all(d.bands[hatches] == 4.0) and np.all(d.bands[~hatches] == 0)
     # Seen from above the max-curvature lines are radial: every rib edge points away from the centre.
-    ribs = np.flatnonzero(hatches)
-    cosines = []
-    for k in ribs:
-        p = d.points[d.offsets[k]:d.offsets[k + 1]]
-        e = np.diff(p, axis=0)
-        r = 0.5 * (p[1:] + p[:-1]) - 150
-        cosines.append(np.abs((e * r).sum(1)) / (np.linalg.norm(e, axis=1) * np.linalg.norm(r, axis=1)))
-    assert np.mean(np.concatenate(cosines)) > np.cos(np.radians(5))
+    assert _mean_radial_cosine(d, np.flatnonzero(hatches)) > np.cos(np.radians(5))
     # Points3d lie on the torus.
     q = d.points3d
     assert np.abs(np.hypot(np.hypot(q[:, 0], q[:, 1]) - 1, q[:, 2]) - 0.4).max() < 0.01
@@ -193,13 +197,7 @@ def test_key_ribs_and_blended_ribs(torus_mesh):
     d, info = surfvol.fishbone_hatching(pts, tris, c, key_rib_every=8, **camera)
     ribs = np.flatnonzero(d.layers == 1)
     assert abs(len(ribs) - (traced.layers == 1).sum()) <= 0.05 * len(ribs) + 2
-    cosines = []
-    for k in ribs:
-        p = d.points[d.offsets[k]:d.offsets[k + 1]]
-        e = np.diff(p, axis=0)
-        r = 0.5 * (p[1:] + p[:-1]) - 150
-        cosines.append(np.abs((e * r).sum(1)) / (np.linalg.norm(e, axis=1) * np.linalg.norm(r, axis=1)))
-    assert np.mean(np.concatenate(cosines)) > np.cos(np.radians(5))
+    assert _mean_radial_cosine(d, ribs) > np.cos(np.radians(5))
     with pytest.raises(surfvol.InvalidInput):
         surfvol.fishbone_hatching(pts, tris, c, key_points=[[np.nan, 1]], width=64, height=48)
 
