@@ -2,7 +2,7 @@
 // fishbone hatching in image space from the enhanced frame buffer
 // (frame_buffer.h).
 //
-// Segmentation (automatic only): foreground pixels facing the viewer
+// Segmentation: foreground pixels facing the viewer
 // (n·v > 0, so the n·v zero contour, the silhouette, separates regions) are
 // joined to their 4-neighbours unless the depth jumps (relative difference >
 // depth_break: occluding contours) or the max-curvature direction turns by
@@ -14,8 +14,9 @@
 // regions end at creases and feature lines: the per-vertex directions are
 // interpolated smoothly across a crease at typical resolutions, so the
 // direction test alone keeps e.g. the fandisk in one region.
-// Pixels whose projected directions vanish are left out. Connected
-// components of at least min_region_pixels pixels are the regions.
+// Pixels under drawn boundaries and pixels whose projected directions vanish
+// (unless umbilic with synthetic_fields) are left out. Connected components
+// of at least min_region_pixels pixels are the regions.
 //
 // Fishbone per region: the start point is the given one inside the region or
 // the region's pixel nearest its centroid among those at least half the
