@@ -119,7 +119,7 @@ def stroke_materials(layer):
 
 
 def read_strokes(layer):
-    """All strokes of the layer's frames as (points (p, 3), offsets, radii (p,)), for tests and docs."""
+    """All strokes of the layer's frames as (points (p, 3) in object space, offsets, radii (p,))."""
     points, radii, sizes = [], [], []
     for frame in layer.frames:
         if IS_V3:

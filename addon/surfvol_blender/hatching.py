@@ -17,7 +17,7 @@ import time
 import bpy
 import numpy as np
 from bpy.app.handlers import persistent
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
 from . import grease_pencil, mesh_io, native
 from .operator_support import ActiveMeshOperator, format_duration
@@ -28,13 +28,16 @@ from .operator_support import ActiveMeshOperator, format_duration
 # in the order of surfvol.Drawing.layers (0 silhouettes ... 3 feature lines).
 SOURCE_PROPERTY = "surfvol_hatching_source"
 SETTINGS_PROPERTY = "surfvol_hatching"
+REGIONS_PROPERTY = "surfvol_hatching_regions"  # fishbone only: the number of image regions hatched
 LAYERS = ("silhouettes", "hatches", "cross hatches", "feature lines")
 MATERIAL_NAME = "surfvol ink"
 PAPER_MATERIAL_NAME = "surfvol paper"  # the white bands under the fishbone ribs
 _SETTINGS = ("density", "w", "tone_width", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines",
-             "light", "use_modifiers", "animate", "approach", "crease_angle", "synthetic_fields", "key_rib_every")
+             "light", "use_modifiers", "animate", "approach", "crease_angle", "synthetic_fields", "key_rib_every",
+             "boundary_object")
 # Settings added later: hatchings saved before them redraw with these (the core's defaults).
-_ADDED_DEFAULTS = {"tone_width": True, "crease_angle": 30.0, "synthetic_fields": False, "key_rib_every": 0}
+_ADDED_DEFAULTS = {"tone_width": True, "crease_angle": 30.0, "synthetic_fields": False, "key_rib_every": 0,
+                   "boundary_object": ""}
 _CACHE = {}  # (object name, mesh state, density, h) -> (surfvol.CurvatureLines, feature edges (k, 2))
 _CACHE_SIZE = 4
 _AUTO_SEPARATION = 0.02  # of the bounding box diagonal at density 1 (the core's default)
@@ -83,6 +86,30 @@ def _light(scene, setting):
     raise HatchingError("Light 'Sun' needs a sun lamp in the scene")
 
 
+def _grease_pencil_objects(self, context, edit_text):
+    """Names for the Boundaries field: the scene's Grease Pencil objects other than hatchings."""
+    return [obj.name for obj in context.scene.objects
+            if obj.type == grease_pencil.OBJECT_TYPE and SOURCE_PROPERTY not in obj and edit_text.lower() in obj.name.lower()]
+
+
+def _drawn_boundaries(scene, name, surfvol, camera):
+    """The strokes of the Grease Pencil object `name` as pixel polylines for the camera (None for no name)."""
+    if not name:
+        return None
+    obj = scene.objects.get(name)
+    if obj is None or obj.type != grease_pencil.OBJECT_TYPE:
+        raise HatchingError(f"Boundaries {name!r} is not a Grease Pencil object in the scene")
+    m = np.array(obj.matrix_world, dtype=np.float64)
+    lines = []
+    for layer in obj.data.layers:
+        points, offsets, _ = grease_pencil.read_strokes(layer)
+        pixels = surfvol.project_points(points.astype(np.float64) @ m[:3, :3].T + m[:3, 3], **camera)[:, :2]
+        lines.extend(pixels[a:b] for a, b in zip(offsets[:-1], offsets[1:]) if b - a >= 2)
+    if not lines:
+        raise HatchingError(f"Boundaries {name!r} has no strokes")
+    return lines
+
+
 def _precomputed(surfvol, key, vertices, triangles, settings):
     """The view-independent part, once per mesh state: lines of curvature and feature edges."""
     cached = _CACHE.get(key)
@@ -120,18 +147,28 @@ def draw_hatching(context, source, settings):
     scene = context.scene
     camera, camera_label = _scene_camera(scene, vertices, surfvol)
     settings = {**_ADDED_DEFAULTS, **settings}
+    regions = None
     if settings["approach"] == 'FISHBONE':
-        drawing, _ = surfvol.fishbone_hatching(vertices, mesh.triangles, light=_light(scene, settings["light"]),
+        drawing, info = surfvol.fishbone_hatching(vertices, mesh.triangles, light=_light(scene, settings["light"]),
                                                w=settings["w"], c_min=settings["c_min"], c_max=settings["c_max"],
                                                cross_hatching=settings["cross_hatching"],
                                                silhouettes=settings["silhouettes"], silhouette_width=1.5 * settings["w"],
                                                crease_degrees=settings["crease_angle"] or None,
                                                synthetic_fields=bool(settings["synthetic_fields"]),
-                                               key_rib_every=int(settings["key_rib_every"]), **camera)
+                                               key_rib_every=int(settings["key_rib_every"]),
+                                               boundaries=_drawn_boundaries(scene, settings["boundary_object"], surfvol,
+                                                                            camera),
+                                               **camera)
+        regions = info["regions"]
     else:
         key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
         drawing = _curvature_line_drawing(surfvol, key, vertices, mesh.triangles, settings, scene, camera)
-    return _write_drawing(scene, source, settings, drawing), drawing, camera_label
+    obj = _write_drawing(scene, source, settings, drawing)
+    if regions is None:
+        obj.pop(REGIONS_PROPERTY, None)
+    else:
+        obj[REGIONS_PROPERTY] = regions
+    return obj, drawing, camera_label
 
 
 def _curvature_line_drawing(surfvol, key, vertices, triangles, settings, scene, camera):
@@ -244,6 +281,10 @@ from an enhanced frame buffer (thesis 3.5.2)"""
     key_rib_every: IntProperty(name="Key Rib Every", description="Fishbone: trace only every n-th rib (key ribs) "
                                "and blend the ribs between them from their shapes; 0: trace every rib",
                                default=0, min=0, max=64)
+    boundary_object: StringProperty(name="Boundaries", description="Fishbone: a Grease Pencil object whose "
+                                    "strokes (all layers and frames), seen from the camera, are drawn segment "
+                                    "boundaries: image regions end where they cross", default="",
+                                    search=_grease_pencil_objects)
     light: EnumProperty(name="Light", items=(('HEAD', "Head Light", "Light from the camera"),
                                              ('SUN', "Sun", "The direction of the first sun lamp in the scene")),
                         default='HEAD')
@@ -271,7 +312,8 @@ from an enhanced frame buffer (thesis 3.5.2)"""
         self.report({'INFO'}, f"surfvol: hatching of {source.name!r} for {camera_label} into {obj.name!r}: "
                     f"{counts[1]:,} hatches, {counts[2]:,} cross hatches, {counts[0]:,} silhouettes, "
                     f"{counts[3]:,} feature lines "
-                    f"({len(drawing.points):,} points) in {format_duration(time.perf_counter() - start)}")
+                    + (f"in {obj[REGIONS_PROPERTY]} image regions " if REGIONS_PROPERTY in obj else "")
+                    + f"({len(drawing.points):,} points) in {format_duration(time.perf_counter() - start)}")
         return {'FINISHED'}
 
     @classmethod

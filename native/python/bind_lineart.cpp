@@ -172,6 +172,34 @@ separation/2 to another line of their family.)");
       "the bounding box centre seen from direction `view`, the bounding sphere filling the image.");
 
   m.def(
+      "project_points",
+      [](const py::object& points, const py::object& eye, const py::object& target, const py::object& up, double fov,
+         bool orthographic, double ortho_height, int width, int height) {
+        DrawingCamera c;
+        c.eye = as_vec3(eye, "eye");
+        c.target = as_vec3(target, "target");
+        c.up = as_vec3(up, "up");
+        c.fov_y_degrees = fov;
+        c.orthographic = orthographic;
+        if (ortho_height > 0) c.ortho_height = ortho_height;
+        c.width = width;
+        c.height = height;
+        const Projection projection(c);
+        const Doubles p = as_rows(points, "points", 3);
+        std::vector<double> out;
+        out.reserve(p.size());
+        for (std::size_t k = 0; k + 2 < p.size(); k += 3) {
+          const auto s = projection.project({p.data()[k], p.data()[k + 1], p.data()[k + 2]});
+          out.insert(out.end(), s.begin(), s.end());
+        }
+        return to_numpy(std::move(out), {py::ssize_t(p.size() / 3), 3});
+      },
+      py::arg("points"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up"), py::arg("fov") = 35.0,
+      py::arg("orthographic") = false, py::arg("ortho_height") = 0.0, py::arg("width") = 800, py::arg("height") = 600,
+      "Pixel positions (x right, y down) and view depths, (n, 3), of world points (n, 3) for the camera of\n"
+      "surfvol.hatch / surfvol.fishbone_hatching with these keywords (e.g. drawn strokes as fishbone boundaries).");
+
+  m.def(
       "hatch",
       [](const py::object& vertices, const py::object& triangles, const CurvatureLines& lines, const py::object& eye,
          const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,

@@ -79,6 +79,32 @@ def test_tone_width_follows_the_line_spacing(addon):
     assert median[6.0, 4.0] == pytest.approx(median[6.0, 1.5], rel=1e-6)
 
 
+def test_fishbone_regions_end_at_drawn_grease_pencil_boundaries(addon):
+    """Boundaries: the strokes of a Grease Pencil object, seen from the camera, cut the fishbone regions; a cross
+    over the torus seen from above cuts its one ring region into four."""
+    torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 300, 300, 100
+    scene_camera(location=(0.0, 0.0, 6.0))
+    hatching = addon.package.hatching
+    gp = hatch(torus, approach='FISHBONE', cross_hatching=False)
+    assert gp[hatching.REGIONS_PROPERTY] == 1
+    adapter = addon.package.grease_pencil
+    data = adapter.new_data("Cuts")
+    cuts = bpy.data.objects.new("Cuts", data)
+    bpy.context.collection.objects.link(cuts)
+    cuts.location.z = 0.5  # above the torus: only the view matters
+    cross = np.array([[-2, 0, 0], [2, 0, 0], [0, -2, 0], [0, 2, 0]], np.float32)
+    adapter.write_strokes(adapter.ensure_layer(data, "cuts"), scene.frame_current, cross, [0, 2, 4], np.full(4, 0.01))
+    gp = hatch(torus, approach='FISHBONE', cross_hatching=False, boundary_object="Cuts")
+    assert gp[hatching.REGIONS_PROPERTY] == 4
+    assert hatching._grease_pencil_objects(None, bpy.context, "cu") == ["Cuts"]  # hatchings are not offered
+    with pytest.raises(RuntimeError, match="not a Grease Pencil object"):
+        hatch(torus, approach='FISHBONE', boundary_object=torus.name)
+    gp = hatch(torus)  # approach 1 has no regions
+    assert hatching.REGIONS_PROPERTY not in gp
+
+
 def test_fishbone_hatching_of_a_torus(addon):
     """Approach 2: the same layers; ribs on the torus with black widths (1 - c) w, c in [c_min, c_max]."""
     torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)

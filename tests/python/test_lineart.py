@@ -57,6 +57,20 @@ def test_hatch_svg_and_pdf(torus_lines, tmp_path):
     assert pdf.count(b"\nS\n") == len(d)
 
 
+def test_project_points_is_the_drawing_camera(torus_lines):
+    """surfvol.project_points maps the drawing's 3D points onto its pixel positions and depths, and the target
+    onto the image centre at the eye distance."""
+    pts, tris, lines = torus_lines
+    camera = surfvol.frame_camera(pts, tris, width=640, height=480)
+    d = surfvol.hatch(pts, tris, lines, **camera)
+    projected = surfvol.project_points(d.points3d, **camera)
+    assert np.allclose(projected[:, :2], d.points, atol=1e-9) and np.allclose(projected[:, 2], d.depth, atol=1e-9)
+    centre = surfvol.project_points(np.array([camera["target"]]), **camera)[0]
+    assert np.allclose(centre, [320, 240, np.linalg.norm(np.subtract(camera["eye"], camera["target"]))])
+    with pytest.raises(surfvol.InvalidInput):
+        surfvol.project_points(pts, **{**camera, "eye": camera["target"]})
+
+
 def test_darker_light_draws_more(torus_lines):
     pts, tris, lines = torus_lines
     lengths = []

@@ -54,6 +54,7 @@ from ._surfvol import (  # noqa: F401
     jet_fit_curvature,
     marschner_lobb,
     marschner_lobb_volume,
+    project_points,
     quadratic_fit_curvature,
     quadratic_taylor_curvature,
     rainbow_colors,
