@@ -34,10 +34,10 @@ MATERIAL_NAME = "surfvol ink"
 PAPER_MATERIAL_NAME = "surfvol paper"  # the white bands under the fishbone ribs
 _SETTINGS = ("density", "w", "tone_width", "h", "c_min", "c_max", "cross_hatching", "silhouettes", "feature_lines",
              "light", "use_modifiers", "animate", "approach", "crease_angle", "synthetic_fields", "key_rib_every",
-             "boundary_object")
+             "boundary_object", "start_object", "key_object", "filter")
 # Settings added later: hatchings saved before them redraw with these (the core's defaults).
 _ADDED_DEFAULTS = {"tone_width": True, "crease_angle": 30.0, "synthetic_fields": False, "key_rib_every": 0,
-                   "boundary_object": ""}
+                   "boundary_object": "", "start_object": "", "key_object": "", "filter": 'GAUSSIAN'}
 _CACHE = {}  # (object name, mesh state, density, h) -> (surfvol.CurvatureLines, feature edges (k, 2))
 _CACHE_SIZE = 4
 _AUTO_SEPARATION = 0.02  # of the bounding box diagonal at density 1 (the core's default)
@@ -87,27 +87,35 @@ def _light(scene, setting):
 
 
 def _grease_pencil_objects(self, context, edit_text):
-    """Names for the Boundaries field: the scene's Grease Pencil objects other than hatchings."""
+    """Names for the Boundaries, Start Points and Key Ribs fields: the scene's Grease Pencil objects other than
+    hatchings."""
     return [obj.name for obj in context.scene.objects
             if obj.type == grease_pencil.OBJECT_TYPE and SOURCE_PROPERTY not in obj and edit_text.lower() in obj.name.lower()]
 
 
-def _drawn_boundaries(scene, name, surfvol, camera):
-    """The strokes of the Grease Pencil object `name` as pixel polylines for the camera (None for no name)."""
+def _drawn_strokes(scene, name, field, surfvol, camera):
+    """The strokes of the Grease Pencil object `name` (all layers and frames) as pixel polylines (k, 2) for the
+    camera; None for no name. `field` names the option in errors."""
     if not name:
         return None
     obj = scene.objects.get(name)
     if obj is None or obj.type != grease_pencil.OBJECT_TYPE:
-        raise HatchingError(f"Boundaries {name!r} is not a Grease Pencil object in the scene")
+        raise HatchingError(f"{field} {name!r} is not a Grease Pencil object in the scene")
     m = np.array(obj.matrix_world, dtype=np.float64)
     lines = []
     for layer in obj.data.layers:
         points, offsets, _ = grease_pencil.read_strokes(layer)
         pixels = surfvol.project_points(points.astype(np.float64) @ m[:3, :3].T + m[:3, 3], **camera)[:, :2]
-        lines.extend(pixels[a:b] for a, b in zip(offsets[:-1], offsets[1:]) if b - a >= 2)
+        lines.extend(pixels[a:b] for a, b in zip(offsets[:-1], offsets[1:]) if b > a)
     if not lines:
-        raise HatchingError(f"Boundaries {name!r} has no strokes")
+        raise HatchingError(f"{field} {name!r} has no strokes")
     return lines
+
+
+def _picked_points(scene, name, field, surfvol, camera):
+    """Picks drawn as Grease Pencil strokes (a dot or a short scribble each): the pixel centre of every stroke."""
+    strokes = _drawn_strokes(scene, name, field, surfvol, camera)
+    return None if strokes is None else np.array([stroke.mean(axis=0) for stroke in strokes])
 
 
 def _precomputed(surfvol, key, vertices, triangles, settings):
@@ -156,9 +164,13 @@ def draw_hatching(context, source, settings):
                                                crease_degrees=settings["crease_angle"] or None,
                                                synthetic_fields=bool(settings["synthetic_fields"]),
                                                key_rib_every=int(settings["key_rib_every"]),
-                                               boundaries=_drawn_boundaries(scene, settings["boundary_object"], surfvol,
-                                                                            camera),
-                                               **camera)
+                                               boundaries=_drawn_strokes(scene, settings["boundary_object"],
+                                                                         "Boundaries", surfvol, camera),
+                                               start_points=_picked_points(scene, settings["start_object"],
+                                                                           "Start Points", surfvol, camera),
+                                               key_points=_picked_points(scene, settings["key_object"], "Key Ribs",
+                                                                         surfvol, camera),
+                                               filter=settings["filter"].lower(), **camera)
         regions = info["regions"]
     else:
         key = (source.name, hash(vertices.tobytes()), hash(mesh.triangles.tobytes()), settings["density"], settings["h"])
@@ -285,6 +297,20 @@ from an enhanced frame buffer (thesis 3.5.2)"""
                                     "strokes (all layers and frames), seen from the camera, are drawn segment "
                                     "boundaries: image regions end where they cross", default="",
                                     search=_grease_pencil_objects)
+    start_object: StringProperty(name="Start Points", description="Fishbone: a Grease Pencil object whose strokes "
+                                 "(a dot each, seen from the camera) pick the backbone start of the region they lie "
+                                 "in (the first one per region); other regions start automatically", default="",
+                                 search=_grease_pencil_objects)
+    key_object: StringProperty(name="Key Ribs", description="Fishbone: a Grease Pencil object whose strokes (a dot "
+                               "each) pick key ribs: each snaps to the nearest rib of its region's backbone and the "
+                               "ribs between are blended; regions without picks use Key Rib Every", default="",
+                               search=_grease_pencil_objects)
+    filter: EnumProperty(name="Filter", description="Fishbone: smoothing of the frame buffer's normals, directions "
+                         "and grey before segmentation (thesis 3.5.2)",
+                         items=(('GAUSSIAN', "Gaussian", "Gaussian, sigma 1 pixel (the default)"),
+                                ('MEDIAN', "Median", "Median over 3 x 3 pixels"),
+                                ('NONE', "None", "The frame buffer as rendered")),
+                         default='GAUSSIAN')
     light: EnumProperty(name="Light", items=(('HEAD', "Head Light", "Light from the camera"),
                                              ('SUN', "Sun", "The direction of the first sun lamp in the scene")),
                         default='HEAD')

@@ -105,6 +105,47 @@ def test_fishbone_regions_end_at_drawn_grease_pencil_boundaries(addon):
     assert hatching.REGIONS_PROPERTY not in gp
 
 
+def test_fishbone_start_points_key_ribs_and_filter_from_the_operator(addon):
+    """Start Points and Key Ribs are picked with Grease Pencil dots: the picks become the core's start_points and
+    key_points (pixel centres of the strokes), and change the drawing; Filter reaches the frame buffer."""
+    torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 300, 300, 100
+    scene_camera(location=(0.0, 0.0, 6.0))
+    adapter, hatching = addon.package.grease_pencil, addon.package.hatching
+
+    def dots(name, centres):
+        data = adapter.new_data(name)
+        obj = bpy.data.objects.new(name, data)
+        bpy.context.collection.objects.link(obj)
+        points = np.repeat(np.asarray(centres, np.float32), 2, axis=0) + [0.005, 0, 0.4]  # a short dash each
+        points[1::2, 0] -= 0.01
+        adapter.write_strokes(adapter.ensure_layer(data, "picks"), scene.frame_current, points,
+                              np.arange(0, len(points) + 1, 2), np.full(len(points), 0.01))
+        return obj
+
+    def hatch_points(**properties):
+        points, _, _ = strokes(hatch(torus, approach='FISHBONE', cross_hatching=False, **properties), "hatches")
+        return points
+
+    dots("East", [(1.0, 0.0, 0.0)])
+    dots("West", [(-1.0, 0.0, 0.0)])
+    dots("Keys", [(0.0, 1.0, 0.0), (0.0, -1.0, 0.0)])
+    camera, _ = hatching._scene_camera(scene, np.zeros((1, 3)), addon.package.native.module)
+    east = hatching._picked_points(scene, "East", "Start Points", addon.package.native.module, camera)
+    west = hatching._picked_points(scene, "West", "Start Points", addon.package.native.module, camera)
+    # Seen from above, the two picks lie on the ring, opposite each other about the image centre.
+    assert east.shape == (1, 2) and np.allclose(east + west, [300, 300], atol=1) and np.linalg.norm(east - 150) > 50
+    automatic = hatch_points()
+    from_east, from_west = hatch_points(start_object="East"), hatch_points(start_object="West")
+    assert not np.array_equal(from_east, from_west)
+    assert not np.array_equal(hatch_points(key_object="Keys"), automatic)
+    assert not np.array_equal(hatch_points(filter='NONE'), automatic)
+    assert len(hatch_points(filter='MEDIAN')) > 0
+    with pytest.raises(RuntimeError, match="Key Ribs .* is not a Grease Pencil object"):
+        hatch(torus, approach='FISHBONE', key_object=torus.name)
+
+
 def test_fishbone_hatching_of_a_torus(addon):
     """Approach 2: the same layers; ribs on the torus with black widths (1 - c) w, c in [c_min, c_max]."""
     torus = support.torus(1.0, 0.4, major_segments=96, minor_segments=32)
