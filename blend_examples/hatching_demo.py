@@ -112,7 +112,9 @@ def main():
             bpy.context.view_layer.update()
             bpy.context.view_layer.objects.active = obj
             start = time.perf_counter()
-            result = bpy.ops.surfvol.hatching(light='SUN', density=3, w=1.2, c_min=0.35, c_max=0.9,
+            # Fishbone ribs are w apart: 3 pixels resolve them at this size.
+            w = 3.0 if args.approach == 'FISHBONE' else 1.2
+            result = bpy.ops.surfvol.hatching(light='SUN', density=3, w=w, c_min=0.35, c_max=0.9,
                                               feature_lines=features, approach=args.approach)
             if result != {'FINISHED'}:
                 sys.exit(f"hatching_demo: surfvol.hatching failed on {name}: {result}")
