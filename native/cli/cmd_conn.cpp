@@ -13,7 +13,8 @@ const char* coder_name(ConnectivityCoder c) {
   return c == ConnectivityCoder::Fixed       ? "fixed"
          : c == ConnectivityCoder::Huffman    ? "huffman"
          : c == ConnectivityCoder::Arithmetic ? "arithmetic"
-                                              : "tree_first";
+         : c == ConnectivityCoder::TreeFirst  ? "tree_first"
+                                              : "context";
 }
 
 const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
@@ -21,11 +22,12 @@ const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preor
 int run_conn_encode(Args args) {
   const bool as_json = args.flag("--json");
   SvcOptions options;
-  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first"}))
+  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first", "context"}))
     options.stream.coder = *c == "fixed"        ? ConnectivityCoder::Fixed
                            : *c == "huffman"    ? ConnectivityCoder::Huffman
                            : *c == "arithmetic" ? ConnectivityCoder::Arithmetic
-                                                : ConnectivityCoder::TreeFirst;
+                           : *c == "tree_first" ? ConnectivityCoder::TreeFirst
+                                                : ConnectivityCoder::Context;
   if (const auto t = args.choice("--traversal", {"preorder", "postorder"}))
     options.stream.traversal = *t == "preorder" ? StripTraversal::Preorder : StripTraversal::Postorder;
   if (const auto b = args.integer("--position-bits", 0)) {

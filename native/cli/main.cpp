@@ -23,7 +23,7 @@ constexpr const char* kUsage =
     "      sign (K+ K- H+ H-) and principal-direction segments (t1 t2), per independent triangle or\n"
     "      from per-vertex curvature; scales 0 (default): automatic. -o writes OBJ line elements,\n"
     "      one object per kind.\n"
-    "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic|tree_first] [--traversal preorder|postorder]\n"
+    "  conn encode IN OUT.svc [--coder fixed|huffman|arithmetic|tree_first|context] [--traversal preorder|postorder]\n"
     "                         [--position-bits N] [--json]\n"
     "      lossless connectivity code with zig-zag strips (thesis 4) and positions quantized to N\n"
     "      bits per coordinate (default 16, 0: none) in a .svc file; reports bits per vertex.\n"

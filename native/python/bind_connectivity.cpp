@@ -12,7 +12,8 @@ ConnectivityCoder parse_coder(const std::string& s) {
   if (s == "huffman") return ConnectivityCoder::Huffman;
   if (s == "arithmetic") return ConnectivityCoder::Arithmetic;
   if (s == "tree_first") return ConnectivityCoder::TreeFirst;
-  throw InvalidInput("coder must be 'fixed', 'huffman', 'arithmetic' or 'tree_first', got '" + s + "'");
+  if (s == "context") return ConnectivityCoder::Context;
+  throw InvalidInput("coder must be 'fixed', 'huffman', 'arithmetic', 'tree_first' or 'context', got '" + s + "'");
 }
 
 StripTraversal parse_traversal(const std::string& s) {
@@ -31,7 +32,8 @@ const char* coder_name(ConnectivityCoder c) {
   return c == ConnectivityCoder::Fixed       ? "fixed"
          : c == ConnectivityCoder::Huffman    ? "huffman"
          : c == ConnectivityCoder::Arithmetic ? "arithmetic"
-                                              : "tree_first";
+         : c == ConnectivityCoder::TreeFirst  ? "tree_first"
+                                              : "context";
 }
 
 std::vector<uint8_t> bytes_of(const py::bytes& b) {
@@ -124,7 +126,8 @@ void bind_connectivity(py::module_& m) {
       py::arg("traversal") = "postorder",
       R"(Lossless connectivity code with divide-and-conquer zig-zag strips (thesis 4).
 
-coder: 'fixed', 'huffman', 'arithmetic' or 'tree_first' (postorder only);
+coder: 'fixed', 'huffman', 'arithmetic', 'tree_first' or 'context' (the last two postorder only;
+'context' is the context-modelled coder, the smallest streams);
 traversal: 'preorder' or 'postorder' (which decoder reads it). The mesh must be an oriented manifold
 (any genus, holes, components). Positions are not coded; reorder them with
 vertex_order to match decode_connectivity.)");

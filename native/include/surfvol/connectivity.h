@@ -116,7 +116,11 @@ DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal trav
 // TreeFirst (4.3.4, Table 4.3; postorder only): the child bits, then the
 // length's offset among the lengths Theorem 4.2 allows given the subtrees,
 // through the same range coder (connectivity_streams.h).
-enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3 };
+// Context (beyond the thesis; postorder only): what TreeFirst sends, with
+// contexts from what the decoder knows at each node (waiting subtrees, their
+// roots' types and lengths, the legal set) and the length predicted by the
+// child subtree's root; the smallest streams (docs/connectivity.md).
+enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3, Context = 4 };
 
 struct ConnectivityStreamOptions {
   ConnectivityCoder coder = ConnectivityCoder::Arithmetic;

@@ -3,7 +3,8 @@
 // FIXED, HC or F&AC (4.3.2). Layout (varints are LEB128):
 //
 //   byte    format version (1)
-//   byte    coder: 0 FIXED, 1 HC, 2 F&AC, 3 tree first (postorder only)
+//   byte    coder: 0 FIXED, 1 HC, 2 F&AC, 3 tree first, 4 context-modelled
+//           (3 and 4 postorder only)
 //   byte    traversal: 0 preorder (Algorithm 4.2), 1 postorder (4.3)
 //   varint  vertices, isolated vertices, triangles, nodes
 //   varint  components, then per component (nodes << 1 | closed)
@@ -38,6 +39,7 @@ detail::CodedNodes code_nodes(ConnectivityCoder coder, const detail::StripSequen
     case ConnectivityCoder::Huffman: return detail::encode_nodes_huffman(s.lengths, s.children);
     case ConnectivityCoder::Arithmetic: return detail::encode_nodes_arithmetic(s.lengths, s.children);
     case ConnectivityCoder::TreeFirst: return detail::encode_nodes_tree_first(s, tree.components);
+    case ConnectivityCoder::Context: return detail::encode_nodes_context(s, tree);
   }
   throw InvalidInput("unknown connectivity coder " + std::to_string(int(coder)));
 }
@@ -47,8 +49,10 @@ std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityS
                                       ConnectivityStreamSizes* sizes) {
   if (options.traversal != StripTraversal::Preorder && options.traversal != StripTraversal::Postorder)
     throw InvalidInput("unknown strip traversal " + std::to_string(int(options.traversal)));
-  if (options.coder == ConnectivityCoder::TreeFirst && options.traversal != StripTraversal::Postorder)
-    throw InvalidInput("the tree-first coder needs the postorder traversal (its legal lengths come from the subtrees)");
+  if ((options.coder == ConnectivityCoder::TreeFirst || options.coder == ConnectivityCoder::Context) &&
+      options.traversal != StripTraversal::Postorder)
+    throw InvalidInput(std::string("the ") + (options.coder == ConnectivityCoder::Context ? "context-modelled" : "tree-first") +
+                       " coder needs the postorder traversal (its legal lengths come from the subtrees)");
   const detail::StripSequence sequence = detail::strip_sequence(tree, options.traversal);
   const detail::CodedNodes coded = code_nodes(options.coder, sequence, tree);
 
@@ -101,11 +105,13 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   if (version != kFormatVersion)
     r.fail("format version", "version " + std::to_string(version) + ", this decoder reads " + std::to_string(kFormatVersion));
   const uint8_t coder = r.byte("coder");
-  if (coder > uint8_t(ConnectivityCoder::TreeFirst)) r.fail("coder", "unknown coder " + std::to_string(coder));
+  if (coder > uint8_t(ConnectivityCoder::Context)) r.fail("coder", "unknown coder " + std::to_string(coder));
   const uint8_t traversal = r.byte("traversal");
   if (traversal > uint8_t(StripTraversal::Postorder)) r.fail("traversal", "unknown traversal " + std::to_string(traversal));
-  if (coder == uint8_t(ConnectivityCoder::TreeFirst) && traversal != uint8_t(StripTraversal::Postorder))
-    r.fail("traversal", "tree-first streams are in postorder");
+  const bool tree_first = coder == uint8_t(ConnectivityCoder::TreeFirst);
+  const bool context = coder == uint8_t(ConnectivityCoder::Context);
+  if ((tree_first || context) && traversal != uint8_t(StripTraversal::Postorder))
+    r.fail("traversal", std::string(tree_first ? "tree-first" : "context-modelled") + " streams are in postorder");
   detail::StripStreamLayout layout;
   layout.traversal = StripTraversal(traversal);
   const uint64_t vertices = r.varint("vertex count"), isolated = r.varint("isolated vertex count");
@@ -154,12 +160,15 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   const std::span<const uint8_t> payload = r.bytes(std::size_t(payload_size), "payload");
   // Every node needs payload: at least 1 bit in FIXED and HC (and FIXED a bit
   // per triangle), 3 binary decisions in F&AC (one per triangle and 2 more),
-  // 2 in tree first (the child bits; lengths may cost nothing).
-  const bool tree_first = coder == uint8_t(ConnectivityCoder::TreeFirst);
-  const bool arithmetic = coder == uint8_t(ConnectivityCoder::Arithmetic) || tree_first;
+  // 2 in tree first (the child bits; lengths may cost nothing). The
+  // context-modelled coder sends nothing for a component's first node (a
+  // leaf) and for a split node with one legal length, and at least the left
+  // child bit for every other node.
+  const bool arithmetic = coder == uint8_t(ConnectivityCoder::Arithmetic) || tree_first || context;
   const uint64_t symbol_budget = arithmetic ? detail::max_decisions(payload_size) : 8 * payload_size;
-  if ((tree_first ? 2 : arithmetic ? 3 : 1) * nodes > symbol_budget ||
-      (coder != uint8_t(ConnectivityCoder::Huffman) && !tree_first && triangles - closed > symbol_budget))
+  const uint64_t free_nodes = context ? components + splits : 0;
+  if ((tree_first ? 2 : arithmetic && !context ? 3 : 1) * (nodes - std::min(nodes, free_nodes)) > symbol_budget ||
+      (coder != uint8_t(ConnectivityCoder::Huffman) && !tree_first && !context && triangles - closed > symbol_budget))
     r.fail("node count", std::to_string(nodes) + " nodes and " + std::to_string(triangles) +
                              " triangles cannot fit " + std::to_string(payload_size) + " payload bytes");
   layout.num_nodes = std::size_t(nodes);
@@ -173,6 +182,7 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
     case ConnectivityCoder::Huffman: reader = detail::huffman_node_reader(payload, layout.traversal); break;
     case ConnectivityCoder::Arithmetic: reader = detail::arithmetic_node_reader(payload, layout.traversal); break;
     case ConnectivityCoder::TreeFirst: reader = detail::tree_first_node_reader(payload, layout); break;
+    case ConnectivityCoder::Context: reader = detail::context_node_reader(payload, layout); break;
   }
   return layout.traversal == StripTraversal::Preorder ? detail::decode_preorder(layout, *reader, options.progress)
                                                       : detail::decode_postorder(layout, *reader, options.progress);

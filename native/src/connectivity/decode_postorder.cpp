@@ -48,6 +48,7 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
   std::vector<uint32_t> roots, removed;  // per component: root node, removed triangle (closed) or kNone
   std::vector<GateEntry> stack;
   std::size_t next_split = 0;
+  nodes.watch(mesh, node_first);
 
   std::size_t node = 0;
   for (std::size_t ci = 0; ci < layout.components.size(); ++ci) {

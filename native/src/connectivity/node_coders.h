@@ -26,6 +26,9 @@ struct StripSequence;
 CodedNodes encode_nodes_tree_first(const StripSequence& postorder, const std::vector<StripTree::Component>& components,
                                    bool no_valence_three = false);
 
+// Context-modelled (context_code.cpp): the same inputs as tree first.
+CodedNodes encode_nodes_context(const StripSequence& postorder, const StripTree& tree);
+
 // Readers over a payload; they throw ParseError naming the node (in
 // `order`) when the payload ends early or holds an impossible symbol. The
 // payload must outlive the reader.
@@ -34,5 +37,6 @@ std::unique_ptr<StripNodeReader> huffman_node_reader(std::span<const uint8_t> pa
 std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t> payload, StripTraversal order);
 // Postorder only; `layout` (components, splits) must outlive the reader.
 std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
+std::unique_ptr<StripNodeReader> context_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
 
 }  // namespace surfvol::detail

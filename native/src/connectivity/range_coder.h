@@ -26,17 +26,24 @@ inline constexpr uint32_t kTop = 1u << 24;
 // decoder allocate for) millions of nodes.
 inline constexpr uint64_t max_decisions(uint64_t bytes) { return 364 * (bytes + 1); }
 
+// The probability range of max_decisions, for coders that bring their own
+// probability (context_code.cpp mixes several models).
+inline constexpr uint32_t kMinP0 = 31, kMaxP0 = (1u << kModelBits) - 31;
+
 class RangeEncoder {
  public:
   void encode(BitModel& m, bool bit) {
-    const uint32_t bound = (range_ >> kModelBits) * m.p0;
+    encode_with(m.p0, bit);
+    m.p0 = bit ? uint16_t(m.p0 - (m.p0 >> kAdaptShift)) : uint16_t(m.p0 + (((1u << kModelBits) - m.p0) >> kAdaptShift));
+  }
+  // A bit with P(0) = p0 / 2^11, p0 in [kMinP0, kMaxP0].
+  void encode_with(uint32_t p0, bool bit) {
+    const uint32_t bound = (range_ >> kModelBits) * p0;
     if (!bit) {
       range_ = bound;
-      m.p0 = uint16_t(m.p0 + (((1u << kModelBits) - m.p0) >> kAdaptShift));
     } else {
       low_ += bound;
       range_ -= bound;
-      m.p0 = uint16_t(m.p0 - (m.p0 >> kAdaptShift));
     }
     while (range_ < kTop) {
       range_ <<= 8;
@@ -91,16 +98,19 @@ class RangeDecoder {
     for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | next_byte();
   }
   bool decode(BitModel& m) {
-    const uint32_t bound = (range_ >> kModelBits) * m.p0;
+    const bool bit = decode_with(m.p0);
+    m.p0 = bit ? uint16_t(m.p0 - (m.p0 >> kAdaptShift)) : uint16_t(m.p0 + (((1u << kModelBits) - m.p0) >> kAdaptShift));
+    return bit;
+  }
+  bool decode_with(uint32_t p0) {
+    const uint32_t bound = (range_ >> kModelBits) * p0;
     bool bit;
     if (code_ < bound) {
       range_ = bound;
-      m.p0 = uint16_t(m.p0 + (((1u << kModelBits) - m.p0) >> kAdaptShift));
       bit = false;
     } else {
       code_ -= bound;
       range_ -= bound;
-      m.p0 = uint16_t(m.p0 - (m.p0 >> kAdaptShift));
       bit = true;
     }
     while (range_ < kTop) {

@@ -58,6 +58,10 @@ class StripAssembler {
   // its half-edge 0 twin of the gate. False unless that loop has exactly 3 edges.
   bool close_with_triangle(uint32_t t, int32_t gate);
 
+  // Along a boundary loop (h must be a boundary half-edge).
+  int32_t next_boundary(int32_t h) const { return next_[std::size_t(h)]; }
+  int32_t prev_boundary(int32_t h) const { return prev_[std::size_t(h)]; }
+
   // Boundary half-edges left (all loops).
   std::size_t boundary_halfedges() const { return boundary_; }
 

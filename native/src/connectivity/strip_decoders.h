@@ -11,6 +11,8 @@
 
 namespace surfvol::detail {
 
+class StripAssembler;
+
 struct StripNodeSymbol {
   uint32_t length = 0;
   uint8_t children = 0;
@@ -24,6 +26,13 @@ class StripNodeReader {
   // Node `index` (stream order). Throws ParseError if the input is exhausted
   // or the length is not in [1, max_length].
   virtual StripNodeSymbol next(std::size_t index, std::size_t max_length) = 0;
+  // The postorder decoder shows its partly assembled mesh and the first
+  // triangle of every node decoded so far (both outlive the reader's use),
+  // for coders whose contexts come from the mesh (context_code.cpp).
+  virtual void watch(const StripAssembler& mesh, const std::vector<uint32_t>& node_first) {
+    (void)mesh;
+    (void)node_first;
+  }
 };
 
 // Everything but the node symbols, with node indices (splits' node and
@@ -90,7 +99,6 @@ inline const char* traversal_name(StripTraversal t) { return t == StripTraversal
 // in output order), checks that the result is simplicial and has the
 // header's vertex count. node_first: first triangle of each node (stream
 // order, increasing), to name the node of an offending triangle.
-class StripAssembler;
 DecodedConnectivity finish_decoding(const StripStreamLayout& layout, StripAssembler& mesh,
                                     std::span<const uint32_t> order, std::span<const uint32_t> node_first);
 
