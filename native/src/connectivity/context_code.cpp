@@ -101,8 +101,8 @@ struct ContextModels {
   // Unary offset bits: type, set class, position (capped at 3), then the
   // mesh runs (see NodeCoder::runs).
   Counter unary_history[4][3][4][1 << kHistory], unary_tree[4][3][4][4], unary_fit[4][4][5][5],
-      unary_runs[4][3][kRunCap + 1][kRunCap + 1];
-  Mixer<4> unary_mix[4][3][4];
+      unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5];
+  Mixer<5> unary_mix[4][3][4];
   uint32_t history = 0;
 };
 
@@ -169,6 +169,8 @@ class NodeCoder {
   const StripAssembler* mesh_ = nullptr;
   const std::vector<uint32_t>* first_ = nullptr;
   uint32_t run_a_ = 0, run_b_ = 0;
+  static constexpr uint32_t kFanCap = 12;
+  uint8_t fans_a_[kFanCap] = {}, fans_b_[kFanCap] = {};
 
   bool child_bit(uint32_t k, std::size_t depth, bool value) {
     const SubtreeEntry& top = subtrees_.top(0);
@@ -190,11 +192,13 @@ class NodeCoder {
     // closes ceil(s/2) - 1 vertices, its right side floor(s/2).
     const uint32_t s = set.length(offset);
     const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
-    Counter* const in[4] = {&models_.unary_history[type][sc][position][models_.history],
+    Counter* const in[5] = {&models_.unary_history[type][sc][position][models_.history],
                             &models_.unary_tree[type][sc][position][rl],
                             &models_.unary_fit[type][position][fit(int64_t(run_a_) - (s + 1) / 2 + 1)]
                                               [fit(int64_t(run_b_) - s / 2)],
-                            &models_.unary_runs[type][sc][run_a_][run_b_]};
+                            &models_.unary_runs[type][sc][run_a_][run_b_],
+                            &models_.unary_stop[type][position][fan_class(fans_a_, (s + 1) / 2 - 1)]
+                                               [fan_class(fans_b_, s / 2)]};
     return mix(in, models_.unary_mix[type][sc][position], value);
   }
 
@@ -209,10 +213,31 @@ class NodeCoder {
   // boundary vertices in a row have >= 3 triangles (capped), from the gates.
   void runs() {
     run_a_ = run_b_ = 0;
+    std::fill(fans_a_, fans_a_ + kFanCap, uint8_t(4));
+    std::fill(fans_b_, fans_b_ + kFanCap, uint8_t(4));
     const SubtreeEntry& l = subtrees_.left();
     const SubtreeEntry& r = subtrees_.right();
     if (!l.nodes && !r.nodes) return;
-    runs_at(l.nodes ? l.root : r.root, r.nodes ? r.root : l.root, run_a_, run_b_);
+    const uint32_t a = l.nodes ? l.root : r.root, b = r.nodes ? r.root : l.root;
+    runs_at(a, b, run_a_, run_b_);
+    const int32_t gate_a = strip_gate((*first_)[a]), gate_b = strip_gate((*first_)[b]);
+    if (mesh_->is_boundary(gate_a)) {
+      int32_t h = mesh_->next_boundary(gate_a);
+      for (uint32_t i = 0; i < kFanCap; ++i, h = mesh_->next_boundary(h)) fans_a_[i] = fan(h);
+    }
+    if (mesh_->is_boundary(gate_b)) {
+      int32_t h = gate_b;
+      for (uint32_t i = 0; i < kFanCap; ++i, h = mesh_->prev_boundary(h)) fans_b_[i] = fan(h);
+    }
+  }
+  static uint32_t fan_class(const uint8_t* fans, uint32_t i) { return i < kFanCap ? fans[i] : 4; }
+  // Triangles at the start vertex of boundary half-edge h, 0..3 for 1, 2, 3, 4+.
+  uint8_t fan(int32_t h) const {
+    const std::span<const int32_t> twin = mesh_->twins();
+    auto before = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
+    uint8_t n = 0;
+    for (int32_t c = twin[std::size_t(before(h))]; c >= 0 && n < 3; c = twin[std::size_t(before(c))]) ++n;
+    return n;
   }
   void runs_at(uint32_t a, uint32_t b, uint32_t& run_a, uint32_t& run_b) const {
     run_a = run_b = 0;
