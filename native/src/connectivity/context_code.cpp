@@ -96,13 +96,13 @@ constexpr uint32_t kRunCap = 7;
 struct ContextModels {
   // Child bits: 0..2 left (depth class), 3 right after a left one, 4..6 right alone (depth class).
   Counter child_history[7][1 << kHistory], child_tree[7][4][4][4], child_prev[7][8],
-      child_runs[7][kRunCap + 1][kRunCap + 1];
-  Mixer<4> child_mix[7];
+      child_runs[7][kRunCap + 1][kRunCap + 1], child_fans[7][4][4][4][4];
+  Mixer<5> child_mix[7];
   // Unary offset bits: type, set class, position (capped at 3), then the
   // mesh runs (see NodeCoder::runs).
   Counter unary_history[4][3][4][1 << kHistory], unary_tree[4][3][4][4], unary_fit[4][4][5][5],
-      unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5];
-  Mixer<5> unary_mix[4][3][4];
+      unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
+  Mixer<6> unary_mix[4][3][4];
   uint32_t history = 0;
 };
 
@@ -177,9 +177,21 @@ class NodeCoder {
     const uint8_t second = depth > 1 ? subtrees_.top(1).root_children : 0;
     uint32_t ra = 0, rb = 0;
     runs_at(top.root, top.root, ra, rb);
-    Counter* const in[4] = {&models_.child_history[k][models_.history],
+    uint8_t f[4] = {0, 0, 0, 0};
+    if (mesh_) {
+      const int32_t gate = strip_gate((*first_)[top.root]);
+      if (mesh_->is_boundary(gate)) {
+        const int32_t after = mesh_->next_boundary(gate), before = mesh_->prev_boundary(gate);
+        f[0] = fan(gate);
+        f[1] = fan(after);
+        f[2] = fan(before);
+        f[3] = fan(mesh_->next_boundary(after));
+      }
+    }
+    Counter* const in[5] = {&models_.child_history[k][models_.history],
                             &models_.child_tree[k][top.root_children][length_class(top.root_length)][second],
-                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb]};
+                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb],
+                            &models_.child_fans[k][f[0]][f[1]][f[2]][f[3]]};
     return mix(in, models_.child_mix[k], value);
   }
   // Unary bit `offset` (is the offset larger?) of a node with legal set `set`.
@@ -192,13 +204,15 @@ class NodeCoder {
     // closes ceil(s/2) - 1 vertices, its right side floor(s/2).
     const uint32_t s = set.length(offset);
     const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
-    Counter* const in[5] = {&models_.unary_history[type][sc][position][models_.history],
+    Counter* const in[6] = {&models_.unary_history[type][sc][position][models_.history],
                             &models_.unary_tree[type][sc][position][rl],
                             &models_.unary_fit[type][position][fit(int64_t(run_a_) - (s + 1) / 2 + 1)]
                                               [fit(int64_t(run_b_) - s / 2)],
                             &models_.unary_runs[type][sc][run_a_][run_b_],
                             &models_.unary_stop[type][position][fan_class(fans_a_, (s + 1) / 2 - 1)]
-                                               [fan_class(fans_b_, s / 2)]};
+                                               [fan_class(fans_b_, s / 2)],
+                            &models_.unary_stop2[type][fan_class(fans_a_, (s + 1) / 2 - 2)][fan_class(fans_a_, (s + 1) / 2 - 1)]
+                                                [fan_class(fans_b_, s / 2 - 1)][fan_class(fans_b_, s / 2)]};
     return mix(in, models_.unary_mix[type][sc][position], value);
   }
 
