@@ -186,8 +186,8 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
     for (ConnectivityCoder coder : kCoders)
       for (StripTraversal order : kTraversals)
         streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, order}));
-    streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,
-                                                {ConnectivityCoder::TreeFirst, StripTraversal::Postorder}));
+    for (ConnectivityCoder coder : {ConnectivityCoder::TreeFirst, ConnectivityCoder::Context})
+      streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, StripTraversal::Postorder}));
   }
   std::mt19937 rng(seed);
   long rejected = 0, accepted = 0;

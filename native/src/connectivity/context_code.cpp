@@ -334,8 +334,10 @@ class ContextNodeWriter final : public StripNodeReader {
       : post_(post), coder_(bits_, layout.components, layout.splits) {}
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
+    ++coded_;
     return coder_.code(index, {post_.lengths[index], post_.children[index]}, max_length);
   }
+  std::size_t coded() const { return coded_; }
   void watch(const StripAssembler& mesh, const std::vector<uint32_t>& node_first) override {
     coder_.watch(mesh, node_first);
   }
@@ -343,6 +345,7 @@ class ContextNodeWriter final : public StripNodeReader {
 
  private:
   const StripSequence& post_;
+  std::size_t coded_ = 0;
   EncoderBits bits_;
   NodeCoder<EncoderBits> coder_;
 };
@@ -359,7 +362,15 @@ CodedNodes encode_nodes_context(const StripSequence& post, const StripTree& tree
   layout.num_vertices = tree.num_vertices;
   layout.isolated_vertices = tree.isolated_vertices;
   ContextNodeWriter writer(post, layout);
-  decode_postorder(layout, writer, {});  // the mesh the decoder will see; the result is not needed
+  try {
+    decode_postorder(layout, writer, {});  // the mesh the decoder will see; the result is not needed
+  } catch (const ParseError& e) {
+    // Theorem 4.2 admits trees with double edges (docs/connectivity.md),
+    // found only once all nodes are assembled: the stream is complete, and
+    // its decoder refuses it exactly as every other coder's.
+    if (writer.coded() != post.lengths.size())
+      throw InvalidInput(std::string("cannot code this strip tree with contexts: ") + e.what());
+  }
   CodedNodes coded;
   coded.bytes = writer.finish();
   coded.payload_bits = 8 * coded.bytes.size();
