@@ -30,8 +30,10 @@ STRIP_COLOR = "strip_color"  # CORNER, FLOAT_COLOR: a hue per strip, darker towa
 
 CODERS = (
     ('ARITHMETIC', "F&AC (arithmetic)", "FIXED bits through an adaptive binary arithmetic coder"),
+    ('CONTEXT', "Context", "Tree first with contexts from the partly decoded mesh and the tree, mixed "
+     "(beyond the thesis): the smallest files; needs the postorder traversal"),
     ('TREE_FIRST', "Tree First", "Child bits, then the length's offset among the legal lengths, arithmetic coded "
-     "(thesis 4.3.4): the smallest files; needs the postorder traversal"),
+     "(thesis 4.3.4); needs the postorder traversal"),
     ('HUFFMAN', "HC (Huffman)", "Huffman code of the node symbols 4 length + children"),
     ('FIXED', "FIXED", "Fixed code: length in unary, then the open child bits; under 4 bits per vertex"),
 )

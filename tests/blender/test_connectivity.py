@@ -79,7 +79,7 @@ def import_svc(path):
 
 
 @pytest.mark.parametrize("name", ["fandisk", "eight", "mech-holes-shark"])  # genus 0, genus 2, holes
-@pytest.mark.parametrize("coder", ["ARITHMETIC", "HUFFMAN", "FIXED", "TREE_FIRST"])
+@pytest.mark.parametrize("coder", ["ARITHMETIC", "HUFFMAN", "FIXED", "TREE_FIRST", "CONTEXT"])
 def test_round_trip_gives_the_same_triangles(addon, surfvol, tmp_path, name, coder):
     original = shared_mesh(addon, surfvol, name)
     path = tmp_path / f"{name}.svc"
@@ -191,11 +191,12 @@ def test_missing_file_is_refused(addon, tmp_path):
     assert nothing_created(before)
 
 
-def test_tree_first_needs_postorder(addon, tmp_path):
+@pytest.mark.parametrize("coder, name", [('TREE_FIRST', "tree-first"), ('CONTEXT', "context-modelled")])
+def test_tree_coders_need_postorder(addon, tmp_path, coder, name):
     support.torus(1.0, 0.25, 24, 8)
     path = tmp_path / "torus.svc"
-    with pytest.raises(RuntimeError, match="the tree-first coder needs the postorder traversal"):
-        bpy.ops.surfvol.export_svc(filepath=str(path), coder='TREE_FIRST', traversal='PREORDER')
+    with pytest.raises(RuntimeError, match=f"the {name} coder needs the postorder traversal"):
+        bpy.ops.surfvol.export_svc(filepath=str(path), coder=coder, traversal='PREORDER')
     assert not path.exists()
 
 

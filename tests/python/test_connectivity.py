@@ -50,6 +50,24 @@ def test_tree_first_round_trip_and_size(meshes, tmp_path, name):
     assert info["coder"] == "tree_first" and np.array_equal(T2, T)
 
 
+@pytest.mark.parametrize("name", ["fandisk", "eight", "turbine", "mech-holes-shark"])
+def test_context_round_trip_and_size(meshes, tmp_path, name):
+    V, F = surfvol.read_mesh(str(meshes / f"{name}.off"))
+    e = surfvol.encode_connectivity(V, F, coder="context")
+    T, n = surfvol.decode_connectivity(e.stream)
+    rows = F[e.face_order]
+    k = e.face_rotation.astype(np.int64)
+    r = np.arange(len(F))
+    np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
+    assert e.payload_bits <= surfvol.encode_connectivity(V, F, coder="tree_first").payload_bits
+    with pytest.raises(surfvol.InvalidInput, match="context-modelled coder needs the postorder traversal"):
+        surfvol.encode_connectivity(V, F, coder="context", traversal="preorder")
+    path = str(tmp_path / f"{name}.svc")
+    surfvol.write_svc(path, V, F, coder="context", position_bits=0)
+    _, T2, info = surfvol.read_svc(path)
+    assert info["coder"] == "context" and np.array_equal(T2, T)
+
+
 def test_stream_sizes_and_topology_counts(meshes):
     V, F = surfvol.read_mesh(str(meshes / "turbine.off"))  # genus 11
     e = surfvol.encode_connectivity(V, F, coder="fixed")
@@ -137,6 +155,22 @@ def test_cli_conn_encode_decode_strips(cli, meshes, tmp_path):
     strips = json.loads(p.stdout)
     s = surfvol.stripify(V, F)
     assert strips["cost"] == s.cost and strips["strips"] == s.strips and strips["saving"] == pytest.approx(s.saving)
+
+
+def test_cli_conn_context_coder(cli, meshes, tmp_path):
+    import json
+    import subprocess
+
+    src, svc = meshes / "fandisk.off", tmp_path / "fandisk.svc"
+    p = subprocess.run([cli, "conn", "encode", str(src), str(svc), "--coder", "context", "--position-bits", "0",
+                        "--json"], capture_output=True, text=True, check=True)
+    V, F = surfvol.read_mesh(str(src))
+    assert json.loads(p.stdout)["coder"] == "context"
+    surfvol.write_svc(str(tmp_path / "same.svc"), V, F, coder="context", position_bits=0)
+    assert svc.read_bytes() == (tmp_path / "same.svc").read_bytes()
+    p = subprocess.run([cli, "conn", "decode", str(svc), str(tmp_path / "f.ply"), "--json"], capture_output=True,
+                       text=True, check=True)
+    assert json.loads(p.stdout)["coder"] == "context"
 
 
 def test_cli_conn_errors(cli, tmp_path):
