@@ -169,9 +169,10 @@ int main(int argc, char** argv) {
     std::sort(paths.begin(), paths.end());
   }
   std::printf("Measured %s, best of %d runs (CPU time).\n\n", machine().c_str(), repeat);
-  std::printf("| mesh | V | T | splits | FIXED | HC | F&AC | best stream | Draco valence | meshopt codec | "
-              "encode M tri/s | decode M tri/s | Draco enc / dec M tri/s |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| mesh | V | T | splits | FIXED | HC | F&AC | tree first | context | best stream | Draco valence | "
+              "meshopt codec | encode M tri/s | decode M tri/s | context enc / dec M tri/s | Draco enc / dec M tri/s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  int payload_wins = 0, stream_wins = 0, meshes = 0;
   struct StripRow {
     std::string name;
     std::size_t t, ours_greedy, ours_optimal, strips, swaps, meshopt_restart, meshopt_degenerate, ours_joined;
@@ -187,8 +188,8 @@ int main(int argc, char** argv) {
     const double encode_s = best_of(repeat, [&] { encoded = encode_connectivity(view); });
     const StripTreeEncoding& e = encoded.encoding;
     const std::vector<uint8_t>& stream = encoded.stream;
-    double payload[3], best_stream = 1e300;
-    for (int c = 0; c < 3; ++c) {
+    double payload[5], best_stream = 1e300;
+    for (int c = 0; c < 5; ++c) {
       ConnectivityStreamSizes sizes;
       const std::vector<uint8_t> s = write_connectivity_stream(e.tree, {ConnectivityCoder(c), StripTraversal::Postorder}, &sizes);
       payload[c] = double(sizes.payload_bits) / v;
@@ -197,13 +198,26 @@ int main(int argc, char** argv) {
     DecodedConnectivity d;
     const double decode_s = best_of(repeat, [&] { d = decode_connectivity_stream(stream); });
     if (d.triangles.size() != view.triangles.size()) throw Error("round trip failed: " + path);
+    // The context-modelled coder, the same way (it assembles the mesh while encoding).
+    ConnectivityEncodeOptions context_options;
+    context_options.stream = {ConnectivityCoder::Context, StripTraversal::Postorder};
+    EncodedConnectivity context;
+    const double context_encode_s = best_of(repeat, [&] { context = encode_connectivity(view, context_options); });
+    DecodedConnectivity dc;
+    const double context_decode_s = best_of(repeat, [&] { dc = decode_connectivity_stream(context.stream); });
+    if (dc.triangles != d.triangles) throw Error("context round trip failed: " + path);
     const DracoResult draco = run_draco(m, repeat);
     const MeshoptResult meshopt = run_meshopt(m);
     const std::string name = std::filesystem::path(path).stem().string();
-    std::printf("| %s | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f / %.1f |\n",
+    const double draco_bpv = 8.0 * double(draco.connectivity_bytes) / v;
+    ++meshes;
+    payload_wins += *std::min_element(payload, payload + 5) <= draco_bpv;
+    stream_wins += best_stream <= draco_bpv;
+    std::printf("| %s | %zu | %zu | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f / %.1f | "
+                "%.1f / %.1f |\n",
                 name.c_str(), view.num_vertices(), view.num_triangles(), e.tree.splits.size(), payload[0], payload[1],
-                payload[2], best_stream, 8.0 * double(draco.connectivity_bytes) / v,
-                8.0 * double(meshopt.index_codec_bytes) / v, t / encode_s / 1e6, t / decode_s / 1e6,
+                payload[2], payload[3], payload[4], best_stream, draco_bpv, 8.0 * double(meshopt.index_codec_bytes) / v,
+                t / encode_s / 1e6, t / decode_s / 1e6, t / context_encode_s / 1e6, t / context_decode_s / 1e6,
                 t / draco.encode_s / 1e6, t / draco.decode_s / 1e6);
     Stripification greedy, optimal;
     const double greedy_s = best_of(repeat, [&] { greedy = stripify(view, e, StripExtension::Greedy); });
@@ -212,6 +226,8 @@ int main(int argc, char** argv) {
                           meshopt.strip_restart, meshopt.strip_degenerate, join_strips(optimal).size(),
                           1e3 * greedy_s, 1e3 * optimal_s});
   }
+  std::printf("\nBest payload <= Draco valence on %d of %d meshes, best whole stream on %d of %d.\n", payload_wins, meshes,
+              stream_wins, meshes);
   std::printf("\nStripification: vertices sent and saving against 3 per triangle.\n\n");
   std::printf("| mesh | T | greedy (4.4) | optimal | strips | swaps | meshopt restart | meshopt degenerate | ours joined | ms greedy / optimal |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");

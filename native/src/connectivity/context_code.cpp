@@ -54,6 +54,14 @@ int squash(int d) {
   return (t[i] * (128 - w) + t[i + 1] * w + 64) >> 7;
 }
 
+struct SquashTable {
+  int16_t v[4095];  // squash(d) for d in [-2047, 2047]
+  SquashTable() {
+    for (int d = -2047; d <= 2047; ++d) v[d + 2047] = int16_t(squash(d));
+  }
+};
+const SquashTable kSquash;
+
 struct StretchTable {
   int16_t v[4096];
   StretchTable() {
@@ -67,15 +75,23 @@ const StretchTable kStretch;
 
 // An adaptive P(1) that learns fast at first (rate 1/(n + 1.5)) and then
 // at 1/kLimit.
+constexpr int kCounterLimit = 250;
+struct RateTable {
+  int32_t v[kCounterLimit + 1];  // 2^16 / (n + 1.5)
+  RateTable() {
+    for (int n = 0; n <= kCounterLimit; ++n) v[n] = (2 << 16) / (2 * n + 3);
+  }
+};
+const RateTable kRate;
+
 struct Counter {
   uint16_t p = 1u << 15;
   uint8_t n = 0;
   int stretch() const { return kStretch.v[p >> 4]; }
   void update(bool bit) {
-    static constexpr int kLimit = 250;
     const int target = bit ? 65535 : 0;
-    p = uint16_t(p + (target - int(p)) * 2 / (2 * n + 3));
-    if (n < kLimit) ++n;
+    p = uint16_t(int(p) + (((target - int(p)) * kRate.v[n]) >> 16));
+    if (n < kCounterLimit) ++n;
   }
 };
 
@@ -90,7 +106,7 @@ struct Mixer {
 };
 
 constexpr int kHistory = 8;
-constexpr uint32_t kRunCap = 7;
+constexpr uint32_t kRunCap = 7, kChildRunCap = 3;
 
 // Everything adaptive; all start at P = 1/2.
 struct ContextModels {
@@ -122,6 +138,7 @@ class NodeCoder {
   // Node `index` in postorder. The encoder passes the true symbol; the
   // decoder passes anything and gets the decoded one (or a ParseError).
   StripNodeSymbol code(std::size_t index, StripNodeSymbol s, std::size_t max_length) {
+    node_ = index;
     if (layout_.starts_component(index)) subtrees_.new_component();
     const bool split = layout_.is_split(index);
     const std::size_t depth = subtrees_.depth();
@@ -144,7 +161,6 @@ class NodeCoder {
     // The offset in truncated unary (no end mark after the last legal length).
     const uint32_t target = count > 1 ? set.offset(s.length) : 0;  // the encoder's; ignored when decoding
     uint32_t offset = 0;
-    if (count > 1) runs();
     while (offset + 1 < count && unary_bit(set, set_class(count), offset, offset < target)) {
       ++offset;
       if (bits_.failed()) break;  // a run past the input: bounded by the payload
@@ -168,84 +184,70 @@ class NodeCoder {
   uint32_t previous_offset_ = 0;
   const StripAssembler* mesh_ = nullptr;
   const std::vector<uint32_t>* first_ = nullptr;
-  uint32_t run_a_ = 0, run_b_ = 0;
+
+  // The boundary of a waiting subtree on one side of its gate: "after" runs
+  // from the gate's end vertex forwards along the loop, "before" from its
+  // start vertex backwards. Triangle counts are found lazily, as far as a
+  // context asks.
   static constexpr uint32_t kFanCap = 12;
-  uint8_t fans_a_[kFanCap] = {}, fans_b_[kFanCap] = {};
+  struct Side {
+    int32_t h = -1;  // the next boundary half-edge to look at, -1: none
+    bool forward = true;
+    uint32_t known = 0;
+    int32_t run = -1;  // run(), once asked, up to run_cap
+    uint32_t run_cap = 0;
+    uint8_t fans[kFanCap] = {};
+  };
+  struct GateSides {
+    uint32_t root = UINT32_MAX;
+    std::size_t node = SIZE_MAX;  // the node being coded when these were made
+    Side after, before;
+  };
+  GateSides cache_[2];
+  std::size_t node_ = 0;
 
-  bool child_bit(uint32_t k, std::size_t depth, bool value) {
-    const SubtreeEntry& top = subtrees_.top(0);
-    const uint8_t second = depth > 1 ? subtrees_.top(1).root_children : 0;
-    uint32_t ra = 0, rb = 0;
-    runs_at(top.root, top.root, ra, rb);
-    uint8_t f[4] = {0, 0, 0, 0};
-    if (mesh_) {
-      const int32_t gate = strip_gate((*first_)[top.root]);
-      if (mesh_->is_boundary(gate)) {
-        const int32_t after = mesh_->next_boundary(gate), before = mesh_->prev_boundary(gate);
-        f[0] = fan(gate);
-        f[1] = fan(after);
-        f[2] = fan(before);
-        f[3] = fan(mesh_->next_boundary(after));
-      }
+  // The sides of the gate of waiting subtree `root`, made once per node.
+  GateSides& sides(uint32_t root) {
+    for (GateSides& g : cache_)
+      if (g.root == root && g.node == node_) return g;
+    GateSides& g = cache_[0].node == node_ ? cache_[1] : cache_[0];
+    g = GateSides{};
+    g.root = root;
+    g.node = node_;
+    g.after.forward = true;
+    g.before.forward = false;
+    const int32_t gate = strip_gate((*first_)[root]);
+    // A waiting subtree's gate is on the boundary in every valid stream;
+    // the check keeps corrupt ones away from stale loop links.
+    if (mesh_ && mesh_->is_boundary(gate)) {
+      g.after.h = mesh_->next_boundary(gate);
+      g.before.h = gate;
     }
-    Counter* const in[5] = {&models_.child_history[k][models_.history],
-                            &models_.child_tree[k][top.root_children][length_class(top.root_length)][second],
-                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb],
-                            &models_.child_fans[k][f[0]][f[1]][f[2]][f[3]]};
-    return mix(in, models_.child_mix[k], value);
+    return g;
   }
-  // Unary bit `offset` (is the offset larger?) of a node with legal set `set`.
-  bool unary_bit(const LegalSet& set, uint32_t sc, uint32_t offset, bool value) {
-    const uint8_t type = set.children;
-    const uint32_t position = std::min<uint32_t>(offset, 3);
-    const SubtreeEntry& ref = type == strip_children::R ? subtrees_.right() : subtrees_.left();
-    const uint32_t rl = ref.nodes ? length_class(ref.root_length) : 0;
-    // How the runs fit a strip of this offset's length: its left side
-    // closes ceil(s/2) - 1 vertices, its right side floor(s/2).
-    const uint32_t s = set.length(offset);
-    const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
-    Counter* const in[6] = {&models_.unary_history[type][sc][position][models_.history],
-                            &models_.unary_tree[type][sc][position][rl],
-                            &models_.unary_fit[type][position][fit(int64_t(run_a_) - (s + 1) / 2 + 1)]
-                                              [fit(int64_t(run_b_) - s / 2)],
-                            &models_.unary_runs[type][sc][run_a_][run_b_],
-                            &models_.unary_stop[type][position][fan_class(fans_a_, (s + 1) / 2 - 1)]
-                                               [fan_class(fans_b_, s / 2)],
-                            &models_.unary_stop2[type][fan_class(fans_a_, (s + 1) / 2 - 2)][fan_class(fans_a_, (s + 1) / 2 - 1)]
-                                                [fan_class(fans_b_, s / 2 - 1)][fan_class(fans_b_, s / 2)]};
-    return mix(in, models_.unary_mix[type][sc][position], value);
-  }
-
-  // The mesh context (the decoder's partly assembled mesh, as Draco's
-  // valence coder uses the valences): the strip's two sides will be zipped
-  // to the boundaries of its submeshes, the side after the gate of the left
-  // one (A) and the side before the gate of the right one (B; for one
-  // submesh both sides lie on it). A vertex the zipping closes ends with its
-  // triangles in the submesh plus about 3 of the strip, so on a regular
-  // mesh the strip runs along boundary vertices that already have >= 3
-  // triangles and stops before one with fewer. run_a_, run_b_: how many
-  // boundary vertices in a row have >= 3 triangles (capped), from the gates.
-  void runs() {
-    run_a_ = run_b_ = 0;
-    std::fill(fans_a_, fans_a_ + kFanCap, uint8_t(4));
-    std::fill(fans_b_, fans_b_ + kFanCap, uint8_t(4));
-    const SubtreeEntry& l = subtrees_.left();
-    const SubtreeEntry& r = subtrees_.right();
-    if (!l.nodes && !r.nodes) return;
-    const uint32_t a = l.nodes ? l.root : r.root, b = r.nodes ? r.root : l.root;
-    runs_at(a, b, run_a_, run_b_);
-    const int32_t gate_a = strip_gate((*first_)[a]), gate_b = strip_gate((*first_)[b]);
-    if (mesh_->is_boundary(gate_a)) {
-      int32_t h = mesh_->next_boundary(gate_a);
-      for (uint32_t i = 0; i < kFanCap; ++i, h = mesh_->next_boundary(h)) fans_a_[i] = fan(h);
+  // Triangles at the i-th vertex of a side: 0..3 for 1, 2, 3, 4+; 4 if unknown.
+  uint8_t fan_at(Side& side, uint32_t i) {
+    if (i < side.known) return side.fans[i];
+    if (i >= kFanCap || side.h < 0) return 4;
+    for (; side.known <= i; ++side.known) {
+      side.fans[side.known] = fan(side.h);
+      side.h = side.forward ? mesh_->next_boundary(side.h) : mesh_->prev_boundary(side.h);
     }
-    if (mesh_->is_boundary(gate_b)) {
-      int32_t h = gate_b;
-      for (uint32_t i = 0; i < kFanCap; ++i, h = mesh_->prev_boundary(h)) fans_b_[i] = fan(h);
-    }
+    return side.fans[i];
   }
-  static uint32_t fan_class(const uint8_t* fans, uint32_t i) { return i < kFanCap ? fans[i] : 4; }
-  // Triangles at the start vertex of boundary half-edge h, 0..3 for 1, 2, 3, 4+.
+  // How many vertices in a row from the gate have >= 3 triangles (capped).
+  // (Capped at `cap`; asking again with a larger cap walks on.)
+  uint32_t run(Side& side, uint32_t cap = kRunCap) {
+    if (side.run < 0 || (uint32_t(side.run) == side.run_cap && side.run_cap < cap)) {
+      uint32_t r = side.run < 0 ? 0 : uint32_t(side.run);
+      for (uint8_t f; r < cap && (f = fan_at(side, r)) >= 2 && f < 4;) ++r;
+      side.run = int32_t(r);
+      side.run_cap = cap;
+    }
+    return std::min<uint32_t>(uint32_t(side.run), cap);
+  }
+  // Triangles at the start vertex of boundary half-edge h (classes as fan_at):
+  // turn around it (the corner after c is the twin of the edge before c).
   uint8_t fan(int32_t h) const {
     const std::span<const int32_t> twin = mesh_->twins();
     auto before = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
@@ -253,25 +255,57 @@ class NodeCoder {
     for (int32_t c = twin[std::size_t(before(h))]; c >= 0 && n < 3; c = twin[std::size_t(before(c))]) ++n;
     return n;
   }
-  void runs_at(uint32_t a, uint32_t b, uint32_t& run_a, uint32_t& run_b) const {
-    run_a = run_b = 0;
-    if (!mesh_) return;
-    const int32_t gate_a = strip_gate((*first_)[a]), gate_b = strip_gate((*first_)[b]);
-    // A waiting subtree's gate is on the boundary in every valid stream;
-    // the check keeps corrupt ones away from stale loop links.
-    if (mesh_->is_boundary(gate_a))
-      for (int32_t h = mesh_->next_boundary(gate_a); run_a < kRunCap && three_triangles(h); h = mesh_->next_boundary(h))
-        ++run_a;
-    if (mesh_->is_boundary(gate_b))
-      for (int32_t h = gate_b; run_b < kRunCap && three_triangles(h); h = mesh_->prev_boundary(h)) ++run_b;
+
+  bool child_bit(uint32_t k, std::size_t depth, bool value) {
+    const SubtreeEntry& top = subtrees_.top(0);
+    const uint8_t second = depth > 1 ? subtrees_.top(1).root_children : 0;
+    // The mesh around the gate of the subtree this node would take first.
+    GateSides& g = sides(top.root);
+    const uint32_t ra = std::min<uint32_t>(run(g.after, kChildRunCap), kChildRunCap),
+                   rb = std::min<uint32_t>(run(g.before, kChildRunCap), kChildRunCap);
+    const uint8_t f[4] = {fan_at(g.before, 0), fan_at(g.after, 0), fan_at(g.before, 1), fan_at(g.after, 1)};
+    Counter* const in[5] = {&models_.child_history[k][models_.history],
+                            &models_.child_tree[k][top.root_children][length_class(top.root_length)][second],
+                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb],
+                            &models_.child_fans[k][std::min<uint8_t>(f[0], 3)][std::min<uint8_t>(f[1], 3)]
+                                               [std::min<uint8_t>(f[2], 3)][std::min<uint8_t>(f[3], 3)]};
+    return mix(in, models_.child_mix[k], value);
   }
-  // Whether the start vertex of boundary half-edge h has >= 3 triangles:
-  // turn twice around it (corner after c: twin of the edge before c).
-  bool three_triangles(int32_t h) const {
-    const std::span<const int32_t> twin = mesh_->twins();
-    auto before = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
-    const int32_t c = twin[std::size_t(before(h))];
-    return c >= 0 && twin[std::size_t(before(c))] >= 0;
+  // The mesh context of a length, from the decoder's partly assembled mesh
+  // (as Draco's valence coder uses the valences): the strip's left side
+  // will be zipped to the boundary after the gate of the left submesh (A),
+  // its right side to the boundary before the gate of the right one (B; with
+  // one submesh both sides lie on it). A vertex the zipping closes ends with
+  // its triangles in the submesh plus about 3 of the strip, so on a regular
+  // mesh the strip runs along vertices with >= 3 triangles and stops before
+  // one with fewer. A strip of length s closes ceil(s/2) - 1 vertices on
+  // side A and floor(s/2) on side B; the next vertex on each side is where
+  // it stops. Unary bit `offset` (is the offset larger?) asks about the
+  // length of that offset: the contexts are the runs of vertices with >= 3
+  // triangles against those counts, and the triangle counts at the stop
+  // vertices and the ones before them.
+  bool unary_bit(const LegalSet& set, uint32_t sc, uint32_t offset, bool value) {
+    const uint8_t type = set.children;
+    const uint32_t position = std::min<uint32_t>(offset, 3);
+    const SubtreeEntry& ref = type == strip_children::R ? subtrees_.right() : subtrees_.left();
+    const uint32_t rl = ref.nodes ? length_class(ref.root_length) : 0;
+    const SubtreeEntry& l = subtrees_.left();
+    const SubtreeEntry& r = subtrees_.right();
+    Side& a = sides(l.nodes ? l.root : r.root).after;
+    Side& b = sides(r.nodes ? r.root : l.root).before;
+    const uint32_t run_a = run(a), run_b = run(b);
+    const uint32_t s = set.length(offset), stop_a = (s + 1) / 2 - 1, stop_b = s / 2;
+    const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
+    // The vertex before a stop vertex; none (4) for the first one.
+    const auto before_stop = [&](Side& side, uint32_t stop) { return stop == 0 ? uint8_t(4) : fan_at(side, stop - 1); };
+    Counter* const in[6] = {&models_.unary_history[type][sc][position][models_.history],
+                            &models_.unary_tree[type][sc][position][rl],
+                            &models_.unary_fit[type][position][fit(int64_t(run_a) - stop_a)][fit(int64_t(run_b) - stop_b)],
+                            &models_.unary_runs[type][sc][run_a][run_b],
+                            &models_.unary_stop[type][position][fan_at(a, stop_a)][fan_at(b, stop_b)],
+                            &models_.unary_stop2[type][before_stop(a, stop_a)][fan_at(a, stop_a)][before_stop(b, stop_b)]
+                                                [fan_at(b, stop_b)]};
+    return mix(in, models_.unary_mix[type][sc][position], value);
   }
 
   // One decision from N counters and their mixer.
@@ -283,7 +317,7 @@ class NodeCoder {
       st[i] = in[i]->stretch();
       dot += int64_t(m.weights[i]) * st[i];
     }
-    const int p1 = squash(int(std::clamp<int64_t>(dot >> 16, -2047, 2047)));
+    const int p1 = kSquash.v[std::clamp<int64_t>(dot >> 16, -2047, 2047) + 2047];
     const auto p0 = std::clamp<uint32_t>(uint32_t((4096 - p1) >> 1), kMinP0, kMaxP0);
     const bool b = bits_.code(p0, value);
     const int err = (b ? 4096 : 0) - p1;
@@ -334,10 +368,9 @@ class ContextNodeWriter final : public StripNodeReader {
       : post_(post), coder_(bits_, layout.components, layout.splits) {}
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
-    ++coded_;
     return coder_.code(index, {post_.lengths[index], post_.children[index]}, max_length);
   }
-  std::size_t coded() const { return coded_; }
+
   void watch(const StripAssembler& mesh, const std::vector<uint32_t>& node_first) override {
     coder_.watch(mesh, node_first);
   }
@@ -345,7 +378,6 @@ class ContextNodeWriter final : public StripNodeReader {
 
  private:
   const StripSequence& post_;
-  std::size_t coded_ = 0;
   EncoderBits bits_;
   NodeCoder<EncoderBits> coder_;
 };
@@ -362,15 +394,10 @@ CodedNodes encode_nodes_context(const StripSequence& post, const StripTree& tree
   layout.num_vertices = tree.num_vertices;
   layout.isolated_vertices = tree.isolated_vertices;
   ContextNodeWriter writer(post, layout);
-  try {
-    decode_postorder(layout, writer, {});  // the mesh the decoder will see; the result is not needed
-  } catch (const ParseError& e) {
-    // Theorem 4.2 admits trees with double edges (docs/connectivity.md),
-    // found only once all nodes are assembled: the stream is complete, and
-    // its decoder refuses it exactly as every other coder's.
-    if (writer.coded() != post.lengths.size())
-      throw InvalidInput(std::string("cannot code this strip tree with contexts: ") + e.what());
-  }
+  // The mesh the decoder will see, without its final numbering (a tree with
+  // a double edge, which Theorem 4.2 admits, is coded and then refused by
+  // the decoder, exactly as with every other coder).
+  decode_postorder(layout, writer, {}, false);
   CodedNodes coded;
   coded.bytes = writer.finish();
   coded.payload_bits = 8 * coded.bytes.size();

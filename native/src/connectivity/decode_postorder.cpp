@@ -34,7 +34,7 @@ constexpr uint32_t kNone = UINT32_MAX;
 }  // namespace
 
 DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeReader& nodes,
-                                     const ProgressCallback& progress) {
+                                     const ProgressCallback& progress, bool finish) {
   const StripTraversal order = StripTraversal::Postorder;
   StripAssembler mesh(layout.num_triangles);
   const std::size_t n = layout.num_nodes;
@@ -141,6 +141,7 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
   if (mesh.num_triangles() != layout.num_triangles)
     throw ParseError("invalid connectivity code: " + std::to_string(mesh.num_triangles()) +
                      " triangles decoded, the header says " + std::to_string(layout.num_triangles));
+  if (!finish) return {};
 
   // Output order: per component the removed triangle, then the strips in
   // preorder (left before right).

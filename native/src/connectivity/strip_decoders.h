@@ -49,8 +49,10 @@ struct StripStreamLayout {
 
 DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeReader& nodes,
                                     const ProgressCallback& progress);
+// `finish` false: only assemble (the context coder's encoder, which needs
+// the decoder's mesh, not its output); returns an empty result.
 DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeReader& nodes,
-                                     const ProgressCallback& progress);
+                                     const ProgressCallback& progress, bool finish = true);
 
 // Sizes of a subtree: nodes n, triangles t (sum of its lengths), splits.
 struct SubtreeCounts {
