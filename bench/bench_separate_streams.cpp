@@ -50,10 +50,11 @@ int main(int argc, char** argv) {
     write_connectivity_stream(e.tree, {ConnectivityCoder::Fixed, StripTraversal::Postorder}, &fixed);
     write_connectivity_stream(e.tree, {ConnectivityCoder::Arithmetic, StripTraversal::Postorder}, &lengths_first);
     char row[512];
-    std::snprintf(row, sizeof row, "| %s | %.1f%% | %.1f%% | %.2f | %.2f | %.2f | %.2f |\n",
+    std::snprintf(row, sizeof row, "| %s | %.1f%% | %.1f%% | %.2f | %.2f | %.1f%% | %.2f | %.2f | %.2f |\n",
                   std::filesystem::path(path).stem().c_str(), 100.0 * double(first.one_choice) / double(e.tree.num_nodes()),
                   100.0 * double(first.two_choices) / double(e.tree.num_nodes()), bpv(first.huffman),
-                  bpv(first.arithmetic), bpv(fixed.payload_bits), bpv(lengths_first.payload_bits));
+                  bpv(first.arithmetic), 100.0 * double(first.preorder_one_choice) / double(e.tree.num_nodes()),
+                  bpv(first.preorder_arithmetic), bpv(fixed.payload_bits), bpv(lengths_first.payload_bits));
     table_43.push_back(row);
     const ValenceThreeClearance cleared = clear_valence_three(mesh.view());
     std::string restricted = "n/a";
@@ -71,7 +72,8 @@ int main(int argc, char** argv) {
     table_436.push_back(row);
   }
   std::printf("\n| mesh | nodes with 1 legal length | with 2 | tree first post,H | tree first post (AC) | "
-              "lengths first (FIXED) | lengths first (F&AC) |\n|---|---:|---:|---:|---:|---:|---:|\n");
+              "pre: nodes with 1 | tree first pre (AC) | lengths first (FIXED) | lengths first (F&AC) |\n"
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& row : table_43) std::printf("%s", row.c_str());
   std::printf("\n| mesh | valence-3 removed | left | tree first | cleared: tree first, restricted sets | "
               "re-insertion | sum |\n|---|---:|---:|---:|---:|---:|---:|\n");

@@ -217,6 +217,36 @@ TEST(TreeFirst, OffsetsCostLessThanLengthsOnEverySharedMesh) {
   }
 }
 
+TEST(TreeFirst, PreorderSetsHoldEveryLength) {
+  // tree_first_sizes throws if a length lies outside its top-down set.
+  // (The sets are neither sub- nor supersets of the postorder ones: preorder
+  // knows the ancestors' lengths, postorder the descendants'.)
+  auto check = [](const StripTree& tree, const std::string& what) {
+    TreeFirstSizes sizes;
+    ASSERT_NO_THROW(sizes = tree_first_sizes(tree)) << what;
+    const auto leaves = std::count(tree.children.begin(), tree.children.end(), strip_children::E);
+    EXPECT_GE(sizes.preorder_one_choice, std::size_t(leaves)) << what;
+    EXPECT_GT(sizes.preorder_arithmetic, 0u) << what;
+  };
+  for (const std::string& path : test::shared_mesh_paths()) check(encode_strip_tree(test::mesh_at(path).view()).tree, path);
+  std::mt19937 rng(17);
+  for (int i = 0; i < 200; ++i) check(test::random_planar_tree(rng, 1 + rng() % 60, i % 2 == 0), "random tree");
+}
+
+TEST(TreeFirst, PreorderSetsByHand) {
+  // An S-node with two leaves: n = 3, no splits, so its subtree's lengths
+  // add up to at most 2 * 3 - 1 = 5: the root may be 1, 2 or 3 (3 choices),
+  // each leaf has 1. In postorder the set is the same (b_l + b_r - 3 = 3).
+  StripTree t;
+  t.lengths = {3, 1, 1};
+  t.children = {strip_children::S, strip_children::E, strip_children::E};
+  t.components = {{3, false}};
+  t.num_vertices = 5;
+  const TreeFirstSizes s = tree_first_sizes(t);
+  EXPECT_EQ(s.preorder_one_choice, 2u);
+  EXPECT_EQ(s.one_choice, 2u);
+}
+
 TEST(TreeFirstStream, RoundTripOnEverySharedMesh) {
   const auto paths = test::shared_mesh_paths();
   ASSERT_EQ(paths.size(), 17u) << "shared meshes missing under " SURFVOL_SHARED_DATA;

@@ -77,6 +77,17 @@ struct TreeFirstSizes {
   std::size_t huffman = 0;     // "post,H": Huffman code of the pairs (offset, children), payload bits
   std::size_t huffman_table = 0;
   std::size_t one_choice = 0, two_choices = 0;  // nodes whose length costs nothing / one bit
+  // "pre": the whole tree first (child bits in preorder), then every length
+  // in preorder as its offset in the set known top-down (truncated unary),
+  // all through one F&AC coder. With the shape known, every subtree's node
+  // and split count is, and (i) at every ancestor y of a node bounds the
+  // node's length: the lengths of y's subtree add up to at most
+  // 2 n_y - 1 - 2 splits_y, the ones not yet sent are >= 1 each. Plus
+  // (ii). The thesis does not say how it finds the sets in preorder; these
+  // are the sets these facts give. They know the ancestors' lengths where
+  // the postorder sets know the descendants', so neither contains the other.
+  std::size_t preorder_arithmetic = 0;
+  std::size_t preorder_one_choice = 0;  // nodes whose length costs nothing in "pre"
 };
 
 TreeFirstSizes tree_first_sizes(const StripTree& tree);

@@ -80,6 +80,76 @@ void for_each_legal_set(const StripSequence& post, const std::vector<StripTree::
   }
 }
 
+// "pre" of tree_first_sizes: the child bits in preorder, then the offsets
+// in preorder within the sets known top-down (connectivity_streams.h).
+// Every node's bound is min over its ancestors y (and itself) of the slack
+// n_y - 1 - 2 splits_y - sum over the lengths sent in y's subtree of
+// (s - 1), plus 1. Each length sent lowers the slack of the whole ancestor
+// path by the same amount, so the path is a stack with a running total D
+// and prefix minima: O(1) per node.
+struct PreorderTreeFirst {
+  std::size_t bits = 0, one_choice = 0;
+};
+
+PreorderTreeFirst preorder_tree_first(const StripTree& tree) {
+  const std::size_t n = tree.num_nodes();
+  // Subtree sizes and splits from the postorder (children before parents).
+  const std::vector<uint32_t> post = strip_node_order(tree, StripNodeOrder::Postorder);
+  std::vector<uint8_t> is_split(n, 0);
+  for (const StripTree::Split& sp : tree.splits) is_split[sp.node] = 1;
+  std::vector<uint32_t> size(n, 1), splits(n, 0);
+  for (const uint32_t x : post) {
+    splits[x] = is_split[x];
+    uint32_t next = x + 1;
+    if (tree.children[x] & strip_children::left_bit) {
+      size[x] += size[next];
+      splits[x] += splits[next];
+      next += size[next];
+    }
+    if ((tree.children[x] & strip_children::right_bit) && !is_split[x]) {
+      size[x] += size[next];
+      splits[x] += splits[next];
+    }
+  }
+  RangeEncoder rc;
+  HistoryModel m;
+  auto put = [&](bool bit) {
+    rc.encode(m.model(), bit);
+    m.push(bit);
+  };
+  for (std::size_t x = 0; x < n; ++x) {
+    put(tree.children[x] & strip_children::left_bit);
+    put(tree.children[x] & strip_children::right_bit);
+  }
+  struct Ancestor {
+    std::size_t end;  // one past the subtree (preorder)
+    int64_t stored;   // slack + D at the push
+    int64_t min;      // minimum of stored down to here
+  };
+  std::vector<Ancestor> path;
+  int64_t sent = 0;  // D: sum of (s - 1) over the lengths sent
+  PreorderTreeFirst out;
+  for (std::size_t x = 0; x < n; ++x) {
+    while (!path.empty() && path.back().end <= x) path.pop_back();
+    const int64_t own = int64_t(size[x]) - 1 - 2 * int64_t(splits[x]);
+    const int64_t slack = std::min(own, path.empty() ? own : path.back().min - sent);
+    LegalSet set{tree.children[x], 1 + slack, false};
+    const uint32_t count = set.count(), length = tree.lengths[x];
+    const uint32_t offset = set.offset(length);
+    if (count == 0 || offset >= count || set.length(offset) != length)
+      throw InvalidInput("strip tree node " + std::to_string(x) + " (preorder): length " + std::to_string(length) +
+                         " outside the set known top-down");
+    out.one_choice += count == 1;
+    for (uint32_t k = 0; k < offset; ++k) put(true);
+    if (offset + 1 < count) put(false);
+    const int64_t stored = own + sent;
+    path.push_back({x + size[x], stored, path.empty() ? stored : std::min(stored, path.back().min)});
+    sent += int64_t(length) - 1;
+  }
+  out.bits = 8 * rc.finish().size();
+  return out;
+}
+
 }  // namespace
 
 CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<StripTree::Component>& components,
@@ -137,6 +207,9 @@ TreeFirstSizes tree_first_sizes(const StripTree& tree) {
     symbols[i] = set.offset(post.lengths[i]) + 1;
   });
   sizes.arithmetic = detail::encode_nodes_tree_first(post, tree.components, false).payload_bits;
+  const detail::PreorderTreeFirst pre = detail::preorder_tree_first(tree);
+  sizes.preorder_arithmetic = pre.bits;
+  sizes.preorder_one_choice = pre.one_choice;
   const detail::CodedNodes huffman = detail::encode_nodes_huffman(symbols, post.children);
   sizes.huffman = huffman.payload_bits;
   sizes.huffman_table = huffman.table_bits;
