@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "surfvol/connectivity.h"
+#include "surfvol/errors.h"
 #include "surfvol/mesh.h"
 
 namespace surfvol::test {
@@ -253,6 +254,25 @@ inline StripTree random_planar_tree(std::mt19937& rng, uint32_t nodes, bool long
   t.components.push_back({nodes, false});
   t.num_vertices = nodes + 2;  // Theorem 4.1
   return t;
+}
+
+// A postorder stream of `coder` for 200 random planar trees decodes to the
+// same triangles as the tree itself; trees with a double edge (Theorem 4.2
+// admits them, see docs) are refused by the stream decoder as by every coder.
+inline void expect_random_trees_round_trip(ConnectivityCoder coder, unsigned seed) {
+  std::mt19937 rng(seed);
+  for (int i = 0; i < 200; ++i) {
+    const StripTree tree = random_planar_tree(rng, 1 + rng() % 50, i % 2 == 0);
+    const std::vector<uint8_t> stream = write_connectivity_stream(tree, {coder, StripTraversal::Postorder});
+    std::vector<int32_t> expected;
+    try {
+      expected = decode_strip_tree(tree, StripTraversal::Postorder).triangles;
+    } catch (const ParseError&) {
+      EXPECT_THROW(decode_connectivity_stream(stream), ParseError) << "random tree " << i;
+      continue;
+    }
+    EXPECT_EQ(decode_connectivity_stream(stream).triangles, expected) << "random tree " << i;
+  }
 }
 
 // The first node, in the order a postorder walk checks them, at which a

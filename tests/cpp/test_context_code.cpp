@@ -3,8 +3,6 @@
 // restriction, and malicious headers. Fuzzing is in test_connectivity_stream.cpp.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "connectivity_support.h"
 #include "surfvol/connectivity.h"
 #include "surfvol/errors.h"
@@ -53,19 +51,7 @@ TEST(ContextStream, RoundTripOnEverySharedMeshAndSmallerThanTreeFirst) {
 }
 
 TEST(ContextStream, RoundTripOnRandomTreesAndSmallMeshes) {
-  std::mt19937 rng(11);
-  for (int i = 0; i < 200; ++i) {
-    const StripTree tree = test::random_planar_tree(rng, 1 + rng() % 50, i % 2 == 0);
-    const std::vector<uint8_t> stream = write_connectivity_stream(tree, kContext);
-    std::vector<int32_t> expected;
-    try {
-      expected = decode_strip_tree(tree, StripTraversal::Postorder).triangles;
-    } catch (const ParseError&) {  // Theorem 4.2 admits double edges (docs): refused by every coder alike
-      EXPECT_THROW(decode_connectivity_stream(stream), ParseError) << "random tree " << i;
-      continue;
-    }
-    EXPECT_EQ(decode_connectivity_stream(stream).triangles, expected) << "random tree " << i;
-  }
+  test::expect_random_trees_round_trip(ConnectivityCoder::Context, 11);
   for (const Mesh& m : {test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3}), test::mesh_of({0, 1, 2}),
                         test::grid_disk(9, 5)}) {
     const StripTreeEncoding e = encode_strip_tree(m.view());

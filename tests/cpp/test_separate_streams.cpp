@@ -266,20 +266,7 @@ TEST(TreeFirstStream, RoundTripOnEverySharedMesh) {
 }
 
 TEST(TreeFirstStream, RoundTripOnRandomTreesAndSmallMeshes) {
-  std::mt19937 rng(5);
-  for (int i = 0; i < 200; ++i) {
-    const StripTree tree = test::random_planar_tree(rng, 1 + rng() % 50, i % 2 == 0);
-    const std::vector<uint8_t> stream =
-        write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Postorder});
-    std::vector<int32_t> expected;
-    try {
-      expected = decode_strip_tree(tree, StripTraversal::Postorder).triangles;
-    } catch (const ParseError&) {  // Theorem 4.2 admits double edges (docs): refused by every coder alike
-      EXPECT_THROW(decode_connectivity_stream(stream), ParseError) << "random tree " << i;
-      continue;
-    }
-    EXPECT_EQ(decode_connectivity_stream(stream).triangles, expected) << "random tree " << i;
-  }
+  test::expect_random_trees_round_trip(ConnectivityCoder::TreeFirst, 5);
   const Mesh tetrahedron = test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3});  // closed, valence 3 everywhere
   const StripTreeEncoding e = encode_strip_tree(tetrahedron.view());
   EXPECT_TRUE(test::same_connectivity(tetrahedron.view(), e, decode_connectivity_stream(write_connectivity_stream(

@@ -32,40 +32,23 @@ def test_round_trip_up_to_the_permutations(meshes, name, coder, traversal):
     np.testing.assert_array_equal(V2[T], V[rotated])
 
 
-@pytest.mark.parametrize("name", ["fandisk", "eight", "mech-holes-shark"])
-def test_tree_first_round_trip_and_size(meshes, tmp_path, name):
-    V, F = surfvol.read_mesh(str(meshes / f"{name}.off"))
-    e = surfvol.encode_connectivity(V, F, coder="tree_first")
-    T, n = surfvol.decode_connectivity(e.stream)
-    rows = F[e.face_order]
-    k = e.face_rotation.astype(np.int64)
-    r = np.arange(len(F))
-    np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
-    assert e.payload_bits <= surfvol.encode_connectivity(V, F, coder="arithmetic").payload_bits
-    with pytest.raises(surfvol.InvalidInput, match="needs the postorder traversal"):
-        surfvol.encode_connectivity(V, F, coder="tree_first", traversal="preorder")
-    path = str(tmp_path / f"{name}.svc")
-    surfvol.write_svc(path, V, F, coder="tree_first", position_bits=0)
-    _, T2, info = surfvol.read_svc(path)
-    assert info["coder"] == "tree_first" and np.array_equal(T2, T)
-
-
 @pytest.mark.parametrize("name", ["fandisk", "eight", "turbine", "mech-holes-shark"])
-def test_context_round_trip_and_size(meshes, tmp_path, name):
+@pytest.mark.parametrize("coder, smaller_than", [("tree_first", "arithmetic"), ("context", "tree_first")])
+def test_postorder_coders_round_trip_and_size(meshes, tmp_path, name, coder, smaller_than):
     V, F = surfvol.read_mesh(str(meshes / f"{name}.off"))
-    e = surfvol.encode_connectivity(V, F, coder="context")
+    e = surfvol.encode_connectivity(V, F, coder=coder)
     T, n = surfvol.decode_connectivity(e.stream)
     rows = F[e.face_order]
     k = e.face_rotation.astype(np.int64)
     r = np.arange(len(F))
     np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
-    assert e.payload_bits <= surfvol.encode_connectivity(V, F, coder="tree_first").payload_bits
-    with pytest.raises(surfvol.InvalidInput, match="context-modelled coder needs the postorder traversal"):
-        surfvol.encode_connectivity(V, F, coder="context", traversal="preorder")
+    assert e.payload_bits <= surfvol.encode_connectivity(V, F, coder=smaller_than).payload_bits
+    with pytest.raises(surfvol.InvalidInput, match="coder needs the postorder traversal"):
+        surfvol.encode_connectivity(V, F, coder=coder, traversal="preorder")
     path = str(tmp_path / f"{name}.svc")
-    surfvol.write_svc(path, V, F, coder="context", position_bits=0)
+    surfvol.write_svc(path, V, F, coder=coder, position_bits=0)
     _, T2, info = surfvol.read_svc(path)
-    assert info["coder"] == "context" and np.array_equal(T2, T)
+    assert info["coder"] == coder and np.array_equal(T2, T)
 
 
 def test_stream_sizes_and_topology_counts(meshes):

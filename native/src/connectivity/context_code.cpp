@@ -385,14 +385,7 @@ class ContextNodeWriter final : public StripNodeReader {
 }  // namespace
 
 CodedNodes encode_nodes_context(const StripSequence& post, const StripTree& tree) {
-  StripStreamLayout layout;
-  layout.traversal = StripTraversal::Postorder;
-  layout.components = tree.components;
-  layout.splits = post.splits;
-  layout.num_nodes = tree.num_nodes();
-  layout.num_triangles = tree.num_triangles();
-  layout.num_vertices = tree.num_vertices;
-  layout.isolated_vertices = tree.isolated_vertices;
+  const StripStreamLayout layout = stream_layout(tree, post, StripTraversal::Postorder);
   ContextNodeWriter writer(post, layout);
   // The mesh the decoder will see, without its final numbering (a tree with
   // a double edge, which Theorem 4.2 admits, is coded and then refused by

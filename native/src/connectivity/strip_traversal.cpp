@@ -119,18 +119,23 @@ StripSequence strip_sequence(const StripTree& tree, StripTraversal order) {
   return out;
 }
 
-}  // namespace detail
-
-DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal traversal) {
-  const detail::StripSequence sequence = detail::strip_sequence(tree, traversal);
-  detail::StripStreamLayout layout;
-  layout.traversal = traversal;
+StripStreamLayout stream_layout(const StripTree& tree, const StripSequence& s, StripTraversal order) {
+  StripStreamLayout layout;
+  layout.traversal = order;
   layout.components = tree.components;
-  layout.splits = sequence.splits;
+  layout.splits = s.splits;
   layout.num_nodes = tree.num_nodes();
   layout.num_triangles = tree.num_triangles();
   layout.num_vertices = tree.num_vertices;
   layout.isolated_vertices = tree.isolated_vertices;
+  return layout;
+}
+
+}  // namespace detail
+
+DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal traversal) {
+  const detail::StripSequence sequence = detail::strip_sequence(tree, traversal);
+  const detail::StripStreamLayout layout = detail::stream_layout(tree, sequence, traversal);
   detail::SequenceReader reader(sequence, traversal);
   return traversal == StripTraversal::Preorder ? detail::decode_preorder(layout, reader, {})
                                                : detail::decode_postorder(layout, reader, {});

@@ -28,4 +28,9 @@ struct StripSequence {
 // sit at a node with a right submesh.
 StripSequence strip_sequence(const StripTree& tree, StripTraversal order);
 
+// What a stream header would give a decoder for `tree` in `order` (its
+// sequence `s`, for the splits in stream order).
+struct StripStreamLayout;
+StripStreamLayout stream_layout(const StripTree& tree, const StripSequence& s, StripTraversal order);
+
 }  // namespace surfvol::detail
