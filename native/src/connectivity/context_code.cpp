@@ -1,30 +1,27 @@
 // The context-modelled arithmetic coder (beyond the thesis; coder byte 4,
 // postorder only). Like tree first (tree_first_code.cpp) it sends, per node
 // in postorder, the child bits and then the length as its offset among the
-// lengths Theorem 4.2 leaves legal, but every decision is coded with an
-// adaptive model chosen by what the decoder already knows at that node,
-// instead of by the last 8 bits:
+// lengths Theorem 4.2 leaves legal (truncated unary). But every binary
+// decision is coded with a probability mixed from several adaptive models,
+// each chosen by something the decoder already knows at that node: the last
+// 8 decisions, the waiting subtrees (their number, their roots' types and
+// lengths), the legal set, and the partly assembled mesh around the gates
+// the strip will be glued to (how many triangles its boundary vertices
+// have: where a strip of each candidate length would stop zipping). See
+// docs/connectivity.md, "The context-modelled coder".
 //
-// - Child bits. Nothing is sent where the decoder can tell: a split node
-//   (the header lists them) is an S-node; with no finished subtree waiting,
-//   the node is a leaf; with one waiting, the node cannot be a non-split
-//   S-node. Otherwise the contexts are the number of waiting subtrees and
-//   the type and length class of the last two (the top one is the node just
-//   before this one).
-// - Length. A set with one legal length costs nothing (leaves, L-nodes above
-//   a leaf, closed roots). Otherwise the length is predicted by the root of
-//   the child subtree (the strips of one zig-zag region have similar
-//   lengths), and the coder sends whether the offset is the prediction's,
-//   then the direction, then the distance in unary, with contexts from the
-//   node type, the predictor's length class, the size of the legal set, and
-//   the position in the unary code.
+// Nothing is sent where the decoder can tell: a split node (the header
+// lists them) is an S-node; with no finished subtree waiting, the node is a
+// leaf; with one waiting, it cannot be a non-split S-node; a set with one
+// legal length costs nothing.
 //
 // Encoder and decoder run the same code (NodeCoder below, templated on the
-// bit source), so their contexts cannot drift apart. The decoder checks
-// what it relies on (a subtree for every child, a non-empty set, the length
-// within the triangles left, a payload that does not end early) and names
-// the node otherwise; the postorder decoder then checks the rest as for
-// every coder.
+// bit source), and the encoder assembles the mesh as the decoder does
+// (ContextNodeWriter), so their contexts cannot drift apart. The decoder
+// checks what it relies on (a subtree for every child, a non-empty set, the
+// length within the triangles left, a payload that does not end early, a
+// gate on the boundary before walking its loop) and names the node
+// otherwise; the postorder decoder then checks the rest as for every coder.
 #include "connectivity/legal_sets.h"
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
@@ -115,7 +112,7 @@ struct ContextModels {
       child_runs[7][kRunCap + 1][kRunCap + 1], child_fans[7][4][4][4][4];
   Mixer<5> child_mix[7];
   // Unary offset bits: type, set class, position (capped at 3), then the
-  // mesh runs (see NodeCoder::runs).
+  // mesh contexts (see NodeCoder::unary_bit).
   Counter unary_history[4][3][4][1 << kHistory], unary_tree[4][3][4][4], unary_fit[4][4][5][5],
       unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
   Mixer<6> unary_mix[4][3][4];
