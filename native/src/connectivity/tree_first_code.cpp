@@ -11,6 +11,7 @@
 // otherwise; the postorder decoder then checks the rest as for any coder.
 #include <algorithm>
 
+#include "connectivity/legal_sets.h"
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
 #include "connectivity/strip_decoders.h"
@@ -21,92 +22,6 @@
 namespace surfvol {
 namespace detail {
 namespace {
-
-// The legal lengths at one node: how many there are, and the offset <-> length maps.
-struct LegalSet {
-  uint8_t children = 0;
-  int64_t max = 0;  // largest length Theorem 4.2 (i) allows
-  bool closed_root = false;
-  bool no_valence_three = false;  // 4.3.6: L-nodes only 1, R-nodes only 1 or 2
-
-  uint32_t count() const {
-    if (max < 1) return 0;
-    if (closed_root) return 1;  // must leave exactly the removed triangle's 3 edges: s = max
-    if (children == strip_children::L) return no_valence_three ? 1 : uint32_t((max + 1) / 2);  // odd
-    if (children == strip_children::R) return std::min<uint32_t>(no_valence_three ? 2 : UINT32_MAX, uint32_t(1 + max / 2));
-    return uint32_t(max);
-  }
-  uint32_t offset(uint32_t s) const {
-    if (closed_root) return 0;
-    if (children == strip_children::L) return (s - 1) / 2;
-    if (children == strip_children::R) return s == 1 ? 0 : s / 2;
-    return s - 1;
-  }
-  uint32_t length(uint32_t offset) const {
-    if (closed_root) return uint32_t(max);
-    if (children == strip_children::L) return 2 * offset + 1;
-    if (children == strip_children::R) return offset == 0 ? 1 : 2 * offset;
-    return offset + 1;
-  }
-};
-
-// The sizes of the finished subtrees, in postorder: a node's right subtree
-// is on top, its left one below. Components are separate trees.
-class SubtreeStack {
- public:
-  // The legal set of a node with children code `c`; false if a subtree is missing.
-  bool open(uint8_t c, bool split, bool closed_root, LegalSet& set) {
-    right_ = left_ = {};
-    if ((c & strip_children::right_bit) && !split && !pop(right_)) return false;
-    if ((c & strip_children::left_bit) && !pop(left_)) return false;
-    split_ = split;
-    set = {c, boundary_after(0, left_, right_, split) - 3, closed_root};
-    return true;
-  }
-  void close(uint32_t length) {
-    stack_.push_back({1 + left_.nodes + right_.nodes, length + left_.triangles + right_.triangles,
-                      left_.splits + right_.splits + (split_ ? 1 : 0)});
-  }
-  void new_component() { stack_.clear(); }
-
- private:
-  std::vector<SubtreeCounts> stack_;
-  SubtreeCounts left_, right_;
-  bool split_ = false;
-
-  bool pop(SubtreeCounts& out) {
-    if (stack_.empty()) return false;
-    out = stack_.back();
-    stack_.pop_back();
-    return true;
-  }
-};
-
-// Where components start and end in stream order, and which nodes are splits.
-class PostorderLayout {
- public:
-  PostorderLayout(const std::vector<StripTree::Component>& components, const std::vector<StripTree::Split>& splits)
-      : components_(components), splits_(splits) {}
-  // Call for nodes 0, 1, 2, ...: true at the first node of a component.
-  bool starts_component(std::size_t index) {
-    if (index < end_) return false;
-    end_ += components_[component_++].nodes;
-    closed_ = components_[component_ - 1].closed;
-    return true;
-  }
-  bool is_root(std::size_t index) const { return index + 1 == end_; }
-  bool closed_root(std::size_t index) const { return closed_ && is_root(index); }
-  bool is_split(std::size_t index) {
-    while (next_split_ < splits_.size() && splits_[next_split_].node < index) ++next_split_;
-    return next_split_ < splits_.size() && splits_[next_split_].node == index;
-  }
-
- private:
-  const std::vector<StripTree::Component>& components_;
-  const std::vector<StripTree::Split>& splits_;
-  std::size_t component_ = 0, end_ = 0, next_split_ = 0;
-  bool closed_ = false;
-};
 
 class TreeFirstNodeReader final : public StripNodeReader {
  public:
@@ -163,6 +78,76 @@ void for_each_legal_set(const StripSequence& post, const std::vector<StripTree::
     visit(i, set);
     subtrees.close(post.lengths[i]);
   }
+}
+
+// "pre" of tree_first_sizes: the child bits in preorder, then the offsets
+// in preorder within the sets known top-down (connectivity_streams.h).
+// Every node's bound is min over its ancestors y (and itself) of the slack
+// n_y - 1 - 2 splits_y - sum over the lengths sent in y's subtree of
+// (s - 1), plus 1. Each length sent lowers the slack of the whole ancestor
+// path by the same amount, so the path is a stack with a running total D
+// and prefix minima: O(1) per node.
+struct PreorderTreeFirst {
+  std::size_t bits = 0, one_choice = 0;
+};
+
+PreorderTreeFirst preorder_tree_first(const StripTree& tree) {
+  const std::size_t n = tree.num_nodes();
+  // Subtree sizes and splits from the postorder (children before parents).
+  const std::vector<uint32_t> post = strip_node_order(tree, StripNodeOrder::Postorder);
+  std::vector<uint8_t> is_split(n, 0);
+  for (const StripTree::Split& sp : tree.splits) is_split[sp.node] = 1;
+  std::vector<uint32_t> size(n, 1), splits(n, 0);
+  for (const uint32_t x : post) {
+    splits[x] = is_split[x];
+    uint32_t next = x + 1;
+    if (tree.children[x] & strip_children::left_bit) {
+      size[x] += size[next];
+      splits[x] += splits[next];
+      next += size[next];
+    }
+    if ((tree.children[x] & strip_children::right_bit) && !is_split[x]) {
+      size[x] += size[next];
+      splits[x] += splits[next];
+    }
+  }
+  RangeEncoder rc;
+  HistoryModel m;
+  auto put = [&](bool bit) {
+    rc.encode(m.model(), bit);
+    m.push(bit);
+  };
+  for (std::size_t x = 0; x < n; ++x) {
+    put(tree.children[x] & strip_children::left_bit);
+    put(tree.children[x] & strip_children::right_bit);
+  }
+  struct Ancestor {
+    std::size_t end;  // one past the subtree (preorder)
+    int64_t stored;   // slack + D at the push
+    int64_t min;      // minimum of stored down to here
+  };
+  std::vector<Ancestor> path;
+  int64_t sent = 0;  // D: sum of (s - 1) over the lengths sent
+  PreorderTreeFirst out;
+  for (std::size_t x = 0; x < n; ++x) {
+    while (!path.empty() && path.back().end <= x) path.pop_back();
+    const int64_t own = int64_t(size[x]) - 1 - 2 * int64_t(splits[x]);
+    const int64_t slack = std::min(own, path.empty() ? own : path.back().min - sent);
+    LegalSet set{tree.children[x], 1 + slack, false};
+    const uint32_t count = set.count(), length = tree.lengths[x];
+    const uint32_t offset = set.offset(length);
+    if (count == 0 || offset >= count || set.length(offset) != length)
+      throw InvalidInput("strip tree node " + std::to_string(x) + " (preorder): length " + std::to_string(length) +
+                         " outside the set known top-down");
+    out.one_choice += count == 1;
+    for (uint32_t k = 0; k < offset; ++k) put(true);
+    if (offset + 1 < count) put(false);
+    const int64_t stored = own + sent;
+    path.push_back({x + size[x], stored, path.empty() ? stored : std::min(stored, path.back().min)});
+    sent += int64_t(length) - 1;
+  }
+  out.bits = 8 * rc.finish().size();
+  return out;
 }
 
 }  // namespace
@@ -222,6 +207,9 @@ TreeFirstSizes tree_first_sizes(const StripTree& tree) {
     symbols[i] = set.offset(post.lengths[i]) + 1;
   });
   sizes.arithmetic = detail::encode_nodes_tree_first(post, tree.components, false).payload_bits;
+  const detail::PreorderTreeFirst pre = detail::preorder_tree_first(tree);
+  sizes.preorder_arithmetic = pre.bits;
+  sizes.preorder_one_choice = pre.one_choice;
   const detail::CodedNodes huffman = detail::encode_nodes_huffman(symbols, post.children);
   sizes.huffman = huffman.payload_bits;
   sizes.huffman_table = huffman.table_bits;

@@ -1,0 +1,401 @@
+// The context-modelled arithmetic coder (beyond the thesis; coder byte 4,
+// postorder only). Like tree first (tree_first_code.cpp) it sends, per node
+// in postorder, the child bits and then the length as its offset among the
+// lengths Theorem 4.2 leaves legal (truncated unary). But every binary
+// decision is coded with a probability mixed from several adaptive models,
+// each chosen by something the decoder already knows at that node: the last
+// 8 decisions, the waiting subtrees (their number, their roots' types and
+// lengths), the legal set, and the partly assembled mesh around the gates
+// the strip will be glued to (how many triangles its boundary vertices
+// have: where a strip of each candidate length would stop zipping). See
+// docs/connectivity.md, "The context-modelled coder".
+//
+// Nothing is sent where the decoder can tell: a split node (the header
+// lists them) is an S-node; with no finished subtree waiting, the node is a
+// leaf; with one waiting, it cannot be a non-split S-node; a set with one
+// legal length costs nothing.
+//
+// Encoder and decoder run the same code (NodeCoder below, templated on the
+// bit source), and the encoder assembles the mesh as the decoder does
+// (ContextNodeWriter), so their contexts cannot drift apart. The decoder
+// checks what it relies on (a subtree for every child, a non-empty set, the
+// length within the triangles left, a payload that does not end early, a
+// gate on the boundary before walking its loop) and names the node
+// otherwise; the postorder decoder then checks the rest as for every coder.
+#include "connectivity/legal_sets.h"
+#include "connectivity/node_coders.h"
+#include "connectivity/range_coder.h"
+#include "connectivity/strip_assembler.h"
+#include "connectivity/strip_traversal.h"
+#include "surfvol/errors.h"
+
+namespace surfvol::detail {
+namespace {
+
+constexpr StripTraversal kOrder = StripTraversal::Postorder;
+
+inline uint32_t length_class(uint32_t s) { return s >= 4 ? 3 : s - 1; }  // 1, 2, 3, 4+
+inline uint32_t depth_class(std::size_t d) { return d >= 3 ? 2 : uint32_t(d - 1); }  // 1, 2, 3+
+inline uint32_t set_class(uint32_t count) { return count == 2 ? 0 : count <= 4 ? 1 : 2; }
+
+// Logistic mixing in integers (as in PAQ-family coders), so that every
+// build decodes every stream: probabilities have 12 bits, the logistic
+// domain ("stretch") 8 fractional bits in [-2047, 2047].
+int squash(int d) {
+  static constexpr int t[33] = {1,    2,    3,    6,    10,   16,   27,   45,   73,   120,  194,
+                                310,  488,  747,  1101, 1546, 2047, 2549, 2994, 3348, 3607, 3785,
+                                3901, 3975, 4022, 4050, 4068, 4079, 4085, 4089, 4092, 4093, 4094};
+  if (d > 2047) return 4095;
+  if (d < -2047) return 1;
+  const int w = d & 127, i = (d >> 7) + 16;
+  return (t[i] * (128 - w) + t[i + 1] * w + 64) >> 7;
+}
+
+struct SquashTable {
+  int16_t v[4095];  // squash(d) for d in [-2047, 2047]
+  SquashTable() {
+    for (int d = -2047; d <= 2047; ++d) v[d + 2047] = int16_t(squash(d));
+  }
+};
+const SquashTable kSquash;
+
+struct StretchTable {
+  int16_t v[4096];
+  StretchTable() {
+    int next = 0;
+    for (int x = -2047; x <= 2047; ++x)
+      for (const int p = squash(x); next <= p; ++next) v[next] = int16_t(x);
+    for (; next < 4096; ++next) v[next] = 2047;
+  }
+};
+const StretchTable kStretch;
+
+// An adaptive P(1) that learns fast at first (rate 1/(n + 1.5)) and then
+// at 1/kLimit.
+constexpr int kCounterLimit = 250;
+struct RateTable {
+  int32_t v[kCounterLimit + 1];  // 2^16 / (n + 1.5)
+  RateTable() {
+    for (int n = 0; n <= kCounterLimit; ++n) v[n] = (2 << 16) / (2 * n + 3);
+  }
+};
+const RateTable kRate;
+
+struct Counter {
+  uint16_t p = 1u << 15;
+  uint8_t n = 0;
+  int stretch() const { return kStretch.v[p >> 4]; }
+  void update(bool bit) {
+    const int target = bit ? 65535 : 0;
+    p = uint16_t(int(p) + (((target - int(p)) * kRate.v[n]) >> 16));
+    if (n < kCounterLimit) ++n;
+  }
+};
+
+// The models of one kind of decision: inputs from three contexts (the
+// last 8 decisions with the structural context, the structural context
+// alone, the structural context with the previous node's offset), mixed
+// with weights learnt per structural context.
+template <int N>
+struct Mixer {
+  int weights[N];  // 16 fractional bits
+  Mixer() { std::fill(weights, weights + N, 65536 / N + 8000); }
+};
+
+constexpr int kHistory = 8;
+constexpr uint32_t kRunCap = 7, kChildRunCap = 3;
+
+// Everything adaptive; all start at P = 1/2.
+struct ContextModels {
+  // Child bits: 0..2 left (depth class), 3 right after a left one, 4..6 right alone (depth class).
+  Counter child_history[7][1 << kHistory], child_tree[7][4][4][4], child_prev[7][8],
+      child_runs[7][kRunCap + 1][kRunCap + 1], child_fans[7][4][4][4][4];
+  Mixer<5> child_mix[7];
+  // Unary offset bits: type, set class, position (capped at 3), then the
+  // mesh contexts (see NodeCoder::unary_bit).
+  Counter unary_history[4][3][4][1 << kHistory], unary_tree[4][3][4][4], unary_fit[4][4][5][5],
+      unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
+  Mixer<6> unary_mix[4][3][4];
+  uint32_t history = 0;
+};
+
+// Codes one node at a time. Bits: `bool code(BitModel&, bool bit)` returns
+// the bit (the encoder's, or the decoded one); `bool failed()` is true once
+// a decoder's input ran out.
+template <class Bits>
+class NodeCoder {
+ public:
+  NodeCoder(Bits& bits, const std::vector<StripTree::Component>& components, const std::vector<StripTree::Split>& splits)
+      : bits_(bits), layout_(components, splits) {}
+  void watch(const StripAssembler& mesh, const std::vector<uint32_t>& node_first) {
+    mesh_ = &mesh;
+    first_ = &node_first;
+  }
+
+  // Node `index` in postorder. The encoder passes the true symbol; the
+  // decoder passes anything and gets the decoded one (or a ParseError).
+  StripNodeSymbol code(std::size_t index, StripNodeSymbol s, std::size_t max_length) {
+    node_ = index;
+    if (layout_.starts_component(index)) subtrees_.new_component();
+    const bool split = layout_.is_split(index);
+    const std::size_t depth = subtrees_.depth();
+    uint8_t c = strip_children::S;
+    if (!split) {
+      c = strip_children::E;
+      if (depth > 0) {
+        const uint32_t dc = depth_class(depth);
+        const bool left = child_bit(dc, depth, s.children & strip_children::left_bit);
+        // A non-split S-node needs two waiting subtrees.
+        const bool right = !(left && depth == 1) && child_bit(left ? 3 : 4 + dc, depth, s.children & strip_children::right_bit);
+        c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
+      }
+    }
+    LegalSet set;
+    if (!subtrees_.open(c, split, layout_.closed_root(index), set))
+      fail_node(kOrder, index, "a child bit names a submesh that was not decoded");
+    const uint32_t count = set.count();
+    if (count == 0) fail_node(kOrder, index, "no strip length is legal here (Theorem 4.2 (i))");
+    // The offset in truncated unary (no end mark after the last legal length).
+    const uint32_t target = count > 1 ? set.offset(s.length) : 0;  // the encoder's; ignored when decoding
+    uint32_t offset = 0;
+    while (offset + 1 < count && unary_bit(set, set_class(count), offset, offset < target)) {
+      ++offset;
+      if (bits_.failed()) break;  // a run past the input: bounded by the payload
+    }
+    const uint32_t length = set.length(offset);
+    if (bits_.failed()) fail_node(kOrder, index, "the context-coded payload ends inside this node");
+    if (length > max_length)
+      fail_node(kOrder, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
+                                   " (triangles left)");
+    subtrees_.close(length, uint32_t(index));
+    previous_offset_ = std::min<uint32_t>(offset, 7);
+    return {length, c};
+  }
+
+ private:
+  Bits& bits_;
+  PostorderLayout layout_;
+  SubtreeStack subtrees_;
+  std::unique_ptr<ContextModels> models_storage_ = std::make_unique<ContextModels>();  // large: on the heap
+  ContextModels& models_ = *models_storage_;
+  uint32_t previous_offset_ = 0;
+  const StripAssembler* mesh_ = nullptr;
+  const std::vector<uint32_t>* first_ = nullptr;
+
+  // The boundary of a waiting subtree on one side of its gate: "after" runs
+  // from the gate's end vertex forwards along the loop, "before" from its
+  // start vertex backwards. Triangle counts are found lazily, as far as a
+  // context asks.
+  static constexpr uint32_t kFanCap = 12;
+  struct Side {
+    int32_t h = -1;  // the next boundary half-edge to look at, -1: none
+    bool forward = true;
+    uint32_t known = 0;
+    int32_t run = -1;  // run(), once asked, up to run_cap
+    uint32_t run_cap = 0;
+    uint8_t fans[kFanCap] = {};
+  };
+  struct GateSides {
+    uint32_t root = UINT32_MAX;
+    std::size_t node = SIZE_MAX;  // the node being coded when these were made
+    Side after, before;
+  };
+  GateSides cache_[2];
+  std::size_t node_ = 0;
+
+  // The sides of the gate of waiting subtree `root`, made once per node.
+  GateSides& sides(uint32_t root) {
+    for (GateSides& g : cache_)
+      if (g.root == root && g.node == node_) return g;
+    GateSides& g = cache_[0].node == node_ ? cache_[1] : cache_[0];
+    g = GateSides{};
+    g.root = root;
+    g.node = node_;
+    g.after.forward = true;
+    g.before.forward = false;
+    const int32_t gate = strip_gate((*first_)[root]);
+    // A waiting subtree's gate is on the boundary in every valid stream;
+    // the check keeps corrupt ones away from stale loop links.
+    if (mesh_ && mesh_->is_boundary(gate)) {
+      g.after.h = mesh_->next_boundary(gate);
+      g.before.h = gate;
+    }
+    return g;
+  }
+  // Triangles at the i-th vertex of a side: 0..3 for 1, 2, 3, 4+; 4 if unknown.
+  uint8_t fan_at(Side& side, uint32_t i) {
+    if (i < side.known) return side.fans[i];
+    if (i >= kFanCap || side.h < 0) return 4;
+    for (; side.known <= i; ++side.known) {
+      side.fans[side.known] = fan(side.h);
+      side.h = side.forward ? mesh_->next_boundary(side.h) : mesh_->prev_boundary(side.h);
+    }
+    return side.fans[i];
+  }
+  // How many vertices in a row from the gate have >= 3 triangles (capped).
+  // (Capped at `cap`; asking again with a larger cap walks on.)
+  uint32_t run(Side& side, uint32_t cap = kRunCap) {
+    if (side.run < 0 || (uint32_t(side.run) == side.run_cap && side.run_cap < cap)) {
+      uint32_t r = side.run < 0 ? 0 : uint32_t(side.run);
+      for (uint8_t f; r < cap && (f = fan_at(side, r)) >= 2 && f < 4;) ++r;
+      side.run = int32_t(r);
+      side.run_cap = cap;
+    }
+    return std::min<uint32_t>(uint32_t(side.run), cap);
+  }
+  // Triangles at the start vertex of boundary half-edge h (classes as fan_at):
+  // turn around it (the corner after c is the twin of the edge before c).
+  uint8_t fan(int32_t h) const {
+    const std::span<const int32_t> twin = mesh_->twins();
+    auto before = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
+    uint8_t n = 0;
+    for (int32_t c = twin[std::size_t(before(h))]; c >= 0 && n < 3; c = twin[std::size_t(before(c))]) ++n;
+    return n;
+  }
+
+  bool child_bit(uint32_t k, std::size_t depth, bool value) {
+    const SubtreeEntry& top = subtrees_.top(0);
+    const uint8_t second = depth > 1 ? subtrees_.top(1).root_children : 0;
+    // The mesh around the gate of the subtree this node would take first.
+    GateSides& g = sides(top.root);
+    const uint32_t ra = std::min<uint32_t>(run(g.after, kChildRunCap), kChildRunCap),
+                   rb = std::min<uint32_t>(run(g.before, kChildRunCap), kChildRunCap);
+    const uint8_t f[4] = {fan_at(g.before, 0), fan_at(g.after, 0), fan_at(g.before, 1), fan_at(g.after, 1)};
+    Counter* const in[5] = {&models_.child_history[k][models_.history],
+                            &models_.child_tree[k][top.root_children][length_class(top.root_length)][second],
+                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb],
+                            &models_.child_fans[k][std::min<uint8_t>(f[0], 3)][std::min<uint8_t>(f[1], 3)]
+                                               [std::min<uint8_t>(f[2], 3)][std::min<uint8_t>(f[3], 3)]};
+    return mix(in, models_.child_mix[k], value);
+  }
+  // The mesh context of a length, from the decoder's partly assembled mesh
+  // (as Draco's valence coder uses the valences): the strip's left side
+  // will be zipped to the boundary after the gate of the left submesh (A),
+  // its right side to the boundary before the gate of the right one (B; with
+  // one submesh both sides lie on it). A vertex the zipping closes ends with
+  // its triangles in the submesh plus about 3 of the strip, so on a regular
+  // mesh the strip runs along vertices with >= 3 triangles and stops before
+  // one with fewer. A strip of length s closes ceil(s/2) - 1 vertices on
+  // side A and floor(s/2) on side B; the next vertex on each side is where
+  // it stops. Unary bit `offset` (is the offset larger?) asks about the
+  // length of that offset: the contexts are the runs of vertices with >= 3
+  // triangles against those counts, and the triangle counts at the stop
+  // vertices and the ones before them.
+  bool unary_bit(const LegalSet& set, uint32_t sc, uint32_t offset, bool value) {
+    const uint8_t type = set.children;
+    const uint32_t position = std::min<uint32_t>(offset, 3);
+    const SubtreeEntry& ref = type == strip_children::R ? subtrees_.right() : subtrees_.left();
+    const uint32_t rl = ref.nodes ? length_class(ref.root_length) : 0;
+    const SubtreeEntry& l = subtrees_.left();
+    const SubtreeEntry& r = subtrees_.right();
+    Side& a = sides(l.nodes ? l.root : r.root).after;
+    Side& b = sides(r.nodes ? r.root : l.root).before;
+    const uint32_t run_a = run(a), run_b = run(b);
+    const uint32_t s = set.length(offset), stop_a = (s + 1) / 2 - 1, stop_b = s / 2;
+    const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
+    // The vertex before a stop vertex; none (4) for the first one.
+    const auto before_stop = [&](Side& side, uint32_t stop) { return stop == 0 ? uint8_t(4) : fan_at(side, stop - 1); };
+    Counter* const in[6] = {&models_.unary_history[type][sc][position][models_.history],
+                            &models_.unary_tree[type][sc][position][rl],
+                            &models_.unary_fit[type][position][fit(int64_t(run_a) - stop_a)][fit(int64_t(run_b) - stop_b)],
+                            &models_.unary_runs[type][sc][run_a][run_b],
+                            &models_.unary_stop[type][position][fan_at(a, stop_a)][fan_at(b, stop_b)],
+                            &models_.unary_stop2[type][before_stop(a, stop_a)][fan_at(a, stop_a)][before_stop(b, stop_b)]
+                                                [fan_at(b, stop_b)]};
+    return mix(in, models_.unary_mix[type][sc][position], value);
+  }
+
+  // One decision from N counters and their mixer.
+  template <int N>
+  bool mix(Counter* const (&in)[N], Mixer<N>& m, bool value) {
+    int st[N];
+    int64_t dot = 0;
+    for (int i = 0; i < N; ++i) {
+      st[i] = in[i]->stretch();
+      dot += int64_t(m.weights[i]) * st[i];
+    }
+    const int p1 = kSquash.v[std::clamp<int64_t>(dot >> 16, -2047, 2047) + 2047];
+    const auto p0 = std::clamp<uint32_t>(uint32_t((4096 - p1) >> 1), kMinP0, kMaxP0);
+    const bool b = bits_.code(p0, value);
+    const int err = (b ? 4096 : 0) - p1;
+    for (int i = 0; i < N; ++i) {
+      m.weights[i] += (st[i] * err) >> 10;
+      in[i]->update(b);
+    }
+    models_.history = ((models_.history << 1) | (b ? 1u : 0u)) & ((1u << kHistory) - 1);
+    return b;
+  }
+};
+
+struct EncoderBits {
+  RangeEncoder rc;
+  bool code(uint32_t p0, bool bit) {
+    rc.encode_with(p0, bit);
+    return bit;
+  }
+  bool failed() const { return false; }
+};
+
+struct DecoderBits {
+  RangeDecoder rc;
+  bool code(uint32_t p0, bool) { return rc.decode_with(p0); }
+  bool failed() const { return rc.exhausted(); }
+};
+
+class ContextNodeReader final : public StripNodeReader {
+ public:
+  ContextNodeReader(std::span<const uint8_t> payload, const StripStreamLayout& layout)
+      : bits_{RangeDecoder(payload)}, coder_(bits_, layout.components, layout.splits) {}
+
+  StripNodeSymbol next(std::size_t index, std::size_t max_length) override { return coder_.code(index, {}, max_length); }
+  void watch(const StripAssembler& mesh, const std::vector<uint32_t>& node_first) override {
+    coder_.watch(mesh, node_first);
+  }
+
+ private:
+  DecoderBits bits_;
+  NodeCoder<DecoderBits> coder_;
+};
+
+// The encoder's side: hands the postorder decoder the true symbols and codes
+// them, so that the contexts see the same partly assembled mesh.
+class ContextNodeWriter final : public StripNodeReader {
+ public:
+  ContextNodeWriter(const StripSequence& post, const StripStreamLayout& layout)
+      : post_(post), coder_(bits_, layout.components, layout.splits) {}
+
+  StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
+    return coder_.code(index, {post_.lengths[index], post_.children[index]}, max_length);
+  }
+
+  void watch(const StripAssembler& mesh, const std::vector<uint32_t>& node_first) override {
+    coder_.watch(mesh, node_first);
+  }
+  std::vector<uint8_t> finish() { return bits_.rc.finish(); }
+
+ private:
+  const StripSequence& post_;
+  EncoderBits bits_;
+  NodeCoder<EncoderBits> coder_;
+};
+
+}  // namespace
+
+CodedNodes encode_nodes_context(const StripSequence& post, const StripTree& tree) {
+  const StripStreamLayout layout = stream_layout(tree, post, StripTraversal::Postorder);
+  ContextNodeWriter writer(post, layout);
+  // The mesh the decoder will see, without its final numbering (a tree with
+  // a double edge, which Theorem 4.2 admits, is coded and then refused by
+  // the decoder, exactly as with every other coder).
+  decode_postorder(layout, writer, {}, false);
+  CodedNodes coded;
+  coded.bytes = writer.finish();
+  coded.payload_bits = 8 * coded.bytes.size();
+  return coded;
+}
+
+std::unique_ptr<StripNodeReader> context_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout) {
+  return std::make_unique<ContextNodeReader>(payload, layout);
+}
+
+}  // namespace surfvol::detail
