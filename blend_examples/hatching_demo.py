@@ -17,6 +17,8 @@ Workbench renders the Grease Pencil, which needs an OpenGL context: run under
 xvfb-run. Writes <out>/hatching_demo.png, hatching_demo_lineart.png and
 hatching_demo_lineart.blend (both drawings, the hatching hidden from render);
 with --approach FISHBONE (thesis 3.5.2) only <out>/hatching_demo_fishbone.png.
+With --no-cross the drawings have no cross hatches and the image names end in
+_no_cross (no Line Art comparison).
 """
 import sys
 import tempfile
@@ -42,6 +44,8 @@ def parse_arguments():
     parser.add_argument("--approach", choices=("CURVATURE_LINES", "FISHBONE"), default="CURVATURE_LINES",
                         help="surfvol.hatching's approach (FISHBONE: thesis 3.5.2, writes hatching_demo_fishbone.png "
                         "and no Line Art comparison)")
+    parser.add_argument("--no-cross", dest="cross", action="store_false",
+                        help="no cross hatches (writes hatching_demo[_fishbone]_no_cross.png, no Line Art comparison)")
     return demo_support.parse_arguments(parser)
 
 
@@ -115,18 +119,20 @@ def main():
             # Fishbone ribs are w apart: 3 pixels resolve them at this size.
             w = 3.0 if args.approach == 'FISHBONE' else 1.2
             result = bpy.ops.surfvol.hatching(light='SUN', density=3, w=w, c_min=0.35, c_max=0.9,
-                                              feature_lines=features, approach=args.approach)
+                                              feature_lines=features, approach=args.approach,
+                                              cross_hatching=args.cross)
             if result != {'FINISHED'}:
                 sys.exit(f"hatching_demo: surfvol.hatching failed on {name}: {result}")
             print(f"hatching_demo: {name}: {len(obj.data.polygons)} triangles hatched in "
                   f"{time.perf_counter() - start:.2f} s")
             obj.hide_render = True  # the strokes are hidden-line removed already
         fishbone = args.approach == "FISHBONE"
-        image = args.out / ("hatching_demo_fishbone.png" if fishbone else "hatching_demo.png")
+        image = args.out / ("hatching_demo" + ("_fishbone" if fishbone else "") + ("" if args.cross else "_no_cross")
+                            + ".png")
         scene.render.filepath = str(image)
         bpy.ops.render.render(write_still=True)
         print(f"hatching_demo: rendered {image}")
-        if fishbone:
+        if fishbone or not args.cross:
             return
         blender_line_art(scene, [obj for obj in scene.objects if obj.type == 'MESH'])
         demo_support.render_and_save(scene, args.out, "hatching_demo_lineart")

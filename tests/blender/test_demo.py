@@ -80,15 +80,19 @@ def test_volume_demo_colours_the_marschner_lobb_surface_by_error(addon, tmp_path
 HATCHING_DEMO = REPO / "blend_examples" / "hatching_demo.py"
 
 
-def test_hatching_demo_draws_ink_on_white(addon, tmp_path):
+def run_hatching_demo(addon, out, *options):
     # Workbench renders Grease Pencil through OpenGL: a window system is needed (Xvfb).
     xvfb = shutil.which("xvfb-run")
     assert xvfb, "xvfb-run not found: the hatching demo renders with OpenGL (apt-get install xvfb)"
     command = [xvfb, "-a", bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
-               "--python", str(HATCHING_DEMO), "--", "--addon", str(addon.zip), "--out", str(tmp_path),
-               "--resolution", "400", "225"]
+               "--python", str(HATCHING_DEMO), "--", "--addon", str(addon.zip), "--out", str(out),
+               "--resolution", "400", "225", *options]
     process = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
+
+
+def test_hatching_demo_draws_ink_on_white(addon, tmp_path):
+    run_hatching_demo(addon, tmp_path)
     assert (tmp_path / "hatching_demo_lineart.blend").is_file()
     # Blender's Line Art modifier on the same scene: contours only, less ink than the hatching.
     line_art = np.mean(image_pixels(tmp_path / "hatching_demo_lineart.png")[:, 0] < 0.5)
@@ -99,6 +103,14 @@ def test_hatching_demo_draws_ink_on_white(addon, tmp_path):
     # Both models are drawn: ink in the left and in the right half of the picture.
     image = grey.reshape(225, 400)  # Blender's images start at the bottom row
     assert np.mean(image[:, :200] < 0.5) > 0.005 and np.mean(image[:, 200:] < 0.5) > 0.005
+
+
+def test_hatching_demo_without_cross_hatches(addon, tmp_path):
+    """--no-cross: the same tone from the hatches alone (the tone-calibrated lines carry all of it), no comparison."""
+    run_hatching_demo(addon, tmp_path, "--no-cross")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["hatching_demo_no_cross.png"]
+    grey = image_pixels(tmp_path / "hatching_demo_no_cross.png")[:, 0]
+    assert 0.01 < np.mean(grey < 0.5) < 0.3 and np.mean(grey > 0.9) > 0.6
 
 
 FEATURES_DEMO = REPO / "blend_examples" / "feature_lines_demo.py"
