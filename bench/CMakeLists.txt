@@ -46,3 +46,9 @@ add_executable(bench_flying_edges bench_flying_edges.cpp)
 target_link_libraries(bench_flying_edges PRIVATE surfvol_core bench_vtk_flying_edges)
 target_compile_options(bench_flying_edges PRIVATE -Wall -Wextra -O3)
 target_compile_definitions(bench_flying_edges PRIVATE ${SURFVOL_BENCH_DEFINITIONS})
+
+# Ray casting (docs/volume.md): the super spline caster beside the trilinear one.
+add_executable(bench_raycast bench_raycast.cpp)
+target_link_libraries(bench_raycast PRIVATE surfvol_core)
+target_compile_options(bench_raycast PRIVATE -Wall -Wextra -O3)
+target_compile_definitions(bench_raycast PRIVATE ${SURFVOL_BENCH_DEFINITIONS})

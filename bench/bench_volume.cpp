@@ -14,12 +14,7 @@
 //                 coefficients (the min-max structure)
 //   isosurface    surfvol::isosurface (min-max structure, marching
 //                 tetrahedra, vertices and normals), without caps
-//   raycast       SuperSplineRaycaster::render of a 512 x 512 frame (the thesis:
-//                 2-12 s per frame of 256^3 volumes; target < 0.3 s), camera at
-//                 the volume's centre from direction (1, -1.5, 1) as the CLI's
-//                 default; building the min-max structure is timed separately;
-//                 beside it the trilinear ray caster (same skipping, DDA, tiles,
-//                 threads; central-difference normals) on the same samples
+// Ray casting: bench_raycast.cpp.
 // Not timed: making the volume and the ghost layer (SuperSpline's constructor).
 // The header line gives /proc/loadavg: other work on the machine slows the
 // multi-threaded rows down first. The CPU columns (process CPU time of the
@@ -33,7 +28,6 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
-#include <memory>
 #include <random>
 #include <string>
 #include <thread>
@@ -44,7 +38,6 @@
 
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
-#include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/test_signals.h"
 #include "volume_bench_support.h"
@@ -116,26 +109,16 @@ int main(int argc, char** argv) {
   std::printf("\nvolume %d^3 (clamp boundary: %d^3 cubes), best of %d runs (checksum %g)\n\n", size, n[0], runs, sink);
 
   // Iso-surfaces.
-  struct Case {
-    std::string name;
-    surfvol::Volume volume;
-    double iso;
-  };
-  std::vector<Case> cases;
-  for (const auto& [file, iso] : {std::pair<const char*, double>{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5},
-                                  {"hydrogen.nrrd", 0.05}}) {
-    const std::string path = std::string(SURFVOL_SHARED_DATA) + "/volumes/" + file;
-    try {
-      cases.push_back({file, surfvol::read_volume(path), iso});
-    } catch (const surfvol::Error& e) {
-      std::fprintf(stderr, "bench_volume: %s\n", e.what());
-      return 1;
-    }
+  std::vector<bench::VolumeCase> cases;
+  try {
+    cases = bench::volume_cases(size);
+  } catch (const surfvol::Error& e) {
+    std::fprintf(stderr, "bench_volume: %s\n", e.what());
+    return 1;
   }
-  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", surfvol::marschner_lobb_volume(size), 0.5});
   std::printf("| volume | iso | threads | best time (s) | CPU time (s) | triangles | vertices | active cubes |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const Case& c : cases) {
+  for (const bench::VolumeCase& c : cases) {
     const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
     for (int threads : {1, hw}) {
       surfvol::IsosurfaceOptions o;
@@ -147,40 +130,6 @@ int main(int argc, char** argv) {
                   c.volume.dims[0], c.volume.dims[1], c.volume.dims[2], c.iso, threads, t.wall, t.cpu,
                   mesh.triangles.size() / 3,
                   mesh.positions.size() / 3, mesh.active_cubes);
-      if (threads == hw) break;
-    }
-  }
-
-  std::printf(
-      "\n| volume | iso | model | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit "
-      "|\n");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
-  for (const Case& c : cases) {
-    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
-    const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
-    for (int model = 0; model < 2; ++model)
-    for (int threads : {1, hw}) {
-      const auto t0 = Clock::now();
-      std::unique_ptr<surfvol::SuperSplineRaycaster> spline_caster;
-      std::unique_ptr<surfvol::TrilinearRaycaster> trilinear_caster;
-      if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
-      else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
-      const double t_build = seconds_since(t0);
-      surfvol::RaycastOptions o;
-      o.iso = c.iso;
-      o.threads = threads;
-      const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
-      const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
-      const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
-      o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
-      o.camera.target = centre;
-      o.camera.up = {0, 0, 1};
-      o.camera.fov_y_degrees = 35;
-      surfvol::RaycastImage image;
-      const Timing t =
-          best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
-      std::printf("| %s | %g | %s | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso,
-                  model == 0 ? "super spline" : "trilinear", threads, t_build, t.wall, t.cpu, image.hits);
       if (threads == hw) break;
     }
   }

@@ -7,6 +7,12 @@
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "surfvol/errors.h"
+#include "surfvol/test_signals.h"
+#include "surfvol/volume.h"
 
 namespace bench {
 
@@ -70,6 +76,23 @@ inline bool parse_size_and_runs(int argc, char** argv, const char* program, int&
     return false;
   }
   return true;
+}
+
+// The benchmark volumes: the shared ironProt, neghip and hydrogen at the
+// iso-values of docs/volume.md, and Marschner-Lobb sampled at size^3, iso 1/2.
+// Throws surfvol::Error when a shared file is missing or bad.
+struct VolumeCase {
+  std::string name;
+  surfvol::Volume volume;
+  double iso;
+};
+inline std::vector<VolumeCase> volume_cases(int size) {
+  std::vector<VolumeCase> cases;
+  for (const auto& [file, iso] : {std::pair<const char*, double>{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5},
+                                  {"hydrogen.nrrd", 0.05}})
+    cases.push_back({file, surfvol::read_volume(std::string(SURFVOL_SHARED_DATA) + "/volumes/" + file), iso});
+  cases.push_back({"Marschner-Lobb " + std::to_string(size) + "^3", surfvol::marschner_lobb_volume(size), 0.5});
+  return cases;
 }
 
 }  // namespace bench

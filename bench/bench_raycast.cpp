@@ -1,0 +1,102 @@
+// Benchmark: 512 x 512 iso-surface frames (thesis Section 8.5; the thesis
+// reports 2-12 s per frame of 256^3 volumes, the project's targets are
+// < 0.3 s and "no slower than the trilinear ray caster"): the exact super
+// spline ray caster (SuperSplineRaycaster) beside the trilinear one
+// (TrilinearRaycaster: same two-level min-max skipping, DDA, tiles, threads;
+// central-difference normals) on the shared volumes and Marschner-Lobb N^3,
+// camera at the volume's centre from direction (1, -1.5, 1) as the CLI's
+// default. Building the min-max structure is timed separately (once per
+// volume, for every iso-value). Each frame time is the best of --runs runs,
+// with the process CPU time (all threads) of that run.
+//
+// Usage: bench_raycast [--size N] [--runs R] [--dump DIR] [--only NAME]
+//   --only NAME times only the volumes whose name starts with NAME.
+//   --dump DIR writes each frame's depth and normals (float32, row-major) as
+//   DIR/<volume>-<model>-{depth,normals}.f32, to compare images before and
+//   after a change.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "surfvol/raycast.h"
+#include "surfvol/super_spline.h"
+#include "volume_bench_support.h"
+
+namespace {
+
+void dump(const std::string& path, const std::vector<float>& v) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
+  if (!out) std::fprintf(stderr, "bench_raycast: cannot write %s\n", path.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int size = 256, runs = 5;
+  std::string dump_dir, only;
+  std::vector<char*> rest{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--dump" && i + 1 < argc) dump_dir = argv[++i];
+    else if (std::string(argv[i]) == "--only" && i + 1 < argc) only = argv[++i];
+    else rest.push_back(argv[i]);
+  }
+  if (!bench::parse_size_and_runs(int(rest.size()), rest.data(), "bench_raycast [--dump DIR] [--only NAME]", size, runs)) return 2;
+  const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("# bench_raycast: 512 x 512 iso-surface frames\n\n%s, %d hardware threads, %s, %s, load average %s\n\n",
+              bench::cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, bench::load_average().c_str());
+  std::vector<bench::VolumeCase> cases;
+  try {
+    cases = bench::volume_cases(size);
+  } catch (const surfvol::Error& e) {
+    std::fprintf(stderr, "bench_raycast: %s\n", e.what());
+    return 1;
+  }
+  std::printf(
+      "| volume | iso | model | threads | min-max structure (s) | 512 x 512 frame, best (s) | CPU (s) | pixels hit "
+      "|\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
+  for (const bench::VolumeCase& c : cases) {
+    if (c.name.rfind(only, 0) != 0) continue;
+    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
+    for (int model = 0; model < 2; ++model)
+      for (int threads : {1, hw}) {
+        const auto t0 = bench::Clock::now();
+        std::unique_ptr<surfvol::SuperSplineRaycaster> spline_caster;
+        std::unique_ptr<surfvol::TrilinearRaycaster> trilinear_caster;
+        if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
+        else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
+        const double t_build = bench::seconds_since(t0);
+        surfvol::RaycastOptions o;
+        o.iso = c.iso;
+        o.threads = threads;
+        const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
+        const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+        const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
+        o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
+        o.camera.target = centre;
+        o.camera.up = {0, 0, 1};
+        o.camera.fov_y_degrees = 35;
+        surfvol::RaycastImage image;
+        const bench::Timing t =
+            bench::best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
+        const char* model_name = model == 0 ? "super spline" : "trilinear";
+        std::printf("| %s | %g | %s | %d | %.4f | %.4f | %.4f | %zu |\n", c.name.c_str(), c.iso, model_name, threads,
+                    t_build, t.wall, t.cpu, image.hits);
+        std::fflush(stdout);
+        if (!dump_dir.empty() && threads == 1) {
+          std::string stem = dump_dir + "/" + c.name.substr(0, c.name.find_first_of(" .")) + "-" +
+                             (model == 0 ? "spline" : "trilinear");
+          dump(stem + "-depth.f32", image.depth);
+          dump(stem + "-normals.f32", image.normals);
+        }
+        if (threads == hw) break;
+      }
+  }
+  return 0;
+}
