@@ -11,6 +11,7 @@
 // min-max structure that works for every iso-value). The hit's normal is
 // -∇s/|∇s| from the same polynomial piece (7.6), shaded with Phong's model.
 #pragma once
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -60,6 +61,21 @@ struct RaycastImage {
   std::size_t hits = 0;
 };
 
+namespace detail {
+// The two-level min-max structure of the ray casters: the value range of
+// every cell (a super spline cube or a trilinear cell) and of every block of
+// 8 x 8 x 8 cells. Cell ranges are stored brick by brick (the 512 cells of a
+// block together, min and max side by side), so the cells a ray visits in a
+// block share pages and cache lines; a row-major layout with power-of-two
+// dimensions made the DDA's steps in y and z collide in the same cache sets.
+struct RangeBricks {
+  std::array<int, 3> cells{}, blocks{};
+  std::vector<std::array<float, 2>> cell;   // block b, cell (x, y, z) in it: 512 b + x + 8 y + 64 z
+  std::vector<std::array<float, 2>> block;  // b = bx + blocks[0] (by + blocks[1] bz)
+};
+
+}  // namespace detail
+
 class SuperSplineRaycaster {
  public:
   // Builds the min-max structure (cube ranges and 8^3-cube blocks). Keeps a
@@ -76,13 +92,9 @@ class SuperSplineRaycaster {
   RaycastImage render(const RaycastOptions& options) const;
 
  private:
-  const double* cached_coefficients(const std::array<int, 3>& cube, std::size_t index) const;
-
   const SuperSpline& spline_;
-  CubeRanges ranges_;
-  uint64_t id_;  // tags the per-thread coefficient cache
-  std::array<int, 3> blocks_{};
-  std::vector<float> block_min_, block_max_;
+  detail::RangeBricks ranges_;  // of the 65 coefficients of each cube
+  uint64_t id_;                 // tags the per-thread coefficient cache
 };
 
 // The trilinear model ray cast with the same engineering, for a fair
@@ -104,8 +116,7 @@ class TrilinearRaycaster {
 
  private:
   const Trilinear& model_;
-  std::array<int, 3> cells_{}, blocks_{};
-  std::vector<float> cell_min_, cell_max_, block_min_, block_max_;
+  detail::RangeBricks ranges_;  // of the 8 samples of each cell
 };
 
 // Writes the image as an 8-bit RGB PNG: the linear rgb values are encoded

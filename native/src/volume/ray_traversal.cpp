@@ -20,21 +20,28 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 
 }  // namespace
 
-BlockRanges block_ranges(const std::array<int, 3>& n, const std::vector<float>& min, const std::vector<float>& max) {
-  BlockRanges r;
+RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& min, const std::vector<float>& max) {
+  static_assert(kRayBlock == 8, "the brick index uses 3 bits per axis");
+  RangeBricks r;
+  r.cells = n;
   for (int a = 0; a < 3; ++a) r.blocks[a] = (n[a] + kRayBlock - 1) / kRayBlock;
   const std::size_t count = std::size_t(r.blocks[0]) * std::size_t(r.blocks[1]) * std::size_t(r.blocks[2]);
-  r.min.assign(count, std::numeric_limits<float>::infinity());
-  r.max.assign(count, -std::numeric_limits<float>::infinity());
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  r.block.assign(count, {inf, -inf});
+  // Cells past the grid's end in the last bricks are never visited; empty ranges anyway.
+  r.cell.assign(count * std::size_t(kBrickCells), {inf, -inf});
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j) {
       const std::size_t row = std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
       const std::size_t brow = std::size_t(r.blocks[0]) *
                                (std::size_t(j / kRayBlock) + std::size_t(r.blocks[1]) * std::size_t(k / kRayBlock));
+      const std::size_t in_brick = std::size_t(kRayBlock * (j % kRayBlock) + kRayBlock * kRayBlock * (k % kRayBlock));
       for (int i = 0; i < n[0]; ++i) {
         const std::size_t b = brow + std::size_t(i / kRayBlock);
-        r.min[b] = std::min(r.min[b], min[row + std::size_t(i)]);
-        r.max[b] = std::max(r.max[b], max[row + std::size_t(i)]);
+        const float lo = min[row + std::size_t(i)], hi = max[row + std::size_t(i)];
+        r.cell[b * kBrickCells + in_brick + std::size_t(i % kRayBlock)] = {lo, hi};
+        r.block[b][0] = std::min(r.block[b][0], lo);
+        r.block[b][1] = std::max(r.block[b][1], hi);
       }
     }
   return r;

@@ -14,6 +14,7 @@
 namespace surfvol::detail {
 
 constexpr int kRayBlock = 8;  // cells per block edge of the coarse min-max level
+constexpr int kBrickCells = kRayBlock * kRayBlock * kRayBlock;
 
 // [t_in, t_out] of g0 + t gd inside [0, n]^3 (grid units), intersected with
 // the given interval; false if empty or not finite.
@@ -68,12 +69,30 @@ inline bool traverse(const double g0[3], const double gd[3], double t_in, double
   }
 }
 
-// The block level of a min-max structure over cells with ranges [min, max].
-struct BlockRanges {
-  std::array<int, 3> blocks{};
-  std::vector<float> min, max;
-};
-BlockRanges block_ranges(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
+// The min-max structure of cells with row-major ranges [min, max]
+// (cell (i, j, k) at i + cells[0] (j + cells[1] k)), bricked.
+RangeBricks range_bricks(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
+
+// The two-level DDA over the cells of r along g0 + t gd, t in [t_in, t_out]
+// (grid units): blocks, and cells inside the blocks, whose range contains
+// iso (all of them if !skip). visit(cell index, t_a, t_b) in ray order; a
+// true return stops it.
+template <class Visit>
+inline void traverse_ranges(const double g0[3], const double gd[3], double t_in, double t_out, const RangeBricks& r,
+                            double iso, bool skip, const Visit& visit) {
+  auto holds = [&](const std::array<float, 2>& range) { return double(range[0]) <= iso && iso <= double(range[1]); };
+  traverse(g0, gd, t_in, t_out, kRayBlock, r.blocks, [&](const int* b, double tb_a, double tb_b) {
+    const std::size_t block =
+        std::size_t(b[0]) + std::size_t(r.blocks[0]) * (std::size_t(b[1]) + std::size_t(r.blocks[1]) * std::size_t(b[2]));
+    if (skip && !holds(r.block[block])) return false;
+    const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
+    return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) {
+      constexpr int m = kRayBlock - 1;
+      if (skip && !holds(brick[(c[0] & m) | (c[1] & m) << 3 | (c[2] & m) << 6])) return false;
+      return visit(c, t_a, t_b);
+    });
+  });
+}
 
 // The image loop of RaycastOptions with cast(eye, unit direction); throws
 // InvalidInput for a bad camera or iso-value.

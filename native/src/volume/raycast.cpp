@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <string>
+#include <cstdlib>
 
 #include "surfvol/errors.h"
 #include "volume/ray_traversal.h"
@@ -47,49 +48,77 @@ double first_root(double b0, double b1, double b2) {
 // (8 x 8 pixel tiles) cross the same cubes, and computing a cube's 65
 // coefficients costs more than the rest of its visit. Tagged with the ray
 // caster's id, so that a thread switching ray casters starts afresh.
-// An entry holds the 65 coefficients and, for the convex hull test, the
-// least and largest coefficient of each of the 24 tetrahedra.
-constexpr std::size_t kCacheSlots = 1024, kEntry = 65 + 48;  // 1024 x 113 doubles: 904 KiB per thread
+// 512 slots (268 KiB per thread) stay in the L2 cache beside the min-max
+// bricks; more slots hardly raise the hit rate (a cube is crossed by only
+// the few rays through its footprint).
+constexpr std::size_t kCacheSlots = 512;
 std::atomic<uint64_t> next_caster_id{1};
+
+// A cube's coefficients, and which of its tetrahedra pass the convex hull
+// test for the iso-value last asked (bit t known: tested; bit t straddling:
+// the 10 coefficients are not all on one side of iso). Tested when a ray
+// first meets the tetrahedron: most of the 24 are never met.
+struct CachedCube {
+  std::array<double, 65> a;
+  double iso;
+  uint32_t known, straddling;
+};
+
 struct CoefficientCache {
   uint64_t owner = 0;
   std::vector<std::size_t> tags;  // cube index + 1; 0: empty
-  std::vector<double> entries;
+  std::vector<CachedCube> entries;
+
+  // The thread's cache for ray caster `id`, emptied when the thread moves on
+  // to another one. Looked up once per ray: thread_local access costs a
+  // call in position-independent code.
+  static CoefficientCache& of_thread(uint64_t id) {
+    thread_local CoefficientCache cache;
+    if (cache.owner != id) {
+      cache.owner = id;
+      cache.tags.assign(kCacheSlots, 0);
+      cache.entries.resize(kCacheSlots);
+    }
+    return cache;
+  }
+
+  CachedCube& get(const SuperSpline& spline, const int* c, std::size_t cube) {
+    const std::size_t slot = (cube * 0x9E3779B97F4A7C15ull >> 55) & (kCacheSlots - 1);
+    CachedCube& e = entries[slot];
+    if (tags[slot] != cube + 1) {
+      spline.cube_coefficients(c[0], c[1], c[2], e.a);
+      e.iso = NAN;
+      tags[slot] = cube + 1;
+    }
+    return e;
+  }
 };
+
+// Whether tetrahedron t of cube e passes the convex hull test for iso.
+bool straddles(CachedCube& e, int t, double iso) {
+  if (!(e.iso == iso)) {
+    e.iso = iso;
+    e.known = 0;
+  }
+  const uint32_t bit = uint32_t(1) << t;
+  if (!(e.known & bit)) {
+    double lo = kInf, hi = -kInf;
+    for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
+      lo = std::min(lo, e.a[q]);
+      hi = std::max(hi, e.a[q]);
+    }
+    e.known |= bit;
+    if (lo <= iso && iso <= hi) e.straddling |= bit;
+    else e.straddling &= ~bit;
+  }
+  return e.straddling & bit;
+}
 
 }  // namespace
 
-SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads)
-    : spline_(spline), ranges_(coefficient_ranges(spline, threads)), id_(next_caster_id++) {
-  detail::BlockRanges blocks = detail::block_ranges(spline.num_cubes(), ranges_.min, ranges_.max);
-  blocks_ = blocks.blocks;
-  block_min_ = std::move(blocks.min);
-  block_max_ = std::move(blocks.max);
-}
-
-const double* SuperSplineRaycaster::cached_coefficients(const std::array<int, 3>& c, std::size_t cube) const {
-  thread_local CoefficientCache cache;
-  if (cache.owner != id_) {
-    cache.owner = id_;
-    cache.tags.assign(kCacheSlots, 0);
-    cache.entries.resize(kEntry * kCacheSlots);
-  }
-  const std::size_t slot = (cube * 0x9E3779B97F4A7C15ull >> 54) & (kCacheSlots - 1);
-  double* a = cache.entries.data() + kEntry * slot;
-  if (cache.tags[slot] != cube + 1) {
-    spline_.cube_coefficients(c[0], c[1], c[2], std::span<double, 65>(a, 65));
-    for (int t = 0; t < type6::kTetrahedraPerCube; ++t) {
-      double lo = kInf, hi = -kInf;
-      for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
-        lo = std::min(lo, a[q]);
-        hi = std::max(hi, a[q]);
-      }
-      a[65 + 2 * t] = lo;
-      a[66 + 2 * t] = hi;
-    }
-    cache.tags[slot] = cube + 1;
-  }
-  return a;
+SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads) : spline_(spline), id_(next_caster_id++) {
+  const CubeRanges r = coefficient_ranges(spline, threads);
+  ranges_ = detail::range_bricks(spline.num_cubes(), r.min, r.max);
 }
 
 RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip,
@@ -106,16 +135,25 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   }
   if (!detail::clip_to_grid(g0, gd, n, t_in, t_out)) return hit;
 
+  CoefficientCache& cache = CoefficientCache::of_thread(id_);
   const double* a = nullptr;
   auto local_at = [&](const std::array<int, 3>& c, double t) {
     return Vec3{g0[0] + t * gd[0] - (c[0] + 0.5), g0[1] + t * gd[1] - (c[1] + 0.5), g0[2] + t * gd[2] - (c[2] + 0.5)};
   };
-  auto value = [&](int tet, const double* coeff, const Vec3& l) {
-    const auto lambda = type6::barycentric_in_cube(tet, l[0], l[1], l[2]);
+  auto lambda_at = [&](const std::array<int, 3>& c, int tet, double t) {
+    const Vec3 l = local_at(c, t);
+    return type6::barycentric_in_cube(tet, l[0], l[1], l[2]);
+  };
+  // The blossom of the piece at (λ, λ') is λ·(A λ') with A the symmetric
+  // matrix of the 10 coefficients; A λ' is one de Casteljau step.
+  auto times_lambda = [](const double* coeff, const std::array<double, 4>& l, double out[4]) {
     double b[10];
     for (int q = 0; q < 10; ++q) b[q] = coeff[q];
-    bb::de_casteljau_to_linear<2>(b, lambda.data());
-    return lambda[0] * b[0] + lambda[1] * b[1] + lambda[2] * b[2] + lambda[3] * b[3];
+    bb::de_casteljau_to_linear<2>(b, l.data());
+    for (int q = 0; q < 4; ++q) out[q] = b[q];
+  };
+  auto dot = [](const std::array<double, 4>& l, const double b[4]) {
+    return l[0] * b[0] + l[1] * b[1] + l[2] * b[2] + l[3] * b[3];
   };
   // The six planes (7.11) as local-coordinate pairs; their rates along the ray are fixed.
   constexpr int planes[6][3] = {{0, 1, 1}, {0, 1, -1}, {0, 2, 1}, {0, 2, -1}, {1, 2, 1}, {1, 2, -1}};
@@ -126,14 +164,15 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   }
   // The tetrahedra of one cube along [t_a, t_b]: split at the six planes.
   auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {
-    a = cached_coefficients(c, cube);
-    const Vec3 l0 = local_at(c, 0);
+    CachedCube& entry = cache.get(spline_, c.data(), cube);
+    a = entry.a.data();
+    const Vec3 origin_local = local_at(c, 0);
     double cuts[8];
     int m = 0;
     cuts[m++] = t_a;
     for (int p = 0; p < 6; ++p) {
       if (inverse_rate[p] == 0) continue;
-      const double t = -(l0[planes[p][0]] + planes[p][2] * l0[planes[p][1]]) * inverse_rate[p];
+      const double t = -(origin_local[planes[p][0]] + planes[p][2] * origin_local[planes[p][1]]) * inverse_rate[p];
       if (t > t_a && t < t_b) cuts[m++] = t;
     }
     // At most six crossings: insertion sort.
@@ -150,38 +189,42 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
       const double mid = 0.5 * (s0 + s1);
       const Vec3 lm = local_at(c, mid);
       const int tet = type6::locate_tetrahedron(lm[0], lm[1], lm[2]);
-      if (a[65 + 2 * tet] > iso || a[66 + 2 * tet] < iso) {  // convex hull test per tetrahedron
+      if (!straddles(entry, tet, iso)) {  // convex hull test per tetrahedron
         carried = NAN;
         continue;
       }
       double coeff[10];
       for (int q = 0; q < 10; ++q) coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(tet)][std::size_t(q)]];
-      // (8.7): the quadratic through w1, w, w2 at s0, mid, s1, in Bernstein form on [s0, s1].
-      const double w1 = std::isnan(carried) ? value(tet, coeff, local_at(c, s0)) - iso : carried;
-      const double w = value(tet, coeff, lm) - iso, w2 = value(tet, coeff, local_at(c, s1)) - iso;
+      // (8.7): the quadratic of the piece on [s0, s1] in Bernstein form: the
+      // values w1, w2 at the ends and the blossom at (s0, s1) in the middle
+      // (what the three-point form 2 w - (w1 + w2) / 2 with the midpoint
+      // value w equals, with one de Casteljau step fewer).
+      const auto l0 = lambda_at(c, tet, s0), l1 = lambda_at(c, tet, s1);
+      double a0[4], a1[4];
+      times_lambda(coeff, l1, a1);
+      double w1 = carried;
+      if (std::isnan(carried)) {
+        times_lambda(coeff, l0, a0);
+        w1 = dot(l0, a0) - iso;
+      }
+      const double w2 = dot(l1, a1) - iso, middle = dot(l0, a1) - iso;
       carried = w2;
-      const double tau = first_root(w1, 2 * w - 0.5 * (w1 + w2), w2);
+      const double tau = first_root(w1, middle, w2);
       if (tau < 0) continue;
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
-      const bb::ValueGradient g = evaluate_cube_piece(std::span<const double, 65>(a, 65), tet, local_at(c, hit.t), h);
+      const bb::ValueGradient g = evaluate_cube_piece(entry.a, tet, local_at(c, hit.t), h);
       const double len = std::hypot(g.gradient[0], g.gradient[1], g.gradient[2]);
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g.gradient[d] / len : 0.0;
       return true;
     }
     return false;
   };
-  detail::traverse(g0, gd, t_in, t_out, detail::kRayBlock, blocks_, [&](const int* b, double tb_a, double tb_b) {
-    const std::size_t block =
-        std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
-    if (skip && !(double(block_min_[block]) <= iso && iso <= double(block_max_[block]))) return false;
-    return detail::traverse(g0, gd, tb_a, tb_b, 1, n, [&](const int* c, double t_a, double t_b) {
-      const std::size_t cube =
-          std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
-      if (skip && !(double(ranges_.min[cube]) <= iso && iso <= double(ranges_.max[cube]))) return false;
-      return in_cube({c[0], c[1], c[2]}, cube, t_a, t_b);
-    });
+  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) {
+    const std::size_t cube =
+        std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
+    return in_cube({c[0], c[1], c[2]}, cube, t_a, t_b);
   });
   return hit;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <cstdlib>
 
 #include "surfvol/errors.h"
 #include "surfvol/raycast.h"
@@ -63,24 +64,21 @@ double first_cubic_root(const Cubic& p, double T) {
 
 }  // namespace
 
-TrilinearRaycaster::TrilinearRaycaster(const Trilinear& model) : model_(model), cells_(model.num_cells()) {
-  const std::size_t count = std::size_t(cells_[0]) * std::size_t(cells_[1]) * std::size_t(cells_[2]);
-  cell_min_.resize(count);
-  cell_max_.resize(count);
-  for (int k = 0; k < cells_[2]; ++k)
-    for (int j = 0; j < cells_[1]; ++j)
-      for (int i = 0; i < cells_[0]; ++i) {
+TrilinearRaycaster::TrilinearRaycaster(const Trilinear& model) : model_(model) {
+  const auto cells = model.num_cells();
+  const std::size_t count = std::size_t(cells[0]) * std::size_t(cells[1]) * std::size_t(cells[2]);
+  std::vector<float> cell_min(count), cell_max(count);
+  for (int k = 0; k < cells[2]; ++k)
+    for (int j = 0; j < cells[1]; ++j)
+      for (int i = 0; i < cells[0]; ++i) {
         const auto v = model.cell_corners(i, j, k);
         const std::size_t c =
-            std::size_t(i) + std::size_t(cells_[0]) * (std::size_t(j) + std::size_t(cells_[1]) * std::size_t(k));
+            std::size_t(i) + std::size_t(cells[0]) * (std::size_t(j) + std::size_t(cells[1]) * std::size_t(k));
         // Samples are floats, so the float range is exact.
-        cell_min_[c] = float(*std::min_element(v.begin(), v.end()));
-        cell_max_[c] = float(*std::max_element(v.begin(), v.end()));
+        cell_min[c] = float(*std::min_element(v.begin(), v.end()));
+        cell_max[c] = float(*std::max_element(v.begin(), v.end()));
       }
-  detail::BlockRanges blocks = detail::block_ranges(cells_, cell_min_, cell_max_);
-  blocks_ = blocks.blocks;
-  block_min_ = std::move(blocks.min);
-  block_max_ = std::move(blocks.max);
+  ranges_ = detail::range_bricks(cells, cell_min, cell_max);
 }
 
 RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
@@ -92,9 +90,12 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
     g0[a] = (origin[a] - lo[a]) / h[a];
     gd[a] = direction[a] / h[a];
   }
-  if (!detail::clip_to_grid(g0, gd, cells_, t_in, t_out)) return hit;
+  if (!detail::clip_to_grid(g0, gd, ranges_.cells, t_in, t_out)) return hit;
   auto in_cell = [&](const int* c, double t_a, double t_b) {
+    static const int mode = getenv("RAYMODE") ? atoi(getenv("RAYMODE")) : 0;
+    if (mode == 1) return false;
     const auto v = model_.cell_corners(c[0], c[1], c[2]);
+    if (mode == 2 || mode == 3) return v[3] == 12345.f;
     // f = Σ c_m monomials of the local (x, y, z) in [0, 1]^3, with x = xa + τ dx, τ = t - t_a.
     const double c000 = v[0], c100 = v[1] - v[0], c010 = v[2] - v[0], c001 = v[4] - v[0];
     const double c110 = v[3] - v[1] - v[2] + v[0], c101 = v[5] - v[1] - v[4] + v[0], c011 = v[6] - v[2] - v[4] + v[0];
@@ -113,7 +114,7 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
           c100 * X[d] + c010 * Y[d] + c001 * Z[d] + c110 * XY[d] + c101 * XZ[d] + c011 * YZ[d] + c111 * XYZ[d];
     p[0] += c000 - iso;
     const double tau = first_cubic_root(p, t_b - t_a);
-    if (tau < 0) return false;
+    if (tau < 0 || mode == 5) return false;
     hit.hit = true;
     hit.t = t_a + tau;
     for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
@@ -122,17 +123,7 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
     for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 && std::isfinite(len) ? -g.gradient[d] / len : 0.0;
     return true;
   };
-  detail::traverse(g0, gd, t_in, t_out, detail::kRayBlock, blocks_, [&](const int* b, double tb_a, double tb_b) {
-    const std::size_t block =
-        std::size_t(b[0]) + std::size_t(blocks_[0]) * (std::size_t(b[1]) + std::size_t(blocks_[1]) * std::size_t(b[2]));
-    if (skip && !(double(block_min_[block]) <= iso && iso <= double(block_max_[block]))) return false;
-    return detail::traverse(g0, gd, tb_a, tb_b, 1, cells_, [&](const int* c, double t_a, double t_b) {
-      const std::size_t cell =
-          std::size_t(c[0]) + std::size_t(cells_[0]) * (std::size_t(c[1]) + std::size_t(cells_[1]) * std::size_t(c[2]));
-      if (skip && !(double(cell_min_[cell]) <= iso && iso <= double(cell_max_[cell]))) return false;
-      return in_cell(c, t_a, t_b);
-    });
-  });
+  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, in_cell);
   return hit;
 }
 
