@@ -48,7 +48,7 @@ double first_root(double b0, double b1, double b2) {
 // (8 x 8 pixel tiles) cross the same cubes, and computing a cube's 65
 // coefficients costs more than the rest of its visit. Tagged with the ray
 // caster's id, so that a thread switching ray casters starts afresh.
-// 512 slots (268 KiB per thread) stay in the L2 cache beside the min-max
+// 512 slots (288 KiB per thread) stay in the L2 cache beside the min-max
 // bricks; more slots hardly raise the hit rate (a cube is crossed by only
 // the few rays through its footprint).
 constexpr std::size_t kCacheSlots = 512;
@@ -57,16 +57,33 @@ std::atomic<uint64_t> next_caster_id{1};
 // A cube's coefficients, and which of its tetrahedra pass the convex hull
 // test for the iso-value last asked (bit t known: tested; bit t straddling:
 // the 10 coefficients are not all on one side of iso). Tested when a ray
-// first meets the tetrahedron: most of the 24 are never met.
-struct CachedCube {
-  std::array<double, 65> a;
+// first meets the tetrahedron: most of the 24 are never met. The tag and
+// the test bits share the first cache line.
+struct alignas(64) CachedCube {
+  std::size_t tag;  // cube index + 1; 0: empty
   double iso;
   uint32_t known, straddling;
+  std::array<double, 65> a;
+
+  // Whether tetrahedron t passes the convex hull test for the entry's iso.
+  bool straddles(int t) {
+    const uint32_t bit = uint32_t(1) << t;
+    if (!(known & bit)) {
+      double lo = kInf, hi = -kInf;
+      for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
+        lo = std::min(lo, a[q]);
+        hi = std::max(hi, a[q]);
+      }
+      known |= bit;
+      if (lo <= iso && iso <= hi) straddling |= bit;
+      else straddling &= ~bit;
+    }
+    return straddling & bit;
+  }
 };
 
 struct CoefficientCache {
   uint64_t owner = 0;
-  std::vector<std::size_t> tags;  // cube index + 1; 0: empty
   std::vector<CachedCube> entries;
 
   // The thread's cache for ray caster `id`, emptied when the thread moves on
@@ -76,43 +93,25 @@ struct CoefficientCache {
     thread_local CoefficientCache cache;
     if (cache.owner != id) {
       cache.owner = id;
-      cache.tags.assign(kCacheSlots, 0);
-      cache.entries.resize(kCacheSlots);
+      cache.entries.assign(kCacheSlots, CachedCube{});
     }
     return cache;
   }
 
-  CachedCube& get(const SuperSpline& spline, const int* c, std::size_t cube) {
-    const std::size_t slot = (cube * 0x9E3779B97F4A7C15ull >> 55) & (kCacheSlots - 1);
-    CachedCube& e = entries[slot];
-    if (tags[slot] != cube + 1) {
+  CachedCube& get(const SuperSpline& spline, const int* c, std::size_t cube, double iso) {
+    CachedCube& e = entries[(cube * 0x9E3779B97F4A7C15ull >> 55) & (kCacheSlots - 1)];
+    if (e.tag != cube + 1) {
       spline.cube_coefficients(c[0], c[1], c[2], e.a);
-      e.iso = NAN;
-      tags[slot] = cube + 1;
+      e.tag = cube + 1;
+      e.known = 0;
+    }
+    if (!(e.iso == iso)) {
+      e.iso = iso;
+      e.known = 0;
     }
     return e;
   }
 };
-
-// Whether tetrahedron t of cube e passes the convex hull test for iso.
-bool straddles(CachedCube& e, int t, double iso) {
-  if (!(e.iso == iso)) {
-    e.iso = iso;
-    e.known = 0;
-  }
-  const uint32_t bit = uint32_t(1) << t;
-  if (!(e.known & bit)) {
-    double lo = kInf, hi = -kInf;
-    for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
-      lo = std::min(lo, e.a[q]);
-      hi = std::max(hi, e.a[q]);
-    }
-    e.known |= bit;
-    if (lo <= iso && iso <= hi) e.straddling |= bit;
-    else e.straddling &= ~bit;
-  }
-  return e.straddling & bit;
-}
 
 }  // namespace
 
@@ -160,20 +159,20 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   double inverse_rate[6];
   for (int p = 0; p < 6; ++p) {
     const double rate = gd[planes[p][0]] + planes[p][2] * gd[planes[p][1]];
-    inverse_rate[p] = rate != 0 ? 1 / rate : 0;
+    inverse_rate[p] = rate != 0 ? 1 / rate : NAN;  // parallel to the plane: no crossing (NaN compares false)
   }
   // The tetrahedra of one cube along [t_a, t_b]: split at the six planes.
   auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {
-    CachedCube& entry = cache.get(spline_, c.data(), cube);
+    CachedCube& entry = cache.get(spline_, c.data(), cube, iso);
     a = entry.a.data();
     const Vec3 origin_local = local_at(c, 0);
     double cuts[8];
     int m = 0;
     cuts[m++] = t_a;
-    for (int p = 0; p < 6; ++p) {
-      if (inverse_rate[p] == 0) continue;
+    for (int p = 0; p < 6; ++p) {  // branch-free: which planes the ray crosses in the cube is unpredictable
       const double t = -(origin_local[planes[p][0]] + planes[p][2] * origin_local[planes[p][1]]) * inverse_rate[p];
-      if (t > t_a && t < t_b) cuts[m++] = t;
+      cuts[m] = t;
+      m += int(t > t_a) & int(t < t_b);
     }
     // At most six crossings: insertion sort.
     for (int i = 2; i < m; ++i)
@@ -189,7 +188,7 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
       const double mid = 0.5 * (s0 + s1);
       const Vec3 lm = local_at(c, mid);
       const int tet = type6::locate_tetrahedron(lm[0], lm[1], lm[2]);
-      if (!straddles(entry, tet, iso)) {  // convex hull test per tetrahedron
+      if (!entry.straddles(tet)) {  // convex hull test per tetrahedron
         carried = NAN;
         continue;
       }
