@@ -45,7 +45,9 @@ int main(int argc, char** argv) {
     else if (std::string(argv[i]) == "--only" && i + 1 < argc) only = argv[++i];
     else rest.push_back(argv[i]);
   }
-  if (!bench::parse_size_and_runs(int(rest.size()), rest.data(), "bench_raycast [--dump DIR] [--only NAME]", size, runs)) return 2;
+  if (!bench::parse_size_and_runs(int(rest.size()), rest.data(), "bench_raycast [--dump DIR] [--only NAME]", size,
+                                  runs))
+    return 2;
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("# bench_raycast: 512 x 512 iso-surface frames\n\n%s, %d hardware threads, %s, %s, load average %s\n\n",
               bench::cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, bench::load_average().c_str());

@@ -82,8 +82,8 @@ inline void traverse_ranges(const double g0[3], const double gd[3], double t_in,
                             double iso, bool skip, const Visit& visit) {
   auto holds = [&](const std::array<float, 2>& range) { return double(range[0]) <= iso && iso <= double(range[1]); };
   traverse(g0, gd, t_in, t_out, kRayBlock, r.blocks, [&](const int* b, double tb_a, double tb_b) {
-    const std::size_t block =
-        std::size_t(b[0]) + std::size_t(r.blocks[0]) * (std::size_t(b[1]) + std::size_t(r.blocks[1]) * std::size_t(b[2]));
+    const std::size_t bx = std::size_t(b[0]), by = std::size_t(b[1]), bz = std::size_t(b[2]);
+    const std::size_t block = bx + std::size_t(r.blocks[0]) * (by + std::size_t(r.blocks[1]) * bz);
     if (skip && !holds(r.block[block])) return false;
     const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
     return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) {

@@ -115,7 +115,8 @@ struct CoefficientCache {
 
 }  // namespace
 
-SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads) : spline_(spline), id_(next_caster_id++) {
+SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads)
+    : spline_(spline), id_(next_caster_id++) {
   const CubeRanges r = coefficient_ranges(spline, threads);
   ranges_ = detail::range_bricks(spline.num_cubes(), r.min, r.max);
 }
