@@ -9,7 +9,6 @@
 #include <atomic>
 #include <cmath>
 #include <string>
-#include <cstdlib>
 
 #include "surfvol/errors.h"
 #include "volume/ray_traversal.h"

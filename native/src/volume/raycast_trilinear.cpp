@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <cstdlib>
 
 #include "surfvol/errors.h"
 #include "surfvol/raycast.h"
@@ -92,10 +91,7 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
   }
   if (!detail::clip_to_grid(g0, gd, ranges_.cells, t_in, t_out)) return hit;
   auto in_cell = [&](const int* c, double t_a, double t_b) {
-    static const int mode = getenv("RAYMODE") ? atoi(getenv("RAYMODE")) : 0;
-    if (mode == 1) return false;
     const auto v = model_.cell_corners(c[0], c[1], c[2]);
-    if (mode == 2 || mode == 3) return v[3] == 12345.f;
     // f = Σ c_m monomials of the local (x, y, z) in [0, 1]^3, with x = xa + τ dx, τ = t - t_a.
     const double c000 = v[0], c100 = v[1] - v[0], c010 = v[2] - v[0], c001 = v[4] - v[0];
     const double c110 = v[3] - v[1] - v[2] + v[0], c101 = v[5] - v[1] - v[4] + v[0], c011 = v[6] - v[2] - v[4] + v[0];
@@ -114,7 +110,7 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
           c100 * X[d] + c010 * Y[d] + c001 * Z[d] + c110 * XY[d] + c101 * XZ[d] + c011 * YZ[d] + c111 * XYZ[d];
     p[0] += c000 - iso;
     const double tau = first_cubic_root(p, t_b - t_a);
-    if (tau < 0 || mode == 5) return false;
+    if (tau < 0) return false;
     hit.hit = true;
     hit.t = t_a + tau;
     for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
