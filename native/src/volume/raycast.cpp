@@ -134,7 +134,10 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   }
   if (!detail::clip_to_grid(g0, gd, n, t_in, t_out)) return hit;
 
-  CoefficientCache& cache = CoefficientCache::of_thread(id_);
+  // The per-ray set-up of the cube visits waits for the first cube that may
+  // hold iso: most rays cross only empty blocks and cubes, and six divisions
+  // and a thread_local access cost as much as a short traversal.
+  CoefficientCache* cache = nullptr;
   const double* a = nullptr;
   auto local_at = [&](const std::array<int, 3>& c, double t) {
     return Vec3{g0[0] + t * gd[0] - (c[0] + 0.5), g0[1] + t * gd[1] - (c[1] + 0.5), g0[2] + t * gd[2] - (c[2] + 0.5)};
@@ -157,13 +160,16 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   // The six planes (7.11) as local-coordinate pairs; their rates along the ray are fixed.
   constexpr int planes[6][3] = {{0, 1, 1}, {0, 1, -1}, {0, 2, 1}, {0, 2, -1}, {1, 2, 1}, {1, 2, -1}};
   double inverse_rate[6];
-  for (int p = 0; p < 6; ++p) {
-    const double rate = gd[planes[p][0]] + planes[p][2] * gd[planes[p][1]];
-    inverse_rate[p] = rate != 0 ? 1 / rate : NAN;  // parallel to the plane: no crossing (NaN compares false)
-  }
   // The tetrahedra of one cube along [t_a, t_b]: split at the six planes.
   auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {
-    CachedCube& entry = cache.get(spline_, c.data(), cube, iso);
+    if (!cache) {
+      cache = &CoefficientCache::of_thread(id_);
+      for (int p = 0; p < 6; ++p) {
+        const double rate = gd[planes[p][0]] + planes[p][2] * gd[planes[p][1]];
+        inverse_rate[p] = rate != 0 ? 1 / rate : NAN;  // parallel to the plane: no crossing (NaN compares false)
+      }
+    }
+    CachedCube& entry = cache->get(spline_, c.data(), cube, iso);
     a = entry.a.data();
     const Vec3 origin_local = local_at(c, 0);
     double cuts[8];
