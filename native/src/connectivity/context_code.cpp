@@ -92,10 +92,8 @@ struct Counter {
   }
 };
 
-// The models of one kind of decision: inputs from three contexts (the
-// last 8 decisions with the structural context, the structural context
-// alone, the structural context with the previous node's offset), mixed
-// with weights learnt per structural context.
+// The weights that mix the models of one kind of decision (learnt per
+// structural context: see ContextModels).
 template <int N>
 struct Mixer {
   int weights[N];  // 16 fractional bits
@@ -108,14 +106,12 @@ constexpr uint32_t kRunCap = 7, kChildRunCap = 3;
 // Everything adaptive; all start at P = 1/2.
 struct ContextModels {
   // Child bits: 0..2 left (depth class), 3 right after a left one, 4..6 right alone (depth class).
-  Counter child_history[7][1 << kHistory], child_tree[7][4][4][4], child_prev[7][8],
-      child_runs[7][kRunCap + 1][kRunCap + 1], child_fans[7][4][4][4][4];
-  Mixer<5> child_mix[7];
+  Counter child_history[7][1 << kHistory], child_runs[7][kChildRunCap + 1][kChildRunCap + 1], child_fans[7][4][4][4][4];
+  Mixer<3> child_mix[7];
   // Unary offset bits: type, set class, position (capped at 3), then the
   // mesh contexts (see NodeCoder::unary_bit).
-  Counter unary_history[4][3][4][1 << kHistory], unary_tree[4][3][4][4], unary_fit[4][4][5][5],
-      unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
-  Mixer<6> unary_mix[4][3][4];
+  Counter unary_tree[4][3][4][4], unary_fit[4][4][5][5], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
+  Mixer<4> unary_mix[4][3][4];
   uint32_t history = 0;
 };
 
@@ -144,9 +140,9 @@ class NodeCoder {
       c = strip_children::E;
       if (depth > 0) {
         const uint32_t dc = depth_class(depth);
-        const bool left = child_bit(dc, depth, s.children & strip_children::left_bit);
+        const bool left = child_bit(dc, s.children & strip_children::left_bit);
         // A non-split S-node needs two waiting subtrees.
-        const bool right = !(left && depth == 1) && child_bit(left ? 3 : 4 + dc, depth, s.children & strip_children::right_bit);
+        const bool right = !(left && depth == 1) && child_bit(left ? 3 : 4 + dc, s.children & strip_children::right_bit);
         c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
       }
     }
@@ -168,7 +164,6 @@ class NodeCoder {
       fail_node(kOrder, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
                                    " (triangles left)");
     subtrees_.close(length, uint32_t(index));
-    previous_offset_ = std::min<uint32_t>(offset, 7);
     return {length, c};
   }
 
@@ -178,7 +173,6 @@ class NodeCoder {
   SubtreeStack subtrees_;
   std::unique_ptr<ContextModels> models_storage_ = std::make_unique<ContextModels>();  // large: on the heap
   ContextModels& models_ = *models_storage_;
-  uint32_t previous_offset_ = 0;
   const StripAssembler* mesh_ = nullptr;
   const std::vector<uint32_t>* first_ = nullptr;
 
@@ -247,23 +241,21 @@ class NodeCoder {
   // turn around it (the corner after c is the twin of the edge before c).
   uint8_t fan(int32_t h) const {
     const std::span<const int32_t> twin = mesh_->twins();
-    auto before = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
+    // (Unsigned: c >= 0 here, and the remainder is cheaper.)
+    auto before = [](int32_t c) { return uint32_t(c) % 3 == 0 ? c + 2 : c - 1; };
     uint8_t n = 0;
     for (int32_t c = twin[std::size_t(before(h))]; c >= 0 && n < 3; c = twin[std::size_t(before(c))]) ++n;
     return n;
   }
 
-  bool child_bit(uint32_t k, std::size_t depth, bool value) {
+  bool child_bit(uint32_t k, bool value) {
     const SubtreeEntry& top = subtrees_.top(0);
-    const uint8_t second = depth > 1 ? subtrees_.top(1).root_children : 0;
     // The mesh around the gate of the subtree this node would take first.
     GateSides& g = sides(top.root);
     const uint32_t ra = std::min<uint32_t>(run(g.after, kChildRunCap), kChildRunCap),
                    rb = std::min<uint32_t>(run(g.before, kChildRunCap), kChildRunCap);
     const uint8_t f[4] = {fan_at(g.before, 0), fan_at(g.after, 0), fan_at(g.before, 1), fan_at(g.after, 1)};
-    Counter* const in[5] = {&models_.child_history[k][models_.history],
-                            &models_.child_tree[k][top.root_children][length_class(top.root_length)][second],
-                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb],
+    Counter* const in[3] = {&models_.child_history[k][models_.history], &models_.child_runs[k][ra][rb],
                             &models_.child_fans[k][std::min<uint8_t>(f[0], 3)][std::min<uint8_t>(f[1], 3)]
                                                [std::min<uint8_t>(f[2], 3)][std::min<uint8_t>(f[3], 3)]};
     return mix(in, models_.child_mix[k], value);
@@ -290,15 +282,15 @@ class NodeCoder {
     const SubtreeEntry& r = subtrees_.right();
     Side& a = sides(l.nodes ? l.root : r.root).after;
     Side& b = sides(r.nodes ? r.root : l.root).before;
-    const uint32_t run_a = run(a), run_b = run(b);
     const uint32_t s = set.length(offset), stop_a = (s + 1) / 2 - 1, stop_b = s / 2;
+    // The fit context only tells runs apart up to 2 beyond the stop vertex:
+    // walk no further.
+    const uint32_t run_a = run(a, std::min(kRunCap, stop_a + 2)), run_b = run(b, std::min(kRunCap, stop_b + 2));
     const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
     // The vertex before a stop vertex; none (4) for the first one.
     const auto before_stop = [&](Side& side, uint32_t stop) { return stop == 0 ? uint8_t(4) : fan_at(side, stop - 1); };
-    Counter* const in[6] = {&models_.unary_history[type][sc][position][models_.history],
-                            &models_.unary_tree[type][sc][position][rl],
+    Counter* const in[4] = {&models_.unary_tree[type][sc][position][rl],
                             &models_.unary_fit[type][position][fit(int64_t(run_a) - stop_a)][fit(int64_t(run_b) - stop_b)],
-                            &models_.unary_runs[type][sc][run_a][run_b],
                             &models_.unary_stop[type][position][fan_at(a, stop_a)][fan_at(b, stop_b)],
                             &models_.unary_stop2[type][before_stop(a, stop_a)][fan_at(a, stop_a)][before_stop(b, stop_b)]
                                                 [fan_at(b, stop_b)]};
@@ -306,6 +298,7 @@ class NodeCoder {
   }
 
   // One decision from N counters and their mixer.
+  static constexpr int kWeightSkip = 40;  // of 4096
   template <int N>
   bool mix(Counter* const (&in)[N], Mixer<N>& m, bool value) {
     int st[N];
@@ -318,10 +311,11 @@ class NodeCoder {
     const auto p0 = std::clamp<uint32_t>(uint32_t((4096 - p1) >> 1), kMinP0, kMaxP0);
     const bool b = bits_.code(p0, value);
     const int err = (b ? 4096 : 0) - p1;
-    for (int i = 0; i < N; ++i) {
-      m.weights[i] += (st[i] * err) >> 10;
-      in[i]->update(b);
-    }
+    // A decision predicted within 1 % teaches the weights next to nothing:
+    // skip their update (most decisions on regular meshes).
+    if (err > kWeightSkip || err < -kWeightSkip)
+      for (int i = 0; i < N; ++i) m.weights[i] += (st[i] * err) >> 10;
+    for (int i = 0; i < N; ++i) in[i]->update(b);
     models_.history = ((models_.history << 1) | (b ? 1u : 0u)) & ((1u << kHistory) - 1);
     return b;
   }
