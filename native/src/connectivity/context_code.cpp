@@ -2,12 +2,14 @@
 // postorder only). Like tree first (tree_first_code.cpp) it sends, per node
 // in postorder, the child bits and then the length as its offset among the
 // lengths Theorem 4.2 leaves legal (truncated unary). But every binary
-// decision is coded with a probability mixed from several adaptive models,
+// decision is coded with a probability mixed from 3 or 4 adaptive models,
 // each chosen by something the decoder already knows at that node: the last
-// 8 decisions, the waiting subtrees (their number, their roots' types and
-// lengths), the legal set, and the partly assembled mesh around the gates
-// the strip will be glued to (how many triangles its boundary vertices
-// have: where a strip of each candidate length would stop zipping). See
+// 8 decisions, the waiting subtrees (their number, the length of the child
+// subtree's root), the legal set, and above all the partly assembled mesh
+// around the gates the strip will be glued to (how many triangles its
+// boundary vertices have: where a strip of each candidate length would stop
+// zipping). Where the main (mesh) model is confident it codes the bit alone
+// (NodeCoder::direct), which is what makes the coder fast enough. See
 // docs/connectivity.md, "The context-modelled coder".
 //
 // Nothing is sent where the decoder can tell: a split node (the header
