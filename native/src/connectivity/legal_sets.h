@@ -54,7 +54,10 @@ class SubtreeStack {
  public:
   // The legal set of a node with children code `c`; false if a subtree is missing.
   bool open(uint8_t c, bool split, bool closed_root, LegalSet& set) {
-    right_ = left_ = {};
+    // Two stores, not right_ = left_: copying the entry just written reads it
+    // back before the small stores can be forwarded, a stall per node.
+    left_ = {};
+    right_ = {};
     if ((c & strip_children::right_bit) && !split && !pop(right_)) return false;
     if ((c & strip_children::left_bit) && !pop(left_)) return false;
     split_ = split;
