@@ -2,12 +2,14 @@
 // postorder only). Like tree first (tree_first_code.cpp) it sends, per node
 // in postorder, the child bits and then the length as its offset among the
 // lengths Theorem 4.2 leaves legal (truncated unary). But every binary
-// decision is coded with a probability mixed from several adaptive models,
+// decision is coded with a probability mixed from 3 or 4 adaptive models,
 // each chosen by something the decoder already knows at that node: the last
-// 8 decisions, the waiting subtrees (their number, their roots' types and
-// lengths), the legal set, and the partly assembled mesh around the gates
-// the strip will be glued to (how many triangles its boundary vertices
-// have: where a strip of each candidate length would stop zipping). See
+// 8 decisions, the waiting subtrees (their number, the length of the child
+// subtree's root), the legal set, and above all the partly assembled mesh
+// around the gates the strip will be glued to (how many triangles its
+// boundary vertices have: where a strip of each candidate length would stop
+// zipping). Where the main (mesh) model is confident it codes the bit alone
+// (NodeCoder::direct), which is what makes the coder fast enough. See
 // docs/connectivity.md, "The context-modelled coder".
 //
 // Nothing is sent where the decoder can tell: a split node (the header
@@ -92,10 +94,8 @@ struct Counter {
   }
 };
 
-// The models of one kind of decision: inputs from three contexts (the
-// last 8 decisions with the structural context, the structural context
-// alone, the structural context with the previous node's offset), mixed
-// with weights learnt per structural context.
+// The weights that mix the models of one kind of decision (learnt per
+// structural context: see ContextModels).
 template <int N>
 struct Mixer {
   int weights[N];  // 16 fractional bits
@@ -108,14 +108,12 @@ constexpr uint32_t kRunCap = 7, kChildRunCap = 3;
 // Everything adaptive; all start at P = 1/2.
 struct ContextModels {
   // Child bits: 0..2 left (depth class), 3 right after a left one, 4..6 right alone (depth class).
-  Counter child_history[7][1 << kHistory], child_tree[7][4][4][4], child_prev[7][8],
-      child_runs[7][kRunCap + 1][kRunCap + 1], child_fans[7][4][4][4][4];
-  Mixer<5> child_mix[7];
+  Counter child_history[7][1 << kHistory], child_runs[7][kChildRunCap + 1][kChildRunCap + 1], child_fans[7][4][4][4][4];
+  Mixer<3> child_mix[7];
   // Unary offset bits: type, set class, position (capped at 3), then the
   // mesh contexts (see NodeCoder::unary_bit).
-  Counter unary_history[4][3][4][1 << kHistory], unary_tree[4][3][4][4], unary_fit[4][4][5][5],
-      unary_runs[4][3][kRunCap + 1][kRunCap + 1], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
-  Mixer<6> unary_mix[4][3][4];
+  Counter unary_tree[4][3][4][4], unary_fit[4][4][5][5], unary_stop[4][4][5][5], unary_stop2[4][5][5][5][5];
+  Mixer<4> unary_mix[4][3][4];
   uint32_t history = 0;
 };
 
@@ -144,9 +142,9 @@ class NodeCoder {
       c = strip_children::E;
       if (depth > 0) {
         const uint32_t dc = depth_class(depth);
-        const bool left = child_bit(dc, depth, s.children & strip_children::left_bit);
+        const bool left = child_bit(dc, s.children & strip_children::left_bit);
         // A non-split S-node needs two waiting subtrees.
-        const bool right = !(left && depth == 1) && child_bit(left ? 3 : 4 + dc, depth, s.children & strip_children::right_bit);
+        const bool right = !(left && depth == 1) && child_bit(left ? 3 : 4 + dc, s.children & strip_children::right_bit);
         c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
       }
     }
@@ -168,7 +166,6 @@ class NodeCoder {
       fail_node(kOrder, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
                                    " (triangles left)");
     subtrees_.close(length, uint32_t(index));
-    previous_offset_ = std::min<uint32_t>(offset, 7);
     return {length, c};
   }
 
@@ -178,7 +175,6 @@ class NodeCoder {
   SubtreeStack subtrees_;
   std::unique_ptr<ContextModels> models_storage_ = std::make_unique<ContextModels>();  // large: on the heap
   ContextModels& models_ = *models_storage_;
-  uint32_t previous_offset_ = 0;
   const StripAssembler* mesh_ = nullptr;
   const std::vector<uint32_t>* first_ = nullptr;
 
@@ -247,25 +243,24 @@ class NodeCoder {
   // turn around it (the corner after c is the twin of the edge before c).
   uint8_t fan(int32_t h) const {
     const std::span<const int32_t> twin = mesh_->twins();
-    auto before = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
+    // (Unsigned: c >= 0 here, and the remainder is cheaper.)
+    auto before = [](int32_t c) { return uint32_t(c) % 3 == 0 ? c + 2 : c - 1; };
     uint8_t n = 0;
     for (int32_t c = twin[std::size_t(before(h))]; c >= 0 && n < 3; c = twin[std::size_t(before(c))]) ++n;
     return n;
   }
 
-  bool child_bit(uint32_t k, std::size_t depth, bool value) {
+  bool child_bit(uint32_t k, bool value) {
     const SubtreeEntry& top = subtrees_.top(0);
-    const uint8_t second = depth > 1 ? subtrees_.top(1).root_children : 0;
     // The mesh around the gate of the subtree this node would take first.
     GateSides& g = sides(top.root);
+    const uint8_t f[4] = {fan_at(g.before, 0), fan_at(g.after, 0), fan_at(g.before, 1), fan_at(g.after, 1)};
+    Counter& fans = models_.child_fans[k][std::min<uint8_t>(f[0], 3)][std::min<uint8_t>(f[1], 3)]
+                                      [std::min<uint8_t>(f[2], 3)][std::min<uint8_t>(f[3], 3)];
+    if (confident(fans)) return direct(fans, value);
     const uint32_t ra = std::min<uint32_t>(run(g.after, kChildRunCap), kChildRunCap),
                    rb = std::min<uint32_t>(run(g.before, kChildRunCap), kChildRunCap);
-    const uint8_t f[4] = {fan_at(g.before, 0), fan_at(g.after, 0), fan_at(g.before, 1), fan_at(g.after, 1)};
-    Counter* const in[5] = {&models_.child_history[k][models_.history],
-                            &models_.child_tree[k][top.root_children][length_class(top.root_length)][second],
-                            &models_.child_prev[k][previous_offset_], &models_.child_runs[k][ra][rb],
-                            &models_.child_fans[k][std::min<uint8_t>(f[0], 3)][std::min<uint8_t>(f[1], 3)]
-                                               [std::min<uint8_t>(f[2], 3)][std::min<uint8_t>(f[3], 3)]};
+    Counter* const in[3] = {&models_.child_history[k][models_.history], &models_.child_runs[k][ra][rb], &fans};
     return mix(in, models_.child_mix[k], value);
   }
   // The mesh context of a length, from the decoder's partly assembled mesh
@@ -290,22 +285,45 @@ class NodeCoder {
     const SubtreeEntry& r = subtrees_.right();
     Side& a = sides(l.nodes ? l.root : r.root).after;
     Side& b = sides(r.nodes ? r.root : l.root).before;
-    const uint32_t run_a = run(a), run_b = run(b);
     const uint32_t s = set.length(offset), stop_a = (s + 1) / 2 - 1, stop_b = s / 2;
+    Counter& stop = models_.unary_stop[type][position][fan_at(a, stop_a)][fan_at(b, stop_b)];
+    if (confident(stop)) return direct(stop, value);
+    // The fit context only tells runs apart up to 2 beyond the stop vertex:
+    // walk no further.
+    const uint32_t run_a = run(a, std::min(kRunCap, stop_a + 2)), run_b = run(b, std::min(kRunCap, stop_b + 2));
     const auto fit = [](int64_t d) { return uint32_t(std::clamp<int64_t>(d, -2, 2) + 2); };
     // The vertex before a stop vertex; none (4) for the first one.
     const auto before_stop = [&](Side& side, uint32_t stop) { return stop == 0 ? uint8_t(4) : fan_at(side, stop - 1); };
-    Counter* const in[6] = {&models_.unary_history[type][sc][position][models_.history],
-                            &models_.unary_tree[type][sc][position][rl],
+    Counter* const in[4] = {&models_.unary_tree[type][sc][position][rl],
                             &models_.unary_fit[type][position][fit(int64_t(run_a) - stop_a)][fit(int64_t(run_b) - stop_b)],
-                            &models_.unary_runs[type][sc][run_a][run_b],
-                            &models_.unary_stop[type][position][fan_at(a, stop_a)][fan_at(b, stop_b)],
+                            &stop,
                             &models_.unary_stop2[type][before_stop(a, stop_a)][fan_at(a, stop_a)][before_stop(b, stop_b)]
                                                 [fan_at(b, stop_b)]};
     return mix(in, models_.unary_mix[type][sc][position], value);
   }
 
+  // The fast path: once the main model of a decision (triangle counts at
+  // the gate for child bits, at the stop vertices for offset bits) has seen
+  // kConfidentAfter decisions and gives P >= 85 % either way, it codes the
+  // bit alone; the other models are neither looked up nor updated (so their
+  // mesh contexts are not walked). Over the shared meshes that is 2 of 3
+  // decisions, and it costs no bits: the mixer adds little where the main
+  // model is this sure (mean payload 1.5456 -> 1.5449 bpv).
+  static constexpr uint8_t kConfidentAfter = 20;
+  static constexpr uint16_t kConfidentP = 10000;  // of 65536: P(1) <= 15 % or >= 85 %
+  static bool confident(const Counter& c) {
+    return c.n >= kConfidentAfter && (c.p < kConfidentP || c.p > 65535 - kConfidentP);
+  }
+  // Codes with one counter's P(1) (16 bits) as the P(0) of the range coder (11 bits).
+  bool direct(Counter& c, bool value) {
+    const auto p0 = std::clamp<uint32_t>(uint32_t((65536 - c.p) >> 5), kMinP0, kMaxP0);
+    const bool b = bits_.code(p0, value);
+    c.update(b);
+    models_.history = ((models_.history << 1) | (b ? 1u : 0u)) & ((1u << kHistory) - 1);
+    return b;
+  }
   // One decision from N counters and their mixer.
+  static constexpr int kWeightSkip = 40;  // of 4096
   template <int N>
   bool mix(Counter* const (&in)[N], Mixer<N>& m, bool value) {
     int st[N];
@@ -318,10 +336,11 @@ class NodeCoder {
     const auto p0 = std::clamp<uint32_t>(uint32_t((4096 - p1) >> 1), kMinP0, kMaxP0);
     const bool b = bits_.code(p0, value);
     const int err = (b ? 4096 : 0) - p1;
-    for (int i = 0; i < N; ++i) {
-      m.weights[i] += (st[i] * err) >> 10;
-      in[i]->update(b);
-    }
+    // A decision predicted within 1 % teaches the weights next to nothing:
+    // skip their update.
+    if (err > kWeightSkip || err < -kWeightSkip)
+      for (int i = 0; i < N; ++i) m.weights[i] += (st[i] * err) >> 10;
+    for (int i = 0; i < N; ++i) in[i]->update(b);
     models_.history = ((models_.history << 1) | (b ? 1u : 0u)) & ((1u << kHistory) - 1);
     return b;
   }
