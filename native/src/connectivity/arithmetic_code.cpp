@@ -72,10 +72,7 @@ CodedNodes encode_nodes_arithmetic(std::span<const uint32_t> lengths, std::span<
       put(c == strip_children::S);
     }
   }
-  CodedNodes coded;
-  coded.bytes = rc.finish();
-  coded.payload_bits = 8 * coded.bytes.size();
-  return coded;
+  return payload_only(rc.finish());
 }
 
 std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t> payload, StripTraversal order) {

@@ -407,10 +407,7 @@ CodedNodes encode_nodes_context(const StripSequence& post, const StripTree& tree
   // a double edge, which Theorem 4.2 admits, is coded and then refused by
   // the decoder, exactly as with every other coder).
   decode_postorder(layout, writer, {}, false);
-  CodedNodes coded;
-  coded.bytes = writer.finish();
-  coded.payload_bits = 8 * coded.bytes.size();
-  return coded;
+  return payload_only(writer.finish());
 }
 
 std::unique_ptr<StripNodeReader> context_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "connectivity/strip_decoders.h"
@@ -16,6 +17,15 @@ struct CodedNodes {
   std::size_t table_bits = 0;    // code table inside `bytes` (Huffman)
   std::size_t payload_bits = 0;  // the coded symbols
 };
+
+// The output of a table-less byte-oriented coder (the range coders): every
+// byte is payload.
+inline CodedNodes payload_only(std::vector<uint8_t> bytes) {
+  CodedNodes coded;
+  coded.payload_bits = 8 * bytes.size();
+  coded.bytes = std::move(bytes);
+  return coded;
+}
 
 CodedNodes encode_nodes_fixed(std::span<const uint32_t> lengths, std::span<const uint8_t> children);
 CodedNodes encode_nodes_huffman(std::span<const uint32_t> lengths, std::span<const uint8_t> children);

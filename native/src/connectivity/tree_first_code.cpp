@@ -171,10 +171,7 @@ CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<
     for (uint32_t k = 0; k < offset; ++k) put(true);
     if (offset + 1 < count) put(false);  // truncated unary: no end mark after the last legal value
   });
-  CodedNodes coded;
-  coded.bytes = rc.finish();
-  coded.payload_bits = 8 * coded.bytes.size();
-  return coded;
+  return payload_only(rc.finish());
 }
 
 std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout) {
