@@ -5,8 +5,6 @@ width (the default, stroke_width 0) and with the fixed width 1 pixel.
     SURFVOL_BUILD=build/host /usr/bin/python3 bench/lineart_tone.py      (needs pdftoppm, poppler-utils)
 """
 import os
-import re
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -18,24 +16,16 @@ sys.path.insert(0, str(Path(os.environ.get("SURFVOL_BUILD", ROOT / "build" / "ho
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 import surfvol  # noqa: E402
 from surfaces import torus  # noqa: E402
-from test_lineart import _box_blur  # noqa: E402
+from rendered_ink import box_blur, rendered_ink  # noqa: E402
 
 W, H, BLUR, LIGHT = 640, 480, 8, (1, -0.5, 1.5)
-
-
-def rendered_ink(drawing, directory):
-    (directory / "t.pdf").write_bytes(drawing.pdf())
-    subprocess.run(["pdftoppm", "-gray", "-r", "72", str(directory / "t.pdf"), str(directory / "t")], check=True)
-    data = (directory / "t-1.pgm").read_bytes()
-    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
-    return 1 - np.frombuffer(data[header.end():], np.uint8).reshape(H, W) / 255.0
 
 
 def main():
     pts, tris, _, _, _ = torus(1.0, 0.4, 240, 96)
     c = surfvol.curvature(pts, tris)
     fb = surfvol.frame_buffer(pts, tris, c, width=W, height=H, light=LIGHT)
-    interior = _box_blur((fb.triangle >= 0).astype(float), BLUR) > 0.999
+    interior = box_blur((fb.triangle >= 0).astype(float), BLUR) > 0.999
     target = (1 - fb.grey)[interior]
     diagonal = float(np.linalg.norm(pts.max(0) - pts.min(0)))
     print(f"torus 240x96, {W}x{H}, box blur radius {BLUR}, {interior.sum()} interior pixels, mean target {target.mean():.3f}")
@@ -48,7 +38,7 @@ def main():
                 drawing = surfvol.hatch(pts, tris, lines, width=W, height=H, light=LIGHT, silhouettes=False,
                                         silhouette_band=0, highlight=0.0, cross_threshold=0.5,
                                         stroke_width=stroke_width)
-                ink = _box_blur(rendered_ink(drawing, Path(directory)), BLUR)[interior]
+                ink = box_blur(rendered_ink(drawing, Path(directory)), BLUR)[interior]
                 label = "calibrated" if stroke_width == 0 else f"{stroke_width:g} px"
                 print(f"| {density} | {len(lines)} | {label} | {ink.mean():.3f} | {np.abs(ink - target).mean():.3f} | "
                       f"{np.corrcoef(ink, target)[0, 1]:.3f} |")

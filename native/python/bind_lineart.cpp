@@ -61,6 +61,29 @@ DrawingCamera make_camera(MeshView mesh, const py::object& eye, const py::object
   return c;
 }
 
+// The options of surfvol.frame_buffer, shared with surfvol.fishbone_hatching.
+FrameBufferOptions frame_buffer_options(MeshView mesh, const py::object& eye, const py::object& target,
+                                        const py::object& up, double fov, bool orthographic, double ortho_height,
+                                        int width, int height, const py::object& light, double ambient,
+                                        const std::string& filter, double filter_radius) {
+  FrameBufferOptions o;
+  o.camera = make_camera(mesh, eye, target, up, fov, orthographic, ortho_height, width, height);
+  if (!light.is_none()) o.light = as_vec3(light, "light");
+  o.ambient = ambient;
+  o.filter = parse_filter(filter);
+  o.filter_radius = filter_radius;
+  return o;
+}
+
+// Pixel positions (k, 2) as (x, y) pairs; None: none.
+std::vector<std::array<double, 2>> pixel_points(const py::object& points, const char* what) {
+  std::vector<std::array<double, 2>> out;
+  if (points.is_none()) return out;
+  const Doubles p = as_rows(points, what, 2);
+  for (std::size_t k = 0; k + 1 < std::size_t(p.size()); k += 2) out.push_back({p.data()[k], p.data()[k + 1]});
+  return out;
+}
+
 }  // namespace
 
 void bind_lineart(py::module_& m) {
@@ -275,12 +298,8 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
          const py::object& target, const py::object& up, double fov, bool orthographic, double ortho_height, int width,
          int height, const py::object& light, double ambient, const std::string& filter, double filter_radius) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
-        FrameBufferOptions o;
-        o.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
-        if (!light.is_none()) o.light = as_vec3(light, "light");
-        o.ambient = ambient;
-        o.filter = parse_filter(filter);
-        o.filter_radius = filter_radius;
+        const FrameBufferOptions o = frame_buffer_options(mesh.view(), eye, target, up, fov, orthographic, ortho_height,
+                                                          width, height, light, ambient, filter, filter_radius);
         std::optional<CurvatureResult> given = optional_curvature(curvature);
         py::gil_scoped_release release;
         return render_frame_buffer(mesh.view(), given ? *given : vertex_curvature(mesh.view(), {}), o);
@@ -335,12 +354,9 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
          const py::object& face_patches, const std::string& filter, double filter_radius, bool synthetic_fields,
          double umbilic, uint32_t key_rib_every, const py::object& key_points, const py::object& boundaries) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
-        FrameBufferOptions fbo;
-        fbo.camera = make_camera(mesh.view(), eye, target, up, fov, orthographic, ortho_height, width, height);
-        if (!light.is_none()) fbo.light = as_vec3(light, "light");
-        fbo.ambient = ambient;
-        fbo.filter = parse_filter(filter);
-        fbo.filter_radius = filter_radius;
+        const FrameBufferOptions fbo = frame_buffer_options(mesh.view(), eye, target, up, fov, orthographic,
+                                                            ortho_height, width, height, light, ambient, filter,
+                                                            filter_radius);
         FishboneOptions o;
         o.w = w;
         o.h = h;
@@ -362,14 +378,8 @@ drawn as layer 3 like the silhouettes. Returns a Drawing (widths in pixels).)");
             o.boundaries.points.insert(o.boundaries.points.end(), p.data(), p.data() + p.size());
             o.boundaries.offsets.push_back(uint32_t(o.boundaries.num_points()));
           }
-        if (!key_points.is_none()) {
-          const Doubles p = as_rows(key_points, "key_points", 2);
-          for (std::size_t k = 0; k + 1 < p.size(); k += 2) o.key_points.push_back({p.data()[k], p.data()[k + 1]});
-        }
-        if (!start_points.is_none()) {
-          const Doubles p = as_rows(start_points, "start_points", 2);
-          for (std::size_t k = 0; k + 1 < p.size(); k += 2) o.start_points.push_back({p.data()[k], p.data()[k + 1]});
-        }
+        o.key_points = pixel_points(key_points, "key_points");
+        o.start_points = pixel_points(start_points, "start_points");
         if (!face_patches.is_none()) {
           const auto a = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(face_patches);
           if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != mesh.view().num_triangles())

@@ -1,13 +1,12 @@
 """Line art, approach 2: surfvol.fishbone_hatching (thesis 3.5.2), its SVG/PDF and `surfvol hatch --approach fishbone`."""
 import json
-import re
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
 import surfvol
+from rendered_ink import box_blur, rendered_ink
 from surfaces import torus
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -17,26 +16,6 @@ SVG = "{http://www.w3.org/2000/svg}"
 def torus_mesh():
     pts, tris, nrm, _, _ = torus(1.0, 0.4, 160, 64)
     return pts, tris, surfvol.curvature(pts, tris, nrm)
-
-
-def _rendered_ink(drawing, tmp_path):
-    pdftoppm = shutil.which("pdftoppm")
-    assert pdftoppm, "pdftoppm missing: apt-get install poppler-utils (tools/setup.sh)"
-    (tmp_path / "f.pdf").write_bytes(drawing.pdf())
-    p = subprocess.run([pdftoppm, "-gray", "-r", "72", str(tmp_path / "f.pdf"), str(tmp_path / "f")],
-                       capture_output=True, text=True)
-    assert p.returncode == 0 and p.stderr == "", p.stderr
-    data = (tmp_path / "f-1.pgm").read_bytes()
-    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
-    w, h = int(header.group(1)), int(header.group(2))
-    assert (w, h) == (drawing.width, drawing.height)
-    return 1 - np.frombuffer(data[header.end():], np.uint8).reshape(h, w) / 255.0
-
-
-def _box_blur(image, r):
-    padded = np.pad(image, r + 1, mode="edge").cumsum(0).cumsum(1)
-    w = 2 * r + 1
-    return (padded[w:, w:] - padded[:-w, w:] - padded[w:, :-w] + padded[:-w, :-w])[:image.shape[0], :image.shape[1]] / w**2
 
 
 def _mean_radial_cosine(d, strokes, centre=150):
@@ -75,11 +54,11 @@ def test_rendered_ink_matches_the_clamped_tone(torus_mesh, tmp_path):
     c_min, c_max = 0.2, 0.9
     d, info = surfvol.fishbone_hatching(pts, tris, c, width=w, height=h, light=light, c_min=c_min, c_max=c_max,
                                         silhouettes=False, cross_hatching=False)
-    ink = _rendered_ink(d, tmp_path)
+    ink = rendered_ink(d, tmp_path)
     fb = surfvol.frame_buffer(pts, tris, c, width=w, height=h, light=light)
-    interior = _box_blur((info["labels"] >= 0).astype(float), 8) > 0.999
+    interior = box_blur((info["labels"] >= 0).astype(float), 8) > 0.999
     assert interior.sum() > 10000
-    blurred, target = _box_blur(ink, 8)[interior], 1 - np.clip(fb.grey[interior], c_min, c_max)
+    blurred, target = box_blur(ink, 8)[interior], 1 - np.clip(fb.grey[interior], c_min, c_max)
     error = np.abs(blurred - target).mean()
     print(f"mean absolute error {error:.3f}")
     assert error < 0.1

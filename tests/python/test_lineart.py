@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 import surfvol
+from rendered_ink import box_blur, rendered_ink
 from surfaces import torus
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -125,22 +126,9 @@ def test_cli_hatch(cli, meshes, tmp_path):
 
 def test_pdf_renders_with_pdftoppm(torus_lines, tmp_path):
     """The PDF opens in poppler (tools/setup.sh installs poppler-utils) and shows ink where the strokes are."""
-    import shutil
-    pdftoppm = shutil.which("pdftoppm")
-    assert pdftoppm, "pdftoppm missing: apt-get install poppler-utils (tools/setup.sh)"
     pts, tris, lines = torus_lines
     d = surfvol.hatch(pts, tris, lines, width=320, height=240)
-    (tmp_path / "t.pdf").write_bytes(d.pdf())
-    p = subprocess.run([pdftoppm, "-gray", "-r", "72", str(tmp_path / "t.pdf"), str(tmp_path / "t")],
-                       capture_output=True, text=True)
-    assert p.returncode == 0 and p.stderr == "", p.stderr
-    data = (tmp_path / "t-1.pgm").read_bytes()
-    # Binary PGM: "P5\n<w> <h>\n255\n" then the pixels.
-    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
-    w, h = int(header.group(1)), int(header.group(2))
-    assert (w, h) == (320, 240)
-    image = np.frombuffer(data[header.end():], np.uint8).reshape(h, w)
-    ink = image < 128
+    ink = rendered_ink(d, tmp_path) > 0.5
     assert 0.005 < ink.mean() < 0.3
     # Ink only inside the strokes' bounding box (plus a pixel of width).
     rows, cols = np.nonzero(ink)
@@ -164,33 +152,20 @@ def test_frame_buffer_and_silhouettes_of_a_torus_from_above(torus_lines):
     assert sorted(np.round([r[offsets[0]:offsets[1]].mean(), r[offsets[1]:offsets[2]].mean()])) == [60, 140]
 
 
-def _box_blur(image, r):
-    """Mean over (2r+1)^2 windows (edges clamped), via cumulative sums."""
-    padded = np.pad(image, r + 1, mode="edge").cumsum(0).cumsum(1)
-    w = 2 * r + 1
-    return (padded[w:, w:] - padded[:-w, w:] - padded[w:, :-w] + padded[:-w, :-w])[:image.shape[0], :image.shape[1]] / w**2
-
-
 def test_blurred_ink_follows_the_target_tone(tmp_path):
     """Approach 1 maps tone to drawn length with the width calibrated by the lines' screen spacing: the blurred
     ink of the rendered PDF matches the darkness of the frame buffer's shading (the issue: mean absolute error
     at most 0.1) and correlates with it (docs/lineart.md, "Tone")."""
-    import shutil
     pts, tris, nrm, _, _ = torus(1.0, 0.4, 160, 64)
     c = surfvol.curvature(pts, tris, nrm)
     light, w, h = (1, -0.5, 1.5), 480, 360
     lines = surfvol.curvature_lines(pts, tris, c, separation=0.02 * 3.55 / 2)
     d = surfvol.hatch(pts, tris, lines, width=w, height=h, light=light, silhouettes=False, silhouette_band=0,
                       highlight=0.0, cross_threshold=0.5)
-    (tmp_path / "t.pdf").write_bytes(d.pdf())
-    subprocess.run([shutil.which("pdftoppm"), "-gray", "-r", "72", str(tmp_path / "t.pdf"), str(tmp_path / "t")],
-                   check=True)
-    data = (tmp_path / "t-1.pgm").read_bytes()
-    header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+255\s", data)
-    ink = 1 - np.frombuffer(data[header.end():], np.uint8).reshape(h, w) / 255.0
+    ink = rendered_ink(d, tmp_path)
     fb = surfvol.frame_buffer(pts, tris, c, width=w, height=h, light=light)
-    interior = _box_blur((fb.triangle >= 0).astype(float), 6) > 0.999
-    blurred, target = _box_blur(ink, 6)[interior], 1 - fb.grey[interior]
+    interior = box_blur((fb.triangle >= 0).astype(float), 6) > 0.999
+    blurred, target = box_blur(ink, 6)[interior], 1 - fb.grey[interior]
     assert interior.sum() > 10000
     correlation = np.corrcoef(blurred, target)[0, 1]
     error = np.abs(blurred - target).mean()
