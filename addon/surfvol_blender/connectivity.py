@@ -34,12 +34,25 @@ CODERS = (
      "(beyond the thesis): the smallest files; needs the postorder traversal"),
     ('TREE_FIRST', "Tree First", "Child bits, then the length's offset among the legal lengths, arithmetic coded "
      "(thesis 4.3.4); needs the postorder traversal"),
+    ('SEPARATE', "Separate Streams", "The tree alone, then the strip lengths alone, each arithmetic coded "
+     "(thesis Table 4.2); choose Tree Code and Length Order"),
     ('HUFFMAN', "HC (Huffman)", "Huffman code of the node symbols 4 length + children"),
     ('FIXED', "FIXED", "Fixed code: length in unary, then the open child bits; under 4 bits per vertex"),
 )
 TRAVERSALS = (
     ('POSTORDER', "Postorder", "Reverse decoding in one pass (Algorithm 4.3)"),
     ('PREORDER', "Preorder", "Top-down decoding (Algorithm 4.2)"),
+)
+TREE_CODES = (
+    ('LETTERS', "Child Letters", "Two child bits per node (L, R, S, E) in the file's traversal"),
+    ('ZAKS', "Zaks Sequence", "Preorder of the completed tree, 1 per node and 0 per missing child; needs the "
+     "preorder traversal"),
+)
+LENGTH_ORDERS = (
+    ('POSTORDER', "Postorder", "Strip lengths in postorder"),
+    ('PREORDER', "Preorder", "Strip lengths in preorder"),
+    ('INORDER', "Inorder", "Strip lengths in inorder (possible because the tree comes first)"),
+    ('LEVEL_ORDER', "Level Order", "Strip lengths breadth first"),
 )
 SVC_EXTENSION = ".svc"
 
@@ -83,6 +96,10 @@ class SURFVOL_OT_export_svc(bpy.types.Operator, ExportHelper):
                         default='ARITHMETIC')
     traversal: EnumProperty(name="Traversal", description="Node order in the file, and with it the decoder",
                             items=TRAVERSALS, default='POSTORDER')
+    tree_code: EnumProperty(name="Tree Code", description="How the Separate Streams coder sends the tree",
+                            items=TREE_CODES, default='LETTERS')
+    length_order: EnumProperty(name="Length Order", description="Order of the strip lengths in the Separate Streams "
+                               "coder", items=LENGTH_ORDERS, default='POSTORDER')
     position_bits: IntProperty(
         name="Position Bits",
         description="Bits per coordinate of the positions, quantized on a uniform grid over the bounding box "
@@ -105,7 +122,8 @@ class SURFVOL_OT_export_svc(bpy.types.Operator, ExportHelper):
         path = Path(bpy.path.abspath(self.filepath))
         try:
             encoded = surfvol.write_svc(str(path), mesh.vertices, mesh.triangles, coder=self.coder.lower(),
-                                        traversal=self.traversal.lower(), position_bits=self.position_bits)
+                                        traversal=self.traversal.lower(), position_bits=self.position_bits,
+                                        tree_code=self.tree_code.lower(), length_order=self.length_order.lower())
         except surfvol.Error as error:
             self.report({'ERROR'}, f"surfvol: export of {obj.name!r} failed: {error}")
             return {'CANCELLED'}

@@ -9,25 +9,16 @@
 namespace surfvol::cli {
 namespace {
 
-const char* coder_name(ConnectivityCoder c) {
-  return c == ConnectivityCoder::Fixed       ? "fixed"
-         : c == ConnectivityCoder::Huffman    ? "huffman"
-         : c == ConnectivityCoder::Arithmetic ? "arithmetic"
-         : c == ConnectivityCoder::TreeFirst  ? "tree_first"
-                                              : "context";
-}
-
 const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
 
 int run_conn_encode(Args args) {
   const bool as_json = args.flag("--json");
   SvcOptions options;
-  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first", "context"}))
-    options.stream.coder = *c == "fixed"        ? ConnectivityCoder::Fixed
-                           : *c == "huffman"    ? ConnectivityCoder::Huffman
-                           : *c == "arithmetic" ? ConnectivityCoder::Arithmetic
-                           : *c == "tree_first" ? ConnectivityCoder::TreeFirst
-                                                : ConnectivityCoder::Context;
+  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first", "context", "separate"}))
+    options.stream.coder = connectivity_coder_named(*c);
+  if (const auto c = args.choice("--tree-code", {"letters", "zaks"})) options.stream.tree_code = strip_tree_code_named(*c);
+  if (const auto o = args.choice("--length-order", {"preorder", "inorder", "postorder", "level_order"}))
+    options.stream.length_order = strip_node_order_named(*o);
   if (const auto t = args.choice("--traversal", {"preorder", "postorder"}))
     options.stream.traversal = *t == "preorder" ? StripTraversal::Preorder : StripTraversal::Postorder;
   if (const auto b = args.integer("--position-bits", 0)) {
@@ -57,7 +48,7 @@ int run_conn_encode(Args args) {
               {"components", e.encoding.tree.components.size()},
               {"nodes", e.encoding.tree.num_nodes()},
               {"splits", e.encoding.tree.splits.size()},
-              {"coder", coder_name(options.stream.coder)},
+              {"coder", connectivity_coder_name(options.stream.coder)},
               {"traversal", traversal_name(options.stream.traversal)},
               {"position_bits", options.position_bits},
               {"bits",
@@ -71,6 +62,10 @@ int run_conn_encode(Args args) {
                 {"connectivity", double(connectivity_bits) / v},
                 {"file", 8.0 * double(file.size()) / v}}},
               {"seconds", {{"read", t_read}, {"encode", t_encode}, {"write", t_write}}}};
+  if (options.stream.coder == ConnectivityCoder::Separate) {
+    out["tree_code"] = strip_tree_code_name(options.stream.tree_code);
+    out["length_order"] = strip_node_order_name(options.stream.length_order);
+  }
   if (as_json) {
     std::cout << out.dump(2) << "\n";
   } else {
@@ -100,7 +95,7 @@ int run_conn_decode(Args args) {
               {"output", output},
               {"vertices", c.connectivity.num_vertices},
               {"triangles", c.connectivity.triangles.size() / 3},
-              {"coder", coder_name(c.coder)},
+              {"coder", connectivity_coder_name(c.coder)},
               {"traversal", traversal_name(c.traversal)},
               {"position_bits", c.position_bits},
               {"seconds", {{"decode", t_decode}, {"write", t_write}}}};

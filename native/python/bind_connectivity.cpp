@@ -7,33 +7,22 @@
 namespace surfvol::bind {
 namespace {
 
-ConnectivityCoder parse_coder(const std::string& s) {
-  if (s == "fixed") return ConnectivityCoder::Fixed;
-  if (s == "huffman") return ConnectivityCoder::Huffman;
-  if (s == "arithmetic") return ConnectivityCoder::Arithmetic;
-  if (s == "tree_first") return ConnectivityCoder::TreeFirst;
-  if (s == "context") return ConnectivityCoder::Context;
-  throw InvalidInput("coder must be 'fixed', 'huffman', 'arithmetic', 'tree_first' or 'context', got '" + s + "'");
-}
-
 StripTraversal parse_traversal(const std::string& s) {
   if (s == "preorder") return StripTraversal::Preorder;
   if (s == "postorder") return StripTraversal::Postorder;
   throw InvalidInput("traversal must be 'preorder' or 'postorder', got '" + s + "'");
 }
 
+ConnectivityStreamOptions stream_options(const std::string& coder, const std::string& traversal,
+                                         const std::string& tree_code, const std::string& length_order) {
+  return {connectivity_coder_named(coder), parse_traversal(traversal), strip_tree_code_named(tree_code),
+          strip_node_order_named(length_order)};
+}
+
 StripExtension parse_extension(const std::string& s) {
   if (s == "greedy") return StripExtension::Greedy;
   if (s == "optimal") return StripExtension::Optimal;
   throw InvalidInput("extension must be 'greedy' or 'optimal', got '" + s + "'");
-}
-
-const char* coder_name(ConnectivityCoder c) {
-  return c == ConnectivityCoder::Fixed       ? "fixed"
-         : c == ConnectivityCoder::Huffman    ? "huffman"
-         : c == ConnectivityCoder::Arithmetic ? "arithmetic"
-         : c == ConnectivityCoder::TreeFirst  ? "tree_first"
-                                              : "context";
 }
 
 std::vector<uint8_t> bytes_of(const py::bytes& b) {
@@ -111,10 +100,10 @@ void bind_connectivity(py::module_& m) {
   m.def(
       "encode_connectivity",
       [](const py::object& vertices, const py::object& triangles, const std::string& coder,
-         const std::string& traversal) {
+         const std::string& traversal, const std::string& tree_code, const std::string& length_order) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         ConnectivityEncodeOptions options;
-        options.stream = {parse_coder(coder), parse_traversal(traversal)};
+        options.stream = stream_options(coder, traversal, tree_code, length_order);
         EncodedConnectivity e;
         {
           py::gil_scoped_release release;
@@ -123,12 +112,15 @@ void bind_connectivity(py::module_& m) {
         return to_python(std::move(e), mesh.view().num_vertices());
       },
       py::arg("vertices"), py::arg("triangles"), py::kw_only(), py::arg("coder") = "arithmetic",
-      py::arg("traversal") = "postorder",
+      py::arg("traversal") = "postorder", py::arg("tree_code") = "letters", py::arg("length_order") = "postorder",
       R"(Lossless connectivity code with divide-and-conquer zig-zag strips (thesis 4).
 
-coder: 'fixed', 'huffman', 'arithmetic', 'tree_first' or 'context' (the last two postorder only;
-'context' is the context-modelled coder, the smallest streams);
-traversal: 'preorder' or 'postorder' (which decoder reads it). The mesh must be an oriented manifold
+coder: 'fixed', 'huffman', 'arithmetic', 'tree_first', 'context' or 'separate' ('tree_first' and
+'context' postorder only; 'context' is the context-modelled coder, the smallest streams; 'separate'
+sends the tree and the strip lengths as two streams, Table 4.2);
+traversal: 'preorder' or 'postorder' (which decoder reads it);
+tree_code ('letters' or 'zaks', preorder only) and length_order ('preorder', 'inorder', 'postorder',
+'level_order'): the separate coder's streams. The mesh must be an oriented manifold
 (any genus, holes, components). Positions are not coded; reorder them with
 vertex_order to match decode_connectivity.)");
 
@@ -172,10 +164,11 @@ vertex_order to match decode_connectivity.)");
   m.def(
       "write_svc",
       [](const std::string& path, const py::object& vertices, const py::object& triangles, const std::string& coder,
-         const std::string& traversal, int position_bits) {
+         const std::string& traversal, int position_bits, const std::string& tree_code,
+         const std::string& length_order) {
         const MeshArrays mesh = as_mesh(vertices, triangles);
         SvcOptions options;
-        options.stream = {parse_coder(coder), parse_traversal(traversal)};
+        options.stream = stream_options(coder, traversal, tree_code, length_order);
         options.position_bits = position_bits;
         EncodedConnectivity e;
         {
@@ -185,8 +178,10 @@ vertex_order to match decode_connectivity.)");
         return to_python(std::move(e), mesh.view().num_vertices());
       },
       py::arg("path"), py::arg("vertices"), py::arg("triangles"), py::kw_only(), py::arg("coder") = "arithmetic",
-      py::arg("traversal") = "postorder", py::arg("position_bits") = 16,
-      "Writes a .svc file (connectivity and positions quantized to position_bits, 0: none); returns the "
+      py::arg("traversal") = "postorder", py::arg("position_bits") = 16, py::arg("tree_code") = "letters",
+      py::arg("length_order") = "postorder",
+      "Writes a .svc file (connectivity and positions quantized to position_bits, 0: none; coder and "
+      "stream options as encode_connectivity); returns the "
       "EncodedConnectivity (its vertex_order maps file vertices to input vertices).");
 
   m.def(
@@ -202,7 +197,7 @@ vertex_order to match decode_connectivity.)");
         py::object vertices = py::none();
         if (!c.positions.empty()) vertices = to_numpy(std::move(c.positions), {n, 3});
         py::dict info;
-        info["coder"] = coder_name(c.coder);
+        info["coder"] = connectivity_coder_name(c.coder);
         info["traversal"] = c.traversal == StripTraversal::Preorder ? "preorder" : "postorder";
         info["position_bits"] = c.position_bits;
         info["num_vertices"] = c.connectivity.num_vertices;

@@ -79,7 +79,7 @@ def import_svc(path):
 
 
 @pytest.mark.parametrize("name", ["fandisk", "eight", "mech-holes-shark"])  # genus 0, genus 2, holes
-@pytest.mark.parametrize("coder", ["ARITHMETIC", "HUFFMAN", "FIXED", "TREE_FIRST", "CONTEXT"])
+@pytest.mark.parametrize("coder", ["ARITHMETIC", "HUFFMAN", "FIXED", "TREE_FIRST", "CONTEXT", "SEPARATE"])
 def test_round_trip_gives_the_same_triangles(addon, surfvol, tmp_path, name, coder):
     original = shared_mesh(addon, surfvol, name)
     path = tmp_path / f"{name}.svc"
@@ -198,6 +198,23 @@ def test_tree_coders_need_postorder(addon, tmp_path, coder, name):
     with pytest.raises(RuntimeError, match=f"the {name} coder needs the postorder traversal"):
         bpy.ops.surfvol.export_svc(filepath=str(path), coder=coder, traversal='PREORDER')
     assert not path.exists()
+
+
+def test_separate_streams_options_reach_the_file(addon, surfvol, tmp_path):
+    support.torus(1.0, 0.25, 24, 8)
+    zaks = tmp_path / "zaks.svc"
+    assert bpy.ops.surfvol.export_svc(filepath=str(zaks), coder='SEPARATE', traversal='PREORDER', tree_code='ZAKS',
+                                      length_order='INORDER', position_bits=0) == {'FINISHED'}
+    letters = tmp_path / "letters.svc"
+    bpy.ops.surfvol.export_svc(filepath=str(letters), coder='SEPARATE', traversal='PREORDER', position_bits=0)
+    assert zaks.read_bytes() != letters.read_bytes()
+    for path in (zaks, letters):
+        _, triangles, info = surfvol.read_svc(str(path))
+        assert info["coder"] == "separate" and len(triangles) == 2 * 24 * 8
+    with pytest.raises(RuntimeError, match="a Zaks tree code needs the preorder traversal"):
+        bpy.ops.surfvol.export_svc(filepath=str(tmp_path / "bad.svc"), coder='SEPARATE', traversal='POSTORDER',
+                                   tree_code='ZAKS')
+    assert not (tmp_path / "bad.svc").exists()
 
 
 def test_non_manifold_mesh_is_not_exported(addon, tmp_path):

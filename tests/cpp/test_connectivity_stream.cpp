@@ -148,7 +148,8 @@ TEST(ConnectivityStream, CorruptHeadersAreReportedWithTheByte) {
 TEST(ConnectivityStream, ShortStreamsCannotClaimHugeMeshes) {
   // Hand-made header: 10^8 nodes and triangles in 16 payload bytes, for
   // every coder: rejected from the header, for F&AC by the decision bound.
-  for (ConnectivityCoder coder : kCoders) {
+  for (ConnectivityCoder coder : {ConnectivityCoder::Fixed, ConnectivityCoder::Huffman, ConnectivityCoder::Arithmetic,
+                                  ConnectivityCoder::Separate}) {
     std::vector<uint8_t> s{1, uint8_t(coder), 1};
     auto varint = [&](uint64_t x) {
       for (; x >= 0x80; x >>= 7) s.push_back(uint8_t(x | 0x80));
@@ -164,7 +165,7 @@ TEST(ConnectivityStream, ShortStreamsCannotClaimHugeMeshes) {
     varint(0);      // splits
     varint(16);
     s.insert(s.end(), 16, 0);
-    EXPECT_NE(parse_error(s).find("cannot fit 16 payload bytes"), std::string::npos) << name(coder) << ": " << parse_error(s);
+    EXPECT_NE(parse_error(s).find("cannot fit 16 payload bytes"), std::string::npos) << connectivity_coder_name(coder) << ": " << parse_error(s);
   }
 }
 
@@ -188,6 +189,12 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
         streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, order}));
     for (ConnectivityCoder coder : {ConnectivityCoder::TreeFirst, ConnectivityCoder::Context})
       streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, StripTraversal::Postorder}));
+    streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,
+                                                {ConnectivityCoder::Separate, StripTraversal::Preorder,
+                                                 StripTreeCode::Zaks, StripNodeOrder::Inorder}));
+    streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,
+                                                {ConnectivityCoder::Separate, StripTraversal::Postorder,
+                                                 StripTreeCode::Letters, StripNodeOrder::LevelOrder}));
   }
   std::mt19937 rng(seed);
   long rejected = 0, accepted = 0;

@@ -167,3 +167,46 @@ def test_cli_conn_errors(cli, tmp_path):
     assert p.returncode == 2 and "--coder" in p.stderr
     p = subprocess.run([cli, "conn", "frobnicate"], capture_output=True, text=True)
     assert p.returncode == 2 and "subcommand" in p.stderr
+
+
+@pytest.mark.parametrize("name", ["eight", "turbine"])
+@pytest.mark.parametrize("traversal, tree_code", [("preorder", "zaks"), ("preorder", "letters"), ("postorder", "letters")])
+@pytest.mark.parametrize("length_order", ["preorder", "inorder", "postorder", "level_order"])
+def test_separate_streams_coder_round_trips(meshes, name, traversal, tree_code, length_order):
+    V, F = surfvol.read_mesh(str(meshes / f"{name}.off"))
+    e = surfvol.encode_connectivity(V, F, coder="separate", traversal=traversal, tree_code=tree_code,
+                                    length_order=length_order)
+    T, n = surfvol.decode_connectivity(e.stream)
+    assert n == len(V)
+    rows = F[e.face_order]
+    k = e.face_rotation.astype(np.int64)
+    r = np.arange(len(F))
+    np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
+
+
+def test_separate_streams_coder_refuses_bad_options(meshes):
+    V, F = surfvol.read_mesh(str(meshes / "eight.off"))
+    with pytest.raises(surfvol.InvalidInput, match="Zaks tree code needs the preorder traversal"):
+        surfvol.encode_connectivity(V, F, coder="separate", traversal="postorder", tree_code="zaks")
+    with pytest.raises(surfvol.InvalidInput, match="length order must be 'preorder', 'inorder', 'postorder' or 'level_order'"):
+        surfvol.encode_connectivity(V, F, coder="separate", length_order="levelorder")
+    with pytest.raises(surfvol.InvalidInput, match="coder must be .* or 'separate', got 'zaks'"):
+        surfvol.encode_connectivity(V, F, coder="zaks")
+
+
+def test_cli_conn_separate_coder(cli, meshes, tmp_path):
+    import json
+    import subprocess
+
+    src, svc = meshes / "fandisk.off", tmp_path / "fandisk.svc"
+    p = subprocess.run([cli, "conn", "encode", str(src), str(svc), "--coder", "separate", "--traversal", "preorder",
+                        "--tree-code", "zaks", "--length-order", "inorder", "--position-bits", "0", "--json"],
+                       capture_output=True, text=True, check=True)
+    out = json.loads(p.stdout)
+    assert (out["coder"], out["tree_code"], out["length_order"]) == ("separate", "zaks", "inorder")
+    V, F = surfvol.read_mesh(str(src))
+    surfvol.write_svc(str(tmp_path / "same.svc"), V, F, coder="separate", traversal="preorder", tree_code="zaks",
+                      length_order="inorder", position_bits=0)
+    assert svc.read_bytes() == (tmp_path / "same.svc").read_bytes()
+    _, T, info = surfvol.read_svc(str(svc))
+    assert info["coder"] == "separate" and len(T) == len(F)

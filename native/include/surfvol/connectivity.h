@@ -120,11 +120,40 @@ DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal trav
 // contexts from what the decoder knows at each node (waiting subtrees, their
 // roots' types and lengths, the legal set) and the length predicted by the
 // child subtree's root; the smallest streams (docs/connectivity.md).
-enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3, Context = 4 };
+// Separate (4.3.1, 4.3.3, Table 4.2): the tree alone, in the traversal's
+// order, then the strip lengths alone in any order (`length_order`), each
+// stream through its own F&AC coder (connectivity_streams.h).
+enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3, Context = 4, Separate = 5 };
+
+// "fixed", "huffman", "arithmetic", "tree_first", "context", "separate"
+// (the names of the Python module and the CLI).
+const char* connectivity_coder_name(ConnectivityCoder coder);
+// The coder of that name; throws InvalidInput listing the names otherwise.
+ConnectivityCoder connectivity_coder_named(const std::string& name);
+
+// Orders of the nodes of a strip tree (level order: breadth first, left
+// child before right).
+enum class StripNodeOrder : uint8_t { Preorder = 0, Inorder = 1, Postorder = 2, LevelOrder = 3 };
+
+// How the Separate coder sends the tree's shape (Table 4.2): the two child
+// bits (b_l b_r) of every node ("2-alphabet", in the stream's traversal), or
+// the Zaks sequence ("1-alphabet": the preorder of the completed tree, 1 per
+// node and 0 per missing child; preorder traversal only).
+enum class StripTreeCode : uint8_t { Letters = 0, Zaks = 1 };
+
+// "letters", "zaks" and "preorder", "inorder", "postorder", "level_order";
+// the parsers throw InvalidInput listing the names.
+const char* strip_tree_code_name(StripTreeCode code);
+StripTreeCode strip_tree_code_named(const std::string& name);
+const char* strip_node_order_name(StripNodeOrder order);
+StripNodeOrder strip_node_order_named(const std::string& name);
 
 struct ConnectivityStreamOptions {
   ConnectivityCoder coder = ConnectivityCoder::Arithmetic;
   StripTraversal traversal = StripTraversal::Postorder;
+  // Separate coder only.
+  StripTreeCode tree_code = StripTreeCode::Letters;
+  StripNodeOrder length_order = StripNodeOrder::Postorder;
 };
 
 // Sizes of the parts of a stream (bits).

@@ -21,8 +21,6 @@
 
 namespace surfvol {
 
-enum class StripNodeOrder : uint8_t { Preorder, Inorder, Postorder, LevelOrder };
-
 // The nodes of `tree` (given in preorder) in `order`, as preorder indices,
 // component after component (level order: breadth first, left child before
 // right). Throws ParseError for invalid trees (validate_strip_tree).

@@ -4,7 +4,7 @@
 //
 //   byte    format version (1)
 //   byte    coder: 0 FIXED, 1 HC, 2 F&AC, 3 tree first, 4 context-modelled
-//           (3 and 4 postorder only)
+//           (3 and 4 postorder only), 5 separate tree and length streams
 //   byte    traversal: 0 preorder (Algorithm 4.2), 1 postorder (4.3)
 //   varint  vertices, isolated vertices, triangles, nodes
 //   varint  components, then per component (nodes << 1 | closed)
@@ -21,6 +21,7 @@
 // and the nodes fit the payload (range_coder.h: max_decisions); so a short
 // stream cannot make the decoder allocate much.
 #include <algorithm>
+#include <string>
 
 #include "connectivity/bit_io.h"
 #include "connectivity/node_coders.h"
@@ -33,15 +34,17 @@ namespace {
 
 constexpr uint8_t kFormatVersion = 1;
 
-detail::CodedNodes code_nodes(ConnectivityCoder coder, const detail::StripSequence& s, const StripTree& tree) {
-  switch (coder) {
+detail::CodedNodes code_nodes(const ConnectivityStreamOptions& options, const detail::StripSequence& s,
+                              const StripTree& tree) {
+  switch (options.coder) {
     case ConnectivityCoder::Fixed: return detail::encode_nodes_fixed(s.lengths, s.children);
     case ConnectivityCoder::Huffman: return detail::encode_nodes_huffman(s.lengths, s.children);
     case ConnectivityCoder::Arithmetic: return detail::encode_nodes_arithmetic(s.lengths, s.children);
     case ConnectivityCoder::TreeFirst: return detail::encode_nodes_tree_first(s, tree.components);
     case ConnectivityCoder::Context: return detail::encode_nodes_context(s, tree);
+    case ConnectivityCoder::Separate: return detail::encode_nodes_separate(s, tree.components, options);
   }
-  throw InvalidInput("unknown connectivity coder " + std::to_string(int(coder)));
+  throw InvalidInput("unknown connectivity coder " + std::to_string(int(options.coder)));
 }
 
 // A tree known to be valid (validate_strip_tree) as a stream.
@@ -54,7 +57,7 @@ std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityS
     throw InvalidInput(std::string("the ") + (options.coder == ConnectivityCoder::Context ? "context-modelled" : "tree-first") +
                        " coder needs the postorder traversal (its legal lengths come from the subtrees)");
   const detail::StripSequence sequence = detail::strip_sequence(tree, options.traversal);
-  const detail::CodedNodes coded = code_nodes(options.coder, sequence, tree);
+  const detail::CodedNodes coded = code_nodes(options, sequence, tree);
 
   detail::ByteWriter w;
   w.byte(kFormatVersion);
@@ -88,6 +91,42 @@ std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityS
 
 }  // namespace
 
+namespace {
+
+constexpr const char* kCoderNames[] = {"fixed", "huffman", "arithmetic", "tree_first", "context", "separate"};
+constexpr const char* kTreeCodeNames[] = {"letters", "zaks"};
+constexpr const char* kNodeOrderNames[] = {"preorder", "inorder", "postorder", "level_order"};
+
+template <class Enum, std::size_t N>
+const char* name_of(Enum e, const char* const (&names)[N]) {
+  return std::size_t(e) < N ? names[std::size_t(e)] : "unknown";
+}
+
+template <class Enum, std::size_t N>
+Enum named(const std::string& name, const char* const (&names)[N], const char* what) {
+  std::string choices;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (name == names[i]) return Enum(i);
+    choices += std::string(i == 0 ? "'" : i + 1 == N ? " or '" : ", '") + names[i] + "'";
+  }
+  throw InvalidInput(std::string(what) + " must be " + choices + ", got '" + name + "'");
+}
+
+}  // namespace
+
+const char* connectivity_coder_name(ConnectivityCoder coder) { return name_of(coder, kCoderNames); }
+ConnectivityCoder connectivity_coder_named(const std::string& name) {
+  return named<ConnectivityCoder>(name, kCoderNames, "coder");
+}
+const char* strip_tree_code_name(StripTreeCode code) { return name_of(code, kTreeCodeNames); }
+StripTreeCode strip_tree_code_named(const std::string& name) {
+  return named<StripTreeCode>(name, kTreeCodeNames, "tree code");
+}
+const char* strip_node_order_name(StripNodeOrder order) { return name_of(order, kNodeOrderNames); }
+StripNodeOrder strip_node_order_named(const std::string& name) {
+  return named<StripNodeOrder>(name, kNodeOrderNames, "length order");
+}
+
 std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const ConnectivityStreamOptions& options,
                                                ConnectivityStreamSizes* sizes) {
   try {
@@ -105,7 +144,7 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   if (version != kFormatVersion)
     r.fail("format version", "version " + std::to_string(version) + ", this decoder reads " + std::to_string(kFormatVersion));
   const uint8_t coder = r.byte("coder");
-  if (coder > uint8_t(ConnectivityCoder::Context)) r.fail("coder", "unknown coder " + std::to_string(coder));
+  if (coder > uint8_t(ConnectivityCoder::Separate)) r.fail("coder", "unknown coder " + std::to_string(coder));
   const uint8_t traversal = r.byte("traversal");
   if (traversal > uint8_t(StripTraversal::Postorder)) r.fail("traversal", "unknown traversal " + std::to_string(traversal));
   const bool tree_first = coder == uint8_t(ConnectivityCoder::TreeFirst);
@@ -163,8 +202,11 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   // 2 in tree first (the child bits; lengths may cost nothing). The
   // context-modelled coder sends nothing for a component's first node (a
   // leaf) and for a split node with one legal length, and at least the left
-  // child bit for every other node.
-  const bool arithmetic = coder == uint8_t(ConnectivityCoder::Arithmetic) || tree_first || context;
+  // child bit for every other node. The separate streams spend 2 decisions
+  // per node on the tree and one per triangle on the lengths, in two range
+  // coders whose bounds add up to less than one over the whole payload.
+  const bool separate = coder == uint8_t(ConnectivityCoder::Separate);
+  const bool arithmetic = coder == uint8_t(ConnectivityCoder::Arithmetic) || tree_first || context || separate;
   const uint64_t symbol_budget = arithmetic ? detail::max_decisions(payload_size) : 8 * payload_size;
   const uint64_t free_nodes = context ? components + splits : 0;
   if ((tree_first ? 2 : arithmetic && !context ? 3 : 1) * (nodes - std::min(nodes, free_nodes)) > symbol_budget ||
@@ -183,6 +225,7 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
     case ConnectivityCoder::Arithmetic: reader = detail::arithmetic_node_reader(payload, layout.traversal); break;
     case ConnectivityCoder::TreeFirst: reader = detail::tree_first_node_reader(payload, layout); break;
     case ConnectivityCoder::Context: reader = detail::context_node_reader(payload, layout); break;
+    case ConnectivityCoder::Separate: reader = detail::separate_node_reader(payload, layout); break;
   }
   return layout.traversal == StripTraversal::Preorder ? detail::decode_preorder(layout, *reader, options.progress)
                                                       : detail::decode_postorder(layout, *reader, options.progress);

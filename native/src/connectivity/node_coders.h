@@ -39,6 +39,11 @@ CodedNodes encode_nodes_tree_first(const StripSequence& postorder, const std::ve
 // Context-modelled (context_code.cpp): the same inputs as tree first.
 CodedNodes encode_nodes_context(const StripSequence& postorder, const StripTree& tree);
 
+// Separate tree and length streams (separate_streams.cpp, Table 4.2): the
+// sequence in options.traversal, with options.tree_code and length_order.
+CodedNodes encode_nodes_separate(const StripSequence& s, const std::vector<StripTree::Component>& components,
+                                 const ConnectivityStreamOptions& options);
+
 // Readers over a payload; they throw ParseError naming the node (in
 // `order`) when the payload ends early or holds an impossible symbol. The
 // payload must outlive the reader.
@@ -48,5 +53,7 @@ std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t>
 // Postorder only; `layout` (components, splits) must outlive the reader.
 std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
 std::unique_ptr<StripNodeReader> context_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
+// Either traversal; reads and checks both streams when it is made.
+std::unique_ptr<StripNodeReader> separate_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
 
 }  // namespace surfvol::detail

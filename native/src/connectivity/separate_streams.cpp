@@ -1,10 +1,12 @@
 // Separate tree and strip-length streams (thesis 4.3.1, 4.3.3, Table 4.2):
-// the tree's shape from the preorder children codes, the four traversals,
-// and each stream coded on its own.
+// the tree's shape from its child bits or its Zaks sequence, the four
+// traversals, each stream coded on its own, and the Separate coder that
+// sends one tree stream and one length stream and reads them back.
 #include <algorithm>
-#include <deque>
+#include <string>
 #include <utility>
 
+#include "connectivity/bit_io.h"
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
 #include "connectivity/strip_traversal.h"
@@ -16,44 +18,101 @@ namespace {
 
 constexpr int32_t kNone = -1;
 
-// Children of every node (preorder indices; kNone where there is none) and
-// the component roots. In preorder a node's successor is its left child if
-// it has one, else its right child, else the right child of the nearest
-// ancestor still waiting for one. A split's right subtree is not in the tree.
+// Children of every node (kNone where there is none) and the component
+// roots, with nodes numbered in the order of the sequence they come from
+// (preorder or postorder). A split's right subtree is not in the tree.
 struct TreeShape {
   std::vector<int32_t> left, right;
   std::vector<uint32_t> roots;
 };
 
-TreeShape tree_shape(const StripTree& tree) {
-  validate_strip_tree(tree);  // one tree per component: the walk below cannot fail
-  const std::size_t n = tree.num_nodes();
+// Nodes in one traversal: child bits and which nodes are splits, both in
+// that traversal's order, and the component sizes.
+struct TreeNodes {
+  std::span<const uint8_t> children;
+  std::vector<bool> split;
+  const std::vector<StripTree::Component>* components;
+  StripTraversal traversal;
+};
+
+TreeNodes tree_nodes(const detail::StripSequence& s, const std::vector<StripTree::Component>& components,
+                     StripTraversal traversal) {
+  TreeNodes t{s.children, std::vector<bool>(s.children.size(), false), &components, traversal};
+  for (const StripTree::Split& sp : s.splits) t.split[sp.node] = true;
+  return t;
+}
+
+bool has_left(const TreeNodes& t, std::size_t v) { return t.children[v] & strip_children::left_bit; }
+// A right subtree follows in the stream (a split's right submesh is its left one).
+bool has_right(const TreeNodes& t, std::size_t v) { return (t.children[v] & strip_children::right_bit) && !t.split[v]; }
+
+// The shape from the child bits in preorder: a node's successor is its left
+// child if it has one, else its right child, else the right child of the
+// nearest ancestor still waiting for one.
+TreeShape preorder_shape(const TreeNodes& t) {
+  const std::size_t n = t.children.size();
   TreeShape shape{std::vector<int32_t>(n, kNone), std::vector<int32_t>(n, kNone), {}};
   std::vector<uint32_t> waiting;  // nodes whose right child comes after their left subtree
   std::size_t start = 0;
-  for (const StripTree::Component& c : tree.components) {
+  for (const StripTree::Component& c : *t.components) {
     shape.roots.push_back(uint32_t(start));
     for (std::size_t i = start; i < start + c.nodes; ++i) {
       if (i > start) {
         const std::size_t p = i - 1;
-        const bool p_left = tree.children[p] & strip_children::left_bit;
-        const bool p_right = (tree.children[p] & strip_children::right_bit) && !detail::find_split(tree, p);
-        if (p_left) {
+        if (has_left(t, p)) {
           shape.left[p] = int32_t(i);
-        } else if (p_right) {
+        } else if (has_right(t, p)) {
           shape.right[p] = int32_t(i);
         } else {
+          if (waiting.empty()) detail::fail_node(t.traversal, i, "the component's tree is complete before this node");
           shape.right[waiting.back()] = int32_t(i);
           waiting.pop_back();
         }
       }
-      if ((tree.children[i] & strip_children::left_bit) && (tree.children[i] & strip_children::right_bit) &&
-          !detail::find_split(tree, i))
-        waiting.push_back(uint32_t(i));
+      if (has_left(t, i) && has_right(t, i)) waiting.push_back(uint32_t(i));
     }
+    const std::size_t last = start + c.nodes - 1;
+    if (has_left(t, last) || has_right(t, last) || !waiting.empty())
+      detail::fail_node(t.traversal, waiting.empty() ? last : waiting.back(),
+                        "a subtree of this node is missing at the end of its component");
     start += c.nodes;
   }
   return shape;
+}
+
+// The shape from the child bits in postorder: every node takes the subtrees
+// finished last, the right one on top.
+TreeShape postorder_shape(const TreeNodes& t) {
+  const std::size_t n = t.children.size();
+  TreeShape shape{std::vector<int32_t>(n, kNone), std::vector<int32_t>(n, kNone), {}};
+  std::vector<uint32_t> finished;  // roots of the subtrees not yet taken by a parent
+  std::size_t start = 0;
+  for (const StripTree::Component& c : *t.components) {
+    for (std::size_t i = start; i < start + c.nodes; ++i) {
+      const std::size_t needed = std::size_t(has_left(t, i)) + std::size_t(has_right(t, i));
+      if (finished.size() < needed) detail::fail_node(t.traversal, i, "a subtree of this node is missing");
+      if (has_right(t, i)) {
+        shape.right[i] = int32_t(finished.back());
+        finished.pop_back();
+      }
+      if (has_left(t, i)) {
+        shape.left[i] = int32_t(finished.back());
+        finished.pop_back();
+      }
+      finished.push_back(uint32_t(i));
+    }
+    if (finished.size() != 1)
+      detail::fail_node(t.traversal, start + c.nodes - 1, "the component's nodes form " +
+                                                              std::to_string(finished.size()) + " trees, not one");
+    shape.roots.push_back(finished.back());
+    finished.clear();
+    start += c.nodes;
+  }
+  return shape;
+}
+
+TreeShape shape_of(const TreeNodes& t) {
+  return t.traversal == StripTraversal::Preorder ? preorder_shape(t) : postorder_shape(t);
 }
 
 // Depth-first orders with an explicit stack (trees can be deep chains).
@@ -107,70 +166,258 @@ std::vector<uint32_t> node_order(const TreeShape& shape, StripNodeOrder order) {
   return order == StripNodeOrder::LevelOrder ? level_order(shape) : depth_first(shape, order);
 }
 
-// A bit stream through the range coder with F&AC's history contexts; its size in bits.
+// A bit stream through the range coder with F&AC's history contexts.
 class ArithmeticBits {
  public:
   void put(bool bit) {
     rc_.encode(m_.model(), bit);
     m_.push(bit);
   }
-  std::size_t finish_bits() { return 8 * rc_.finish().size(); }
+  std::vector<uint8_t> finish() { return rc_.finish(); }
 
  private:
   detail::RangeEncoder rc_;
   detail::HistoryModel m_;
 };
 
-std::size_t unary_lengths_bits(const StripTree& tree, const std::vector<uint32_t>& order) {
+class ArithmeticBitReader {
+ public:
+  explicit ArithmeticBitReader(std::span<const uint8_t> bytes) : rc_(bytes) {}
+  bool get() {
+    const bool bit = rc_.decode(m_.model());
+    m_.push(bit);
+    return bit;
+  }
+  bool exhausted() const { return rc_.exhausted(); }
+
+ private:
+  detail::RangeDecoder rc_;
+  detail::HistoryModel m_;
+};
+
+// The lengths in `order` (node numbers of the sequence), each in unary: s - 1 ones and a zero.
+std::vector<uint8_t> unary_lengths(std::span<const uint32_t> lengths, const std::vector<uint32_t>& order) {
   ArithmeticBits coder;
   for (uint32_t v : order)
-    for (uint32_t k = 0; k < tree.lengths[v]; ++k) coder.put(k + 1 < tree.lengths[v]);
-  return coder.finish_bits();
+    for (uint32_t k = 0; k < lengths[v]; ++k) coder.put(k + 1 < lengths[v]);
+  return coder.finish();
 }
 
-std::size_t letters_bits(const StripTree& tree, const std::vector<uint32_t>& order) {
+std::vector<uint8_t> child_letters(std::span<const uint8_t> children) {
   ArithmeticBits coder;
-  for (uint32_t v : order) {
-    coder.put(tree.children[v] & strip_children::left_bit);
-    coder.put(tree.children[v] & strip_children::right_bit);
+  for (uint8_t c : children) {
+    coder.put(c & strip_children::left_bit);
+    coder.put(c & strip_children::right_bit);
   }
-  return coder.finish_bits();
+  return coder.finish();
 }
 
-// Zaks: preorder of the completed tree, 1 for a node, 0 for each missing child.
-std::size_t zaks_bits(const TreeShape& shape, std::size_t* raw) {
+// Zaks: preorder of the completed tree, 1 for a node, 0 for each missing
+// child (also a split's right child). `raw` counts the symbols.
+std::vector<uint8_t> zaks_sequence(const TreeShape& shape, std::size_t* raw = nullptr) {
   ArithmeticBits coder;
   std::vector<int32_t> stack;
-  *raw = 0;
+  std::size_t symbols = 0;
   for (uint32_t root : shape.roots) {
     stack.push_back(int32_t(root));
     while (!stack.empty()) {
       const int32_t v = stack.back();
       stack.pop_back();
-      ++*raw;
+      ++symbols;
       coder.put(v != kNone);
       if (v == kNone) continue;
       stack.push_back(shape.right[v]);  // visited after the whole left subtree
       stack.push_back(shape.left[v]);
     }
   }
-  return coder.finish_bits();
+  if (raw) *raw = symbols;
+  return coder.finish();
 }
+
+// The Separate coder's payload:
+//   byte    tree code (StripTreeCode) << 4 | length order (StripNodeOrder)
+//   varint  tree stream bytes, the tree stream, then the length stream (to the end)
+struct SeparateStreams {
+  std::vector<uint8_t> tree, lengths;
+};
+
+SeparateStreams separate_streams(const detail::StripSequence& s, const std::vector<StripTree::Component>& components,
+                                 StripTraversal traversal, StripTreeCode tree_code, StripNodeOrder length_order) {
+  const TreeNodes nodes = tree_nodes(s, components, traversal);
+  const TreeShape shape = shape_of(nodes);
+  SeparateStreams out;
+  out.tree = tree_code == StripTreeCode::Zaks ? zaks_sequence(shape) : child_letters(s.children);
+  out.lengths = unary_lengths(s.lengths, node_order(shape, length_order));
+  return out;
+}
+
+// Reads both streams whole when it is made (the lengths' order needs the
+// whole tree), then hands the nodes to the decoder in stream order.
+class SeparateNodeReader final : public detail::StripNodeReader {
+ public:
+  SeparateNodeReader(std::span<const uint8_t> payload, const detail::StripStreamLayout& layout)
+      : traversal_(layout.traversal) {
+    detail::ByteReader r(payload);
+    const uint8_t codes = r.byte("separate streams' codes");
+    if ((codes >> 4) > uint8_t(StripTreeCode::Zaks) || (codes & 15) > uint8_t(StripNodeOrder::LevelOrder))
+      r.fail("separate streams' codes", "unknown tree code or length order " + std::to_string(codes));
+    const auto tree_code = StripTreeCode(codes >> 4);
+    if (tree_code == StripTreeCode::Zaks && traversal_ != StripTraversal::Preorder)
+      r.fail("separate streams' codes", "a Zaks sequence is in preorder, the stream is in postorder");
+    const uint64_t tree_size = r.varint("tree stream size");
+    if (tree_size > r.remaining()) r.fail("tree stream size", std::to_string(tree_size) + " bytes, " +
+                                                                   std::to_string(r.remaining()) + " follow");
+    const std::span<const uint8_t> tree_bytes = r.bytes(std::size_t(tree_size), "tree stream");
+    const std::span<const uint8_t> length_bytes = r.bytes(r.remaining(), "length stream");
+    // Each node takes 2 decisions of the tree stream and the triangles one
+    // each of the length stream: check before allocating.
+    const std::size_t n = layout.num_nodes;
+    std::size_t closed = 0;
+    for (const StripTree::Component& c : layout.components) closed += c.closed;
+    const std::size_t strip_triangles = layout.num_triangles - closed;
+    if (2 * uint64_t(n) > detail::max_decisions(tree_size) ||
+        uint64_t(strip_triangles) > detail::max_decisions(length_bytes.size()))
+      r.fail("tree stream size", std::to_string(n) + " nodes and " + std::to_string(strip_triangles) +
+                                     " triangles cannot fit streams of " + std::to_string(tree_size) + " and " +
+                                     std::to_string(length_bytes.size()) + " bytes");
+
+    children_.assign(n, strip_children::E);
+    TreeNodes nodes{children_, std::vector<bool>(n, false), &layout.components, traversal_};
+    for (const StripTree::Split& s : layout.splits) nodes.split[s.node] = true;
+    ArithmeticBitReader tree(tree_bytes);
+    const TreeShape shape = tree_code == StripTreeCode::Zaks ? read_zaks(tree, nodes) : read_letters(tree, nodes);
+    if (tree.exhausted()) detail::fail_node(traversal_, n - 1, "the tree stream ends inside the tree");
+    for (std::size_t v = 0; v < n; ++v)
+      if (nodes.split[v] && children_[v] != strip_children::S)
+        detail::fail_node(traversal_, v, "a split at a node without both submeshes");
+    read_lengths(length_bytes, node_order(shape, StripNodeOrder(codes & 15)), strip_triangles);
+  }
+
+  detail::StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
+    if (lengths_[index] > max_length)
+      detail::fail_node(traversal_, index, "strip length " + std::to_string(lengths_[index]) + " above " +
+                                               std::to_string(max_length) + " (triangles left)");
+    return {lengths_[index], children_[index]};
+  }
+
+ private:
+  StripTraversal traversal_;
+  std::vector<uint8_t> children_;
+  std::vector<uint32_t> lengths_;
+
+  TreeShape read_letters(ArithmeticBitReader& bits, const TreeNodes& nodes) {
+    for (uint8_t& c : children_) {
+      const bool left = bits.get();
+      const bool right = bits.get();
+      c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
+    }
+    return shape_of(nodes);
+  }
+
+  // Preorder numbers the nodes as the 1s come; a split's right child is a 0.
+  TreeShape read_zaks(ArithmeticBitReader& bits, const TreeNodes& nodes) {
+    const std::size_t n = children_.size();
+    TreeShape shape{std::vector<int32_t>(n, kNone), std::vector<int32_t>(n, kNone), {}};
+    struct Slot {
+      int32_t parent;  // kNone for the root
+      bool right;
+    };
+    std::vector<Slot> stack;
+    std::size_t next = 0;
+    for (const StripTree::Component& c : *nodes.components) {
+      const std::size_t end = next + c.nodes;
+      shape.roots.push_back(uint32_t(next));
+      stack.push_back({kNone, false});
+      while (!stack.empty()) {
+        const Slot slot = stack.back();
+        stack.pop_back();
+        const bool node = bits.get();
+        if (slot.parent == kNone && !node) detail::fail_node(traversal_, next, "an empty component tree");
+        if (!node) continue;
+        if (next == end || bits.exhausted())
+          detail::fail_node(traversal_, end - 1, "the component's tree has more than its " +
+                                                     std::to_string(c.nodes) + " nodes");
+        const auto v = int32_t(next++);
+        if (slot.parent != kNone) {
+          (slot.right ? shape.right : shape.left)[std::size_t(slot.parent)] = v;
+          children_[std::size_t(slot.parent)] |= slot.right ? strip_children::right_bit : strip_children::left_bit;
+        }
+        if (nodes.split[std::size_t(v)]) children_[std::size_t(v)] |= strip_children::right_bit;
+        stack.push_back({v, true});  // after the whole left subtree
+        stack.push_back({v, false});
+      }
+      if (next != end)
+        detail::fail_node(traversal_, next - 1, "the component's tree has " + std::to_string(next + c.nodes - end) +
+                                                    " nodes, not " + std::to_string(c.nodes));
+    }
+    for (std::size_t v = 0; v < n; ++v)
+      if (nodes.split[v] && shape.right[v] != kNone) detail::fail_node(traversal_, v, "a split with a right subtree");
+    return shape;
+  }
+
+  void read_lengths(std::span<const uint8_t> bytes, const std::vector<uint32_t>& order, std::size_t triangles) {
+    lengths_.assign(children_.size(), 0);
+    ArithmeticBitReader bits(bytes);
+    std::size_t left = triangles;  // for the nodes from here on, at least 1 each
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::size_t max_length = left - (order.size() - 1 - k);
+      uint32_t length = 1;
+      while (bits.get()) {
+        if (++length > max_length || bits.exhausted())
+          detail::fail_node(traversal_, order[k], "strip length above " + std::to_string(max_length) +
+                                                      " (the header's triangles)");
+      }
+      lengths_[order[k]] = length;
+      left -= length;
+    }
+    if (left != 0)
+      detail::fail_node(traversal_, order.back(), "the lengths leave " + std::to_string(left) +
+                                                      " of the header's triangles without a strip");
+    if (bits.exhausted()) detail::fail_node(traversal_, order.back(), "the length stream ends inside this node");
+  }
+};
 
 }  // namespace
 
+namespace detail {
+
+CodedNodes encode_nodes_separate(const StripSequence& s, const std::vector<StripTree::Component>& components,
+                                 const ConnectivityStreamOptions& options) {
+  if (options.tree_code == StripTreeCode::Zaks && options.traversal != StripTraversal::Preorder)
+    throw InvalidInput("a Zaks tree code needs the preorder traversal (it is the preorder of the completed tree)");
+  if (options.tree_code > StripTreeCode::Zaks || options.length_order > StripNodeOrder::LevelOrder)
+    throw InvalidInput("unknown tree code or length order");
+  const SeparateStreams streams = separate_streams(s, components, options.traversal, options.tree_code,
+                                                   options.length_order);
+  ByteWriter w;
+  w.byte(uint8_t(uint8_t(options.tree_code) << 4 | uint8_t(options.length_order)));
+  w.varint(streams.tree.size());
+  w.append(streams.tree);
+  w.append(streams.lengths);
+  return payload_only(std::move(w.bytes));
+}
+
+std::unique_ptr<StripNodeReader> separate_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout) {
+  return std::make_unique<SeparateNodeReader>(payload, layout);
+}
+
+}  // namespace detail
+
 std::vector<uint32_t> strip_node_order(const StripTree& tree, StripNodeOrder order) {
-  return node_order(tree_shape(tree), order);
+  validate_strip_tree(tree);
+  const detail::StripSequence pre = detail::strip_sequence(tree, StripTraversal::Preorder);
+  return node_order(shape_of(tree_nodes(pre, tree.components, StripTraversal::Preorder)), order);
 }
 
 SeparateStreamSizes separate_stream_sizes(const StripTree& tree) {
-  const TreeShape shape = tree_shape(tree);
-  const std::vector<uint32_t> pre = node_order(shape, StripNodeOrder::Preorder);
-  const std::vector<uint32_t> post = node_order(shape, StripNodeOrder::Postorder);
+  validate_strip_tree(tree);
+  const detail::StripSequence pre = detail::strip_sequence(tree, StripTraversal::Preorder);
+  const detail::StripSequence post = detail::strip_sequence(tree, StripTraversal::Postorder);
+  const TreeShape shape = shape_of(tree_nodes(pre, tree.components, StripTraversal::Preorder));
   SeparateStreamSizes s;
-  s.tree_zaks_preorder = zaks_bits(shape, &s.raw_zaks);
-  s.tree_letters_preorder = letters_bits(tree, pre);
-  s.tree_letters_postorder = letters_bits(tree, post);
+  s.tree_zaks_preorder = 8 * zaks_sequence(shape, &s.raw_zaks).size();
+  s.tree_letters_preorder = 8 * child_letters(pre.children).size();
+  s.tree_letters_postorder = 8 * child_letters(post.children).size();
   s.raw_letters = 2 * tree.num_nodes();
   // Huffman of the lengths alone: the HC coder's symbols 4 s + (b_l b_r) with
   // every child code 0 are the lengths, one to one.
@@ -178,10 +425,11 @@ SeparateStreamSizes separate_stream_sizes(const StripTree& tree) {
       detail::encode_nodes_huffman(tree.lengths, std::vector<uint8_t>(tree.num_nodes(), strip_children::E));
   s.lengths_huffman_preorder = huffman.payload_bits;
   s.lengths_huffman_table = huffman.table_bits;
-  s.lengths_preorder = unary_lengths_bits(tree, pre);
-  s.lengths_inorder = unary_lengths_bits(tree, node_order(shape, StripNodeOrder::Inorder));
-  s.lengths_postorder = unary_lengths_bits(tree, post);
-  s.lengths_level_order = unary_lengths_bits(tree, node_order(shape, StripNodeOrder::LevelOrder));
+  const auto lengths_bits = [&](StripNodeOrder order) { return 8 * unary_lengths(pre.lengths, node_order(shape, order)).size(); };
+  s.lengths_preorder = lengths_bits(StripNodeOrder::Preorder);
+  s.lengths_inorder = lengths_bits(StripNodeOrder::Inorder);
+  s.lengths_postorder = lengths_bits(StripNodeOrder::Postorder);
+  s.lengths_level_order = lengths_bits(StripNodeOrder::LevelOrder);
   for (uint32_t length : tree.lengths) s.raw_unary_lengths += length;
   return s;
 }
