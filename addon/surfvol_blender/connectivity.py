@@ -34,6 +34,9 @@ CODERS = (
      "(beyond the thesis): the smallest files; needs the postorder traversal"),
     ('TREE_FIRST', "Tree First", "Child bits, then the length's offset among the legal lengths, arithmetic coded "
      "(thesis 4.3.4); needs the postorder traversal"),
+    ('TREE_FIRST_CLEARED', "Tree First (Valence-3 Cleared)", "Tree first after removing interior valence-3 "
+     "vertices, which are put back by the decoder (thesis 4.3.6); smaller on some meshes; needs the postorder "
+     "traversal"),
     ('SEPARATE', "Separate Streams", "The tree alone, then the strip lengths alone, each arithmetic coded "
      "(thesis Table 4.2); choose Tree Code and Length Order"),
     ('HUFFMAN', "HC (Huffman)", "Huffman code of the node symbols 4 length + children"),

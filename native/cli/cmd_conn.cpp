@@ -14,7 +14,8 @@ const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preor
 int run_conn_encode(Args args) {
   const bool as_json = args.flag("--json");
   SvcOptions options;
-  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first", "context", "separate"}))
+  if (const auto c = args.choice("--coder", {"fixed", "huffman", "arithmetic", "tree_first", "context", "separate",
+                                          "tree_first_cleared"}))
     options.stream.coder = connectivity_coder_named(*c);
   if (const auto c = args.choice("--tree-code", {"letters", "zaks"})) options.stream.tree_code = strip_tree_code_named(*c);
   if (const auto o = args.choice("--length-order", {"preorder", "inorder", "postorder", "level_order"}))

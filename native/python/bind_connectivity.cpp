@@ -115,9 +115,10 @@ void bind_connectivity(py::module_& m) {
       py::arg("traversal") = "postorder", py::arg("tree_code") = "letters", py::arg("length_order") = "postorder",
       R"(Lossless connectivity code with divide-and-conquer zig-zag strips (thesis 4).
 
-coder: 'fixed', 'huffman', 'arithmetic', 'tree_first', 'context' or 'separate' ('tree_first' and
-'context' postorder only; 'context' is the context-modelled coder, the smallest streams; 'separate'
-sends the tree and the strip lengths as two streams, Table 4.2);
+coder: 'fixed', 'huffman', 'arithmetic', 'tree_first', 'context', 'separate' or 'tree_first_cleared'
+('tree_first', 'context' and 'tree_first_cleared' postorder only; 'context' is the context-modelled
+coder, the smallest streams; 'separate' sends the tree and the strip lengths as two streams, Table 4.2;
+'tree_first_cleared' removes interior valence-3 vertices first, 4.3.6);
 traversal: 'preorder' or 'postorder' (which decoder reads it);
 tree_code ('letters' or 'zaks', preorder only) and length_order ('preorder', 'inorder', 'postorder',
 'level_order'): the separate coder's streams. The mesh must be an oriented manifold

@@ -79,7 +79,8 @@ def import_svc(path):
 
 
 @pytest.mark.parametrize("name", ["fandisk", "eight", "mech-holes-shark"])  # genus 0, genus 2, holes
-@pytest.mark.parametrize("coder", ["ARITHMETIC", "HUFFMAN", "FIXED", "TREE_FIRST", "CONTEXT", "SEPARATE"])
+@pytest.mark.parametrize("coder", ["ARITHMETIC", "HUFFMAN", "FIXED", "TREE_FIRST", "CONTEXT", "SEPARATE",
+                                   "TREE_FIRST_CLEARED"])
 def test_round_trip_gives_the_same_triangles(addon, surfvol, tmp_path, name, coder):
     original = shared_mesh(addon, surfvol, name)
     path = tmp_path / f"{name}.svc"
@@ -167,7 +168,7 @@ def test_corrupt_file_is_refused_and_nothing_created(addon, surfvol, tmp_path, d
 
 @pytest.mark.parametrize("byte, flip, message", [
     (45, 0x01, r"invalid connectivity code at node \d+ \(postorder\)"),  # inside the arithmetic-coded payload
-    (13, 0x04, r"connectivity stream, byte 1 \(coder\): unknown coder 6"),  # coder 2 (F&AC) -> 6
+    (13, 0x08, r"connectivity stream, byte 1 \(coder\): unknown coder 10"),  # coder 2 (F&AC) -> 10
     (13, 0x01, r"invalid connectivity code at node \d+ \(postorder\)"),  # F&AC payload read as tree first (3)
 ])
 def test_damage_behind_a_valid_checksum_is_found_by_the_decoder(addon, surfvol, tmp_path, byte, flip, message):
@@ -191,7 +192,8 @@ def test_missing_file_is_refused(addon, tmp_path):
     assert nothing_created(before)
 
 
-@pytest.mark.parametrize("coder, name", [('TREE_FIRST', "tree-first"), ('CONTEXT', "context-modelled")])
+@pytest.mark.parametrize("coder, name", [('TREE_FIRST', "tree-first"), ('CONTEXT', "context-modelled"),
+                                         ('TREE_FIRST_CLEARED', "tree-first")])
 def test_tree_coders_need_postorder(addon, tmp_path, coder, name):
     support.torus(1.0, 0.25, 24, 8)
     path = tmp_path / "torus.svc"

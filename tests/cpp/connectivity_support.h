@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -64,6 +65,35 @@ inline Mesh grid_disk(int rows, int cols, unsigned seed = 1) {
       else t.insert(t.end(), {a, b, d, b, e, d});
     }
   return mesh_of(std::move(t), (rows + 1) * (cols + 1));
+}
+
+// grid_disk(8, 9) with a vertex inserted into every 7th triangle (a 1-to-3
+// split): interior valence-3 vertices for the clearance (4.3.6).
+// `inserted`: how many; `grid`: the grid's triangles, rotated to start at
+// their smallest vertex.
+inline Mesh grid_with_inserted_vertices(std::size_t* inserted = nullptr,
+                                        std::set<std::array<int32_t, 3>>* grid = nullptr) {
+  Mesh m = grid_disk(8, 9);
+  const std::size_t original = m.triangles.size() / 3;
+  std::vector<int32_t> triangles;
+  std::size_t count = 0;
+  for (std::size_t t = 0; t < original; ++t) {
+    const int32_t a = m.triangles[3 * t], b = m.triangles[3 * t + 1], c = m.triangles[3 * t + 2];
+    std::array<int32_t, 3> key{a, b, c};
+    std::rotate(key.begin(), std::min_element(key.begin(), key.end()), key.end());
+    if (grid) grid->insert(key);
+    if (t % 7 == 3) {
+      const auto v = int32_t(m.positions.size() / 3);
+      m.positions.insert(m.positions.end(), {double(v), 1.0, 0.0});
+      triangles.insert(triangles.end(), {a, b, v, b, c, v, c, a, v});
+      ++count;
+    } else {
+      triangles.insert(triangles.end(), {a, b, c});
+    }
+  }
+  m.triangles = triangles;
+  if (inserted) *inserted = count;
+  return m;
 }
 
 // Topology of a triangle list, computed independently of the library.

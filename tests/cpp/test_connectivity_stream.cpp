@@ -196,6 +196,9 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
                                                 {ConnectivityCoder::Separate, StripTraversal::Postorder,
                                                  StripTreeCode::Letters, StripNodeOrder::LevelOrder}));
   }
+  streams.push_back(encode_connectivity(test::grid_with_inserted_vertices().view(),
+                                        {{ConnectivityCoder::TreeFirstCleared, StripTraversal::Postorder}, {}})
+                        .stream);
   std::mt19937 rng(seed);
   long rejected = 0, accepted = 0;
   const auto start = std::chrono::steady_clock::now();

@@ -307,27 +307,9 @@ TEST(ValenceThree, WithoutInteriorValenceThreeLNodesHaveLength1AndRNodesAtMost2)
 }
 
 TEST(ValenceThree, ClearanceUndoesInsertedVertices) {
-  // A grid disk with a vertex inserted into every 7th interior triangle (a 1-to-3 split).
-  Mesh m = test::grid_disk(8, 9);
-  const std::size_t original = m.triangles.size() / 3;
-  std::vector<int32_t> triangles;
-  std::set<std::array<int32_t, 3>> expected;
   std::size_t inserted = 0;
-  for (std::size_t t = 0; t < original; ++t) {
-    const int32_t a = m.triangles[3 * t], b = m.triangles[3 * t + 1], c = m.triangles[3 * t + 2];
-    std::array<int32_t, 3> key{a, b, c};
-    std::rotate(key.begin(), std::min_element(key.begin(), key.end()), key.end());
-    expected.insert(key);
-    if (t % 7 == 3) {
-      const auto v = int32_t(m.positions.size() / 3);
-      m.positions.insert(m.positions.end(), {double(v), 1.0, 0.0});
-      triangles.insert(triangles.end(), {a, b, v, b, c, v, c, a, v});
-      ++inserted;
-    } else {
-      triangles.insert(triangles.end(), {a, b, c});
-    }
-  }
-  m.triangles = triangles;
+  std::set<std::array<int32_t, 3>> expected;
+  const Mesh m = test::grid_with_inserted_vertices(&inserted, &expected);
   const ValenceThreeClearance c = clear_valence_three(m.view());
   EXPECT_EQ(c.removed, inserted);
   EXPECT_EQ(c.kept, 0u);

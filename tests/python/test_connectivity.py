@@ -190,7 +190,7 @@ def test_separate_streams_coder_refuses_bad_options(meshes):
         surfvol.encode_connectivity(V, F, coder="separate", traversal="postorder", tree_code="zaks")
     with pytest.raises(surfvol.InvalidInput, match="length order must be 'preorder', 'inorder', 'postorder' or 'level_order'"):
         surfvol.encode_connectivity(V, F, coder="separate", length_order="levelorder")
-    with pytest.raises(surfvol.InvalidInput, match="coder must be .* or 'separate', got 'zaks'"):
+    with pytest.raises(surfvol.InvalidInput, match="coder must be .* or 'tree_first_cleared', got 'zaks'"):
         surfvol.encode_connectivity(V, F, coder="zaks")
 
 
@@ -210,3 +210,21 @@ def test_cli_conn_separate_coder(cli, meshes, tmp_path):
     assert svc.read_bytes() == (tmp_path / "same.svc").read_bytes()
     _, T, info = surfvol.read_svc(str(svc))
     assert info["coder"] == "separate" and len(T) == len(F)
+
+
+@pytest.mark.parametrize("name", ["cow", "elk", "fandisk"])  # 21, 9 and 1 interior valence-3 vertices
+def test_valence_three_cleared_coder_round_trips(meshes, tmp_path, name):
+    V, F = surfvol.read_mesh(str(meshes / f"{name}.off"))
+    e = surfvol.encode_connectivity(V, F, coder="tree_first_cleared")
+    T, n = surfvol.decode_connectivity(e.stream)
+    assert n == len(V) and T.shape == F.shape
+    rows = F[e.face_order]
+    k = e.face_rotation.astype(np.int64)
+    r = np.arange(len(F))
+    np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
+    with pytest.raises(surfvol.InvalidInput, match="tree-first coder needs the postorder traversal"):
+        surfvol.encode_connectivity(V, F, coder="tree_first_cleared", traversal="preorder")
+    path = str(tmp_path / f"{name}.svc")
+    surfvol.write_svc(path, V, F, coder="tree_first_cleared", position_bits=0)
+    _, T2, info = surfvol.read_svc(path)
+    assert info["coder"] == "tree_first_cleared" and np.array_equal(T2, T)

@@ -123,10 +123,17 @@ DecodedConnectivity decode_strip_tree(const StripTree& tree, StripTraversal trav
 // Separate (4.3.1, 4.3.3, Table 4.2): the tree alone, in the traversal's
 // order, then the strip lengths alone in any order (`length_order`), each
 // stream through its own F&AC coder (connectivity_streams.h).
-enum class ConnectivityCoder : uint8_t { Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3, Context = 4, Separate = 5 };
+// TreeFirstCleared (4.3.6, valence-3 clearance; postorder only; needs the
+// mesh, so encode_connectivity only): interior valence-3 vertices removed
+// first (their 3 triangles become one), the cleared mesh sent tree first
+// with the smaller legal sets this allows (L-nodes 1, R-nodes 1 or 2), then
+// which decoded triangles get a vertex back (connectivity_streams.h).
+enum class ConnectivityCoder : uint8_t {
+  Fixed = 0, Huffman = 1, Arithmetic = 2, TreeFirst = 3, Context = 4, Separate = 5, TreeFirstCleared = 6
+};
 
-// "fixed", "huffman", "arithmetic", "tree_first", "context", "separate"
-// (the names of the Python module and the CLI).
+// "fixed", "huffman", "arithmetic", "tree_first", "context", "separate",
+// "tree_first_cleared" (the names of the Python module and the CLI).
 const char* connectivity_coder_name(ConnectivityCoder coder);
 // The coder of that name; throws InvalidInput listing the names otherwise.
 ConnectivityCoder connectivity_coder_named(const std::string& name);

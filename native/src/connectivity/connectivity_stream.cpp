@@ -4,7 +4,8 @@
 //
 //   byte    format version (1)
 //   byte    coder: 0 FIXED, 1 HC, 2 F&AC, 3 tree first, 4 context-modelled
-//           (3 and 4 postorder only), 5 separate tree and length streams
+//           (3 and 4 postorder only), 5 separate tree and length streams,
+//           6 tree first after valence-3 clearance (postorder only)
 //   byte    traversal: 0 preorder (Algorithm 4.2), 1 postorder (4.3)
 //   varint  vertices, isolated vertices, triangles, nodes
 //   varint  components, then per component (nodes << 1 | closed)
@@ -28,14 +29,17 @@
 #include "connectivity/range_coder.h"
 #include "connectivity/strip_decoders.h"
 #include "connectivity/strip_traversal.h"
+#include "connectivity/valence_three_clearance.h"
 
 namespace surfvol {
 namespace {
 
 constexpr uint8_t kFormatVersion = 1;
 
+// `reinsertion`: TreeFirstCleared's re-insertion code, after the tree-first
+// payload and its size.
 detail::CodedNodes code_nodes(const ConnectivityStreamOptions& options, const detail::StripSequence& s,
-                              const StripTree& tree) {
+                              const StripTree& tree, std::span<const uint8_t> reinsertion) {
   switch (options.coder) {
     case ConnectivityCoder::Fixed: return detail::encode_nodes_fixed(s.lengths, s.children);
     case ConnectivityCoder::Huffman: return detail::encode_nodes_huffman(s.lengths, s.children);
@@ -43,21 +47,30 @@ detail::CodedNodes code_nodes(const ConnectivityStreamOptions& options, const de
     case ConnectivityCoder::TreeFirst: return detail::encode_nodes_tree_first(s, tree.components);
     case ConnectivityCoder::Context: return detail::encode_nodes_context(s, tree);
     case ConnectivityCoder::Separate: return detail::encode_nodes_separate(s, tree.components, options);
+    case ConnectivityCoder::TreeFirstCleared: {
+      const detail::CodedNodes coded = detail::encode_nodes_tree_first(s, tree.components, true);
+      detail::ByteWriter w;
+      w.varint(coded.bytes.size());
+      w.append(coded.bytes);
+      w.append(reinsertion);
+      return detail::payload_only(std::move(w.bytes));
+    }
   }
   throw InvalidInput("unknown connectivity coder " + std::to_string(int(options.coder)));
 }
 
 // A tree known to be valid (validate_strip_tree) as a stream.
 std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityStreamOptions& options,
-                                      ConnectivityStreamSizes* sizes) {
+                                      ConnectivityStreamSizes* sizes, std::span<const uint8_t> reinsertion = {}) {
   if (options.traversal != StripTraversal::Preorder && options.traversal != StripTraversal::Postorder)
     throw InvalidInput("unknown strip traversal " + std::to_string(int(options.traversal)));
-  if ((options.coder == ConnectivityCoder::TreeFirst || options.coder == ConnectivityCoder::Context) &&
+  if ((options.coder == ConnectivityCoder::TreeFirst || options.coder == ConnectivityCoder::Context ||
+       options.coder == ConnectivityCoder::TreeFirstCleared) &&
       options.traversal != StripTraversal::Postorder)
     throw InvalidInput(std::string("the ") + (options.coder == ConnectivityCoder::Context ? "context-modelled" : "tree-first") +
                        " coder needs the postorder traversal (its legal lengths come from the subtrees)");
   const detail::StripSequence sequence = detail::strip_sequence(tree, options.traversal);
-  const detail::CodedNodes coded = code_nodes(options, sequence, tree);
+  const detail::CodedNodes coded = code_nodes(options, sequence, tree, reinsertion);
 
   detail::ByteWriter w;
   w.byte(kFormatVersion);
@@ -93,7 +106,8 @@ std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityS
 
 namespace {
 
-constexpr const char* kCoderNames[] = {"fixed", "huffman", "arithmetic", "tree_first", "context", "separate"};
+constexpr const char* kCoderNames[] = {"fixed",   "huffman",  "arithmetic",        "tree_first",
+                                       "context", "separate", "tree_first_cleared"};
 constexpr const char* kTreeCodeNames[] = {"letters", "zaks"};
 constexpr const char* kNodeOrderNames[] = {"preorder", "inorder", "postorder", "level_order"};
 
@@ -134,6 +148,8 @@ std::vector<uint8_t> write_connectivity_stream(const StripTree& tree, const Conn
   } catch (const ParseError& e) {
     throw InvalidInput(std::string("cannot write an invalid strip tree: ") + e.what());
   }
+  if (options.coder == ConnectivityCoder::TreeFirstCleared)
+    throw InvalidInput("the valence-3 clearance coder changes the mesh before coding it: use encode_connectivity");
   return write_valid_tree(tree, options, sizes);
 }
 
@@ -144,10 +160,11 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   if (version != kFormatVersion)
     r.fail("format version", "version " + std::to_string(version) + ", this decoder reads " + std::to_string(kFormatVersion));
   const uint8_t coder = r.byte("coder");
-  if (coder > uint8_t(ConnectivityCoder::Separate)) r.fail("coder", "unknown coder " + std::to_string(coder));
+  if (coder > uint8_t(ConnectivityCoder::TreeFirstCleared)) r.fail("coder", "unknown coder " + std::to_string(coder));
   const uint8_t traversal = r.byte("traversal");
   if (traversal > uint8_t(StripTraversal::Postorder)) r.fail("traversal", "unknown traversal " + std::to_string(traversal));
-  const bool tree_first = coder == uint8_t(ConnectivityCoder::TreeFirst);
+  const bool cleared = coder == uint8_t(ConnectivityCoder::TreeFirstCleared);
+  const bool tree_first = coder == uint8_t(ConnectivityCoder::TreeFirst) || cleared;
   const bool context = coder == uint8_t(ConnectivityCoder::Context);
   if ((tree_first || context) && traversal != uint8_t(StripTraversal::Postorder))
     r.fail("traversal", std::string(tree_first ? "tree-first" : "context-modelled") + " streams are in postorder");
@@ -218,6 +235,16 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   layout.num_vertices = uint32_t(vertices);
   layout.isolated_vertices = uint32_t(isolated);
 
+  // TreeFirstCleared: the tree-first payload's size, the payload, then the re-insertion code.
+  std::span<const uint8_t> nodes_payload = payload, reinsertion;
+  if (cleared) {
+    detail::ByteReader p(payload);
+    const uint64_t size = p.varint("tree-first payload size");
+    if (size > p.remaining()) p.fail("tree-first payload size", std::to_string(size) + " bytes, " +
+                                                                    std::to_string(p.remaining()) + " follow");
+    nodes_payload = p.bytes(std::size_t(size), "tree-first payload");
+    reinsertion = p.bytes(p.remaining(), "valence-3 re-insertion");
+  }
   std::unique_ptr<detail::StripNodeReader> reader;
   switch (ConnectivityCoder(coder)) {
     case ConnectivityCoder::Fixed: reader = detail::fixed_node_reader(payload, layout.traversal); break;
@@ -226,15 +253,25 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
     case ConnectivityCoder::TreeFirst: reader = detail::tree_first_node_reader(payload, layout); break;
     case ConnectivityCoder::Context: reader = detail::context_node_reader(payload, layout); break;
     case ConnectivityCoder::Separate: reader = detail::separate_node_reader(payload, layout); break;
+    case ConnectivityCoder::TreeFirstCleared: reader = detail::tree_first_node_reader(nodes_payload, layout, true); break;
   }
-  return layout.traversal == StripTraversal::Preorder ? detail::decode_preorder(layout, *reader, options.progress)
-                                                      : detail::decode_postorder(layout, *reader, options.progress);
+  DecodedConnectivity decoded = layout.traversal == StripTraversal::Preorder
+                                    ? detail::decode_preorder(layout, *reader, options.progress)
+                                    : detail::decode_postorder(layout, *reader, options.progress);
+  if (cleared) detail::reinsert_valence_three(decoded, reinsertion, layout.isolated_vertices);
+  return decoded;
 }
 
 EncodedConnectivity encode_connectivity(MeshView mesh, const ConnectivityEncodeOptions& options) {
   EncodedConnectivity out;
-  out.encoding = encode_strip_tree(mesh, options.progress);
   // The encoder's trees are valid (Theorem 4.2 holds for every mesh it accepts).
+  if (options.stream.coder == ConnectivityCoder::TreeFirstCleared) {
+    detail::ClearedMeshCode cleared = detail::encode_with_valence_three_clearance(mesh, options.progress);
+    out.encoding = std::move(cleared.encoding);
+    out.stream = write_valid_tree(out.encoding.tree, options.stream, &out.sizes, cleared.reinsertion);
+    return out;
+  }
+  out.encoding = encode_strip_tree(mesh, options.progress);
   out.stream = write_valid_tree(out.encoding.tree, options.stream, &out.sizes);
   return out;
 }

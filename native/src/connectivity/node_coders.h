@@ -51,7 +51,9 @@ std::unique_ptr<StripNodeReader> fixed_node_reader(std::span<const uint8_t> payl
 std::unique_ptr<StripNodeReader> huffman_node_reader(std::span<const uint8_t> payload, StripTraversal order);
 std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t> payload, StripTraversal order);
 // Postorder only; `layout` (components, splits) must outlive the reader.
-std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
+// `no_valence_three`: the sets of valence-3 clearance, as the encoder's.
+std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout,
+                                                        bool no_valence_three = false);
 std::unique_ptr<StripNodeReader> context_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
 // Either traversal; reads and checks both streams when it is made.
 std::unique_ptr<StripNodeReader> separate_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);

@@ -25,8 +25,8 @@ namespace {
 
 class TreeFirstNodeReader final : public StripNodeReader {
  public:
-  TreeFirstNodeReader(std::span<const uint8_t> payload, const StripStreamLayout& layout)
-      : rc_(payload), layout_(layout.components, layout.splits) {}
+  TreeFirstNodeReader(std::span<const uint8_t> payload, const StripStreamLayout& layout, bool no_valence_three)
+      : rc_(payload), layout_(layout.components, layout.splits), no_valence_three_(no_valence_three) {}
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
     constexpr StripTraversal order = StripTraversal::Postorder;
@@ -36,6 +36,7 @@ class TreeFirstNodeReader final : public StripNodeReader {
     LegalSet set;
     if (!subtrees_.open(c, right && layout_.is_split(index), layout_.closed_root(index), set))
       fail_node(order, index, "a child bit names a submesh that was not decoded");
+    set.no_valence_three = no_valence_three_;
     const uint32_t count = set.count();
     if (count == 0) fail_node(order, index, "no strip length is legal here (Theorem 4.2 (i))");
     uint32_t offset = 0;
@@ -57,6 +58,7 @@ class TreeFirstNodeReader final : public StripNodeReader {
   HistoryModel m_;
   PostorderLayout layout_;
   SubtreeStack subtrees_;
+  bool no_valence_three_;
 
   bool bit() {
     const bool b = rc_.decode(m_.model());
@@ -174,8 +176,9 @@ CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<
   return payload_only(rc.finish());
 }
 
-std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout) {
-  return std::make_unique<TreeFirstNodeReader>(payload, layout);
+std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout,
+                                                        bool no_valence_three) {
+  return std::make_unique<TreeFirstNodeReader>(payload, layout, no_valence_three);
 }
 
 }  // namespace detail
