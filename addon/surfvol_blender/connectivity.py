@@ -33,7 +33,7 @@ CODERS = (
     ('CONTEXT', "Context", "Tree first with contexts from the partly decoded mesh and the tree, mixed "
      "(beyond the thesis): the smallest files; needs the postorder traversal"),
     ('TREE_FIRST', "Tree First", "Child bits, then the length's offset among the legal lengths, arithmetic coded "
-     "(thesis 4.3.4); needs the postorder traversal"),
+     "(thesis 4.3.4); postorder: node by node, preorder: the whole shape first"),
     ('TREE_FIRST_CLEARED', "Tree First (Valence-3 Cleared)", "Tree first after removing interior valence-3 "
      "vertices, which are put back by the decoder (thesis 4.3.6); smaller on some meshes; needs the postorder "
      "traversal"),

@@ -192,8 +192,7 @@ def test_missing_file_is_refused(addon, tmp_path):
     assert nothing_created(before)
 
 
-@pytest.mark.parametrize("coder, name", [('TREE_FIRST', "tree-first"), ('CONTEXT', "context-modelled"),
-                                         ('TREE_FIRST_CLEARED', "tree-first")])
+@pytest.mark.parametrize("coder, name", [('CONTEXT', "context-modelled"), ('TREE_FIRST_CLEARED', "valence-3 cleared tree-first")])
 def test_tree_coders_need_postorder(addon, tmp_path, coder, name):
     support.torus(1.0, 0.25, 24, 8)
     path = tmp_path / "torus.svc"

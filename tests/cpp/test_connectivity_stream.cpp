@@ -190,6 +190,8 @@ TEST(ConnectivityStream, FuzzedStreamsAreRejectedOrDecodeToManifolds) {
     for (ConnectivityCoder coder : {ConnectivityCoder::TreeFirst, ConnectivityCoder::Context})
       streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree, {coder, StripTraversal::Postorder}));
     streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,
+                                                {ConnectivityCoder::TreeFirst, StripTraversal::Preorder}));
+    streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,
                                                 {ConnectivityCoder::Separate, StripTraversal::Preorder,
                                                  StripTreeCode::Zaks, StripNodeOrder::Inorder}));
     streams.push_back(write_connectivity_stream(encode_strip_tree(m.view()).tree,

@@ -253,38 +253,65 @@ TEST(TreeFirstStream, RoundTripOnEverySharedMesh) {
   for (const std::string& path : paths) {
     const Mesh& m = test::mesh_at(path);
     const StripTreeEncoding e = encode_strip_tree(m.view());
+    const TreeFirstSizes measured = tree_first_sizes(e.tree);
     ConnectivityStreamSizes sizes;
     const std::vector<uint8_t> stream =
         write_connectivity_stream(e.tree, {ConnectivityCoder::TreeFirst, StripTraversal::Postorder}, &sizes);
     EXPECT_TRUE(test::same_connectivity(m.view(), e, decode_connectivity_stream(stream))) << path;
-    EXPECT_EQ(sizes.payload_bits, tree_first_sizes(e.tree).arithmetic) << path;
+    EXPECT_EQ(sizes.payload_bits, measured.arithmetic) << path;
     // Smaller than F&AC on every shared mesh (docs/connectivity.md, Table 4.3).
     ConnectivityStreamSizes fac;
     write_connectivity_stream(e.tree, {ConnectivityCoder::Arithmetic, StripTraversal::Postorder}, &fac);
     EXPECT_LE(sizes.payload_bits, fac.payload_bits) << path;
+    // Preorder: the shape first, then the offsets in the sets known top-down.
+    ConnectivityStreamSizes pre;
+    const std::vector<uint8_t> pre_stream =
+        write_connectivity_stream(e.tree, {ConnectivityCoder::TreeFirst, StripTraversal::Preorder}, &pre);
+    EXPECT_TRUE(test::same_connectivity(m.view(), e, decode_connectivity_stream(pre_stream))) << path << " preorder";
+    EXPECT_EQ(pre.payload_bits, measured.preorder_arithmetic) << path;
   }
 }
 
 TEST(TreeFirstStream, RoundTripOnRandomTreesAndSmallMeshes) {
   test::expect_random_trees_round_trip(ConnectivityCoder::TreeFirst, 5);
+  std::mt19937 rng(6);
+  for (int i = 0; i < 200; ++i) {
+    const StripTree tree = test::random_planar_tree(rng, 1 + rng() % 50, i % 2 == 0);
+    const std::vector<uint8_t> stream = write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Preorder});
+    try {
+      const std::vector<int32_t> expected = decode_strip_tree(tree, StripTraversal::Preorder).triangles;
+      EXPECT_EQ(decode_connectivity_stream(stream).triangles, expected) << "random tree " << i;
+    } catch (const ParseError&) {
+      EXPECT_THROW(decode_connectivity_stream(stream), ParseError) << "random tree " << i;  // a double edge
+    }
+  }
   const Mesh tetrahedron = test::mesh_of({0, 1, 2, 0, 3, 1, 1, 3, 2, 0, 2, 3});  // closed, valence 3 everywhere
   const StripTreeEncoding e = encode_strip_tree(tetrahedron.view());
-  EXPECT_TRUE(test::same_connectivity(tetrahedron.view(), e, decode_connectivity_stream(write_connectivity_stream(
-                                                                   e.tree, {ConnectivityCoder::TreeFirst,
-                                                                            StripTraversal::Postorder}))));
+  for (StripTraversal order : {StripTraversal::Postorder, StripTraversal::Preorder})
+    EXPECT_TRUE(test::same_connectivity(tetrahedron.view(), e, decode_connectivity_stream(write_connectivity_stream(
+                                                                     e.tree, {ConnectivityCoder::TreeFirst, order}))));
 }
 
-TEST(TreeFirstStream, NeedsPostorder) {
-  const StripTree tree = encode_strip_tree(test::shared_mesh("eight").view()).tree;
-  EXPECT_THROW(write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Preorder}), InvalidInput);
-  std::vector<uint8_t> stream = write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Postorder});
-  stream[2] = uint8_t(StripTraversal::Preorder);
-  try {
-    decode_connectivity_stream(stream);
-    ADD_FAILURE() << "a preorder tree-first stream was accepted";
-  } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("tree-first streams are in postorder"), std::string::npos) << e.what();
-  }
+TEST(TreeFirstStream, DamagedPreorderStreamsAreRefusedAtANode) {
+  // Every flipped bit of the payload: refused at a node, or a manifold.
+  const StripTree tree = encode_strip_tree(test::shared_mesh("rotor").view()).tree;  // genus 2: splits
+  ConnectivityStreamSizes sizes;
+  const std::vector<uint8_t> good =
+      write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Preorder}, &sizes);
+  std::size_t refused = 0;
+  for (std::size_t at = good.size() - sizes.payload_bits / 8; at < good.size(); ++at)
+    for (int bit = 0; bit < 8; ++bit) {
+      std::vector<uint8_t> bad = good;
+      bad[at] ^= uint8_t(1u << bit);
+      try {
+        const DecodedConnectivity d = decode_connectivity_stream(bad);
+        EXPECT_TRUE(test::topology(d.triangles, d.num_vertices).manifold) << "byte " << at << " bit " << bit;
+      } catch (const ParseError& e) {
+        EXPECT_NE(std::string(e.what()).find("(preorder)"), std::string::npos) << e.what();
+        ++refused;
+      }
+    }
+  EXPECT_GT(refused, 0u);
 }
 
 // Valence-3 clearance (4.3.6).

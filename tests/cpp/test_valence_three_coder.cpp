@@ -64,6 +64,10 @@ TEST(ValenceThreeCoder, RefusedOptions) {
   EXPECT_THROW(write_connectivity_stream(encode_strip_tree(m.view()).tree, {ConnectivityCoder::TreeFirstCleared}),
                InvalidInput);
   EXPECT_EQ(connectivity_coder_named("tree_first_cleared"), ConnectivityCoder::TreeFirstCleared);
+  std::vector<uint8_t> stream = encode_connectivity(m.view(), kCleared).stream;
+  stream[2] = uint8_t(StripTraversal::Preorder);
+  EXPECT_NE(parse_error(stream).find("valence-3 cleared streams are in postorder"), std::string::npos)
+      << parse_error(stream);
 }
 
 TEST(ValenceThreeCoder, DamagedReinsertionCodesAreNamed) {

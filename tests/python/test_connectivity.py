@@ -43,8 +43,13 @@ def test_postorder_coders_round_trip_and_size(meshes, tmp_path, name, coder, sma
     r = np.arange(len(F))
     np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
     assert e.payload_bits <= surfvol.encode_connectivity(V, F, coder=smaller_than).payload_bits
-    with pytest.raises(surfvol.InvalidInput, match="coder needs the postorder traversal"):
-        surfvol.encode_connectivity(V, F, coder=coder, traversal="preorder")
+    if coder == "tree_first":  # preorder: the shape first, then the offsets in the sets known top-down
+        pre = surfvol.encode_connectivity(V, F, coder=coder, traversal="preorder")
+        T_pre, _ = surfvol.decode_connectivity(pre.stream)
+        np.testing.assert_array_equal(pre.vertex_order[T_pre], e.vertex_order[T])
+    else:
+        with pytest.raises(surfvol.InvalidInput, match="coder needs the postorder traversal"):
+            surfvol.encode_connectivity(V, F, coder=coder, traversal="preorder")
     path = str(tmp_path / f"{name}.svc")
     surfvol.write_svc(path, V, F, coder=coder, position_bits=0)
     _, T2, info = surfvol.read_svc(path)
@@ -222,7 +227,7 @@ def test_valence_three_cleared_coder_round_trips(meshes, tmp_path, name):
     k = e.face_rotation.astype(np.int64)
     r = np.arange(len(F))
     np.testing.assert_array_equal(e.vertex_order[T], np.stack([rows[r, k], rows[r, (k + 1) % 3], rows[r, (k + 2) % 3]], 1))
-    with pytest.raises(surfvol.InvalidInput, match="tree-first coder needs the postorder traversal"):
+    with pytest.raises(surfvol.InvalidInput, match="valence-3 cleared tree-first coder needs the postorder traversal"):
         surfvol.encode_connectivity(V, F, coder="tree_first_cleared", traversal="preorder")
     path = str(tmp_path / f"{name}.svc")
     surfvol.write_svc(path, V, F, coder="tree_first_cleared", position_bits=0)

@@ -4,7 +4,7 @@
 //
 //   byte    format version (1)
 //   byte    coder: 0 FIXED, 1 HC, 2 F&AC, 3 tree first, 4 context-modelled
-//           (3 and 4 postorder only), 5 separate tree and length streams,
+//           (4 postorder only), 5 separate tree and length streams,
 //           6 tree first after valence-3 clearance (postorder only)
 //   byte    traversal: 0 preorder (Algorithm 4.2), 1 postorder (4.3)
 //   varint  vertices, isolated vertices, triangles, nodes
@@ -44,7 +44,9 @@ detail::CodedNodes code_nodes(const ConnectivityStreamOptions& options, const de
     case ConnectivityCoder::Fixed: return detail::encode_nodes_fixed(s.lengths, s.children);
     case ConnectivityCoder::Huffman: return detail::encode_nodes_huffman(s.lengths, s.children);
     case ConnectivityCoder::Arithmetic: return detail::encode_nodes_arithmetic(s.lengths, s.children);
-    case ConnectivityCoder::TreeFirst: return detail::encode_nodes_tree_first(s, tree.components);
+    case ConnectivityCoder::TreeFirst:
+      return options.traversal == StripTraversal::Preorder ? detail::encode_nodes_tree_first_preorder(s, tree.components)
+                                                           : detail::encode_nodes_tree_first(s, tree.components);
     case ConnectivityCoder::Context: return detail::encode_nodes_context(s, tree);
     case ConnectivityCoder::Separate: return detail::encode_nodes_separate(s, tree.components, options);
     case ConnectivityCoder::TreeFirstCleared: {
@@ -64,11 +66,11 @@ std::vector<uint8_t> write_valid_tree(const StripTree& tree, const ConnectivityS
                                       ConnectivityStreamSizes* sizes, std::span<const uint8_t> reinsertion = {}) {
   if (options.traversal != StripTraversal::Preorder && options.traversal != StripTraversal::Postorder)
     throw InvalidInput("unknown strip traversal " + std::to_string(int(options.traversal)));
-  if ((options.coder == ConnectivityCoder::TreeFirst || options.coder == ConnectivityCoder::Context ||
-       options.coder == ConnectivityCoder::TreeFirstCleared) &&
+  if ((options.coder == ConnectivityCoder::Context || options.coder == ConnectivityCoder::TreeFirstCleared) &&
       options.traversal != StripTraversal::Postorder)
-    throw InvalidInput(std::string("the ") + (options.coder == ConnectivityCoder::Context ? "context-modelled" : "tree-first") +
-                       " coder needs the postorder traversal (its legal lengths come from the subtrees)");
+    throw InvalidInput(std::string("the ") +
+                       (options.coder == ConnectivityCoder::Context ? "context-modelled" : "valence-3 cleared tree-first") +
+                       " coder needs the postorder traversal (its contexts and sets come from the subtrees)");
   const detail::StripSequence sequence = detail::strip_sequence(tree, options.traversal);
   const detail::CodedNodes coded = code_nodes(options, sequence, tree, reinsertion);
 
@@ -166,8 +168,8 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
   const bool cleared = coder == uint8_t(ConnectivityCoder::TreeFirstCleared);
   const bool tree_first = coder == uint8_t(ConnectivityCoder::TreeFirst) || cleared;
   const bool context = coder == uint8_t(ConnectivityCoder::Context);
-  if ((tree_first || context) && traversal != uint8_t(StripTraversal::Postorder))
-    r.fail("traversal", std::string(tree_first ? "tree-first" : "context-modelled") + " streams are in postorder");
+  if ((cleared || context) && traversal != uint8_t(StripTraversal::Postorder))
+    r.fail("traversal", std::string(cleared ? "valence-3 cleared" : "context-modelled") + " streams are in postorder");
   detail::StripStreamLayout layout;
   layout.traversal = StripTraversal(traversal);
   const uint64_t vertices = r.varint("vertex count"), isolated = r.varint("isolated vertex count");
@@ -250,7 +252,10 @@ DecodedConnectivity decode_connectivity_stream(std::span<const uint8_t> stream, 
     case ConnectivityCoder::Fixed: reader = detail::fixed_node_reader(payload, layout.traversal); break;
     case ConnectivityCoder::Huffman: reader = detail::huffman_node_reader(payload, layout.traversal); break;
     case ConnectivityCoder::Arithmetic: reader = detail::arithmetic_node_reader(payload, layout.traversal); break;
-    case ConnectivityCoder::TreeFirst: reader = detail::tree_first_node_reader(payload, layout); break;
+    case ConnectivityCoder::TreeFirst:
+      reader = layout.traversal == StripTraversal::Preorder ? detail::tree_first_preorder_node_reader(payload, layout)
+                                                            : detail::tree_first_node_reader(payload, layout);
+      break;
     case ConnectivityCoder::Context: reader = detail::context_node_reader(payload, layout); break;
     case ConnectivityCoder::Separate: reader = detail::separate_node_reader(payload, layout); break;
     case ConnectivityCoder::TreeFirstCleared: reader = detail::tree_first_node_reader(nodes_payload, layout, true); break;

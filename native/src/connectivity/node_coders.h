@@ -36,6 +36,12 @@ struct StripSequence;
 CodedNodes encode_nodes_tree_first(const StripSequence& postorder, const std::vector<StripTree::Component>& components,
                                    bool no_valence_three = false);
 
+// Tree first in preorder (tree_first_code.cpp): the child bits, then the
+// offsets in the sets known top-down. `one_choice`: nodes whose length costs nothing.
+CodedNodes encode_nodes_tree_first_preorder(const StripSequence& preorder,
+                                            const std::vector<StripTree::Component>& components,
+                                            std::size_t* one_choice = nullptr);
+
 // Context-modelled (context_code.cpp): the same inputs as tree first.
 CodedNodes encode_nodes_context(const StripSequence& postorder, const StripTree& tree);
 
@@ -55,6 +61,9 @@ std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t>
 std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout,
                                                         bool no_valence_three = false);
 std::unique_ptr<StripNodeReader> context_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
+// Preorder; reads and checks the tree when it is made.
+std::unique_ptr<StripNodeReader> tree_first_preorder_node_reader(std::span<const uint8_t> payload,
+                                                                 const StripStreamLayout& layout);
 // Either traversal; reads and checks both streams when it is made.
 std::unique_ptr<StripNodeReader> separate_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout);
 

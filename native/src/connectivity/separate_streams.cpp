@@ -10,161 +10,18 @@
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
 #include "connectivity/strip_traversal.h"
+#include "connectivity/tree_shape.h"
 #include "surfvol/connectivity_streams.h"
 #include "surfvol/errors.h"
 
 namespace surfvol {
 namespace {
 
-constexpr int32_t kNone = -1;
-
-// Children of every node (kNone where there is none) and the component
-// roots, with nodes numbered in the order of the sequence they come from
-// (preorder or postorder). A split's right subtree is not in the tree.
-struct TreeShape {
-  std::vector<int32_t> left, right;
-  std::vector<uint32_t> roots;
-};
-
-// Nodes in one traversal: child bits and which nodes are splits, both in
-// that traversal's order, and the component sizes.
-struct TreeNodes {
-  std::span<const uint8_t> children;
-  std::vector<bool> split;
-  const std::vector<StripTree::Component>* components;
-  StripTraversal traversal;
-};
-
-TreeNodes tree_nodes(const detail::StripSequence& s, const std::vector<StripTree::Component>& components,
-                     StripTraversal traversal) {
-  TreeNodes t{s.children, std::vector<bool>(s.children.size(), false), &components, traversal};
-  for (const StripTree::Split& sp : s.splits) t.split[sp.node] = true;
-  return t;
-}
-
-bool has_left(const TreeNodes& t, std::size_t v) { return t.children[v] & strip_children::left_bit; }
-// A right subtree follows in the stream (a split's right submesh is its left one).
-bool has_right(const TreeNodes& t, std::size_t v) { return (t.children[v] & strip_children::right_bit) && !t.split[v]; }
-
-// The shape from the child bits in preorder: a node's successor is its left
-// child if it has one, else its right child, else the right child of the
-// nearest ancestor still waiting for one.
-TreeShape preorder_shape(const TreeNodes& t) {
-  const std::size_t n = t.children.size();
-  TreeShape shape{std::vector<int32_t>(n, kNone), std::vector<int32_t>(n, kNone), {}};
-  std::vector<uint32_t> waiting;  // nodes whose right child comes after their left subtree
-  std::size_t start = 0;
-  for (const StripTree::Component& c : *t.components) {
-    shape.roots.push_back(uint32_t(start));
-    for (std::size_t i = start; i < start + c.nodes; ++i) {
-      if (i > start) {
-        const std::size_t p = i - 1;
-        if (has_left(t, p)) {
-          shape.left[p] = int32_t(i);
-        } else if (has_right(t, p)) {
-          shape.right[p] = int32_t(i);
-        } else {
-          if (waiting.empty()) detail::fail_node(t.traversal, i, "the component's tree is complete before this node");
-          shape.right[waiting.back()] = int32_t(i);
-          waiting.pop_back();
-        }
-      }
-      if (has_left(t, i) && has_right(t, i)) waiting.push_back(uint32_t(i));
-    }
-    const std::size_t last = start + c.nodes - 1;
-    if (has_left(t, last) || has_right(t, last) || !waiting.empty())
-      detail::fail_node(t.traversal, waiting.empty() ? last : waiting.back(),
-                        "a subtree of this node is missing at the end of its component");
-    start += c.nodes;
-  }
-  return shape;
-}
-
-// The shape from the child bits in postorder: every node takes the subtrees
-// finished last, the right one on top.
-TreeShape postorder_shape(const TreeNodes& t) {
-  const std::size_t n = t.children.size();
-  TreeShape shape{std::vector<int32_t>(n, kNone), std::vector<int32_t>(n, kNone), {}};
-  std::vector<uint32_t> finished;  // roots of the subtrees not yet taken by a parent
-  std::size_t start = 0;
-  for (const StripTree::Component& c : *t.components) {
-    for (std::size_t i = start; i < start + c.nodes; ++i) {
-      const std::size_t needed = std::size_t(has_left(t, i)) + std::size_t(has_right(t, i));
-      if (finished.size() < needed) detail::fail_node(t.traversal, i, "a subtree of this node is missing");
-      if (has_right(t, i)) {
-        shape.right[i] = int32_t(finished.back());
-        finished.pop_back();
-      }
-      if (has_left(t, i)) {
-        shape.left[i] = int32_t(finished.back());
-        finished.pop_back();
-      }
-      finished.push_back(uint32_t(i));
-    }
-    if (finished.size() != 1)
-      detail::fail_node(t.traversal, start + c.nodes - 1, "the component's nodes form " +
-                                                              std::to_string(finished.size()) + " trees, not one");
-    shape.roots.push_back(finished.back());
-    finished.clear();
-    start += c.nodes;
-  }
-  return shape;
-}
-
-TreeShape shape_of(const TreeNodes& t) {
-  return t.traversal == StripTraversal::Preorder ? preorder_shape(t) : postorder_shape(t);
-}
-
-// Depth-first orders with an explicit stack (trees can be deep chains).
-std::vector<uint32_t> depth_first(const TreeShape& shape, StripNodeOrder order) {
-  std::vector<uint32_t> out;
-  out.reserve(shape.left.size());
-  std::vector<std::pair<uint32_t, uint8_t>> stack;  // node, children done (0, 1, 2)
-  for (uint32_t root : shape.roots) {
-    stack.push_back({root, 0});
-    while (!stack.empty()) {
-      auto& [v, state] = stack.back();
-      if (state == 0) {
-        if (order == StripNodeOrder::Preorder) out.push_back(v);
-        state = 1;
-        if (shape.left[v] != kNone) {
-          stack.push_back({uint32_t(shape.left[v]), 0});
-          continue;
-        }
-      }
-      if (state == 1) {
-        if (order == StripNodeOrder::Inorder) out.push_back(v);
-        state = 2;
-        if (shape.right[v] != kNone) {
-          stack.push_back({uint32_t(shape.right[v]), 0});
-          continue;
-        }
-      }
-      if (order == StripNodeOrder::Postorder) out.push_back(v);
-      stack.pop_back();
-    }
-  }
-  return out;
-}
-
-std::vector<uint32_t> level_order(const TreeShape& shape) {
-  std::vector<uint32_t> out;
-  out.reserve(shape.left.size());
-  for (uint32_t root : shape.roots) {
-    std::size_t head = out.size();
-    out.push_back(root);
-    for (; head < out.size(); ++head) {
-      const uint32_t v = out[head];
-      if (shape.left[v] != kNone) out.push_back(uint32_t(shape.left[v]));
-      if (shape.right[v] != kNone) out.push_back(uint32_t(shape.right[v]));
-    }
-  }
-  return out;
-}
-
-std::vector<uint32_t> node_order(const TreeShape& shape, StripNodeOrder order) {
-  return order == StripNodeOrder::LevelOrder ? level_order(shape) : depth_first(shape, order);
-}
+using detail::kNoChild;
+using detail::node_order;
+using detail::shape_of;
+using detail::TreeNodes;
+using detail::TreeShape;
 
 // A bit stream through the range coder with F&AC's history contexts.
 class ArithmeticBits {
@@ -224,8 +81,8 @@ std::vector<uint8_t> zaks_sequence(const TreeShape& shape, std::size_t* raw = nu
       const int32_t v = stack.back();
       stack.pop_back();
       ++symbols;
-      coder.put(v != kNone);
-      if (v == kNone) continue;
+      coder.put(v != kNoChild);
+      if (v == kNoChild) continue;
       stack.push_back(shape.right[v]);  // visited after the whole left subtree
       stack.push_back(shape.left[v]);
     }
@@ -243,7 +100,7 @@ struct SeparateStreams {
 
 SeparateStreams separate_streams(const detail::StripSequence& s, const std::vector<StripTree::Component>& components,
                                  StripTraversal traversal, StripTreeCode tree_code, StripNodeOrder length_order) {
-  const TreeNodes nodes = tree_nodes(s, components, traversal);
+  const TreeNodes nodes = detail::tree_nodes(s.children, s.splits, components, traversal);
   const TreeShape shape = shape_of(nodes);
   SeparateStreams out;
   out.tree = tree_code == StripTreeCode::Zaks ? zaks_sequence(shape) : child_letters(s.children);
@@ -282,8 +139,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
                                      std::to_string(length_bytes.size()) + " bytes");
 
     children_.assign(n, strip_children::E);
-    TreeNodes nodes{children_, std::vector<bool>(n, false), &layout.components, traversal_};
-    for (const StripTree::Split& s : layout.splits) nodes.split[s.node] = true;
+    const TreeNodes nodes = detail::tree_nodes(children_, layout.splits, layout.components, traversal_);
     ArithmeticBitReader tree(tree_bytes);
     const TreeShape shape = tree_code == StripTreeCode::Zaks ? read_zaks(tree, nodes) : read_letters(tree, nodes);
     if (tree.exhausted()) detail::fail_node(traversal_, n - 1, "the tree stream ends inside the tree");
@@ -317,9 +173,9 @@ class SeparateNodeReader final : public detail::StripNodeReader {
   // Preorder numbers the nodes as the 1s come; a split's right child is a 0.
   TreeShape read_zaks(ArithmeticBitReader& bits, const TreeNodes& nodes) {
     const std::size_t n = children_.size();
-    TreeShape shape{std::vector<int32_t>(n, kNone), std::vector<int32_t>(n, kNone), {}};
+    TreeShape shape{std::vector<int32_t>(n, kNoChild), std::vector<int32_t>(n, kNoChild), {}};
     struct Slot {
-      int32_t parent;  // kNone for the root
+      int32_t parent;  // kNoChild for the root
       bool right;
     };
     std::vector<Slot> stack;
@@ -327,18 +183,18 @@ class SeparateNodeReader final : public detail::StripNodeReader {
     for (const StripTree::Component& c : *nodes.components) {
       const std::size_t end = next + c.nodes;
       shape.roots.push_back(uint32_t(next));
-      stack.push_back({kNone, false});
+      stack.push_back({kNoChild, false});
       while (!stack.empty()) {
         const Slot slot = stack.back();
         stack.pop_back();
         const bool node = bits.get();
-        if (slot.parent == kNone && !node) detail::fail_node(traversal_, next, "an empty component tree");
+        if (slot.parent == kNoChild && !node) detail::fail_node(traversal_, next, "an empty component tree");
         if (!node) continue;
         if (next == end || bits.exhausted())
           detail::fail_node(traversal_, end - 1, "the component's tree has more than its " +
                                                      std::to_string(c.nodes) + " nodes");
         const auto v = int32_t(next++);
-        if (slot.parent != kNone) {
+        if (slot.parent != kNoChild) {
           (slot.right ? shape.right : shape.left)[std::size_t(slot.parent)] = v;
           children_[std::size_t(slot.parent)] |= slot.right ? strip_children::right_bit : strip_children::left_bit;
         }
@@ -351,7 +207,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
                                                     " nodes, not " + std::to_string(c.nodes));
     }
     for (std::size_t v = 0; v < n; ++v)
-      if (nodes.split[v] && shape.right[v] != kNone) detail::fail_node(traversal_, v, "a split with a right subtree");
+      if (nodes.split[v] && shape.right[v] != kNoChild) detail::fail_node(traversal_, v, "a split with a right subtree");
     return shape;
   }
 
@@ -406,14 +262,14 @@ std::unique_ptr<StripNodeReader> separate_node_reader(std::span<const uint8_t> p
 std::vector<uint32_t> strip_node_order(const StripTree& tree, StripNodeOrder order) {
   validate_strip_tree(tree);
   const detail::StripSequence pre = detail::strip_sequence(tree, StripTraversal::Preorder);
-  return node_order(shape_of(tree_nodes(pre, tree.components, StripTraversal::Preorder)), order);
+  return node_order(shape_of(detail::tree_nodes(pre.children, pre.splits, tree.components, StripTraversal::Preorder)), order);
 }
 
 SeparateStreamSizes separate_stream_sizes(const StripTree& tree) {
   validate_strip_tree(tree);
   const detail::StripSequence pre = detail::strip_sequence(tree, StripTraversal::Preorder);
   const detail::StripSequence post = detail::strip_sequence(tree, StripTraversal::Postorder);
-  const TreeShape shape = shape_of(tree_nodes(pre, tree.components, StripTraversal::Preorder));
+  const TreeShape shape = shape_of(detail::tree_nodes(pre.children, pre.splits, tree.components, StripTraversal::Preorder));
   SeparateStreamSizes s;
   s.tree_zaks_preorder = 8 * zaks_sequence(shape, &s.raw_zaks).size();
   s.tree_letters_preorder = 8 * child_letters(pre.children).size();

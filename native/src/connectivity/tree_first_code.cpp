@@ -10,12 +10,14 @@
 // non-empty set, the length within the triangles left) and names the node
 // otherwise; the postorder decoder then checks the rest as for any coder.
 #include <algorithm>
+#include <optional>
 
 #include "connectivity/legal_sets.h"
 #include "connectivity/node_coders.h"
 #include "connectivity/range_coder.h"
 #include "connectivity/strip_decoders.h"
 #include "connectivity/strip_traversal.h"
+#include "connectivity/tree_shape.h"
 #include "surfvol/connectivity_streams.h"
 #include "surfvol/errors.h"
 
@@ -82,75 +84,103 @@ void for_each_legal_set(const StripSequence& post, const std::vector<StripTree::
   }
 }
 
-// "pre" of tree_first_sizes: the child bits in preorder, then the offsets
-// in preorder within the sets known top-down (connectivity_streams.h).
-// Every node's bound is min over its ancestors y (and itself) of the slack
+// Tree first in preorder (the "pre" of tree_first_sizes and the TreeFirst
+// coder in preorder streams): the child bits of every node in preorder,
+// then the offsets in preorder within the sets known top-down
+// (connectivity_streams.h), all through one coder and history. Every
+// node's bound is min over its ancestors y (and itself) of the slack
 // n_y - 1 - 2 splits_y - sum over the lengths sent in y's subtree of
 // (s - 1), plus 1. Each length sent lowers the slack of the whole ancestor
 // path by the same amount, so the path is a stack with a running total D
 // and prefix minima: O(1) per node.
-struct PreorderTreeFirst {
-  std::size_t bits = 0, one_choice = 0;
-};
+class TopDownSets {
+ public:
+  // Node and split counts of every subtree from the preorder shape.
+  TopDownSets(const TreeShape& shape, const std::vector<bool>& split)
+      : size_(shape.left.size(), 1), splits_(shape.left.size(), 0) {
+    for (std::size_t x = size_.size(); x-- > 0;) {  // children come after their parent
+      splits_[x] = split[x];
+      for (const int32_t c : {shape.left[x], shape.right[x]})
+        if (c != kNoChild) {
+          size_[x] += size_[std::size_t(c)];
+          splits_[x] += splits_[std::size_t(c)];
+        }
+    }
+  }
 
-PreorderTreeFirst preorder_tree_first(const StripTree& tree) {
-  const std::size_t n = tree.num_nodes();
-  // Subtree sizes and splits from the postorder (children before parents).
-  const std::vector<uint32_t> post = strip_node_order(tree, StripNodeOrder::Postorder);
-  std::vector<uint8_t> is_split(n, 0);
-  for (const StripTree::Split& sp : tree.splits) is_split[sp.node] = 1;
-  std::vector<uint32_t> size(n, 1), splits(n, 0);
-  for (const uint32_t x : post) {
-    splits[x] = is_split[x];
-    uint32_t next = x + 1;
-    if (tree.children[x] & strip_children::left_bit) {
-      size[x] += size[next];
-      splits[x] += splits[next];
-      next += size[next];
-    }
-    if ((tree.children[x] & strip_children::right_bit) && !is_split[x]) {
-      size[x] += size[next];
-      splits[x] += splits[next];
-    }
+  // The set of node x (preorder), after every node before it was sent.
+  LegalSet at(std::size_t x, uint8_t children) {
+    while (!path_.empty() && path_.back().end <= x) path_.pop_back();
+    own_ = int64_t(size_[x]) - 1 - 2 * int64_t(splits_[x]);
+    const int64_t slack = std::min(own_, path_.empty() ? own_ : path_.back().min - sent_);
+    return {children, 1 + slack, false};
   }
-  RangeEncoder rc;
-  HistoryModel m;
-  auto put = [&](bool bit) {
-    rc.encode(m.model(), bit);
-    m.push(bit);
-  };
-  for (std::size_t x = 0; x < n; ++x) {
-    put(tree.children[x] & strip_children::left_bit);
-    put(tree.children[x] & strip_children::right_bit);
+  void sent(std::size_t x, uint32_t length) {
+    const int64_t stored = own_ + sent_;
+    path_.push_back({x + size_[x], stored, path_.empty() ? stored : std::min(stored, path_.back().min)});
+    sent_ += int64_t(length) - 1;
   }
+
+ private:
   struct Ancestor {
     std::size_t end;  // one past the subtree (preorder)
     int64_t stored;   // slack + D at the push
     int64_t min;      // minimum of stored down to here
   };
-  std::vector<Ancestor> path;
-  int64_t sent = 0;  // D: sum of (s - 1) over the lengths sent
-  PreorderTreeFirst out;
-  for (std::size_t x = 0; x < n; ++x) {
-    while (!path.empty() && path.back().end <= x) path.pop_back();
-    const int64_t own = int64_t(size[x]) - 1 - 2 * int64_t(splits[x]);
-    const int64_t slack = std::min(own, path.empty() ? own : path.back().min - sent);
-    LegalSet set{tree.children[x], 1 + slack, false};
-    const uint32_t count = set.count(), length = tree.lengths[x];
-    const uint32_t offset = set.offset(length);
-    if (count == 0 || offset >= count || set.length(offset) != length)
-      throw InvalidInput("strip tree node " + std::to_string(x) + " (preorder): length " + std::to_string(length) +
-                         " outside the set known top-down");
-    out.one_choice += count == 1;
-    for (uint32_t k = 0; k < offset; ++k) put(true);
-    if (offset + 1 < count) put(false);
-    const int64_t stored = own + sent;
-    path.push_back({x + size[x], stored, path.empty() ? stored : std::min(stored, path.back().min)});
-    sent += int64_t(length) - 1;
+  std::vector<uint32_t> size_, splits_;
+  std::vector<Ancestor> path_;
+  int64_t sent_ = 0;  // D: sum of (s - 1) over the lengths sent
+  int64_t own_ = 0;
+};
+
+class TreeFirstPreorderReader final : public StripNodeReader {
+ public:
+  // Reads the whole tree: the sets need every subtree's size.
+  TreeFirstPreorderReader(std::span<const uint8_t> payload, const StripStreamLayout& layout)
+      : rc_(payload), children_(layout.num_nodes) {
+    for (uint8_t& c : children_) {
+      const bool left = bit(), right = bit();
+      c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
+    }
+    if (rc_.exhausted()) fail_node(kOrder, layout.num_nodes - 1, "the tree-first payload ends inside the tree");
+    const TreeNodes nodes = tree_nodes(children_, layout.splits, layout.components, kOrder);
+    for (std::size_t v = 0; v < children_.size(); ++v)
+      if (nodes.split[v] && children_[v] != strip_children::S)
+        fail_node(kOrder, v, "a split at a node without both submeshes");
+    sets_.emplace(shape_of(nodes), nodes.split);
   }
-  out.bits = 8 * rc.finish().size();
-  return out;
-}
+
+  StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
+    const LegalSet set = sets_->at(index, children_[index]);
+    const uint32_t count = set.count();
+    if (count == 0) fail_node(kOrder, index, "no strip length is legal here (Theorem 4.2 (i) at an ancestor)");
+    uint32_t offset = 0;
+    while (offset + 1 < count && bit()) {
+      ++offset;
+      if (rc_.exhausted()) break;  // a run of ones past the input: bounded by the payload
+    }
+    const uint32_t length = set.length(offset);
+    if (rc_.exhausted()) fail_node(kOrder, index, "the tree-first payload ends inside this node");
+    if (length > max_length)
+      fail_node(kOrder, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
+                                   " (triangles left)");
+    sets_->sent(index, length);
+    return {length, children_[index]};
+  }
+
+ private:
+  static constexpr StripTraversal kOrder = StripTraversal::Preorder;
+  RangeDecoder rc_;
+  HistoryModel m_;
+  std::vector<uint8_t> children_;
+  std::optional<TopDownSets> sets_;
+
+  bool bit() {
+    const bool b = rc_.decode(m_.model());
+    m_.push(b);
+    return b;
+  }
+};
 
 }  // namespace
 
@@ -174,6 +204,42 @@ CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<
     if (offset + 1 < count) put(false);  // truncated unary: no end mark after the last legal value
   });
   return payload_only(rc.finish());
+}
+
+CodedNodes encode_nodes_tree_first_preorder(const StripSequence& pre, const std::vector<StripTree::Component>& components,
+                                            std::size_t* one_choice) {
+  RangeEncoder rc;
+  HistoryModel m;
+  auto put = [&](bool bit) {
+    rc.encode(m.model(), bit);
+    m.push(bit);
+  };
+  for (const uint8_t c : pre.children) {
+    put(c & strip_children::left_bit);
+    put(c & strip_children::right_bit);
+  }
+  const TreeNodes nodes = tree_nodes(pre.children, pre.splits, components, StripTraversal::Preorder);
+  TopDownSets sets(shape_of(nodes), nodes.split);
+  std::size_t free = 0;
+  for (std::size_t x = 0; x < pre.lengths.size(); ++x) {
+    const LegalSet set = sets.at(x, pre.children[x]);
+    const uint32_t count = set.count(), length = pre.lengths[x];
+    const uint32_t offset = set.offset(length);
+    if (count == 0 || offset >= count || set.length(offset) != length)
+      throw InvalidInput("strip tree node " + std::to_string(x) + " (preorder): length " + std::to_string(length) +
+                         " outside the set known top-down");
+    free += count == 1;
+    for (uint32_t k = 0; k < offset; ++k) put(true);
+    if (offset + 1 < count) put(false);
+    sets.sent(x, length);
+  }
+  if (one_choice) *one_choice = free;
+  return payload_only(rc.finish());
+}
+
+std::unique_ptr<StripNodeReader> tree_first_preorder_node_reader(std::span<const uint8_t> payload,
+                                                                 const StripStreamLayout& layout) {
+  return std::make_unique<TreeFirstPreorderReader>(payload, layout);
 }
 
 std::unique_ptr<StripNodeReader> tree_first_node_reader(std::span<const uint8_t> payload, const StripStreamLayout& layout,
@@ -207,9 +273,8 @@ TreeFirstSizes tree_first_sizes(const StripTree& tree) {
     symbols[i] = set.offset(post.lengths[i]) + 1;
   });
   sizes.arithmetic = detail::encode_nodes_tree_first(post, tree.components, false).payload_bits;
-  const detail::PreorderTreeFirst pre = detail::preorder_tree_first(tree);
-  sizes.preorder_arithmetic = pre.bits;
-  sizes.preorder_one_choice = pre.one_choice;
+  sizes.preorder_arithmetic = detail::encode_nodes_tree_first_preorder(
+      detail::strip_sequence(tree, StripTraversal::Preorder), tree.components, &sizes.preorder_one_choice).payload_bits;
   const detail::CodedNodes huffman = detail::encode_nodes_huffman(symbols, post.children);
   sizes.huffman = huffman.payload_bits;
   sizes.huffman_table = huffman.table_bits;
