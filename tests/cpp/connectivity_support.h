@@ -365,4 +365,38 @@ inline std::vector<uint32_t> preorder_with_zeros(const StripTree& t) {
   return out;
 }
 
+// What decode_connectivity_stream says of `stream`: the ParseError's message, or "accepted".
+inline std::string parse_error(std::span<const uint8_t> stream, const ConnectivityDecodeOptions& options = {}) {
+  try {
+    decode_connectivity_stream(stream, options);
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// Bytes of x as a LEB128 varint (the streams' counts and sizes).
+inline std::size_t varint_bytes(std::size_t x) {
+  std::size_t n = 1;
+  for (; x >= 0x80; x >>= 7) ++n;
+  return n;
+}
+
+// `stream` with each single bit from byte `from` on flipped must be refused
+// (ParseError; `refused` gets its message) or decode to an oriented manifold.
+template <class Refused>
+void expect_bit_flips_refused_or_manifold(const std::vector<uint8_t>& stream, std::size_t from, Refused refused) {
+  for (std::size_t at = from; at < stream.size(); ++at)
+    for (int bit = 0; bit < 8; ++bit) {
+      std::vector<uint8_t> bad = stream;
+      bad[at] ^= uint8_t(1u << bit);
+      try {
+        const DecodedConnectivity d = decode_connectivity_stream(bad);
+        EXPECT_TRUE(topology(d.triangles, d.num_vertices).manifold) << "byte " << at << " bit " << bit;
+      } catch (const ParseError& e) {
+        refused(std::string(e.what()));
+      }
+    }
+}
+
 }  // namespace surfvol::test

@@ -12,6 +12,7 @@
 #include "surfvol/errors.h"
 
 using namespace surfvol;
+using test::parse_error;
 using test::same_connectivity;
 
 namespace {
@@ -28,15 +29,6 @@ std::size_t payload_bits(const StripTree& t, ConnectivityCoder coder, StripTrave
   ConnectivityStreamSizes sizes;
   write_connectivity_stream(t, {coder, order}, &sizes);
   return sizes.payload_bits;
-}
-
-std::string parse_error(std::span<const uint8_t> stream, const ConnectivityDecodeOptions& options = {}) {
-  try {
-    decode_connectivity_stream(stream, options);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "accepted";
 }
 
 }  // namespace

@@ -19,15 +19,6 @@ std::size_t payload_bits(const StripTree& t, ConnectivityCoder coder) {
   return sizes.payload_bits;
 }
 
-std::string parse_error(std::span<const uint8_t> stream) {
-  try {
-    decode_connectivity_stream(stream);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
-
 }  // namespace
 
 TEST(ContextStream, RoundTripOnEverySharedMeshAndSmallerThanTreeFirst) {
@@ -64,7 +55,7 @@ TEST(ContextStream, NeedsPostorder) {
   EXPECT_THROW(write_connectivity_stream(tree, {ConnectivityCoder::Context, StripTraversal::Preorder}), InvalidInput);
   std::vector<uint8_t> stream = write_connectivity_stream(tree, kContext);
   stream[2] = uint8_t(StripTraversal::Preorder);
-  EXPECT_NE(parse_error(stream).find("context-modelled streams are in postorder"), std::string::npos) << parse_error(stream);
+  EXPECT_NE(test::parse_error(stream).find("context-modelled streams are in postorder"), std::string::npos) << test::parse_error(stream);
 }
 
 TEST(ContextStream, CorruptPayloadsAreRejectedAtANode) {
@@ -77,7 +68,7 @@ TEST(ContextStream, CorruptPayloadsAreRejectedAtANode) {
   for (std::size_t i = stream.size() - 200; i < stream.size(); i += 7) {
     std::vector<uint8_t> bad = stream;
     bad[i] ^= 0x5a;
-    const std::string e = parse_error(bad);
+    const std::string e = test::parse_error(bad);
     if (e != "accepted") {
       ++rejected;
       at_node += e.find("at node") != std::string::npos;
@@ -96,7 +87,7 @@ TEST(ContextStream, ShortStreamsCannotClaimHugeMeshes) {
   const uint64_t n = 100000000;
   for (uint64_t x : {n + 2, uint64_t(0), n, n, uint64_t(1), n << 1, uint64_t(0), uint64_t(16)}) varint(x);
   s.insert(s.end(), 16, 0);
-  EXPECT_NE(parse_error(s).find("cannot fit 16 payload bytes"), std::string::npos) << parse_error(s);
+  EXPECT_NE(test::parse_error(s).find("cannot fit 16 payload bytes"), std::string::npos) << test::parse_error(s);
 }
 
 TEST(ContextStream, SvcFileNamesTheCoder) {

@@ -35,21 +35,6 @@ std::string describe(Variant v, StripNodeOrder order) {
          ", lengths " + strip_node_order_name(order);
 }
 
-std::size_t varint_bytes(std::size_t x) {
-  std::size_t n = 1;
-  for (; x >= 0x80; x >>= 7) ++n;
-  return n;
-}
-
-std::string parse_error(std::span<const uint8_t> stream) {
-  try {
-    decode_connectivity_stream(stream);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
-
 }  // namespace
 
 TEST(SeparateCoder, RoundTripOnEverySharedMeshInEveryVariantAndOrder) {
@@ -79,7 +64,7 @@ TEST(SeparateCoder, PayloadIsTheMeasuredStreamsOfTable42) {
       return sizes.payload_bits;
     };
     const auto expected = [](std::size_t tree_bits, std::size_t length_bits) {
-      return 8 * (1 + varint_bytes(tree_bits / 8)) + tree_bits + length_bits;
+      return 8 * (1 + test::varint_bytes(tree_bits / 8)) + tree_bits + length_bits;
     };
     EXPECT_EQ(payload(kVariants[0], StripNodeOrder::Inorder), expected(s.tree_letters_preorder, s.lengths_inorder)) << name;
     EXPECT_EQ(payload(kVariants[1], StripNodeOrder::Postorder), expected(s.tree_letters_postorder, s.lengths_postorder))
@@ -126,7 +111,7 @@ TEST(SeparateCoder, DamagedStreamsNameWhatIsWrong) {
   const StripTree tree = encode_strip_tree(test::shared_mesh("eight").view()).tree;
   const std::vector<uint8_t> good = write_connectivity_stream(
       tree, {ConnectivityCoder::Separate, StripTraversal::Postorder, StripTreeCode::Letters, StripNodeOrder::Inorder});
-  ASSERT_EQ(parse_error(good), "accepted");
+  ASSERT_EQ(test::parse_error(good), "accepted");
   // The payload starts after its size varint; eight has a short header, so
   // find the codes byte from the end: payload = codes, varint, tree, lengths.
   ConnectivityStreamSizes sizes;
@@ -136,27 +121,19 @@ TEST(SeparateCoder, DamagedStreamsNameWhatIsWrong) {
   const std::size_t codes_at = good.size() - sizes.payload_bits / 8;
   std::vector<uint8_t> bad = good;
   bad[codes_at] = 0x24;  // tree code 2 does not exist
-  EXPECT_NE(parse_error(bad).find("unknown tree code or length order"), std::string::npos) << parse_error(bad);
+  EXPECT_NE(test::parse_error(bad).find("unknown tree code or length order"), std::string::npos) << test::parse_error(bad);
   bad = good;
   bad[codes_at] = 0x12;  // Zaks in a postorder stream
-  EXPECT_NE(parse_error(bad).find("Zaks sequence is in preorder"), std::string::npos) << parse_error(bad);
+  EXPECT_NE(test::parse_error(bad).find("Zaks sequence is in preorder"), std::string::npos) << test::parse_error(bad);
   bad = good;
   bad[codes_at + 1] = 0xff;  // a tree stream of 16383 bytes, longer than the payload
   bad[codes_at + 2] = 0x7f;
-  EXPECT_NE(parse_error(bad).find("tree stream size"), std::string::npos) << parse_error(bad);
+  EXPECT_NE(test::parse_error(bad).find("tree stream size"), std::string::npos) << test::parse_error(bad);
   // Every flipped bit of the two streams (after the size varint) is refused
   // at a node or still decodes to a manifold.
   std::size_t streams_at = codes_at + 1;
   while (good[streams_at] & 0x80) ++streams_at;
-  for (std::size_t at = streams_at + 1; at < good.size(); ++at)
-    for (int bit = 0; bit < 8; ++bit) {
-      bad = good;
-      bad[at] ^= uint8_t(1u << bit);
-      try {
-        const DecodedConnectivity d = decode_connectivity_stream(bad);
-        EXPECT_TRUE(test::topology(d.triangles, d.num_vertices).manifold) << "byte " << at << " bit " << bit;
-      } catch (const ParseError& e) {
-        EXPECT_NE(std::string(e.what()).find("invalid connectivity code at node"), std::string::npos) << e.what();
-      }
-    }
+  test::expect_bit_flips_refused_or_manifold(good, streams_at + 1, [](const std::string& e) {
+    EXPECT_NE(e.find("invalid connectivity code at node"), std::string::npos) << e;
+  });
 }

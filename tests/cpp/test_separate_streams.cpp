@@ -299,18 +299,10 @@ TEST(TreeFirstStream, DamagedPreorderStreamsAreRefusedAtANode) {
   const std::vector<uint8_t> good =
       write_connectivity_stream(tree, {ConnectivityCoder::TreeFirst, StripTraversal::Preorder}, &sizes);
   std::size_t refused = 0;
-  for (std::size_t at = good.size() - sizes.payload_bits / 8; at < good.size(); ++at)
-    for (int bit = 0; bit < 8; ++bit) {
-      std::vector<uint8_t> bad = good;
-      bad[at] ^= uint8_t(1u << bit);
-      try {
-        const DecodedConnectivity d = decode_connectivity_stream(bad);
-        EXPECT_TRUE(test::topology(d.triangles, d.num_vertices).manifold) << "byte " << at << " bit " << bit;
-      } catch (const ParseError& e) {
-        EXPECT_NE(std::string(e.what()).find("(preorder)"), std::string::npos) << e.what();
-        ++refused;
-      }
-    }
+  test::expect_bit_flips_refused_or_manifold(good, good.size() - sizes.payload_bits / 8, [&](const std::string& e) {
+    EXPECT_NE(e.find("(preorder)"), std::string::npos) << e;
+    ++refused;
+  });
   EXPECT_GT(refused, 0u);
 }
 

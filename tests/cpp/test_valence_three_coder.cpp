@@ -14,21 +14,6 @@ namespace {
 
 const ConnectivityEncodeOptions kCleared{{ConnectivityCoder::TreeFirstCleared, StripTraversal::Postorder}, {}};
 
-std::string parse_error(std::span<const uint8_t> stream) {
-  try {
-    decode_connectivity_stream(stream);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
-
-std::size_t varint_bytes(std::size_t x) {
-  std::size_t n = 1;
-  for (; x >= 0x80; x >>= 7) ++n;
-  return n;
-}
-
 }  // namespace
 
 TEST(ValenceThreeCoder, RoundTripOnEverySharedMesh) {
@@ -42,7 +27,7 @@ TEST(ValenceThreeCoder, RoundTripOnEverySharedMesh) {
     // the cleared mesh, their size, and the re-insertion code.
     const ValenceThreeClearance c = clear_valence_three(m.view());
     const std::size_t tree_bits = tree_first_bits_without_valence_three(c.encoding.tree);
-    EXPECT_EQ(e.sizes.payload_bits, 8 * varint_bytes(tree_bits / 8) + tree_bits + c.reinsertion_bits) << path;
+    EXPECT_EQ(e.sizes.payload_bits, 8 * test::varint_bytes(tree_bits / 8) + tree_bits + c.reinsertion_bits) << path;
   }
 }
 
@@ -66,29 +51,21 @@ TEST(ValenceThreeCoder, RefusedOptions) {
   EXPECT_EQ(connectivity_coder_named("tree_first_cleared"), ConnectivityCoder::TreeFirstCleared);
   std::vector<uint8_t> stream = encode_connectivity(m.view(), kCleared).stream;
   stream[2] = uint8_t(StripTraversal::Preorder);
-  EXPECT_NE(parse_error(stream).find("valence-3 cleared streams are in postorder"), std::string::npos)
-      << parse_error(stream);
+  EXPECT_NE(test::parse_error(stream).find("valence-3 cleared streams are in postorder"), std::string::npos)
+      << test::parse_error(stream);
 }
 
 TEST(ValenceThreeCoder, DamagedReinsertionCodesAreNamed) {
   const Mesh m = test::grid_with_inserted_vertices();
   const std::vector<uint8_t> good = encode_connectivity(m.view(), kCleared).stream;
-  ASSERT_EQ(parse_error(good), "accepted");
+  ASSERT_EQ(test::parse_error(good), "accepted");
   // Every flipped bit is refused or still decodes to a manifold.
   std::size_t named = 0;
-  for (std::size_t at = 0; at < good.size(); ++at)
-    for (int bit = 0; bit < 8; ++bit) {
-      std::vector<uint8_t> bad = good;
-      bad[at] ^= uint8_t(1u << bit);
-      try {
-        const DecodedConnectivity d = decode_connectivity_stream(bad);
-        EXPECT_TRUE(test::topology(d.triangles, d.num_vertices).manifold) << "byte " << at << " bit " << bit;
-      } catch (const ParseError& e) {
-        named += std::string(e.what()).find("valence-3 re-insertion") != std::string::npos;
-      }
-    }
+  test::expect_bit_flips_refused_or_manifold(good, 0, [&](const std::string& e) {
+    named += e.find("valence-3 re-insertion") != std::string::npos;
+  });
   EXPECT_GT(named, 0u);  // some flips land in the re-insertion code and are reported there
   // Truncated: the re-insertion code ends early.
   const std::vector<uint8_t> cut(good.begin(), good.end() - 1);
-  EXPECT_NE(parse_error(cut), "accepted");
+  EXPECT_NE(test::parse_error(cut), "accepted");
 }

@@ -11,6 +11,7 @@
 // otherwise; the postorder decoder then checks the rest as for any coder.
 #include <algorithm>
 #include <optional>
+#include <string>
 
 #include "connectivity/legal_sets.h"
 #include "connectivity/node_coders.h"
@@ -24,6 +25,32 @@
 namespace surfvol {
 namespace detail {
 namespace {
+
+bool read_bit(RangeDecoder& rc, HistoryModel& m) {
+  const bool b = rc.decode(m.model());
+  m.push(b);
+  return b;
+}
+
+// A node's length from its offset in `set` (truncated unary); names the
+// node if the set is empty (`rule` says why), the payload ends or the length
+// is above the triangles left.
+uint32_t read_length(const LegalSet& set, RangeDecoder& rc, HistoryModel& m, StripTraversal order, std::size_t index,
+                     std::size_t max_length, const char* rule) {
+  const uint32_t count = set.count();
+  if (count == 0) fail_node(order, index, std::string("no strip length is legal here (") + rule + ")");
+  uint32_t offset = 0;
+  while (offset + 1 < count && read_bit(rc, m)) {
+    ++offset;
+    if (rc.exhausted()) break;  // a run of ones past the input: bounded by the payload
+  }
+  const uint32_t length = set.length(offset);
+  if (rc.exhausted()) fail_node(order, index, "the tree-first payload ends inside this node");
+  if (length > max_length)
+    fail_node(order, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
+                                " (triangles left)");
+  return length;
+}
 
 class TreeFirstNodeReader final : public StripNodeReader {
  public:
@@ -39,18 +66,7 @@ class TreeFirstNodeReader final : public StripNodeReader {
     if (!subtrees_.open(c, right && layout_.is_split(index), layout_.closed_root(index), set))
       fail_node(order, index, "a child bit names a submesh that was not decoded");
     set.no_valence_three = no_valence_three_;
-    const uint32_t count = set.count();
-    if (count == 0) fail_node(order, index, "no strip length is legal here (Theorem 4.2 (i))");
-    uint32_t offset = 0;
-    while (offset + 1 < count && bit()) {
-      ++offset;
-      if (rc_.exhausted()) break;  // a run of ones past the input: bounded by the payload
-    }
-    const uint32_t length = set.length(offset);
-    if (rc_.exhausted()) fail_node(order, index, "the tree-first payload ends inside this node");
-    if (length > max_length)
-      fail_node(order, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
-                                  " (triangles left)");
+    const uint32_t length = read_length(set, rc_, m_, order, index, max_length, "Theorem 4.2 (i)");
     subtrees_.close(length);
     return {length, c};
   }
@@ -62,11 +78,7 @@ class TreeFirstNodeReader final : public StripNodeReader {
   SubtreeStack subtrees_;
   bool no_valence_three_;
 
-  bool bit() {
-    const bool b = rc_.decode(m_.model());
-    m_.push(b);
-    return b;
-  }
+  bool bit() { return read_bit(rc_, m_); }
 };
 
 // Visits the nodes of a valid postorder sequence with their legal sets.
@@ -151,19 +163,8 @@ class TreeFirstPreorderReader final : public StripNodeReader {
   }
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
-    const LegalSet set = sets_->at(index, children_[index]);
-    const uint32_t count = set.count();
-    if (count == 0) fail_node(kOrder, index, "no strip length is legal here (Theorem 4.2 (i) at an ancestor)");
-    uint32_t offset = 0;
-    while (offset + 1 < count && bit()) {
-      ++offset;
-      if (rc_.exhausted()) break;  // a run of ones past the input: bounded by the payload
-    }
-    const uint32_t length = set.length(offset);
-    if (rc_.exhausted()) fail_node(kOrder, index, "the tree-first payload ends inside this node");
-    if (length > max_length)
-      fail_node(kOrder, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
-                                   " (triangles left)");
+    const uint32_t length = read_length(sets_->at(index, children_[index]), rc_, m_, kOrder, index, max_length,
+                                        "Theorem 4.2 (i) at an ancestor");
     sets_->sent(index, length);
     return {length, children_[index]};
   }
@@ -175,11 +176,7 @@ class TreeFirstPreorderReader final : public StripNodeReader {
   std::vector<uint8_t> children_;
   std::optional<TopDownSets> sets_;
 
-  bool bit() {
-    const bool b = rc_.decode(m_.model());
-    m_.push(b);
-    return b;
-  }
+  bool bit() { return read_bit(rc_, m_); }
 };
 
 }  // namespace
