@@ -144,8 +144,8 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
                         default='SUPER_SPLINE')
     boundary: EnumProperty(name="Boundary", description="Cubes at the border of the data", items=BOUNDARIES,
                            default='CLAMP')
-    close_boundary: BoolProperty(name="Close at Domain Faces", description="Super spline: cap the surface where "
-                                 "it leaves the domain, so that it is watertight", default=False)
+    close_boundary: BoolProperty(name="Close at Domain Faces", description="Cap the surface where it leaves the "
+                                 "domain, so that it is watertight", default=False)
 
     @classmethod
     def poll(cls, context):
@@ -172,8 +172,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         layout.prop(self, "model")
         if self.model in BOUNDARY_MODELS:
             layout.prop(self, "boundary")
-        if self.model == 'SUPER_SPLINE':
-            layout.prop(self, "close_boundary")
+        layout.prop(self, "close_boundary")
         layout.prop(self, "mid_range")
         row = layout.row()
         row.enabled = not self.mid_range
@@ -187,9 +186,6 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         path = bpy.path.abspath(self.filepath)
         if not self.filepath:
             self.report({'ERROR'}, "surfvol: choose a volume file (NRRD, VTK or raw)")
-            return {'CANCELLED'}
-        if self.close_boundary and self.model != 'SUPER_SPLINE':
-            self.report({'ERROR'}, "surfvol: Close at Domain Faces is only available for the super spline")
             return {'CANCELLED'}
         raw = raw_layout(self) if is_raw(path) else None
         start = time.perf_counter()

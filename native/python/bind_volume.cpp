@@ -426,7 +426,8 @@ the edges; watertight and manifold inside the domain, closed at the domain
 faces with close_boundary=True. progress(fraction) may return False to cancel.
 Of a comparison model (Trilinear, TriquadraticBSpline, LinearType6,
 FreudenthalQuadratic): marching tetrahedra on the Kuhn split of its sample
-grid with the model's own roots on the edges (no close_boundary).)");
+grid with the model's own roots on the edges, closed at the domain faces with
+close_boundary=True as well.)");
 
   m.def(
       "marschner_lobb",

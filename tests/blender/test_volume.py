@@ -113,6 +113,18 @@ def test_default_iso_is_the_mid_range_and_other_models_run(addon, sphere_nrrd):
         assert (edge_uses(obj.data) == 2).all(), model
 
 
+@pytest.mark.parametrize("model", ['SUPER_SPLINE', 'TRILINEAR', 'FREUDENTHAL'])
+def test_close_at_domain_faces_for_every_model(addon, sphere_nrrd, model):
+    # Inside (s >= R) is the domain box outside the ball: capped, the box's faces and the
+    # sphere are two closed surfaces (Euler characteristic 2 + 2).
+    open_obj = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model=model)
+    closed = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model=model, close_boundary=True)
+    mesh = closed.data
+    assert len(mesh.polygons) > len(open_obj.data.polygons)
+    assert (edge_uses(mesh) == 2).all(), "the capped surface is not closed"
+    assert len(mesh.vertices) - len(mesh.edges) + len(mesh.polygons) == 4
+
+
 def test_raw_file_with_its_layout(addon, sphere_nrrd, tmp_path):
     raw = tmp_path / "sphere.raw"
     (distance_values() * 1000).astype(">u2").tofile(raw)  # big-endian uint16, millimetres

@@ -347,16 +347,66 @@ TEST(ModelIsosurface, TrilinearPlaneIsExact) {
   EXPECT_EQ(t.euler(), 1);  // a disk
 }
 
+// Caps on the domain faces make every comparison model's surface closed.
+// `plane`: the data is z, so the enclosed volume is the model's domain box
+// above z = iso.
+template <class Model>
+void expect_caps_close(const Model& model, double iso, bool plane, const std::string& what) {
+  IsosurfaceOptions o;
+  o.iso = iso;
+  const IsosurfaceMesh open = isosurface(model, o);
+  EXPECT_GT(topology(open).boundary_edges, 0u) << what;
+  EXPECT_EQ(open.cap_triangles, 0u) << what;
+  o.close_boundary = true;
+  const IsosurfaceMesh closed = isosurface(model, o);
+  const Topology t = topology(closed);
+  EXPECT_TRUE(t.closed_manifold()) << what << ": " << t.boundary_edges << " boundary, " << t.overused_edges
+                                   << " overused, " << t.misoriented_edges << " misoriented, "
+                                   << t.non_manifold_vertices << " non-manifold vertices";
+  EXPECT_GT(closed.cap_triangles, 0u) << what;
+  if (plane) {
+    const Vec3 lo = model.domain_min(), hi = model.domain_max();
+    EXPECT_NEAR(enclosed_volume(closed), (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - iso), 1e-9) << what;
+  }
+}
+
+TEST(ModelIsosurface, CapsCloseTheDomain) {
+  // A plane z = 0.8 cuts the domain: these models reproduce linear data, so
+  // the closed surface bounds the part of their domain box with z >= 0.8.
+  const Volume v = sample({9, 7, 8}, {0.25, 0.5, 0.25}, {0, 0, 0}, [](double, double, double z) { return z; });
+  expect_caps_close(Trilinear(v), 0.8, true, "trilinear plane");
+  expect_caps_close(LinearType6(v), 0.8, true, "linear on the type-6 partition, plane");
+  expect_caps_close(FreudenthalQuadratic(v), 0.8, true, "Freudenthal quadratic, plane");
+  // A ball that leaves the domain through three faces; noise, with ties at the iso-value.
+  const Volume ball = sample({17, 15, 16}, {0.125, 0.125, 0.125}, {0, 0, 0},
+                             [](double x, double y, double z) { return -(x * x + y * y + z * z); });
+  expect_caps_close(Trilinear(ball), -1.0, false, "trilinear ball");
+  expect_caps_close(TriquadraticBSpline(ball), -1.0, false, "triquadratic ball");
+  expect_caps_close(FreudenthalQuadratic(ball), -1.0, false, "Freudenthal ball");
+  std::mt19937 rng(21);
+  Volume noise;
+  noise.dims = {11, 9, 10};
+  noise.spacing = {1, 0.75, 1.5};
+  noise.values.resize(noise.num_samples());
+  for (float& x : noise.values) x = float(rng() % 5);
+  expect_caps_close(Trilinear(noise), 2.0, false, "trilinear noise");
+  expect_caps_close(LinearType6(noise), 2.0, false, "linear type-6 noise");
+  // Iso below everything: the whole domain box.
+  IsosurfaceOptions o;
+  o.iso = -10;
+  o.close_boundary = true;
+  const IsosurfaceMesh all = isosurface(Trilinear(v), o);
+  EXPECT_TRUE(topology(all).closed_manifold());
+  EXPECT_NEAR(enclosed_volume(all), 2.0 * 3.0 * 1.75, 1e-12);
+  EXPECT_EQ(all.active_cubes, 0u);
+}
+
 TEST(ModelIsosurface, BadInput) {
   const Volume v = sample({5, 5, 5}, {1, 1, 1}, {0, 0, 0}, [](double x, double, double) { return x; });
   const Trilinear model(v);
   IsosurfaceOptions o;
   o.iso = NAN;
   EXPECT_THROW(isosurface(model, o), InvalidInput);
-  o.iso = 2;
-  o.close_boundary = true;
-  EXPECT_THROW(isosurface(model, o), InvalidInput);
-  o.close_boundary = false;
   o.iso = 100;
   EXPECT_TRUE(isosurface(model, o).triangles.empty());
   o.iso = 2.5;

@@ -238,8 +238,8 @@ def test_isosurface_of_comparison_models():
         r = np.linalg.norm(m.vertices, axis=1)
         assert np.abs(r - R).max() < 0.02
         assert np.einsum("ij,ij->i", m.normals, m.vertices / r[:, None]).min() > 0.99
-    with pytest.raises(surfvol.InvalidInput, match="close_boundary"):
-        surfvol.isosurface(surfvol.Trilinear(v), -0.36, close_boundary=True)
+        capped = surfvol.isosurface(model, -1.1, close_boundary=True)  # |x| <= 1.05 leaves the domain [-1, 1]^3
+        assert capped.cap_triangles > 0 and closed_manifold(capped.triangles), model
     with pytest.raises(surfvol.InvalidInput, match="isosurface needs"):
         surfvol.isosurface("not a model", 0.5)
 

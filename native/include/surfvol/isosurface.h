@@ -64,8 +64,10 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
 // (for Trilinear: its gradient mode). Edges are shared by key and roots
 // solved in one canonical direction, so the mesh is watertight inside the
 // domain like the spline's. Features between grid nodes whose signs agree
-// are missed (as with any marching method); close_boundary is not
-// implemented here (InvalidInput), nor is empty-space skipping.
+// are missed (as with any marching method). close_boundary caps the surface
+// on the domain faces: the Kuhn triangles of the boundary cell faces clipped
+// to the inside (value >= iso at their nodes), sharing the crossings, so the
+// result is closed. No empty-space skipping (every node is evaluated once).
 IsosurfaceMesh isosurface(const Trilinear& model, const IsosurfaceOptions& options = {});
 IsosurfaceMesh isosurface(const TriquadraticBSpline& model, const IsosurfaceOptions& options = {});
 IsosurfaceMesh isosurface(const LinearType6& model, const IsosurfaceOptions& options = {});

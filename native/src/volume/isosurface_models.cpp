@@ -12,6 +12,9 @@
 //   3. the distinct keys become vertices in order of first use; each vertex
 //      is computed once (in parallel): the root along its edge, solved from
 //      the lower node to the upper one, and the normal there.
+// With close_boundary, boundary cells also emit caps: the Kuhn triangles of
+// their domain faces clipped to the inside, with the crossings of the same
+// edge keys and the grid nodes as corners (key: node << 3, direction 0).
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -44,12 +47,41 @@ constexpr std::array<std::array<int, 4>, 6> kKuhnTets = {{
     {0, 5, 1, 7},  // x, z, y (odd)
 }};
 
+// The two triangles of each cell face that the Kuhn tetrahedra have there,
+// counter-clockwise seen from outside: on the low face of axis d (0, e_a,
+// e_a + e_b), on the high face (e_d, e_d + e_b, 1,1,1), a, b the other axes.
+using FaceTriangles = std::array<std::array<std::array<int, 3>, 2>, 6>;  // [2 d + side][triangle][corner]
+constexpr FaceTriangles make_face_triangles() {
+  FaceTriangles out{};
+  for (int d = 0; d < 3; ++d)
+    for (int side = 0; side < 2; ++side)
+      for (int t = 0; t < 2; ++t) {
+        const int a = t == 0 ? (d + 1) % 3 : (d + 2) % 3, b = t == 0 ? (d + 2) % 3 : (d + 1) % 3;
+        std::array<int, 3> tri = side == 0 ? std::array<int, 3>{0, 1 << a, (1 << a) | (1 << b)}
+                                           : std::array<int, 3>{1 << d, (1 << d) | (1 << b), 7};
+        // Orientation: (B - A) x (C - A) must point along the outward normal ±e_d.
+        int u[3], w[3];
+        for (int c = 0; c < 3; ++c) {
+          u[c] = (tri[1] >> c & 1) - (tri[0] >> c & 1);
+          w[c] = (tri[2] >> c & 1) - (tri[0] >> c & 1);
+        }
+        const int normal_d = u[(d + 1) % 3] * w[(d + 2) % 3] - u[(d + 2) % 3] * w[(d + 1) % 3];
+        if ((normal_d > 0) != (side == 1)) {
+          const int swap = tri[1];
+          tri[1] = tri[2];
+          tri[2] = swap;
+        }
+        out[std::size_t(2 * d + side)][std::size_t(t)] = tri;
+      }
+  return out;
+}
+constexpr FaceTriangles kFaceTriangles = make_face_triangles();
+
 template <class Model>
 class ModelIsosurface {
  public:
   ModelIsosurface(const Model& model, const IsosurfaceOptions& options) : m_(model), o_(options) {
     if (!std::isfinite(o_.iso)) throw InvalidInput("iso-value must be finite, got " + std::to_string(o_.iso));
-    if (o_.close_boundary) throw InvalidInput("close_boundary is only implemented for the super spline's iso-surface");
     if (o_.threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
     lo_ = m_.domain_min();
     hi_ = m_.domain_max();
@@ -105,6 +137,7 @@ class ModelIsosurface {
         },
         o_.progress, 0.6, 1.0);
     mesh.active_cubes = active_cells_;
+    mesh.cap_triangles = cap_triangles_;
     return mesh;
   }
 
@@ -134,7 +167,7 @@ class ModelIsosurface {
 
   void march_row(int64_t row, std::vector<uint64_t>& out) {
     const int64_t j = row % (nodes_[1] - 1), k = row / (nodes_[1] - 1);
-    std::size_t active = 0;
+    std::size_t active = 0, caps = 0;
     for (int64_t i = 0; i + 1 < nodes_[0]; ++i) {
       std::array<int64_t, 8> corner{};
       int inside = 0;
@@ -142,7 +175,10 @@ class ModelIsosurface {
         corner[std::size_t(b)] = node_index(i + (b & 1), j + (b >> 1 & 1), k + (b >> 2 & 1));
         inside |= (values_[std::size_t(corner[std::size_t(b)])] >= 0) << b;
       }
-      if (inside == 0 || inside == 255) continue;
+      if (inside == 0) continue;
+      const int64_t cell[3] = {i, j, k};
+      if (o_.close_boundary) caps += cap(cell, corner, inside, out);
+      if (inside == 255) continue;
       ++active;
       for (const auto& tet : kKuhnTets) {
         int mask = 0;
@@ -159,12 +195,67 @@ class ModelIsosurface {
       }
     }
     active_cells_ += active;
+    cap_triangles_ += caps;
   }
 
-  // The crossing on edge `key` and the normal there.
+  // Caps on the domain faces of cell `cell`: per face triangle, the part
+  // inside (the corners with value >= 0 and the crossings between).
+  std::size_t cap(const int64_t cell[3], const std::array<int64_t, 8>& corner, int inside,
+                  std::vector<uint64_t>& out) const {
+    std::size_t emitted = 0;
+    for (int f = 0; f < 6; ++f) {
+      const int d = f / 2, side = f % 2;
+      if (cell[d] != (side ? nodes_[d] - 2 : 0)) continue;
+      for (const auto& tri : kFaceTriangles[std::size_t(f)]) {
+        bool in[3];
+        int count = 0;
+        for (int m = 0; m < 3; ++m) count += in[m] = (inside >> tri[std::size_t(m)] & 1) != 0;
+        if (count == 0) continue;
+        auto node = [&](int m) { return uint64_t(corner[std::size_t(tri[std::size_t(m)])]) << 3; };
+        auto crossing = [&](int m, int n) {
+          const int a = tri[std::size_t(m)], b = tri[std::size_t(n)], low = a & b, high = a | b;
+          return uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low);
+        };
+        if (count == 3) {
+          out.insert(out.end(), {node(0), node(1), node(2)});
+          ++emitted;
+          continue;
+        }
+        // m0: the odd one out (inside alone, or outside alone).
+        int m0 = 0;
+        for (int m = 0; m < 3; ++m)
+          if (in[m] == (count == 1)) m0 = m;
+        const int m1 = (m0 + 1) % 3, m2 = (m0 + 2) % 3;
+        if (count == 1) {
+          out.insert(out.end(), {node(m0), crossing(m0, m1), crossing(m2, m0)});
+          ++emitted;
+        } else {  // m0 outside: the quad (m1, m2, crossing m2-m0, crossing m0-m1)
+          out.insert(out.end(), {node(m1), node(m2), crossing(m2, m0)});
+          out.insert(out.end(), {node(m1), crossing(m2, m0), crossing(m0, m1)});
+          emitted += 2;
+        }
+      }
+    }
+    return emitted;
+  }
+
+  // The crossing on edge `key` and the normal there; a cap corner (direction
+  // 0) is its grid node, with the domain faces' outward normal.
   void vertex(uint64_t key, double* position, double* normal) const {
     const int64_t low = int64_t(key >> 3);
     const int d = int(key & 7);
+    if (d == 0) {
+      const Vec3 p = node_position(low);
+      const int64_t index[3] = {low % nodes_[0], (low / nodes_[0]) % nodes_[1], low / (nodes_[0] * nodes_[1])};
+      double outward[3];
+      for (int c = 0; c < 3; ++c) outward[c] = index[c] == 0 ? -1.0 : index[c] == nodes_[c] - 1 ? 1.0 : 0.0;
+      const double length = std::hypot(outward[0], outward[1], outward[2]);
+      for (int c = 0; c < 3; ++c) {
+        position[c] = p[std::size_t(c)];
+        normal[c] = outward[c] / length;
+      }
+      return;
+    }
     const int64_t high = low + (d & 1) + (d >> 1 & 1) * nodes_[0] + (d >> 2 & 1) * nodes_[0] * nodes_[1];
     const Vec3 p0 = node_position(low), p1 = node_position(high);
     auto at = [&](double t) {
@@ -206,6 +297,7 @@ class ModelIsosurface {
   std::array<std::vector<double>, 3> coordinates_;  // of the nodes, per axis
   std::vector<double> values_;
   std::atomic<std::size_t> active_cells_{0};  // cells with both signs at their corners
+  std::atomic<std::size_t> cap_triangles_{0};
 };
 
 }  // namespace
