@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <string>
 
@@ -172,23 +174,33 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     CachedCube& entry = cache->get(spline_, c.data(), cube, iso);
     a = entry.a.data();
     const Vec3 origin_local = local_at(c, 0);
+    // cuts[1..6]: the six crossings, those outside (t_a, t_b) moved to t_b
+    // (NaN, no crossing, too), sorted by a network of min/max pairs. Both
+    // steps are branch-free: which planes a ray crosses in a cube, and in
+    // which order, is unpredictable, and an insertion sort's mispredicted
+    // branches cost more than the network's 24 min/max operations.
     double cuts[8];
-    int m = 0;
-    cuts[m++] = t_a;
-    for (int p = 0; p < 6; ++p) {  // branch-free: which planes the ray crosses in the cube is unpredictable
+    cuts[0] = t_a;
+    for (int p = 0; p < 6; ++p) {
       const double t = -(origin_local[planes[p][0]] + planes[p][2] * origin_local[planes[p][1]]) * inverse_rate[p];
-      cuts[m] = t;
-      m += int(t > t_a) & int(t < t_b);
+      // t if t > t_a, else t_b, by a bit mask: GCC turns `t > t_a ? t : t_b` into a branch.
+      const uint64_t keep = uint64_t(0) - uint64_t(t > t_a);
+      const double after_entry =
+          std::bit_cast<double>((std::bit_cast<uint64_t>(t) & keep) | (std::bit_cast<uint64_t>(t_b) & ~keep));
+      cuts[p + 1] = std::min(t_b, after_entry);
     }
-    // At most six crossings: insertion sort.
-    for (int i = 2; i < m; ++i)
-      for (int j = i; j > 1 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
-    cuts[m++] = t_b;
+    constexpr int network[12][2] = {{1, 6}, {2, 4}, {3, 5}, {2, 3}, {4, 5}, {1, 4}, {3, 6}, {1, 2}, {3, 4}, {5, 6}, {2, 3}, {4, 5}};
+    for (const auto& [i, j] : network) {
+      const double lo = std::min(cuts[i], cuts[j]), hi = std::max(cuts[i], cuts[j]);
+      cuts[i] = lo;
+      cuts[j] = hi;
+    }
+    cuts[7] = t_b;
     // The value at the end of the previous piece, reused as the next piece's
     // start (the spline is C0, and one value per point keeps roots on the
     // shared face from being lost or counted twice).
     double carried = NAN;
-    for (int s = 0; s + 1 < m; ++s) {
+    for (int s = 0; s < 7 && cuts[s] < t_b; ++s) {
       const double s0 = cuts[s], s1 = cuts[s + 1];
       if (!(s1 > s0)) continue;
       const double mid = 0.5 * (s0 + s1);
