@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "surfvol/errors.h"
@@ -189,7 +189,10 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
           std::bit_cast<double>((std::bit_cast<uint64_t>(t) & keep) | (std::bit_cast<uint64_t>(t_b) & ~keep));
       cuts[p + 1] = std::min(t_b, after_entry);
     }
-    constexpr int network[12][2] = {{1, 6}, {2, 4}, {3, 5}, {2, 3}, {4, 5}, {1, 4}, {3, 6}, {1, 2}, {3, 4}, {5, 6}, {2, 3}, {4, 5}};
+    // A 12-comparator network for six values: it sorts all 64 inputs of 0s
+    // and 1s, hence every input (the 0-1 principle).
+    constexpr int network[12][2] = {{1, 6}, {2, 4}, {3, 5}, {2, 3}, {4, 5}, {1, 4},
+                                    {3, 6}, {1, 2}, {3, 4}, {5, 6}, {2, 3}, {4, 5}};
     for (const auto& [i, j] : network) {
       const double lo = std::min(cuts[i], cuts[j]), hi = std::max(cuts[i], cuts[j]);
       cuts[i] = lo;
@@ -200,7 +203,7 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     // start (the spline is C0, and one value per point keeps roots on the
     // shared face from being lost or counted twice).
     double carried = NAN;
-    for (int s = 0; s < 7 && cuts[s] < t_b; ++s) {
+    for (int s = 0; s < 7 && cuts[s] < t_b; ++s) {  // the moved crossings sort to the end
       const double s0 = cuts[s], s1 = cuts[s + 1];
       if (!(s1 > s0)) continue;
       const double mid = 0.5 * (s0 + s1);
