@@ -3,7 +3,11 @@
 // meshoptimizer 0.18 (index codec, stripify), on the shared meshes, in one
 // run. Prints markdown tables for docs/connectivity.md. Not a test.
 //
-//   bench_connectivity [--repeat N] [MESH.off ...]   (default: ../shared/data/meshes/*.off)
+//   bench_connectivity [--repeat N] [--context-only] [MESH.off ...]   (default: ../shared/data/meshes/*.off)
+//
+// --context-only: only the context-modelled coder (payload bpv, encode and
+// decode speed, and a hash of the stream, to see that a faster build writes
+// the same bytes); for profiling and for comparing builds.
 //
 // Times are CPU time of this process (the machine is shared), best of N runs.
 #include <draco/compression/config/compression_shared.h>
@@ -153,14 +157,48 @@ std::string machine() {
          u.sysname + " " + u.release;
 }
 
+// FNV-1a of a stream: equal hashes across builds mean the same bytes.
+uint64_t stream_hash(const std::vector<uint8_t>& bytes) {
+  uint64_t h = 14695981039346656037ull;
+  for (const uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
+  return h;
+}
+
+int run_context_only(const std::vector<std::string>& paths, int repeat) {
+  std::printf("| mesh | T | context payload bpv | enc M tri/s | dec M tri/s | stream hash |\n|---|---:|---:|---:|---:|---|\n");
+  ConnectivityEncodeOptions options;
+  options.stream = {ConnectivityCoder::Context, StripTraversal::Postorder};
+  double slowest = 1e300;
+  for (const std::string& path : paths) {
+    const Mesh m = read_mesh(path);
+    const MeshView view = m.view();
+    const double v = double(view.num_vertices()), t = double(view.num_triangles());
+    EncodedConnectivity context;
+    const double encode_s = best_of(repeat, [&] { context = encode_connectivity(view, options); });
+    ConnectivityStreamSizes sizes;
+    write_connectivity_stream(context.encoding.tree, options.stream, &sizes);
+    DecodedConnectivity d;
+    const double decode_s = best_of(repeat, [&] { d = decode_connectivity_stream(context.stream); });
+    if (d.triangles.size() != view.triangles.size()) throw Error("context round trip failed: " + path);
+    slowest = std::min(slowest, t / decode_s / 1e6);
+    std::printf("| %s | %zu | %.4f | %.1f | %.1f | %016llx |\n", std::filesystem::path(path).stem().string().c_str(),
+                view.num_triangles(), double(sizes.payload_bits) / v, t / encode_s / 1e6, t / decode_s / 1e6,
+                (unsigned long long)stream_hash(context.stream));
+  }
+  std::printf("\nSlowest context decode: %.1f M tri/s.\n", slowest);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 5;
+  bool context_only = false;
   std::vector<std::string> paths;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--context-only") context_only = true;
     else paths.push_back(a);
   }
   if (paths.empty()) {
@@ -169,6 +207,7 @@ int main(int argc, char** argv) {
     std::sort(paths.begin(), paths.end());
   }
   std::printf("Measured %s, best of %d runs (CPU time).\n\n", machine().c_str(), repeat);
+  if (context_only) return run_context_only(paths, repeat);
   std::printf("| mesh | V | T | splits | FIXED | HC | F&AC | tree first | context | best stream | Draco valence | "
               "meshopt codec | encode M tri/s | decode M tri/s | context enc / dec M tri/s | Draco enc / dec M tri/s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
