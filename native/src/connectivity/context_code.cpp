@@ -108,7 +108,9 @@ constexpr uint32_t kRunCap = 7, kChildRunCap = 3;
 // Everything adaptive; all start at P = 1/2.
 struct ContextModels {
   // Child bits: 0..2 left (depth class), 3 right after a left one, 4..6 right alone (depth class).
-  Counter child_history[7][1 << kHistory], child_runs[7][kChildRunCap + 1][kChildRunCap + 1], child_fans[7][4][4][4][4];
+  // (The runs and triangle counts flattened: run after * 4 + run before;
+  // counts before 0, after 0, before 1, after 1 as base-4 digits.)
+  Counter child_history[7][1 << kHistory], child_runs[7][(kChildRunCap + 1) * (kChildRunCap + 1)], child_fans[7][256];
   Mixer<3> child_mix[7];
   // Unary offset bits: type, set class, position (capped at 3), then the
   // mesh contexts (see NodeCoder::unary_bit).
@@ -142,9 +144,10 @@ class NodeCoder {
       c = strip_children::E;
       if (depth > 0) {
         const uint32_t dc = depth_class(depth);
-        const bool left = child_bit(dc, s.children & strip_children::left_bit);
+        ChildContext cx(*this);
+        const bool left = child_bit(cx, dc, s.children & strip_children::left_bit);
         // A non-split S-node needs two waiting subtrees.
-        const bool right = !(left && depth == 1) && child_bit(left ? 3 : 4 + dc, s.children & strip_children::right_bit);
+        const bool right = !(left && depth == 1) && child_bit(cx, left ? 3 : 4 + dc, s.children & strip_children::right_bit);
         c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
       }
     }
@@ -156,9 +159,12 @@ class NodeCoder {
     // The offset in truncated unary (no end mark after the last legal length).
     const uint32_t target = count > 1 ? set.offset(s.length) : 0;  // the encoder's; ignored when decoding
     uint32_t offset = 0;
-    while (offset + 1 < count && unary_bit(set, set_class(count), offset, offset < target)) {
-      ++offset;
-      if (bits_.failed()) break;  // a run past the input: bounded by the payload
+    if (count > 1) {
+      const UnaryContext u = unary_context(set, set_class(count));
+      while (offset + 1 < count && unary_bit(u, set, offset, offset < target)) {
+        ++offset;
+        if (bits_.failed()) break;  // a run past the input: bounded by the payload
+      }
     }
     const uint32_t length = set.length(offset);
     if (bits_.failed()) fail_node(kOrder, index, "the context-coded payload ends inside this node");
@@ -250,17 +256,25 @@ class NodeCoder {
     return n;
   }
 
-  bool child_bit(uint32_t k, bool value) {
-    const SubtreeEntry& top = subtrees_.top(0);
-    // The mesh around the gate of the subtree this node would take first.
-    GateSides& g = sides(top.root);
-    const uint8_t f[4] = {fan_at(g.before, 0), fan_at(g.after, 0), fan_at(g.before, 1), fan_at(g.after, 1)};
-    Counter& fans = models_.child_fans[k][std::min<uint8_t>(f[0], 3)][std::min<uint8_t>(f[1], 3)]
-                                      [std::min<uint8_t>(f[2], 3)][std::min<uint8_t>(f[3], 3)];
+  // What both child bits of a node ask about the mesh around the gate of
+  // the subtree the node would take first (the top one): found once per
+  // node, the runs only if a bit is mixed.
+  struct ChildContext {
+    GateSides& g;
+    uint32_t fans;
+    int32_t runs = -1;
+    explicit ChildContext(NodeCoder& coder) : g(coder.sides(coder.subtrees_.top(0).root)) {
+      const auto f = [&](Side& side, uint32_t i) { return uint32_t(std::min<uint8_t>(coder.fan_at(side, i), 3)); };
+      fans = f(g.before, 0) << 6 | f(g.after, 0) << 4 | f(g.before, 1) << 2 | f(g.after, 1);
+    }
+  };
+  bool child_bit(ChildContext& cx, uint32_t k, bool value) {
+    Counter& fans = models_.child_fans[k][cx.fans];
     if (confident(fans)) return direct(fans, value);
-    const uint32_t ra = std::min<uint32_t>(run(g.after, kChildRunCap), kChildRunCap),
-                   rb = std::min<uint32_t>(run(g.before, kChildRunCap), kChildRunCap);
-    Counter* const in[3] = {&models_.child_history[k][models_.history], &models_.child_runs[k][ra][rb], &fans};
+    if (cx.runs < 0)
+      cx.runs = int32_t(std::min<uint32_t>(run(cx.g.after, kChildRunCap), kChildRunCap) * (kChildRunCap + 1) +
+                        std::min<uint32_t>(run(cx.g.before, kChildRunCap), kChildRunCap));
+    Counter* const in[3] = {&models_.child_history[k][models_.history], &models_.child_runs[k][cx.runs], &fans};
     return mix(in, models_.child_mix[k], value);
   }
   // The mesh context of a length, from the decoder's partly assembled mesh
@@ -276,15 +290,27 @@ class NodeCoder {
   // length of that offset: the contexts are the runs of vertices with >= 3
   // triangles against those counts, and the triangle counts at the stop
   // vertices and the ones before them.
-  bool unary_bit(const LegalSet& set, uint32_t sc, uint32_t offset, bool value) {
+  // What the unary bits of one node share: found once per node.
+  struct UnaryContext {
+    uint8_t type;
+    uint32_t sc, rl;
+    Side *a, *b;
+  };
+  UnaryContext unary_context(const LegalSet& set, uint32_t sc) {
     const uint8_t type = set.children;
-    const uint32_t position = std::min<uint32_t>(offset, 3);
     const SubtreeEntry& ref = type == strip_children::R ? subtrees_.right() : subtrees_.left();
-    const uint32_t rl = ref.nodes ? length_class(ref.root_length) : 0;
     const SubtreeEntry& l = subtrees_.left();
     const SubtreeEntry& r = subtrees_.right();
-    Side& a = sides(l.nodes ? l.root : r.root).after;
-    Side& b = sides(r.nodes ? r.root : l.root).before;
+    // (At most two gates per node, so the second call cannot evict the first.)
+    Side* const a = &sides(l.nodes ? l.root : r.root).after;
+    Side* const b = &sides(r.nodes ? r.root : l.root).before;
+    return {type, sc, ref.nodes ? length_class(ref.root_length) : 0, a, b};
+  }
+  bool unary_bit(const UnaryContext& u, const LegalSet& set, uint32_t offset, bool value) {
+    const uint8_t type = u.type;
+    const uint32_t position = std::min<uint32_t>(offset, 3), sc = u.sc, rl = u.rl;
+    Side& a = *u.a;
+    Side& b = *u.b;
     const uint32_t s = set.length(offset), stop_a = (s + 1) / 2 - 1, stop_b = s / 2;
     Counter& stop = models_.unary_stop[type][position][fan_at(a, stop_a)][fan_at(b, stop_b)];
     if (confident(stop)) return direct(stop, value);
