@@ -190,19 +190,26 @@ class NodeCoder {
   // context asks.
   static constexpr uint32_t kFanCap = 12;
   struct Side {
-    int32_t h = -1;  // the next boundary half-edge to look at, -1: none
-    bool forward = true;
-    uint32_t known = 0;
-    int32_t run = -1;  // run(), once asked, up to run_cap
-    uint32_t run_cap = 0;
-    uint8_t fans[kFanCap] = {};
+    int32_t h;            // the next boundary half-edge to look at, -1: none
+    const int32_t* link;  // the loop links to follow (forwards or backwards)
+    uint32_t known;
+    int32_t run;  // run(), once asked (-1: not yet), up to run_cap
+    uint32_t run_cap;
+    uint8_t fans[kFanCap];  // the first `known` are set
+    void start(int32_t first, const int32_t* links) {
+      h = first;
+      link = links;
+      known = 0;
+      run = -1;
+      run_cap = 0;
+    }
   };
   struct GateSides {
     uint32_t root = UINT32_MAX;
     std::size_t node = SIZE_MAX;  // the node being coded when these were made
     Side after, before;
   };
-  GateSides cache_[2];
+  GateSides cache_[2] = {};
   std::size_t node_ = 0;
 
   // The sides of the gate of waiting subtree `root`, made once per node.
@@ -210,18 +217,14 @@ class NodeCoder {
     for (GateSides& g : cache_)
       if (g.root == root && g.node == node_) return g;
     GateSides& g = cache_[0].node == node_ ? cache_[1] : cache_[0];
-    g = GateSides{};
     g.root = root;
     g.node = node_;
-    g.after.forward = true;
-    g.before.forward = false;
     const int32_t gate = strip_gate((*first_)[root]);
     // A waiting subtree's gate is on the boundary in every valid stream;
     // the check keeps corrupt ones away from stale loop links.
-    if (mesh_ && mesh_->is_boundary(gate)) {
-      g.after.h = mesh_->next_boundary(gate);
-      g.before.h = gate;
-    }
+    const bool valid = mesh_ && mesh_->is_boundary(gate);
+    g.after.start(valid ? mesh_->next_boundary(gate) : -1, mesh_ ? mesh_->loop_links(true) : nullptr);
+    g.before.start(valid ? gate : -1, mesh_ ? mesh_->loop_links(false) : nullptr);
     return g;
   }
   // Triangles at the i-th vertex of a side: 0..3 for 1, 2, 3, 4+; 4 if unknown.
@@ -230,7 +233,7 @@ class NodeCoder {
     if (i >= kFanCap || side.h < 0) return 4;
     for (; side.known <= i; ++side.known) {
       side.fans[side.known] = fan(side.h);
-      side.h = side.forward ? mesh_->next_boundary(side.h) : mesh_->prev_boundary(side.h);
+      side.h = side.link[std::size_t(side.h)];
     }
     return side.fans[i];
   }

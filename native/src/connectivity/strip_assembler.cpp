@@ -129,8 +129,9 @@ bool StripAssembler::close_with_triangle(uint32_t t, int32_t gate) {
 
 VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
                             std::vector<int32_t>& triangles, std::span<int32_t> scratch) {
-  auto next = [](int32_t c) { return c % 3 == 2 ? c - 2 : c + 1; };
-  auto prev = [](int32_t c) { return c % 3 == 0 ? c + 2 : c - 1; };
+  // (Corners are >= 0 here: the unsigned remainder is cheaper.)
+  auto next = [](int32_t c) { return uint32_t(c) % 3 == 2 ? c - 2 : c + 1; };
+  auto prev = [](int32_t c) { return uint32_t(c) % 3 == 0 ? c + 2 : c - 1; };
   // Corner c is where half-edge c starts. Around its vertex, the corner after
   // c is twin(prev(c)) and the one before it next(twin(c)); twins form an
   // involution, so both walks end (back at c, or at the boundary).

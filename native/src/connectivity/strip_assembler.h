@@ -61,6 +61,9 @@ class StripAssembler {
   // Along a boundary loop (h must be a boundary half-edge).
   int32_t next_boundary(int32_t h) const { return next_[std::size_t(h)]; }
   int32_t prev_boundary(int32_t h) const { return prev_[std::size_t(h)]; }
+  // The link arrays themselves (next_boundary or prev_boundary for every
+  // boundary half-edge), for walks that pick their direction once.
+  const int32_t* loop_links(bool forward) const { return forward ? next_.get() : prev_.get(); }
 
   // Boundary half-edges left (all loops).
   std::size_t boundary_halfedges() const { return boundary_; }
