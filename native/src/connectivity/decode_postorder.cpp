@@ -145,20 +145,28 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
 
   // Output order: per component the removed triangle, then the strips in
   // preorder (left before right).
-  std::vector<uint32_t> output;
-  output.reserve(mesh.num_triangles());
+  // Every triangle is created once and every node has one parent, so the
+  // walks write each triangle once: sized up front, written without a
+  // capacity check per triangle (the check per node keeps that an invariant
+  // and not an assumption).
+  std::vector<uint32_t> output(mesh.num_triangles());
+  std::size_t written = 0;
   std::vector<uint32_t> walk;
   for (std::size_t ci = 0; ci < roots.size(); ++ci) {
-    if (removed[ci] != kNone) output.push_back(removed[ci]);
+    if (removed[ci] != kNone) output[written++] = removed[ci];
     walk.assign(1, roots[ci]);
     while (!walk.empty()) {
       const uint32_t v = walk.back();
       walk.pop_back();
-      for (uint32_t i = 0; i < node_length[v]; ++i) output.push_back(node_first[v] + i);
+      if (node_length[v] > output.size() - written)
+        throw Error("decode_postorder: more triangles in the trees than were created");
+      for (uint32_t i = 0; i < node_length[v]; ++i) output[written + i] = node_first[v] + i;
+      written += node_length[v];
       if (right_child[v] != kNone) walk.push_back(right_child[v]);
       if (left_child[v] != kNone) walk.push_back(left_child[v]);
     }
   }
+  if (written != output.size()) throw Error("decode_postorder: a triangle outside the trees");
   return finish_decoding(layout, mesh, output, node_first);
 }
 
