@@ -90,7 +90,7 @@ struct Counter {
   void update(bool bit) {
     const int target = bit ? 65535 : 0;
     p = uint16_t(int(p) + (((target - int(p)) * kRate.v[n]) >> 16));
-    if (n < kCounterLimit) ++n;
+    n = uint8_t(n + (n < kCounterLimit));  // no branch: young counters in sparse contexts make it unpredictable
   }
 };
 
