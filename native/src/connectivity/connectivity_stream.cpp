@@ -2,7 +2,7 @@
 // splits (4.2.5), then the node symbols in preorder or postorder coded with
 // FIXED, HC or F&AC (4.3.2). Layout (varints are LEB128):
 //
-//   byte    format version (1)
+//   byte    format version (2)
 //   byte    coder: 0 FIXED, 1 HC, 2 F&AC, 3 tree first, 4 context-modelled
 //           (4 postorder only), 5 separate tree and length streams,
 //           6 tree first after valence-3 clearance (postorder only)
@@ -34,7 +34,7 @@
 namespace surfvol {
 namespace {
 
-constexpr uint8_t kFormatVersion = 1;
+constexpr uint8_t kFormatVersion = 2;  // 2: the context coder codes with its main model alone once warmed up
 
 // `reinsertion`: TreeFirstCleared's re-insertion code, after the tree-first
 // payload and its size.

@@ -8,9 +8,10 @@
 // subtree's root), the legal set, and above all the partly assembled mesh
 // around the gates the strip will be glued to (how many triangles its
 // boundary vertices have: where a strip of each candidate length would stop
-// zipping). Where the main (mesh) model is confident it codes the bit alone
-// (NodeCoder::direct), which is what makes the coder fast enough. See
-// docs/connectivity.md, "The context-modelled coder".
+// zipping). Once the main (mesh) model of a decision has warmed up it codes
+// the bit alone (NodeCoder::direct); the mixer only carries the decisions
+// of contexts still too young to trust. See docs/connectivity.md, "The
+// context-modelled coder".
 //
 // Nothing is sent where the decoder can tell: a split node (the header
 // lists them) is an S-node; with no finished subtree waiting, the node is a
@@ -333,16 +334,13 @@ class NodeCoder {
 
   // The fast path: once the main model of a decision (triangle counts at
   // the gate for child bits, at the stop vertices for offset bits) has seen
-  // kConfidentAfter decisions and gives P >= 85 % either way, it codes the
-  // bit alone; the other models are neither looked up nor updated (so their
-  // mesh contexts are not walked). Over the shared meshes that is 2 of 3
-  // decisions, and it costs no bits: the mixer adds little where the main
-  // model is this sure (mean payload 1.5456 -> 1.5449 bpv).
+  // kConfidentAfter decisions, it codes the bit alone; the other models are
+  // neither looked up nor updated (so their mesh contexts are not walked).
+  // Format 1 also required P >= 85 % either way; dropping that (format 2)
+  // takes the mixer out of all but the warm-up decisions: decode -14 %
+  // instructions on bunny00 for +0.005 bpv (mean payload 1.5449 -> 1.5501).
   static constexpr uint8_t kConfidentAfter = 20;
-  static constexpr uint16_t kConfidentP = 10000;  // of 65536: P(1) <= 15 % or >= 85 %
-  static bool confident(const Counter& c) {
-    return c.n >= kConfidentAfter && (c.p < kConfidentP || c.p > 65535 - kConfidentP);
-  }
+  static bool confident(const Counter& c) { return c.n >= kConfidentAfter; }
   // Codes with one counter's P(1) (16 bits) as the P(0) of the range coder (11 bits).
   bool direct(Counter& c, bool value) {
     const auto p0 = std::clamp<uint32_t>(uint32_t((65536 - c.p) >> 5), kMinP0, kMaxP0);
