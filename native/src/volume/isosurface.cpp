@@ -309,29 +309,10 @@ class Extractor {
         const int t = 4 * f + e;
         const int ring[3] = {1, 2, 3};  // (v1, v2, v3) faces away from v0, the cube centre
         bool in[3];
-        int count = 0;
-        for (int m = 0; m < 3; ++m) count += in[m] = all_inside || value(a, t, ring[m]) >= o_.iso;
-        if (count == 0) continue;
-        auto corner = [&](int m) { return vertex_key(centre, t, ring[m]); };
-        auto crossing = [&](int m, int n) { return edge_key(centre, t, ring[m], ring[n]); };
-        if (count == 3) {
-          out.insert(out.end(), {corner(0), corner(1), corner(2)});
-          ++emitted;
-          continue;
-        }
-        // Rotate so that m0 is the odd one out (inside alone, or outside alone).
-        int m0 = 0;
-        for (int m = 0; m < 3; ++m)
-          if (in[m] == (count == 1)) m0 = m;
-        const int m1 = (m0 + 1) % 3, m2 = (m0 + 2) % 3;
-        if (count == 1) {
-          out.insert(out.end(), {corner(m0), crossing(m0, m1), crossing(m2, m0)});
-          ++emitted;
-        } else {  // m0 outside: the quad (m1, m2, crossing m2-m0, crossing m0-m1)
-          out.insert(out.end(), {corner(m1), corner(m2), crossing(m2, m0)});
-          out.insert(out.end(), {corner(m1), crossing(m2, m0), crossing(m0, m1)});
-          emitted += 2;
-        }
+        for (int m = 0; m < 3; ++m) in[m] = all_inside || value(a, t, ring[m]) >= o_.iso;
+        emitted += detail::clip_cap_triangle(
+            in, [&](int m) { return vertex_key(centre, t, ring[m]); },
+            [&](int m, int n) { return edge_key(centre, t, ring[m], ring[n]); }, out);
       }
     }
     return emitted;

@@ -208,32 +208,14 @@ class ModelIsosurface {
       if (cell[d] != (side ? nodes_[d] - 2 : 0)) continue;
       for (const auto& tri : kFaceTriangles[std::size_t(f)]) {
         bool in[3];
-        int count = 0;
-        for (int m = 0; m < 3; ++m) count += in[m] = (inside >> tri[std::size_t(m)] & 1) != 0;
-        if (count == 0) continue;
-        auto node = [&](int m) { return uint64_t(corner[std::size_t(tri[std::size_t(m)])]) << 3; };
-        auto crossing = [&](int m, int n) {
-          const int a = tri[std::size_t(m)], b = tri[std::size_t(n)], low = a & b, high = a | b;
-          return uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low);
-        };
-        if (count == 3) {
-          out.insert(out.end(), {node(0), node(1), node(2)});
-          ++emitted;
-          continue;
-        }
-        // m0: the odd one out (inside alone, or outside alone).
-        int m0 = 0;
-        for (int m = 0; m < 3; ++m)
-          if (in[m] == (count == 1)) m0 = m;
-        const int m1 = (m0 + 1) % 3, m2 = (m0 + 2) % 3;
-        if (count == 1) {
-          out.insert(out.end(), {node(m0), crossing(m0, m1), crossing(m2, m0)});
-          ++emitted;
-        } else {  // m0 outside: the quad (m1, m2, crossing m2-m0, crossing m0-m1)
-          out.insert(out.end(), {node(m1), node(m2), crossing(m2, m0)});
-          out.insert(out.end(), {node(m1), crossing(m2, m0), crossing(m0, m1)});
-          emitted += 2;
-        }
+        for (int m = 0; m < 3; ++m) in[m] = (inside >> tri[std::size_t(m)] & 1) != 0;
+        emitted += detail::clip_cap_triangle(
+            in, [&](int m) { return uint64_t(corner[std::size_t(tri[std::size_t(m)])]) << 3; },
+            [&](int m, int n) {
+              const int a = tri[std::size_t(m)], b = tri[std::size_t(n)], low = a & b, high = a | b;
+              return uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low);
+            },
+            out);
       }
     }
     return emitted;

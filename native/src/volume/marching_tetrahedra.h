@@ -1,9 +1,12 @@
-// Internal: the marching tetrahedra case table, shared by the iso-surfaces
-// of the super spline (on Δ) and of the comparison models (on the Kuhn
-// split of the sample cells).
+// Internal: the marching tetrahedra case table and the clipping of cap
+// triangles, shared by the iso-surfaces of the super spline (on Δ) and of
+// the comparison models (on the Kuhn split of the sample cells).
 #pragma once
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <utility>
+#include <vector>
 
 namespace surfvol::detail {
 
@@ -53,5 +56,32 @@ constexpr std::array<TetCase, 16> make_tet_cases() {
   return cases;
 }
 inline constexpr std::array<TetCase, 16> kTetCases = make_tet_cases();
+
+// The part of a cap triangle (corners counter-clockwise seen from outside)
+// inside the region: in[m] whether corner m is inside, corner(m) its key,
+// crossing(m, n) the key of the crossing on edge (m, n), the same key the
+// tetrahedra use. Appends the keys of 0, 1 or 2 triangles; returns how many.
+template <class Corner, class Crossing>
+std::size_t clip_cap_triangle(const bool in[3], Corner corner, Crossing crossing, std::vector<uint64_t>& out) {
+  const int count = int(in[0]) + int(in[1]) + int(in[2]);
+  if (count == 0) return 0;
+  if (count == 3) {
+    out.insert(out.end(), {corner(0), corner(1), corner(2)});
+    return 1;
+  }
+  // m0: the odd one out (inside alone, or outside alone).
+  int m0 = 0;
+  for (int m = 0; m < 3; ++m)
+    if (in[m] == (count == 1)) m0 = m;
+  const int m1 = (m0 + 1) % 3, m2 = (m0 + 2) % 3;
+  if (count == 1) {
+    out.insert(out.end(), {corner(m0), crossing(m0, m1), crossing(m2, m0)});
+    return 1;
+  }
+  // m0 outside: the quad (m1, m2, crossing m2-m0, crossing m0-m1).
+  out.insert(out.end(), {corner(m1), corner(m2), crossing(m2, m0)});
+  out.insert(out.end(), {corner(m1), crossing(m2, m0), crossing(m0, m1)});
+  return 2;
+}
 
 }  // namespace surfvol::detail
