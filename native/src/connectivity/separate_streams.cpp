@@ -143,9 +143,6 @@ class SeparateNodeReader final : public detail::StripNodeReader {
     ArithmeticBitReader tree(tree_bytes);
     const TreeShape shape = tree_code == StripTreeCode::Zaks ? read_zaks(tree, nodes) : read_letters(tree, nodes);
     if (tree.exhausted()) detail::fail_node(traversal_, n - 1, "the tree stream ends inside the tree");
-    for (std::size_t v = 0; v < n; ++v)
-      if (nodes.split[v] && children_[v] != strip_children::S)
-        detail::fail_node(traversal_, v, "a split at a node without both submeshes");
     read_lengths(length_bytes, node_order(shape, StripNodeOrder(codes & 15)), strip_triangles);
   }
 
@@ -208,6 +205,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
     }
     for (std::size_t v = 0; v < n; ++v)
       if (nodes.split[v] && shape.right[v] != kNoChild) detail::fail_node(traversal_, v, "a split with a right subtree");
+    detail::check_splits(nodes);
     return shape;
   }
 

@@ -156,9 +156,6 @@ class TreeFirstPreorderReader final : public StripNodeReader {
     }
     if (rc_.exhausted()) fail_node(kOrder, layout.num_nodes - 1, "the tree-first payload ends inside the tree");
     const TreeNodes nodes = tree_nodes(children_, layout.splits, layout.components, kOrder);
-    for (std::size_t v = 0; v < children_.size(); ++v)
-      if (nodes.split[v] && children_[v] != strip_children::S)
-        fail_node(kOrder, v, "a split at a node without both submeshes");
     sets_.emplace(shape_of(nodes), nodes.split);
   }
 

@@ -134,7 +134,15 @@ TreeNodes tree_nodes(std::span<const uint8_t> children, const std::vector<StripT
   return t;
 }
 
+void check_splits(const TreeNodes& t) {
+  // A split glues its right leading edge into its left subtree: only an S-node has both.
+  for (std::size_t v = 0; v < t.children.size(); ++v)
+    if (t.split[v] && t.children[v] != strip_children::S)
+      fail_node(t.traversal, v, "a split at a node without both submeshes");
+}
+
 TreeShape shape_of(const TreeNodes& t) {
+  check_splits(t);
   return t.traversal == StripTraversal::Preorder ? preorder_shape(t) : postorder_shape(t);
 }
 

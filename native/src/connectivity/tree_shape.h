@@ -37,7 +37,10 @@ struct TreeNodes {
 TreeNodes tree_nodes(std::span<const uint8_t> children, const std::vector<StripTree::Split>& splits,
                      const std::vector<StripTree::Component>& components, StripTraversal traversal);
 
-// The shape from the child bits in nodes.traversal.
+// Splits must sit at S-nodes; throws ParseError naming the node otherwise.
+void check_splits(const TreeNodes& nodes);
+
+// The shape from the child bits in nodes.traversal (check_splits first).
 TreeShape shape_of(const TreeNodes& nodes);
 
 // The nodes of `shape` in `order`, component after component.

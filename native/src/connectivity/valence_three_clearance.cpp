@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "connectivity/bit_io.h"
+#include "connectivity/halfedge_table.h"
 #include "connectivity/range_coder.h"
 #include "surfvol/connectivity_streams.h"
 #include "surfvol/errors.h"
@@ -143,7 +144,10 @@ struct Cleared {
 };
 
 Cleared clear_and_encode(MeshView mesh, const ProgressCallback& progress) {
-  encode_strip_tree(mesh);  // the same input checks (manifold, orientation) as the encoder, with their messages
+  // The encoder's input checks (valid arrays, oriented manifold) with their
+  // messages, before the clearance relies on them.
+  validate_mesh(mesh);
+  detail::HalfedgeTable{mesh};
   Cleared c;
   c.pass = clear_pass(mesh.triangles, mesh.num_vertices());
   c.encoding = encode_strip_tree({mesh.positions, c.pass.triangles}, progress);
