@@ -54,6 +54,9 @@ inline Mesh mesh_of(std::vector<int32_t> triangles, int32_t vertices = -1) {
   return m;
 }
 
+// The format version byte this build writes (for hand-made headers).
+inline uint8_t stream_format_version() { return encode_connectivity(mesh_of({0, 1, 2}).view()).stream[0]; }
+
 // A rows x cols grid of quads, each split by a diagonal (a disk).
 inline Mesh grid_disk(int rows, int cols, unsigned seed = 1) {
   std::vector<int32_t> t;

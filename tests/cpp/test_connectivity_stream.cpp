@@ -142,7 +142,7 @@ TEST(ConnectivityStream, ShortStreamsCannotClaimHugeMeshes) {
   // every coder: rejected from the header, for F&AC by the decision bound.
   for (ConnectivityCoder coder : {ConnectivityCoder::Fixed, ConnectivityCoder::Huffman, ConnectivityCoder::Arithmetic,
                                   ConnectivityCoder::Separate}) {
-    std::vector<uint8_t> s{2, uint8_t(coder), 1};  // format version 2
+    std::vector<uint8_t> s{test::stream_format_version(), uint8_t(coder), 1};
     auto varint = [&](uint64_t x) {
       for (; x >= 0x80; x >>= 7) s.push_back(uint8_t(x | 0x80));
       s.push_back(uint8_t(x));

@@ -79,7 +79,7 @@ TEST(ContextStream, CorruptPayloadsAreRejectedAtANode) {
 }
 
 TEST(ContextStream, ShortStreamsCannotClaimHugeMeshes) {
-  std::vector<uint8_t> s{2, uint8_t(ConnectivityCoder::Context), 1};  // format version 2
+  std::vector<uint8_t> s{test::stream_format_version(), uint8_t(ConnectivityCoder::Context), 1};
   auto varint = [&](uint64_t x) {
     for (; x >= 0x80; x >>= 7) s.push_back(uint8_t(x | 0x80));
     s.push_back(uint8_t(x));

@@ -249,16 +249,8 @@ class NodeCoder {
     }
     return std::min<uint32_t>(uint32_t(side.run), cap);
   }
-  // Triangles at the start vertex of boundary half-edge h (classes as fan_at):
-  // turn around it (the corner after c is the twin of the edge before c).
-  uint8_t fan(int32_t h) const {
-    const std::span<const int32_t> twin = mesh_->twins();
-    // (Unsigned: c >= 0 here, and the remainder is cheaper.)
-    auto before = [](int32_t c) { return uint32_t(c) % 3 == 0 ? c + 2 : c - 1; };
-    uint8_t n = 0;
-    for (int32_t c = twin[std::size_t(before(h))]; c >= 0 && n < 3; c = twin[std::size_t(before(c))]) ++n;
-    return n;
-  }
+  // Triangles at the start vertex of boundary half-edge h (classes as fan_at).
+  uint8_t fan(int32_t h) const { return uint8_t(std::min<uint32_t>(mesh_->fan_size(h) - 1, 3)); }
 
   // What both child bits of a node ask about the mesh around the gate of
   // the subtree the node would take first (the top one): found once per

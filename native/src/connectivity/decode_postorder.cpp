@@ -18,6 +18,8 @@
 // The triangles are created in postorder; at the end the trees are walked
 // in preorder (the children are recorded on the way) so that the output
 // order is the encoder's, the same as the preorder decoder's.
+#include <algorithm>
+
 #include "connectivity/strip_assembler.h"
 #include "connectivity/strip_decoders.h"
 
@@ -144,29 +146,24 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
   if (!finish) return {};
 
   // Output order: per component the removed triangle, then the strips in
-  // preorder (left before right).
-  // Every triangle is created once and every node has one parent, so the
-  // walks write each triangle once: sized up front, written without a
-  // capacity check per triangle (the check per node keeps that an invariant
-  // and not an assumption).
-  std::vector<uint32_t> output(mesh.num_triangles());
-  std::size_t written = 0;
+  // preorder (left before right). Every node has one parent, so the walks
+  // visit each node once.
+  std::vector<TriangleRun> output;
+  output.reserve(n + roots.size());
   std::vector<uint32_t> walk;
   for (std::size_t ci = 0; ci < roots.size(); ++ci) {
-    if (removed[ci] != kNone) output[written++] = removed[ci];
+    if (removed[ci] != kNone) output.push_back({removed[ci], 1});
     walk.assign(1, roots[ci]);
     while (!walk.empty()) {
       const uint32_t v = walk.back();
       walk.pop_back();
-      if (node_length[v] > output.size() - written)
-        throw Error("decode_postorder: more triangles in the trees than were created");
-      for (uint32_t i = 0; i < node_length[v]; ++i) output[written + i] = node_first[v] + i;
-      written += node_length[v];
+      output.push_back({node_first[v], node_length[v]});
       if (right_child[v] != kNone) walk.push_back(right_child[v]);
       if (left_child[v] != kNone) walk.push_back(left_child[v]);
     }
   }
-  if (written != output.size()) throw Error("decode_postorder: a triangle outside the trees");
+  if (output.size() != n + roots.size() - std::size_t(std::count(removed.begin(), removed.end(), kNone)))
+    throw Error("decode_postorder: a node outside the trees");
   return finish_decoding(layout, mesh, output, node_first);
 }
 

@@ -149,9 +149,18 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
   if (mesh.num_triangles() != layout.num_triangles)
     throw ParseError("invalid connectivity code: " + std::to_string(mesh.num_triangles()) +
                      " triangles decoded, the header says " + std::to_string(layout.num_triangles));
-  std::vector<uint32_t> order_ids(mesh.num_triangles());
-  for (std::size_t i = 0; i < order_ids.size(); ++i) order_ids[i] = uint32_t(i);
-  return finish_decoding(layout, mesh, order_ids, node_first);
+  // The triangles were created in output order: the removed triangles and the strips.
+  std::vector<TriangleRun> runs;
+  runs.reserve(node_first.size() + layout.components.size());
+  std::size_t strip = 0;
+  for (uint32_t t = 0; t < mesh.num_triangles();)
+    if (strip < node_first.size() && node_first[strip] == t) {
+      runs.push_back({t, node_length[strip]});
+      t += node_length[strip++];
+    } else {
+      runs.push_back({t++, 1});
+    }
+  return finish_decoding(layout, mesh, runs, node_first);
 }
 
 }  // namespace surfvol::detail

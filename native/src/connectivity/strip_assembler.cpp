@@ -26,88 +26,103 @@
 namespace surfvol::detail {
 
 StripAssembler::StripAssembler(std::size_t capacity)
-    : twin_(3 * capacity, -1), next_(new int32_t[3 * capacity]), prev_(new int32_t[3 * capacity]) {}
+    : twin_(kHalfedgeSlots * capacity, -1),
+      next_(new int32_t[kHalfedgeSlots * capacity]),
+      prev_(new int32_t[kHalfedgeSlots * capacity]),
+      fan_(new uint32_t[kHalfedgeSlots * capacity]) {}
 
 uint32_t StripAssembler::create_strip(uint32_t length) {
   const auto first = uint32_t(num_triangles());
-  assert(size_ + 3 * std::size_t(length) <= twin_.size());
-  size_ += 3 * std::size_t(length);
-  const auto base = int32_t(3 * first);
+  assert(size_ + kHalfedgeSlots * std::size_t(length) <= twin_.size());
+  size_ += kHalfedgeSlots * std::size_t(length);
   // Consecutive triangles: triangle i is left across half-edge 1 for even i,
   // half-edge 2 for odd i, into the next one's half-edge 0.
   for (uint32_t i = 0; i + 1 < length; ++i) {
-    const int32_t exit = base + int32_t(3 * i) + (i % 2 == 0 ? 1 : 2), entry = base + int32_t(3 * (i + 1));
+    const int32_t exit = halfedge_of(first + i, i % 2 == 0 ? 1 : 2), entry = halfedge_of(first + i + 1, 0);
     twin_[std::size_t(exit)] = entry;
     twin_[std::size_t(entry)] = exit;
   }
   // The loop: gate, left side (half-edge 1 of the odd triangles, then of the
   // leading one), right side back (half-edge 2 of the leading triangle, then
-  // of the even triangles from the last to the first).
-  const int32_t gate = base;
+  // of the even triangles from the last to the first). With the strip's
+  // vertices numbered v_0, v_1, ... (triangle i has v_i, v_i+1, v_i+2), v_k
+  // lies in the triangles k - 2, k - 1, k that exist; half-edge 1 of an odd
+  // triangle i starts at v_i, half-edge 2 of an even one at v_i+2, the gate
+  // at v_0, the leading edges at v_L (half-edge 1 of an even leading
+  // triangle; of an odd one it is a left-side edge) and v_L+1.
+  auto fan_at_vertex = [length](int64_t k) {
+    return uint32_t(std::min<int64_t>(k, length - 1) - std::max<int64_t>(k - 2, 0) + 1);
+  };
+  const int32_t gate = strip_gate(first);
   int32_t last = gate;
   for (uint32_t i = 1; i + 1 < length; i += 2) {
-    link(last, base + int32_t(3 * i) + 1);
-    last = base + int32_t(3 * i) + 1;
+    link(last, halfedge_of(first + i, 1), fan_at_vertex(i));
+    last = halfedge_of(first + i, 1);
   }
-  const int32_t lead = base + int32_t(3 * (length - 1));
-  link(last, lead + 1);
-  link(lead + 1, lead + 2);
+  const int32_t lead = halfedge_of(first + length - 1, 0);
+  link(last, lead + 1, fan_at_vertex(length % 2 == 0 ? length - 1 : length));
+  link(lead + 1, lead + 2, 1);
   last = lead + 2;
   for (int64_t i = int64_t(length) - 2 - int64_t(length % 2 == 0 ? 0 : 1); i >= 0; i -= 2) {
-    link(last, base + int32_t(3 * i) + 2);
-    last = base + int32_t(3 * i) + 2;
+    link(last, halfedge_of(first + uint32_t(i), 2), fan_at_vertex(i + 2));
+    last = halfedge_of(first + uint32_t(i), 2);
   }
-  link(last, gate);
+  link(last, gate, 1);
   boundary_ += std::size_t(length) + 2;
   return first;
 }
 
 uint32_t StripAssembler::reserve_triangle() {
   const auto t = uint32_t(num_triangles());
-  assert(size_ + 3 <= twin_.size());
-  size_ += 3;
+  assert(size_ + kHalfedgeSlots <= twin_.size());
+  size_ += kHalfedgeSlots;
   return t;
 }
 
-bool StripAssembler::glue(int32_t a, int32_t b) {
+// (Inlined into zip_strip, where most glues happen.)
+[[gnu::always_inline]] inline bool StripAssembler::glue_here(int32_t a, int32_t b) {
   if (a == b || !is_boundary(a) || !is_boundary(b)) return false;
   twin_[std::size_t(a)] = b;
   twin_[std::size_t(b)] = a;
   const int32_t an = next_[std::size_t(a)], ap = prev_[std::size_t(a)];
   const int32_t bn = next_[std::size_t(b)], bp = prev_[std::size_t(b)];
   // a runs x -> y and b y -> x. At y the boundary continues from b's
-  // predecessor to a's successor, at x from a's predecessor to b's successor;
-  // where a and b were adjacent that vertex is closed instead.
+  // predecessor to a's successor, at x from a's predecessor to b's successor,
+  // and the fans there join; where a and b were adjacent that vertex is
+  // closed instead.
+  const uint32_t fan_x = fan_[std::size_t(a)] + fan_[std::size_t(bn)], fan_y = fan_[std::size_t(b)] + fan_[std::size_t(an)];
   if (an == b) {
-    if (ap != b) link(ap, bn);  // else a and b were a whole loop
+    if (ap != b) link(ap, bn, fan_x);  // else a and b were a whole loop
   } else if (bn == a) {
-    link(bp, an);
+    link(bp, an, fan_y);
   } else {
-    link(bp, an);
-    link(ap, bn);
+    link(bp, an, fan_y);
+    link(ap, bn, fan_x);
   }
   boundary_ -= 2;
   return true;
 }
 
+bool StripAssembler::glue(int32_t a, int32_t b) { return glue_here(a, b); }
+
 bool StripAssembler::zip_strip(uint32_t first, uint32_t length) {
-  const int32_t gate = strip_gate(first), base = gate;
+  const int32_t gate = strip_gate(first);
   // Left side: the vertex between left edges k and k + 1 (k = p-1 ... 1,
   // p = ceil(length / 2)); left edge k is half-edge 1 of triangle 2k - 1.
   const uint32_t p = (length + 1) / 2, q = length / 2 + 1;
   for (uint32_t k = p - 1; k >= 1; --k) {
-    const int32_t edge = base + int32_t(3 * (2 * k - 1)) + 1;
+    const int32_t edge = halfedge_of(first + 2 * k - 1, 1);
     if (!is_boundary(edge)) return false;
     const int32_t other = next_[std::size_t(edge)];
-    if (other == gate || !glue(edge, other)) return false;
+    if (other == gate || !glue_here(edge, other)) return false;
   }
   // Right side: the vertex between right edges k + 1 and k (k = q-1 ... 1,
   // q = floor(length / 2) + 1); right edge k is half-edge 2 of triangle 2k - 2.
   for (uint32_t k = q - 1; k >= 1; --k) {
-    const int32_t edge = base + int32_t(3 * (2 * k - 2)) + 2;
+    const int32_t edge = halfedge_of(first + 2 * k - 2, 2);
     if (!is_boundary(edge)) return false;
     const int32_t other = prev_[std::size_t(edge)];
-    if (other == gate || !glue(other, edge)) return false;
+    if (other == gate || !glue_here(other, edge)) return false;
   }
   return true;
 }
@@ -117,7 +132,7 @@ bool StripAssembler::close_with_triangle(uint32_t t, int32_t gate) {
   const int32_t after = next_[std::size_t(gate)], before = prev_[std::size_t(gate)];
   if (after == gate || after == before || next_[std::size_t(after)] != before) return false;
   // Triangle t = (end of gate, start of gate, the third loop vertex).
-  const auto h = int32_t(3 * t);
+  const int32_t h = halfedge_of(t, 0);
   const int32_t pairs[3][2] = {{h, gate}, {h + 1, before}, {h + 2, after}};
   for (const auto& pair : pairs) {
     twin_[std::size_t(pair[0])] = pair[1];
@@ -127,11 +142,10 @@ bool StripAssembler::close_with_triangle(uint32_t t, int32_t gate) {
   return true;
 }
 
-VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
+VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const TriangleRun> order,
                             std::vector<int32_t>& triangles, std::span<int32_t> scratch) {
-  // (Corners are >= 0 here: the unsigned remainder is cheaper.)
-  auto next = [](int32_t c) { return uint32_t(c) % 3 == 2 ? c - 2 : c + 1; };
-  auto prev = [](int32_t c) { return uint32_t(c) % 3 == 0 ? c + 2 : c - 1; };
+  auto next = [](int32_t c) { return next_in_triangle(c); };
+  auto prev = [](int32_t c) { return prev_in_triangle(c); };
   // Corner c is where half-edge c starts. Around its vertex, the corner after
   // c is twin(prev(c)) and the one before it next(twin(c)); twins form an
   // involution, so both walks end (back at c, or at the boundary).
@@ -147,8 +161,10 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint
   const std::span<int32_t> label = scratch.first(twins.size());
   std::fill(label.begin(), label.end(), -1);
   std::vector<int32_t> seen_from;  // per vertex: the vertex that last marked it
-  seen_from.reserve(twins.size() / 6 + 3);
-  triangles.resize(3 * order.size());
+  seen_from.reserve(twins.size() / (2 * kHalfedgeSlots) + 3);
+  std::size_t count = 0;
+  for (const TriangleRun& run : order) count += run.length;
+  triangles.resize(3 * count);
   VertexLabels result;
   int32_t id = 0;
   auto visit = [&](int32_t x, bool incoming_boundary) {
@@ -158,7 +174,7 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint
       if (neighbour < 0) continue;  // numbered later; it will see this edge
       if (neighbour == id || seen_from[std::size_t(neighbour)] == id) {
         if (result.bad_triangle < 0) {
-          result.bad_triangle = x / 3;
+          result.bad_triangle = triangle_of(x);
           result.repeated_vertex = neighbour == id;
         }
         continue;
@@ -166,26 +182,42 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint
       seen_from[std::size_t(neighbour)] = id;
     }
   };
-  for (std::size_t j = 0; j < order.size(); ++j)
-    for (int k = 0; k < 3; ++k) {
-      const auto c = int32_t(3 * order[j]) + k;
-      if (label[std::size_t(c)] < 0) {
-        seen_from.push_back(-1);
-        int32_t x = c;
-        do {
-          const int32_t after = twins[std::size_t(prev(x))];
-          visit(x, after < 0);
-          x = after;
-        } while (x >= 0 && x != c);
-        if (x < 0)
-          for (int32_t t = twins[std::size_t(c)]; t >= 0; t = twins[std::size_t(x)]) {
-            x = next(t);
-            visit(x, false);
-          }
-        ++id;
+  // The vertex of corner c, numbered (with its whole fan) if it is new.
+  auto vertex_of = [&](int32_t c) {
+    if (label[std::size_t(c)] >= 0) return label[std::size_t(c)];
+    seen_from.push_back(-1);
+    int32_t x = c;
+    do {
+      const int32_t after = twins[std::size_t(prev(x))];
+      visit(x, after < 0);
+      x = after;
+    } while (x >= 0 && x != c);
+    if (x < 0)
+      for (int32_t t = twins[std::size_t(c)]; t >= 0; t = twins[std::size_t(x)]) {
+        x = next(t);
+        visit(x, false);
       }
-      triangles[3 * j + std::size_t(k)] = label[std::size_t(c)];
+    return id++;
+  };
+  // Along a strip, triangle i + 1 is entered across the exit edge of
+  // triangle i (create_strip makes these twins, and nothing else can glue
+  // them), so its corners 0 and 1 are corners 2 and 1 of an even triangle i,
+  // 0 and 2 of an odd one: only corner 2 can be new. Numbered in the same
+  // order as corner by corner.
+  int32_t* out = triangles.data();
+  for (const TriangleRun& run : order) {
+    int32_t v0 = vertex_of(halfedge_of(run.first, 0)), v1 = vertex_of(halfedge_of(run.first, 1)),
+            v2 = vertex_of(halfedge_of(run.first, 2));
+    out[0] = v0, out[1] = v1, out[2] = v2;
+    out += 3;
+    for (uint32_t i = 1; i < run.length; ++i) {
+      if (i % 2 == 1) v0 = v2;  // after an even triangle: (v2, v1)
+      else v1 = v2;             // after an odd one: (v0, v2)
+      v2 = vertex_of(halfedge_of(run.first + i, 2));
+      out[0] = v0, out[1] = v1, out[2] = v2;
+      out += 3;
     }
+  }
   // The walk marks a vertex's own triangle neighbours too, but a neighbour
   // appears across two edges of the fan only if the edges differ: the two
   // corners of one triangle at v lead to its other two vertices, which
@@ -195,7 +227,7 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint
 }
 
 DecodedConnectivity finish_decoding(const StripStreamLayout& layout, StripAssembler& mesh,
-                                    std::span<const uint32_t> order, std::span<const uint32_t> node_first) {
+                                    std::span<const TriangleRun> order, std::span<const uint32_t> node_first) {
   DecodedConnectivity out;
   const VertexLabels labels = label_vertices(mesh.twins(), order, out.triangles, mesh.scratch());
   if (labels.bad_triangle >= 0) {

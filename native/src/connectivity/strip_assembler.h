@@ -5,7 +5,10 @@
 // Triangle i of a strip created at triangle `first` is triangle first + i;
 // its half-edge 0 is the entry edge, 1 the edge after it, 2 the one before
 // (corner 0 is where the entry edge starts), exactly as the encoder emits
-// them. Of the leading triangle, half-edge 1 is the left leading edge and 2
+// them. Half-edge k of triangle t has the id 4 t + k (slot 3 unused): the
+// decoders and the context coder turn around vertices at every corner, and
+// next/prev/triangle by masks and shifts cost a third of the instructions of
+// the remainder by 3. Of the leading triangle, half-edge 1 is the left leading edge and 2
 // the right one. Boundary half-edges are kept in doubly linked loops (in the
 // triangles' orientation), so that gluing two of them and walking along a
 // boundary are O(1).
@@ -17,16 +20,23 @@
 
 namespace surfvol::detail {
 
-inline int32_t strip_gate(uint32_t first) { return int32_t(3 * first); }
-inline int32_t strip_left_leading(uint32_t first, uint32_t length) { return int32_t(3 * (first + length - 1) + 1); }
-inline int32_t strip_right_leading(uint32_t first, uint32_t length) { return int32_t(3 * (first + length - 1) + 2); }
+inline constexpr int kHalfedgeSlots = 4;
+inline int32_t halfedge_of(uint32_t triangle, int k) { return int32_t(kHalfedgeSlots * triangle) + k; }
+inline uint32_t triangle_of(int32_t h) { return uint32_t(h) / kHalfedgeSlots; }
+// The next and previous half-edge of a triangle (h >= 0).
+inline int32_t next_in_triangle(int32_t h) { return (h & 3) == 2 ? h - 2 : h + 1; }
+inline int32_t prev_in_triangle(int32_t h) { return (h & 3) == 0 ? h + 2 : h - 1; }
+
+inline int32_t strip_gate(uint32_t first) { return halfedge_of(first, 0); }
+inline int32_t strip_left_leading(uint32_t first, uint32_t length) { return halfedge_of(first + length - 1, 1); }
+inline int32_t strip_right_leading(uint32_t first, uint32_t length) { return halfedge_of(first + length - 1, 2); }
 
 class StripAssembler {
  public:
   // Room for `capacity` triangles, allocated at once (the decoders know the
   // count from the stream header); creating more is a caller error.
   explicit StripAssembler(std::size_t capacity);
-  std::size_t num_triangles() const { return size_ / 3; }
+  std::size_t num_triangles() const { return size_ / kHalfedgeSlots; }
 
   // create-strip: `length` new triangles joined into a zig-zag strip, its
   // boundary one loop (gate, left side, right side). Returns its first triangle.
@@ -68,6 +78,13 @@ class StripAssembler {
   // Boundary half-edges left (all loops).
   std::size_t boundary_halfedges() const { return boundary_; }
 
+  // The triangles at the start vertex of boundary half-edge h, between the
+  // boundary edge before it and h: kept up to date by create_strip and glue
+  // (a glue adds the two fans it joins), so the context coder reads it
+  // instead of turning around the vertex.
+  uint32_t fan_size(int32_t h) const { return fan_[std::size_t(h)]; }
+
+  // By half-edge id (the unused slots are -1).
   std::span<const int32_t> twins() const { return {twin_.data(), size_}; }
   // The loop storage, free once assembly is done: scratch for label_vertices.
   std::span<int32_t> scratch() { return {next_.get(), size_}; }
@@ -77,18 +94,32 @@ class StripAssembler {
   // Boundary loops, valid while twin_ < 0; left uninitialised (written when
   // a triangle is created), which saves a pass over memory.
   std::unique_ptr<int32_t[]> next_, prev_;
-  std::size_t size_ = 0;  // half-edges in use
+  std::unique_ptr<uint32_t[]> fan_;  // fan_size, valid while twin_ < 0, uninitialised like the loops
+  std::size_t size_ = 0;  // half-edge ids in use (kHalfedgeSlots per triangle)
   std::size_t boundary_ = 0;
 
+  bool glue_here(int32_t a, int32_t b);
   void link(int32_t a, int32_t b) {
     next_[std::size_t(a)] = b;
     prev_[std::size_t(b)] = a;
   }
+  // link(a, b) and b's fan size.
+  void link(int32_t a, int32_t b, uint32_t fan) {
+    link(a, b);
+    fan_[std::size_t(b)] = fan;
+  }
+};
+
+// Triangles first, first + 1, ..., first + length - 1 of the output order;
+// a strip (create_strip) or a single triangle.
+struct TriangleRun {
+  uint32_t first, length;
 };
 
 // Numbers the vertices of an assembled mesh by first appearance along
-// `order` (triangle ids in output order, corners 0, 1, 2 each) and writes
-// the triangles in that order. A vertex is an orbit of corners around the
+// `order` (runs of triangle ids in output order, corners 0, 1, 2 each) and
+// writes the triangles in that order. A run of more than one triangle must
+// be a strip, as create_strip made it. A vertex is an orbit of corners around the
 // twins, so every vertex has one fan by construction; what the twins alone
 // cannot exclude is checked: no triangle with a repeated vertex and no two
 // edges between the same two vertices. Theorem 4.2 does not exclude the
@@ -99,7 +130,7 @@ struct VertexLabels {
   bool repeated_vertex = false;  // what is wrong with it: a repeated vertex, else a double edge
 };
 // `scratch`: twins.size() integers of working memory.
-VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const uint32_t> order,
+VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const TriangleRun> order,
                             std::vector<int32_t>& triangles, std::span<int32_t> scratch);
 
 }  // namespace surfvol::detail

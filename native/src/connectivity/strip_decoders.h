@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "connectivity/strip_assembler.h"
 #include "surfvol/connectivity.h"
 #include "surfvol/errors.h"
 
 namespace surfvol::detail {
 
-class StripAssembler;
 
 struct StripNodeSymbol {
   uint32_t length = 0;
@@ -97,12 +97,12 @@ inline std::string node_problem(uint32_t length, uint8_t children, const Subtree
 
 inline const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
 
-// The end of both decoders: numbers the vertices along `order` (triangle ids
-// in output order), checks that the result is simplicial and has the
+// The end of both decoders: numbers the vertices along `order` (the strips
+// and removed triangles in output order), checks that the result is simplicial and has the
 // header's vertex count. node_first: first triangle of each node (stream
 // order, increasing), to name the node of an offending triangle.
 DecodedConnectivity finish_decoding(const StripStreamLayout& layout, StripAssembler& mesh,
-                                    std::span<const uint32_t> order, std::span<const uint32_t> node_first);
+                                    std::span<const TriangleRun> order, std::span<const uint32_t> node_first);
 
 [[noreturn]] inline void fail_node(StripTraversal traversal, std::size_t node, const std::string& what) {
   throw ParseError("invalid connectivity code at node " + std::to_string(node) + " (" + traversal_name(traversal) +
