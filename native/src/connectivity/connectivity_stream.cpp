@@ -34,7 +34,8 @@
 namespace surfvol {
 namespace {
 
-constexpr uint8_t kFormatVersion = 2;  // 2: the context coder codes with its main model alone once warmed up
+// 2: the context coder codes with its main model alone once warmed up; 3: after 5 decisions, not 20.
+constexpr uint8_t kFormatVersion = 3;
 
 // `reinsertion`: TreeFirstCleared's re-insertion code, after the tree-first
 // payload and its size.

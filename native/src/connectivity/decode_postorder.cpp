@@ -26,12 +26,19 @@
 namespace surfvol::detail {
 namespace {
 
+constexpr uint32_t kNone = UINT32_MAX;
+
+// Per decoded node: what split checks and the output walk need (one record,
+// not four arrays: one append per node).
+struct NodeRecord {
+  uint32_t length, left, right;  // children: postorder index or kNone
+  uint8_t children;
+};
+
 struct GateEntry {
   uint32_t node;  // root of the subtree (postorder index)
   SubtreeCounts counts;
 };
-
-constexpr uint32_t kNone = UINT32_MAX;
 
 }  // namespace
 
@@ -40,13 +47,10 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
   const StripTraversal order = StripTraversal::Postorder;
   StripAssembler mesh(layout.num_triangles);
   const std::size_t n = layout.num_nodes;
-  std::vector<uint32_t> node_first, node_length, left_child, right_child;
-  std::vector<uint8_t> node_children;
+  std::vector<uint32_t> node_first;  // first triangle per node (watched by the reader)
+  std::vector<NodeRecord> nodes_done;
   node_first.reserve(n);
-  node_length.reserve(n);
-  node_children.reserve(n);
-  left_child.reserve(n);
-  right_child.reserve(n);
+  nodes_done.reserve(n);
   std::vector<uint32_t> roots, removed;  // per component: root node, removed triangle (closed) or kNone
   std::vector<GateEntry> stack;
   std::size_t next_split = 0;
@@ -89,10 +93,7 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
         fail_node(order, node, node_problem(s.length, s.children, left.counts, right.counts, split != nullptr));
       const uint32_t first = mesh.create_strip(s.length);
       node_first.push_back(first);
-      node_length.push_back(s.length);
-      node_children.push_back(s.children);
-      left_child.push_back(left.node);
-      right_child.push_back(right.node);
+      nodes_done.push_back({s.length, left.node, right.node, s.children});
       if (left.node != kNone && !mesh.glue(strip_left_leading(first, s.length), strip_gate(node_first[left.node])))
         fail_node(order, node, "cannot glue the left submesh");
       if (split) {
@@ -100,10 +101,10 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
         if (split->target >= node || split->target < node - left.counts.nodes)
           fail_node(order, node, "split names node " + std::to_string(split->target) + ", outside the left subtree");
         if (split->side > 1 ||
-            (node_children[split->target] & (split->side == 0 ? strip_children::left_bit : strip_children::right_bit)))
+            (nodes_done[split->target].children & (split->side == 0 ? strip_children::left_bit : strip_children::right_bit)))
           fail_node(order, node, "split names a leading edge of node " + std::to_string(split->target) +
                                      " that has a submesh");
-        const uint32_t tf = node_first[split->target], tl = node_length[split->target];
+        const uint32_t tf = node_first[split->target], tl = nodes_done[split->target].length;
         const int32_t edge = split->side == 0 ? strip_left_leading(tf, tl) : strip_right_leading(tf, tl);
         if (!mesh.glue(strip_right_leading(first, s.length), edge))
           fail_node(order, node,
@@ -157,9 +158,10 @@ DecodedConnectivity decode_postorder(const StripStreamLayout& layout, StripNodeR
     while (!walk.empty()) {
       const uint32_t v = walk.back();
       walk.pop_back();
-      output.push_back({node_first[v], node_length[v]});
-      if (right_child[v] != kNone) walk.push_back(right_child[v]);
-      if (left_child[v] != kNone) walk.push_back(left_child[v]);
+      const NodeRecord& r = nodes_done[v];
+      output.push_back({node_first[v], r.length});
+      if (r.right != kNone) walk.push_back(r.right);
+      if (r.left != kNone) walk.push_back(r.left);
     }
   }
   if (output.size() != n + roots.size() - std::size_t(std::count(removed.begin(), removed.end(), kNone)))
