@@ -119,6 +119,9 @@ struct ContextModels {
   Mixer<4> unary_mix[4][3][4];
   uint32_t history = 0;
 };
+// Every coder starts from a copy of this (one memcpy of 29 KiB instead of
+// setting 7,188 counters and 55 mixers: a tenth of decoding a 600-triangle mesh).
+const ContextModels kInitialModels;
 
 // Codes one node at a time. Bits: `bool code(BitModel&, bool bit)` returns
 // the bit (the encoder's, or the decoded one); `bool failed()` is true once
@@ -180,7 +183,7 @@ class NodeCoder {
   Bits& bits_;
   PostorderLayout layout_;
   SubtreeStack subtrees_;
-  std::unique_ptr<ContextModels> models_storage_ = std::make_unique<ContextModels>();  // large: on the heap
+  std::unique_ptr<ContextModels> models_storage_ = std::make_unique<ContextModels>(kInitialModels);  // large: on the heap
   ContextModels& models_ = *models_storage_;
   const StripAssembler* mesh_ = nullptr;
   const std::vector<uint32_t>* first_ = nullptr;
