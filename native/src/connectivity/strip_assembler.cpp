@@ -26,15 +26,15 @@
 namespace surfvol::detail {
 
 StripAssembler::StripAssembler(std::size_t capacity)
-    : twin_(kHalfedgeSlots * capacity, -1),
-      next_(new int32_t[kHalfedgeSlots * capacity]),
-      prev_(new int32_t[kHalfedgeSlots * capacity]),
-      fan_(new uint32_t[kHalfedgeSlots * capacity]) {}
+    : twin_(3 * capacity, -1),
+      next_(new int32_t[3 * capacity]),
+      prev_(new int32_t[3 * capacity]),
+      fan_(new uint32_t[3 * capacity]) {}
 
 uint32_t StripAssembler::create_strip(uint32_t length) {
   const auto first = uint32_t(num_triangles());
-  assert(size_ + kHalfedgeSlots * std::size_t(length) <= twin_.size());
-  size_ += kHalfedgeSlots * std::size_t(length);
+  assert(size_ + 3 * std::size_t(length) <= twin_.size());
+  size_ += 3 * std::size_t(length);
   // Consecutive triangles: triangle i is left across half-edge 1 for even i,
   // half-edge 2 for odd i, into the next one's half-edge 0.
   for (uint32_t i = 0; i + 1 < length; ++i) {
@@ -74,8 +74,8 @@ uint32_t StripAssembler::create_strip(uint32_t length) {
 
 uint32_t StripAssembler::reserve_triangle() {
   const auto t = uint32_t(num_triangles());
-  assert(size_ + kHalfedgeSlots <= twin_.size());
-  size_ += kHalfedgeSlots;
+  assert(size_ + 3 <= twin_.size());
+  size_ += 3;
   return t;
 }
 
@@ -161,7 +161,7 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const Tria
   const std::span<int32_t> label = scratch.first(twins.size());
   std::fill(label.begin(), label.end(), -1);
   std::vector<int32_t> seen_from;  // per vertex: the vertex that last marked it
-  seen_from.reserve(twins.size() / (2 * kHalfedgeSlots) + 3);
+  seen_from.reserve(twins.size() / 6 + 3);
   std::size_t count = 0;
   for (const TriangleRun& run : order) count += run.length;
   triangles.resize(3 * count);

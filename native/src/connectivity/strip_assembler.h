@@ -5,11 +5,10 @@
 // Triangle i of a strip created at triangle `first` is triangle first + i;
 // its half-edge 0 is the entry edge, 1 the edge after it, 2 the one before
 // (corner 0 is where the entry edge starts), exactly as the encoder emits
-// them. Half-edge k of triangle t has the id 4 t + k (slot 3 unused): the
-// decoders and the context coder turn around vertices at every corner, and
-// next/prev/triangle by masks and shifts cost a third of the instructions of
-// the remainder by 3. Of the leading triangle, half-edge 1 is the left leading edge and 2
-// the right one. Boundary half-edges are kept in doubly linked loops (in the
+// them; half-edge k of triangle t has the id 3 t + k (ids 4 t + k would
+// save the remainders by 3, but only 1 % of the decoding instructions, for a
+// third more memory). Of the leading triangle, half-edge 1 is the left
+// leading edge and 2 the right one. Boundary half-edges are kept in doubly linked loops (in the
 // triangles' orientation), so that gluing two of them and walking along a
 // boundary are O(1).
 #pragma once
@@ -20,12 +19,11 @@
 
 namespace surfvol::detail {
 
-inline constexpr int kHalfedgeSlots = 4;
-inline int32_t halfedge_of(uint32_t triangle, int k) { return int32_t(kHalfedgeSlots * triangle) + k; }
-inline uint32_t triangle_of(int32_t h) { return uint32_t(h) / kHalfedgeSlots; }
+inline int32_t halfedge_of(uint32_t triangle, int k) { return int32_t(3 * triangle) + k; }
+inline uint32_t triangle_of(int32_t h) { return uint32_t(h) / 3; }
 // The next and previous half-edge of a triangle (h >= 0).
-inline int32_t next_in_triangle(int32_t h) { return (h & 3) == 2 ? h - 2 : h + 1; }
-inline int32_t prev_in_triangle(int32_t h) { return (h & 3) == 0 ? h + 2 : h - 1; }
+inline int32_t next_in_triangle(int32_t h) { return uint32_t(h) % 3 == 2 ? h - 2 : h + 1; }
+inline int32_t prev_in_triangle(int32_t h) { return uint32_t(h) % 3 == 0 ? h + 2 : h - 1; }
 
 inline int32_t strip_gate(uint32_t first) { return halfedge_of(first, 0); }
 inline int32_t strip_left_leading(uint32_t first, uint32_t length) { return halfedge_of(first + length - 1, 1); }
@@ -36,7 +34,7 @@ class StripAssembler {
   // Room for `capacity` triangles, allocated at once (the decoders know the
   // count from the stream header); creating more is a caller error.
   explicit StripAssembler(std::size_t capacity);
-  std::size_t num_triangles() const { return size_ / kHalfedgeSlots; }
+  std::size_t num_triangles() const { return size_ / 3; }
 
   // create-strip: `length` new triangles joined into a zig-zag strip, its
   // boundary one loop (gate, left side, right side). Returns its first triangle.
@@ -84,7 +82,6 @@ class StripAssembler {
   // instead of turning around the vertex.
   uint32_t fan_size(int32_t h) const { return fan_[std::size_t(h)]; }
 
-  // By half-edge id (the unused slots are -1).
   std::span<const int32_t> twins() const { return {twin_.data(), size_}; }
   // The loop storage, free once assembly is done: scratch for label_vertices.
   std::span<int32_t> scratch() { return {next_.get(), size_}; }
@@ -95,7 +92,7 @@ class StripAssembler {
   // a triangle is created), which saves a pass over memory.
   std::unique_ptr<int32_t[]> next_, prev_;
   std::unique_ptr<uint32_t[]> fan_;  // fan_size, valid while twin_ < 0, uninitialised like the loops
-  std::size_t size_ = 0;  // half-edge ids in use (kHalfedgeSlots per triangle)
+  std::size_t size_ = 0;  // half-edges in use
   std::size_t boundary_ = 0;
 
   bool glue_here(int32_t a, int32_t b);
