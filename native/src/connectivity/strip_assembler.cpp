@@ -35,6 +35,14 @@ uint32_t StripAssembler::create_strip(uint32_t length) {
   const auto first = uint32_t(num_triangles());
   assert(size_ + 3 * std::size_t(length) <= twin_.size());
   size_ += 3 * std::size_t(length);
+  boundary_ += std::size_t(length) + 2;
+  const int32_t gate = strip_gate(first);
+  if (length == 1) {  // (common) the loop is the triangle
+    link(gate, gate + 1, 1);
+    link(gate + 1, gate + 2, 1);
+    link(gate + 2, gate, 1);
+    return first;
+  }
   // Consecutive triangles: triangle i is left across half-edge 1 for even i,
   // half-edge 2 for odd i, into the next one's half-edge 0.
   for (uint32_t i = 0; i + 1 < length; ++i) {
@@ -53,7 +61,6 @@ uint32_t StripAssembler::create_strip(uint32_t length) {
   auto fan_at_vertex = [length](int64_t k) {
     return uint32_t(std::min<int64_t>(k, length - 1) - std::max<int64_t>(k - 2, 0) + 1);
   };
-  const int32_t gate = strip_gate(first);
   int32_t last = gate;
   for (uint32_t i = 1; i + 1 < length; i += 2) {
     link(last, halfedge_of(first + i, 1), fan_at_vertex(i));
@@ -68,7 +75,6 @@ uint32_t StripAssembler::create_strip(uint32_t length) {
     last = halfedge_of(first + uint32_t(i), 2);
   }
   link(last, gate, 1);
-  boundary_ += std::size_t(length) + 2;
   return first;
 }
 
@@ -79,32 +85,6 @@ uint32_t StripAssembler::reserve_triangle() {
   return t;
 }
 
-// (Inlined into zip_strip, where most glues happen.)
-[[gnu::always_inline]] inline bool StripAssembler::glue_here(int32_t a, int32_t b) {
-  if (a == b || !is_boundary(a) || !is_boundary(b)) return false;
-  twin_[std::size_t(a)] = b;
-  twin_[std::size_t(b)] = a;
-  const int32_t an = next_[std::size_t(a)], ap = prev_[std::size_t(a)];
-  const int32_t bn = next_[std::size_t(b)], bp = prev_[std::size_t(b)];
-  // a runs x -> y and b y -> x. At y the boundary continues from b's
-  // predecessor to a's successor, at x from a's predecessor to b's successor,
-  // and the fans there join; where a and b were adjacent that vertex is
-  // closed instead.
-  const uint32_t fan_x = fan_[std::size_t(a)] + fan_[std::size_t(bn)], fan_y = fan_[std::size_t(b)] + fan_[std::size_t(an)];
-  if (an == b) {
-    if (ap != b) link(ap, bn, fan_x);  // else a and b were a whole loop
-  } else if (bn == a) {
-    link(bp, an, fan_y);
-  } else {
-    link(bp, an, fan_y);
-    link(ap, bn, fan_x);
-  }
-  boundary_ -= 2;
-  return true;
-}
-
-bool StripAssembler::glue(int32_t a, int32_t b) { return glue_here(a, b); }
-
 bool StripAssembler::zip_strip(uint32_t first, uint32_t length) {
   const int32_t gate = strip_gate(first);
   // Left side: the vertex between left edges k and k + 1 (k = p-1 ... 1,
@@ -114,7 +94,7 @@ bool StripAssembler::zip_strip(uint32_t first, uint32_t length) {
     const int32_t edge = halfedge_of(first + 2 * k - 1, 1);
     if (!is_boundary(edge)) return false;
     const int32_t other = next_[std::size_t(edge)];
-    if (other == gate || !glue_here(edge, other)) return false;
+    if (other == gate || !glue(edge, other)) return false;
   }
   // Right side: the vertex between right edges k + 1 and k (k = q-1 ... 1,
   // q = floor(length / 2) + 1); right edge k is half-edge 2 of triangle 2k - 2.
@@ -122,7 +102,7 @@ bool StripAssembler::zip_strip(uint32_t first, uint32_t length) {
     const int32_t edge = halfedge_of(first + 2 * k - 2, 2);
     if (!is_boundary(edge)) return false;
     const int32_t other = prev_[std::size_t(edge)];
-    if (other == gate || !glue_here(other, edge)) return false;
+    if (other == gate || !glue(other, edge)) return false;
   }
   return true;
 }

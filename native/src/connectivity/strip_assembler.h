@@ -48,8 +48,31 @@ class StripAssembler {
 
   // Makes boundary half-edges a and b twins (a's end becomes b's start) and
   // splices the loops. False, with nothing changed, unless both are distinct
-  // boundary half-edges.
-  bool glue(int32_t a, int32_t b);
+  // boundary half-edges. (Inline: the decoders glue once or twice per node,
+  // zip_strip once per conquered vertex.)
+  bool glue(int32_t a, int32_t b) {
+    if (a == b || !is_boundary(a) || !is_boundary(b)) return false;
+    twin_[std::size_t(a)] = b;
+    twin_[std::size_t(b)] = a;
+    const int32_t an = next_[std::size_t(a)], ap = prev_[std::size_t(a)];
+    const int32_t bn = next_[std::size_t(b)], bp = prev_[std::size_t(b)];
+    // a runs x -> y and b y -> x. At y the boundary continues from b's
+    // predecessor to a's successor, at x from a's predecessor to b's successor,
+    // and the fans there join; where a and b were adjacent that vertex is
+    // closed instead.
+    const uint32_t fan_x = fan_[std::size_t(a)] + fan_[std::size_t(bn)];
+    const uint32_t fan_y = fan_[std::size_t(b)] + fan_[std::size_t(an)];
+    if (an == b) {
+      if (ap != b) link(ap, bn, fan_x);  // else a and b were a whole loop
+    } else if (bn == a) {
+      link(bp, an, fan_y);
+    } else {
+      link(bp, an, fan_y);
+      link(ap, bn, fan_x);
+    }
+    boundary_ -= 2;
+    return true;
+  }
 
   // The zipping part of glue-meshes, after the leading edges are glued to
   // the submeshes' gates: every vertex the strip conquered (all but its two
@@ -95,7 +118,6 @@ class StripAssembler {
   std::size_t size_ = 0;  // half-edges in use
   std::size_t boundary_ = 0;
 
-  bool glue_here(int32_t a, int32_t b);
   void link(int32_t a, int32_t b) {
     next_[std::size_t(a)] = b;
     prev_[std::size_t(b)] = a;
