@@ -37,7 +37,7 @@ uint32_t StripAssembler::create_strip(uint32_t length) {
   size_ += 3 * std::size_t(length);
   boundary_ += std::size_t(length) + 2;
   const int32_t gate = strip_gate(first);
-  if (length == 1) {  // (common) the loop is the triangle
+  if (length == 1) {  // the loop is the triangle
     link(gate, gate + 1, 1);
     link(gate + 1, gate + 2, 1);
     link(gate + 2, gate, 1);
@@ -124,11 +124,10 @@ bool StripAssembler::close_with_triangle(uint32_t t, int32_t gate) {
 
 VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const TriangleRun> order,
                             std::vector<int32_t>& triangles, std::span<int32_t> scratch) {
-  auto next = [](int32_t c) { return next_in_triangle(c); };
-  auto prev = [](int32_t c) { return prev_in_triangle(c); };
   // Corner c is where half-edge c starts. Around its vertex, the corner after
-  // c is twin(prev(c)) and the one before it next(twin(c)); twins form an
-  // involution, so both walks end (back at c, or at the boundary).
+  // c is twin(prev(c)) and the one before it next(twin(c)) (prev and next in
+  // the triangle); twins form an involution, so both walks end (back at c,
+  // or at the boundary).
   //
   // The simplicial checks ride along. Each edge around a vertex is the
   // outgoing half-edge of one corner, except the incoming boundary edge of
@@ -150,7 +149,7 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const Tria
   auto visit = [&](int32_t x, bool incoming_boundary) {
     label[std::size_t(x)] = id;
     for (int side = 0; side < (incoming_boundary ? 2 : 1); ++side) {
-      const int32_t neighbour = label[std::size_t(side == 0 ? next(x) : prev(x))];
+      const int32_t neighbour = label[std::size_t(side == 0 ? next_in_triangle(x) : prev_in_triangle(x))];
       if (neighbour < 0) continue;  // numbered later; it will see this edge
       if (neighbour == id || seen_from[std::size_t(neighbour)] == id) {
         if (result.bad_triangle < 0) {
@@ -168,13 +167,13 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const Tria
     seen_from.push_back(-1);
     int32_t x = c;
     do {
-      const int32_t after = twins[std::size_t(prev(x))];
+      const int32_t after = twins[std::size_t(prev_in_triangle(x))];
       visit(x, after < 0);
       x = after;
     } while (x >= 0 && x != c);
     if (x < 0)
       for (int32_t t = twins[std::size_t(c)]; t >= 0; t = twins[std::size_t(x)]) {
-        x = next(t);
+        x = next_in_triangle(t);
         visit(x, false);
       }
     return id++;
