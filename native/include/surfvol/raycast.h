@@ -93,6 +93,7 @@ class SuperSplineRaycaster {
 
  private:
   const SuperSpline& spline_;
+  Vec3 domain_min_;             // spline_.domain_min(), out of line: once, not per ray
   detail::RangeBricks ranges_;  // of the 65 coefficients of each cube
   uint64_t id_;                 // tags the per-thread coefficient cache
 };
