@@ -10,9 +10,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <memory>
 #include <string>
-#include <utility>
 
 #include "surfvol/errors.h"
 #include "volume/ray_traversal.h"
@@ -47,23 +45,6 @@ double first_root(double b0, double b1, double b2) {
   return best <= 1 + slack ? std::clamp(best, 0.0, 1.0) : -1;
 }
 
-// type6::locate_tetrahedron with the six plane sums as three SSE2 pairs
-// (x ± y, x ± z, y ± z) and their signs gathered by movmskpd: the same sums
-// and the same P >= 0 rule, so the same tetrahedron, in about a third of the
-// scalar version's instructions (its six compare, set, shift and or chains
-// were 43 instructions per piece).
-int locate_tetrahedron(const Vec3& p) {
-#if defined(__SSE2__)
-  using Pair = double __attribute__((vector_size(16)));
-  const Pair xx = {p[0], p[0]}, yy = {p[1], p[1]}, y_y = {p[1], -p[1]}, z_z = {p[2], -p[2]}, zero = {0, 0};
-  const int code = __builtin_ia32_movmskpd(Pair(xx + y_y >= zero)) | __builtin_ia32_movmskpd(Pair(xx + z_z >= zero)) << 2 |
-                   __builtin_ia32_movmskpd(Pair(yy + z_z >= zero)) << 4;
-  return type6::detail::kLocationTable[std::size_t(code)];
-#else
-  return type6::locate_tetrahedron(p[0], p[1], p[2]);
-#endif
-}
-
 // A direct-mapped cache of cube coefficients per thread: neighbouring rays
 // (8 x 8 pixel tiles) cross the same cubes, and computing a cube's 65
 // coefficients costs more than the rest of its visit. Tagged with the ray
@@ -74,74 +55,16 @@ int locate_tetrahedron(const Vec3& p) {
 constexpr std::size_t kCacheSlots = 512;
 std::atomic<uint64_t> next_caster_id{1};
 
-// Tetrahedron t's quadratic in the cube's local coordinates x in
-// [-1/2, 1/2]^3: q(x) = x^T M x + 2 h.x + c, M symmetric (m = m00 m11 m22
-// m01 m02 m12), c = the centre coefficient a_vQ (every tetrahedron's vertex
-// 0 is the cube centre, where λ = (1, 0, 0, 0)). With the ray's local
-// points p0, p1 of a piece, u = M p1 + h gives both the end value
-// q(p1) = p1.u + h.p1 + c and the blossom p0.u + h.p1 + c: 18
-// multiplications from 9 contiguous numbers instead of two L-table
-// barycentrics, a 10-coefficient gather and a de Casteljau step.
-struct TetQuadratic {
-  double m[6], h[3];
-};
-
-// From the 10 Bernstein–Bézier coefficients: q = λ^T A λ with A_ij the
-// coefficient at (v_i + v_j) / 2 and λ = G x + (1, 0, 0, 0), G the rows
-// ∇λ_i (entries 0, ±1, ±2), so M = G^T A G and h = G^T A e_0. One
-// instance per tetrahedron: with G and the coefficient map known at compile
-// time the zero terms drop out and ±1 factors become additions (a generic
-// loop cost about 170 instructions per conversion, as much as 3 pieces).
-template <int T>
-TetQuadratic tet_quadratic(const double* a) {
-  constexpr auto G = type6::detail::kBarycentricGradients[std::size_t(T)];
-  constexpr auto map = type6::q2::kTetrahedronCoefficients[std::size_t(T)];
-  constexpr int index[4][4] = {{0, 1, 2, 3}, {1, 4, 5, 6}, {2, 5, 7, 8}, {3, 6, 8, 9}};
-  double ag[4][3];  // A G
-#pragma GCC unroll 4
-  for (int i = 0; i < 4; ++i)
-#pragma GCC unroll 3
-    for (int e = 0; e < 3; ++e) {
-      double sum = 0;
-#pragma GCC unroll 4
-      for (int j = 0; j < 4; ++j)
-        if (G[std::size_t(j)][std::size_t(e)] != 0)
-          sum += a[map[std::size_t(index[i][j])]] * double(G[std::size_t(j)][std::size_t(e)]);
-      ag[i][e] = sum;
-    }
-  TetQuadratic q;
-  constexpr int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-#pragma GCC unroll 6
-  for (int k = 0; k < 6; ++k) {
-    double sum = 0;
-#pragma GCC unroll 4
-    for (int i = 0; i < 4; ++i)
-      if (G[std::size_t(i)][std::size_t(pairs[k][0])] != 0)
-        sum += double(G[std::size_t(i)][std::size_t(pairs[k][0])]) * ag[i][pairs[k][1]];
-    q.m[k] = sum;
-  }
-  for (int d = 0; d < 3; ++d) q.h[d] = ag[0][d];
-  return q;
-}
-
-template <std::size_t... T>
-constexpr std::array<TetQuadratic (*)(const double*), sizeof...(T)> tet_quadratic_table(std::index_sequence<T...>) {
-  return {&tet_quadratic<int(T)>...};
-}
-constexpr auto kTetQuadratic = tet_quadratic_table(std::make_index_sequence<type6::kTetrahedraPerCube>{});
-
 // A cube's coefficients, and which of its tetrahedra pass the convex hull
 // test for the iso-value last asked (bit t known: tested; bit t straddling:
-// the 10 coefficients are not all on one side of iso, and quad[t] holds its
-// quadratic). Tested when a ray first meets the tetrahedron: most of the 24
-// are never met, and only the cache lines of the quadratics written are
-// ever loaded. The tag and the test bits share the first cache line.
+// the 10 coefficients are not all on one side of iso). Tested when a ray
+// first meets the tetrahedron: most of the 24 are never met. The tag and
+// the test bits share the first cache line.
 struct alignas(64) CachedCube {
   std::size_t tag;  // cube index + 1; 0: empty
   double iso;
   uint32_t known, straddling;
   std::array<double, 65> a;
-  std::array<TetQuadratic, type6::kTetrahedraPerCube> quad;
 
   // Whether tetrahedron t passes the convex hull test for the entry's iso.
   bool straddles(int t) {
@@ -153,12 +76,8 @@ struct alignas(64) CachedCube {
         hi = std::max(hi, a[q]);
       }
       known |= bit;
-      if (lo <= iso && iso <= hi) {
-        straddling |= bit;
-        quad[std::size_t(t)] = kTetQuadratic[std::size_t(t)](a.data());
-      } else {
-        straddling &= ~bit;
-      }
+      if (lo <= iso && iso <= hi) straddling |= bit;
+      else straddling &= ~bit;
     }
     return straddling & bit;
   }
@@ -166,9 +85,7 @@ struct alignas(64) CachedCube {
 
 struct CoefficientCache {
   uint64_t owner = 0;
-  // Default-initialised: emptying a cache sets the tags only, the
-  // quadratics (1.7 KiB per entry) are written when a tetrahedron is met.
-  std::unique_ptr<CachedCube[]> entries;
+  std::vector<CachedCube> entries;
 
   // The thread's cache for ray caster `id`, emptied when the thread moves on
   // to another one. Looked up once per ray: thread_local access costs a
@@ -177,11 +94,7 @@ struct CoefficientCache {
     thread_local CoefficientCache cache;
     if (cache.owner != id) {
       cache.owner = id;
-      if (!cache.entries) cache.entries.reset(new CachedCube[kCacheSlots]);
-      for (std::size_t i = 0; i < kCacheSlots; ++i) {
-        cache.entries[i].tag = 0;
-        cache.entries[i].iso = NAN;
-      }
+      cache.entries.assign(kCacheSlots, CachedCube{});
     }
     return cache;
   }
@@ -228,6 +141,25 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   // hold iso: most rays cross only empty blocks and cubes, and six divisions
   // and a thread_local access cost as much as a short traversal.
   CoefficientCache* cache = nullptr;
+  const double* a = nullptr;
+  auto local_at = [&](const std::array<int, 3>& c, double t) {
+    return Vec3{g0[0] + t * gd[0] - (c[0] + 0.5), g0[1] + t * gd[1] - (c[1] + 0.5), g0[2] + t * gd[2] - (c[2] + 0.5)};
+  };
+  auto lambda_at = [&](const std::array<int, 3>& c, int tet, double t) {
+    const Vec3 l = local_at(c, t);
+    return type6::barycentric_in_cube(tet, l[0], l[1], l[2]);
+  };
+  // The blossom of the piece at (λ, λ') is λ·(A λ') with A the symmetric
+  // matrix of the 10 coefficients; A λ' is one de Casteljau step.
+  auto times_lambda = [](const double* coeff, const std::array<double, 4>& l, double out[4]) {
+    double b[10];
+    for (int q = 0; q < 10; ++q) b[q] = coeff[q];
+    bb::de_casteljau_to_linear<2>(b, l.data());
+    for (int q = 0; q < 4; ++q) out[q] = b[q];
+  };
+  auto dot = [](const std::array<double, 4>& l, const double b[4]) {
+    return l[0] * b[0] + l[1] * b[1] + l[2] * b[2] + l[3] * b[3];
+  };
   // The six planes (7.11) as local-coordinate pairs; their rates along the ray are fixed.
   constexpr int planes[6][3] = {{0, 1, 1}, {0, 1, -1}, {0, 2, 1}, {0, 2, -1}, {1, 2, 1}, {1, 2, -1}};
   double inverse_rate[6];
@@ -241,9 +173,8 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
       }
     }
     CachedCube& entry = cache->get(spline_, c.data(), cube, iso);
-    // The ray in local coordinates: o + t gd.
-    const double o[3] = {g0[0] - (c[0] + 0.5), g0[1] - (c[1] + 0.5), g0[2] - (c[2] + 0.5)};
-    auto local_at = [&](double t) { return Vec3{o[0] + t * gd[0], o[1] + t * gd[1], o[2] + t * gd[2]}; };
+    a = entry.a.data();
+    const Vec3 origin_local = local_at(c, 0);
     // cuts[1..6]: the six crossings, those outside (t_a, t_b) moved to t_b
     // (NaN, no crossing, too), sorted by a network of min/max pairs. Both
     // steps are branch-free: which planes a ray crosses in a cube, and in
@@ -252,7 +183,7 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     double cuts[8];
     cuts[0] = t_a;
     for (int p = 0; p < 6; ++p) {
-      const double t = -(o[planes[p][0]] + planes[p][2] * o[planes[p][1]]) * inverse_rate[p];
+      const double t = -(origin_local[planes[p][0]] + planes[p][2] * origin_local[planes[p][1]]) * inverse_rate[p];
       // t if t > t_a, else t_b, by a bit mask: GCC turns `t > t_a ? t : t_b` into a branch.
       const uint64_t keep = uint64_t(0) - uint64_t(t > t_a);
       const double after_entry =
@@ -269,7 +200,6 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
       cuts[j] = hi;
     }
     cuts[7] = t_b;
-    const double centre = entry.a[64] - iso;  // q's constant c, shifted by iso
     // The value at the end of the previous piece, reused as the next piece's
     // start (the spline is C0, and one value per point keeps roots on the
     // shared face from being lost or counted twice).
@@ -277,37 +207,35 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     for (int s = 0; s < 7 && cuts[s] < t_b; ++s) {  // the moved crossings sort to the end
       const double s0 = cuts[s], s1 = cuts[s + 1];
       if (!(s1 > s0)) continue;
-      const int tet = locate_tetrahedron(local_at(0.5 * (s0 + s1)));
+      const double mid = 0.5 * (s0 + s1);
+      const Vec3 lm = local_at(c, mid);
+      const int tet = type6::locate_tetrahedron(lm[0], lm[1], lm[2]);
       if (!entry.straddles(tet)) {  // convex hull test per tetrahedron
         carried = NAN;
         continue;
       }
+      double coeff[10];
+      for (int q = 0; q < 10; ++q) coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(tet)][std::size_t(q)]];
       // (8.7): the quadratic of the piece on [s0, s1] in Bernstein form: the
       // values w1, w2 at the ends and the blossom at (s0, s1) in the middle
       // (what the three-point form 2 w - (w1 + w2) / 2 with the midpoint
-      // value w equals), from the tetrahedron's quadratic (TetQuadratic).
-      const TetQuadratic& q = entry.quad[std::size_t(tet)];
-      const Vec3 p0 = local_at(s0), p1 = local_at(s1);
-      const double u[3] = {q.m[0] * p1[0] + q.m[3] * p1[1] + q.m[4] * p1[2] + q.h[0],
-                           q.m[3] * p1[0] + q.m[1] * p1[1] + q.m[5] * p1[2] + q.h[1],
-                           q.m[4] * p1[0] + q.m[5] * p1[1] + q.m[2] * p1[2] + q.h[2]};
-      const double k = q.h[0] * p1[0] + q.h[1] * p1[1] + q.h[2] * p1[2] + centre;
+      // value w equals, with one de Casteljau step fewer).
+      const auto l0 = lambda_at(c, tet, s0), l1 = lambda_at(c, tet, s1);
+      double a0[4], a1[4];
+      times_lambda(coeff, l1, a1);
       double w1 = carried;
       if (std::isnan(carried)) {
-        const double u0[3] = {q.m[0] * p0[0] + q.m[3] * p0[1] + q.m[4] * p0[2] + 2 * q.h[0],
-                              q.m[3] * p0[0] + q.m[1] * p0[1] + q.m[5] * p0[2] + 2 * q.h[1],
-                              q.m[4] * p0[0] + q.m[5] * p0[1] + q.m[2] * p0[2] + 2 * q.h[2]};
-        w1 = p0[0] * u0[0] + p0[1] * u0[1] + p0[2] * u0[2] + centre;
+        times_lambda(coeff, l0, a0);
+        w1 = dot(l0, a0) - iso;
       }
-      const double w2 = p1[0] * u[0] + p1[1] * u[1] + p1[2] * u[2] + k;
-      const double middle = p0[0] * u[0] + p0[1] * u[1] + p0[2] * u[2] + k;
+      const double w2 = dot(l1, a1) - iso, middle = dot(l0, a1) - iso;
       carried = w2;
       const double tau = first_root(w1, middle, w2);
       if (tau < 0) continue;
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
-      const bb::ValueGradient g = evaluate_cube_piece(entry.a, tet, local_at(hit.t), h);
+      const bb::ValueGradient g = evaluate_cube_piece(entry.a, tet, local_at(c, hit.t), h);
       const double len = std::hypot(g.gradient[0], g.gradient[1], g.gradient[2]);
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g.gradient[d] / len : 0.0;
       return true;
