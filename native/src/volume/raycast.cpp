@@ -117,7 +117,7 @@ struct CoefficientCache {
 }  // namespace
 
 SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads)
-    : spline_(spline), id_(next_caster_id++) {
+    : spline_(spline), domain_min_(spline.domain_min()), id_(next_caster_id++) {
   const CubeRanges r = coefficient_ranges(spline, threads);
   ranges_ = detail::range_bricks(spline.num_cubes(), r.min, r.max);
 }
@@ -127,7 +127,8 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");
   RayHit hit;
   const auto n = spline_.num_cubes();
-  const Vec3 lo = spline_.domain_min(), h = spline_.spacing();
+  const Vec3& lo = domain_min_;
+  const Vec3& h = spline_.spacing();
   // Grid coordinates: cube c spans [c, c + 1] on each axis.
   double g0[3], gd[3], t_in = 0, t_out = t_max;
   for (int a = 0; a < 3; ++a) {
