@@ -335,7 +335,7 @@ class NodeCoder {
   // takes the mixer out of all but the warm-up decisions: decode -14 %
   // instructions on bunny00 for +0.005 bpv (mean payload 1.5449 -> 1.5501).
   // Format 3 trusts the main model after 5 decisions instead of 20: -7.5 %
-  // decode instructions on lion-head for +0.011 bpv (1.5502 -> 1.5614).
+  // decode instructions on lion-head for +0.011 bpv (1.5502 -> 1.5613).
   static constexpr uint8_t kConfidentAfter = 5;
   static bool confident(const Counter& c) { return c.n >= kConfidentAfter; }
   // Codes with one counter's P(1) (16 bits) as the P(0) of the range coder (11 bits).
