@@ -17,11 +17,6 @@ merged table. Nothing is computed here beyond picking the numbers out.
 import argparse
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 
 SPEEDS = ("encode M tri/s", "decode M tri/s", "context enc / dec M tri/s", "Draco enc / dec M tri/s")
 
@@ -83,6 +78,10 @@ def main():
             print("| " + " | ".join(row[key] for key in header) + " |")
     if not args.out:
         return
+    import matplotlib  # only for the picture: --table works without it
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     names = [r["mesh"] for r in rows]
     x = range(len(rows))
     width = 0.27
