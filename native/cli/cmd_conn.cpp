@@ -9,8 +9,6 @@
 namespace surfvol::cli {
 namespace {
 
-const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
-
 int run_conn_encode(Args args) {
   const bool as_json = args.flag("--json");
   SvcOptions options;
@@ -21,7 +19,7 @@ int run_conn_encode(Args args) {
   if (const auto o = args.choice("--length-order", {"preorder", "inorder", "postorder", "level_order"}))
     options.stream.length_order = strip_node_order_named(*o);
   if (const auto t = args.choice("--traversal", {"preorder", "postorder"}))
-    options.stream.traversal = *t == "preorder" ? StripTraversal::Preorder : StripTraversal::Postorder;
+    options.stream.traversal = strip_traversal_named(*t);
   if (const auto b = args.integer("--position-bits", 0)) {
     if (*b > 31) throw UsageError("--position-bits must be a whole number in 0..31, got '" + std::to_string(*b) + "'");
     options.position_bits = *b;
@@ -50,7 +48,7 @@ int run_conn_encode(Args args) {
               {"nodes", e.encoding.tree.num_nodes()},
               {"splits", e.encoding.tree.splits.size()},
               {"coder", connectivity_coder_name(options.stream.coder)},
-              {"traversal", traversal_name(options.stream.traversal)},
+              {"traversal", strip_traversal_name(options.stream.traversal)},
               {"position_bits", options.position_bits},
               {"bits",
                {{"header", e.sizes.header_bits},
@@ -97,7 +95,7 @@ int run_conn_decode(Args args) {
               {"vertices", c.connectivity.num_vertices},
               {"triangles", c.connectivity.triangles.size() / 3},
               {"coder", connectivity_coder_name(c.coder)},
-              {"traversal", traversal_name(c.traversal)},
+              {"traversal", strip_traversal_name(c.traversal)},
               {"position_bits", c.position_bits},
               {"seconds", {{"decode", t_decode}, {"write", t_write}}}};
   if (as_json)

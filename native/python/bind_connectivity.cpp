@@ -7,15 +7,9 @@
 namespace surfvol::bind {
 namespace {
 
-StripTraversal parse_traversal(const std::string& s) {
-  if (s == "preorder") return StripTraversal::Preorder;
-  if (s == "postorder") return StripTraversal::Postorder;
-  throw InvalidInput("traversal must be 'preorder' or 'postorder', got '" + s + "'");
-}
-
 ConnectivityStreamOptions stream_options(const std::string& coder, const std::string& traversal,
                                          const std::string& tree_code, const std::string& length_order) {
-  return {connectivity_coder_named(coder), parse_traversal(traversal), strip_tree_code_named(tree_code),
+  return {connectivity_coder_named(coder), strip_traversal_named(traversal), strip_tree_code_named(tree_code),
           strip_node_order_named(length_order)};
 }
 
@@ -199,7 +193,7 @@ vertex_order to match decode_connectivity.)");
         if (!c.positions.empty()) vertices = to_numpy(std::move(c.positions), {n, 3});
         py::dict info;
         info["coder"] = connectivity_coder_name(c.coder);
-        info["traversal"] = c.traversal == StripTraversal::Preorder ? "preorder" : "postorder";
+        info["traversal"] = strip_traversal_name(c.traversal);
         info["position_bits"] = c.position_bits;
         info["num_vertices"] = c.connectivity.num_vertices;
         const auto m_ = py::ssize_t(c.connectivity.triangles.size() / 3);

@@ -21,10 +21,6 @@ constexpr ConnectivityCoder kCoders[] = {ConnectivityCoder::Fixed, ConnectivityC
                                          ConnectivityCoder::Arithmetic};
 constexpr StripTraversal kTraversals[] = {StripTraversal::Preorder, StripTraversal::Postorder};
 
-std::string name(ConnectivityCoder c) {
-  return c == ConnectivityCoder::Fixed ? "FIXED" : c == ConnectivityCoder::Huffman ? "HC" : "F&AC";
-}
-
 std::size_t payload_bits(const StripTree& t, ConnectivityCoder coder, StripTraversal order = StripTraversal::Preorder) {
   ConnectivityStreamSizes sizes;
   write_connectivity_stream(t, {coder, order}, &sizes);
@@ -43,7 +39,7 @@ TEST(ConnectivityStream, RoundTripOnEverySharedMeshForEveryCoderAndDecoder) {
       for (StripTraversal order : kTraversals) {
         const std::vector<uint8_t> stream = write_connectivity_stream(e.tree, {coder, order});
         EXPECT_TRUE(same_connectivity(m.view(), e, decode_connectivity_stream(stream)))
-            << path << " " << name(coder) << (order == StripTraversal::Preorder ? " preorder" : " postorder");
+            << path << " " << connectivity_coder_name(coder) << " " << strip_traversal_name(order);
       }
   }
 }

@@ -31,8 +31,8 @@ ConnectivityStreamOptions separate(Variant v, StripNodeOrder order) {
 }
 
 std::string describe(Variant v, StripNodeOrder order) {
-  return std::string(strip_tree_code_name(v.tree_code)) + (v.traversal == StripTraversal::Preorder ? " pre" : " post") +
-         ", lengths " + strip_node_order_name(order);
+  return std::string(strip_tree_code_name(v.tree_code)) + " " + strip_traversal_name(v.traversal) + ", lengths " +
+         strip_node_order_name(order);
 }
 
 }  // namespace

@@ -148,8 +148,10 @@ enum class StripNodeOrder : uint8_t { Preorder = 0, Inorder = 1, Postorder = 2, 
 // node and 0 per missing child; preorder traversal only).
 enum class StripTreeCode : uint8_t { Letters = 0, Zaks = 1 };
 
-// "letters", "zaks" and "preorder", "inorder", "postorder", "level_order";
-// the parsers throw InvalidInput listing the names.
+// "preorder", "postorder"; "letters", "zaks"; and "preorder", "inorder",
+// "postorder", "level_order"; the parsers throw InvalidInput listing the names.
+const char* strip_traversal_name(StripTraversal traversal);
+StripTraversal strip_traversal_named(const std::string& name);
 const char* strip_tree_code_name(StripTreeCode code);
 StripTreeCode strip_tree_code_named(const std::string& name);
 const char* strip_node_order_name(StripNodeOrder order);

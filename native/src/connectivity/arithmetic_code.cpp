@@ -19,60 +19,49 @@ namespace {
 
 class ArithmeticNodeReader final : public StripNodeReader {
  public:
-  ArithmeticNodeReader(std::span<const uint8_t> payload, StripTraversal order) : rc_(payload), order_(order) {}
+  ArithmeticNodeReader(std::span<const uint8_t> payload, StripTraversal order) : bits_(payload), order_(order) {}
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
     StripNodeSymbol s;
     s.length = 1;
-    while (s.length <= max_length && bit()) ++s.length;
+    while (s.length <= max_length && bits_.get()) ++s.length;
     if (s.length > max_length)
       fail_node(order_, index, "strip length above " + std::to_string(max_length) + " (triangles left)");
     if (s.length == 1) {
-      const bool left = bit();
-      const bool right = bit();
+      const bool left = bits_.get();
+      const bool right = bits_.get();
       s.children = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
-    } else if (bit()) {
+    } else if (bits_.get()) {
       s.children = strip_children::S;
     } else {
       s.children = s.length % 2 == 0 ? strip_children::R : strip_children::L;
     }
-    if (rc_.exhausted()) fail_node(order_, index, "the arithmetic-coded payload ends inside this node");
+    if (bits_.exhausted()) fail_node(order_, index, "the arithmetic-coded payload ends inside this node");
     return s;
   }
 
  private:
-  RangeDecoder rc_;
+  HistoryBitReader bits_;
   StripTraversal order_;
-  HistoryModel m_;
 
-  bool bit() {
-    const bool b = rc_.decode(m_.model());
-    m_.push(b);
-    return b;
-  }
 };
 
 }  // namespace
 
 CodedNodes encode_nodes_arithmetic(std::span<const uint32_t> lengths, std::span<const uint8_t> children) {
-  RangeEncoder rc;
-  HistoryModel m;
-  auto put = [&](bool bit) {
-    rc.encode(m.model(), bit);
-    m.push(bit);
-  };
+  HistoryBitWriter bits;
   for (std::size_t i = 0; i < lengths.size(); ++i) {
     const uint32_t s = lengths[i];
-    for (uint32_t k = 0; k < s; ++k) put(k + 1 < s);  // unary length, as FIXED
+    for (uint32_t k = 0; k < s; ++k) bits.put(k + 1 < s);  // unary length, as FIXED
     const uint8_t c = children[i];
     if (s == 1) {
-      put(c & strip_children::left_bit);
-      put(c & strip_children::right_bit);
+      bits.put(c & strip_children::left_bit);
+      bits.put(c & strip_children::right_bit);
     } else {
-      put(c == strip_children::S);
+      bits.put(c == strip_children::S);
     }
   }
-  return payload_only(rc.finish());
+  return payload_only(bits.finish());
 }
 
 std::unique_ptr<StripNodeReader> arithmetic_node_reader(std::span<const uint8_t> payload, StripTraversal order) {

@@ -111,6 +111,7 @@ namespace {
 
 constexpr const char* kCoderNames[] = {"fixed",   "huffman",  "arithmetic",        "tree_first",
                                        "context", "separate", "tree_first_cleared"};
+constexpr const char* kTraversalNames[] = {"preorder", "postorder"};
 constexpr const char* kTreeCodeNames[] = {"letters", "zaks"};
 constexpr const char* kNodeOrderNames[] = {"preorder", "inorder", "postorder", "level_order"};
 
@@ -134,6 +135,10 @@ Enum named(const std::string& name, const char* const (&names)[N], const char* w
 const char* connectivity_coder_name(ConnectivityCoder coder) { return name_of(coder, kCoderNames); }
 ConnectivityCoder connectivity_coder_named(const std::string& name) {
   return named<ConnectivityCoder>(name, kCoderNames, "coder");
+}
+const char* strip_traversal_name(StripTraversal traversal) { return name_of(traversal, kTraversalNames); }
+StripTraversal strip_traversal_named(const std::string& name) {
+  return named<StripTraversal>(name, kTraversalNames, "traversal");
 }
 const char* strip_tree_code_name(StripTreeCode code) { return name_of(code, kTreeCodeNames); }
 StripTreeCode strip_tree_code_named(const std::string& name) {

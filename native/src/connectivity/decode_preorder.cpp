@@ -42,6 +42,9 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
   node_first.reserve(layout.num_nodes);
   node_length.reserve(layout.num_nodes);
   node_children.reserve(layout.num_nodes);
+  // The output order is the creation order: removed triangles and strips as they are made.
+  std::vector<TriangleRun> runs;
+  runs.reserve(layout.num_nodes + layout.components.size());
   std::size_t splits_used = 0;
   std::vector<Frame> frames;
 
@@ -52,6 +55,7 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
     if (component.closed && mesh.num_triangles() >= layout.num_triangles)
       fail_node(order, node, "more triangles than the header's " + std::to_string(layout.num_triangles));
     const uint32_t removed = component.closed ? mesh.reserve_triangle() : 0;
+    if (component.closed) runs.push_back({removed, 1});
     const std::size_t boundary_before = mesh.boundary_halfedges();
     // Reads the next node of this component and creates its strip.
     auto read_node = [&]() {
@@ -70,6 +74,7 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
       f.children = s.children;
       node_first.push_back(f.first);
       node_length.push_back(s.length);
+      runs.push_back({f.first, s.length});
       node_children.push_back(s.children);
       if (progress && (node & 0xffff) == 0xffff && !progress(double(node) / double(layout.num_nodes)))
         throw Cancelled();
@@ -149,17 +154,6 @@ DecodedConnectivity decode_preorder(const StripStreamLayout& layout, StripNodeRe
   if (mesh.num_triangles() != layout.num_triangles)
     throw ParseError("invalid connectivity code: " + std::to_string(mesh.num_triangles()) +
                      " triangles decoded, the header says " + std::to_string(layout.num_triangles));
-  // The triangles were created in output order: the removed triangles and the strips.
-  std::vector<TriangleRun> runs;
-  runs.reserve(node_first.size() + layout.components.size());
-  std::size_t strip = 0;
-  for (uint32_t t = 0; t < mesh.num_triangles();)
-    if (strip < node_first.size() && node_first[strip] == t) {
-      runs.push_back({t, node_length[strip]});
-      t += node_length[strip++];
-    } else {
-      runs.push_back({t++, 1});
-    }
   return finish_decoding(layout, mesh, runs, node_first);
 }
 

@@ -16,8 +16,10 @@
 
 namespace surfvol::detail {
 
-inline int32_t next_halfedge(int32_t h) { return h % 3 == 2 ? h - 2 : h + 1; }
-inline int32_t prev_halfedge(int32_t h) { return h % 3 == 0 ? h + 2 : h - 1; }
+// The next and previous half-edge in h's triangle (h >= 0: the unsigned
+// remainder is cheaper, and the decoders turn around vertices at every corner).
+inline int32_t next_halfedge(int32_t h) { return uint32_t(h) % 3 == 2 ? h - 2 : h + 1; }
+inline int32_t prev_halfedge(int32_t h) { return uint32_t(h) % 3 == 0 ? h + 2 : h - 1; }
 
 struct HalfedgeTable {
   std::vector<int32_t> twin;     // 3m, -1 on the boundary

@@ -136,4 +136,36 @@ class RangeDecoder {
   }
 };
 
+// A bit stream through the range coder with the history contexts: F&AC's
+// bits, and the tree bits and unary offsets of tree first and of the
+// separate streams.
+class HistoryBitWriter {
+ public:
+  void put(bool bit) {
+    rc_.encode(m_.model(), bit);
+    m_.push(bit);
+  }
+  std::vector<uint8_t> finish() { return rc_.finish(); }
+
+ private:
+  RangeEncoder rc_;
+  HistoryModel m_;
+};
+
+class HistoryBitReader {
+ public:
+  explicit HistoryBitReader(std::span<const uint8_t> bytes) : rc_(bytes) {}
+  bool get() {
+    const bool bit = rc_.decode(m_.model());
+    m_.push(bit);
+    return bit;
+  }
+  // True once the input ran out (see RangeDecoder::exhausted).
+  bool exhausted() const { return rc_.exhausted(); }
+
+ private:
+  RangeDecoder rc_;
+  HistoryModel m_;
+};
+
 }  // namespace surfvol::detail

@@ -23,45 +23,19 @@ using detail::shape_of;
 using detail::TreeNodes;
 using detail::TreeShape;
 
-// A bit stream through the range coder with F&AC's history contexts.
-class ArithmeticBits {
- public:
-  void put(bool bit) {
-    rc_.encode(m_.model(), bit);
-    m_.push(bit);
-  }
-  std::vector<uint8_t> finish() { return rc_.finish(); }
-
- private:
-  detail::RangeEncoder rc_;
-  detail::HistoryModel m_;
-};
-
-class ArithmeticBitReader {
- public:
-  explicit ArithmeticBitReader(std::span<const uint8_t> bytes) : rc_(bytes) {}
-  bool get() {
-    const bool bit = rc_.decode(m_.model());
-    m_.push(bit);
-    return bit;
-  }
-  bool exhausted() const { return rc_.exhausted(); }
-
- private:
-  detail::RangeDecoder rc_;
-  detail::HistoryModel m_;
-};
+using detail::HistoryBitReader;
+using detail::HistoryBitWriter;
 
 // The lengths in `order` (node numbers of the sequence), each in unary: s - 1 ones and a zero.
 std::vector<uint8_t> unary_lengths(std::span<const uint32_t> lengths, const std::vector<uint32_t>& order) {
-  ArithmeticBits coder;
+  HistoryBitWriter coder;
   for (uint32_t v : order)
     for (uint32_t k = 0; k < lengths[v]; ++k) coder.put(k + 1 < lengths[v]);
   return coder.finish();
 }
 
 std::vector<uint8_t> child_letters(std::span<const uint8_t> children) {
-  ArithmeticBits coder;
+  HistoryBitWriter coder;
   for (uint8_t c : children) {
     coder.put(c & strip_children::left_bit);
     coder.put(c & strip_children::right_bit);
@@ -72,7 +46,7 @@ std::vector<uint8_t> child_letters(std::span<const uint8_t> children) {
 // Zaks: preorder of the completed tree, 1 for a node, 0 for each missing
 // child (also a split's right child). `raw` counts the symbols.
 std::vector<uint8_t> zaks_sequence(const TreeShape& shape, std::size_t* raw = nullptr) {
-  ArithmeticBits coder;
+  HistoryBitWriter coder;
   std::vector<int32_t> stack;
   std::size_t symbols = 0;
   for (uint32_t root : shape.roots) {
@@ -140,7 +114,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
 
     children_.assign(n, strip_children::E);
     const TreeNodes nodes = detail::tree_nodes(children_, layout.splits, layout.components, traversal_);
-    ArithmeticBitReader tree(tree_bytes);
+    HistoryBitReader tree(tree_bytes);
     const TreeShape shape = tree_code == StripTreeCode::Zaks ? read_zaks(tree, nodes) : read_letters(tree, nodes);
     if (tree.exhausted()) detail::fail_node(traversal_, n - 1, "the tree stream ends inside the tree");
     read_lengths(length_bytes, node_order(shape, StripNodeOrder(codes & 15)), strip_triangles);
@@ -158,7 +132,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
   std::vector<uint8_t> children_;
   std::vector<uint32_t> lengths_;
 
-  TreeShape read_letters(ArithmeticBitReader& bits, const TreeNodes& nodes) {
+  TreeShape read_letters(HistoryBitReader& bits, const TreeNodes& nodes) {
     for (uint8_t& c : children_) {
       const bool left = bits.get();
       const bool right = bits.get();
@@ -168,7 +142,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
   }
 
   // Preorder numbers the nodes as the 1s come; a split's right child is a 0.
-  TreeShape read_zaks(ArithmeticBitReader& bits, const TreeNodes& nodes) {
+  TreeShape read_zaks(HistoryBitReader& bits, const TreeNodes& nodes) {
     const std::size_t n = children_.size();
     TreeShape shape{std::vector<int32_t>(n, kNoChild), std::vector<int32_t>(n, kNoChild), {}};
     struct Slot {
@@ -211,7 +185,7 @@ class SeparateNodeReader final : public detail::StripNodeReader {
 
   void read_lengths(std::span<const uint8_t> bytes, const std::vector<uint32_t>& order, std::size_t triangles) {
     lengths_.assign(children_.size(), 0);
-    ArithmeticBitReader bits(bytes);
+    HistoryBitReader bits(bytes);
     std::size_t left = triangles;  // for the nodes from here on, at least 1 each
     for (std::size_t k = 0; k < order.size(); ++k) {
       const std::size_t max_length = left - (order.size() - 1 - k);

@@ -149,7 +149,7 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const Tria
   auto visit = [&](int32_t x, bool incoming_boundary) {
     label[std::size_t(x)] = id;
     for (int side = 0; side < (incoming_boundary ? 2 : 1); ++side) {
-      const int32_t neighbour = label[std::size_t(side == 0 ? next_in_triangle(x) : prev_in_triangle(x))];
+      const int32_t neighbour = label[std::size_t(side == 0 ? next_halfedge(x) : prev_halfedge(x))];
       if (neighbour < 0) continue;  // numbered later; it will see this edge
       if (neighbour == id || seen_from[std::size_t(neighbour)] == id) {
         if (result.bad_triangle < 0) {
@@ -167,13 +167,13 @@ VertexLabels label_vertices(std::span<const int32_t> twins, std::span<const Tria
     seen_from.push_back(-1);
     int32_t x = c;
     do {
-      const int32_t after = twins[std::size_t(prev_in_triangle(x))];
+      const int32_t after = twins[std::size_t(prev_halfedge(x))];
       visit(x, after < 0);
       x = after;
     } while (x >= 0 && x != c);
     if (x < 0)
       for (int32_t t = twins[std::size_t(c)]; t >= 0; t = twins[std::size_t(x)]) {
-        x = next_in_triangle(t);
+        x = next_halfedge(t);
         visit(x, false);
       }
     return id++;

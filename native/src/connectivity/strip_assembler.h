@@ -5,10 +5,11 @@
 // Triangle i of a strip created at triangle `first` is triangle first + i;
 // its half-edge 0 is the entry edge, 1 the edge after it, 2 the one before
 // (corner 0 is where the entry edge starts), exactly as the encoder emits
-// them; half-edge k of triangle t has the id 3 t + k (ids 4 t + k would
-// save the remainders by 3, but only 1 % of the decoding instructions, for a
-// third more memory). Of the leading triangle, half-edge 1 is the left
-// leading edge and 2 the right one. Boundary half-edges are kept in doubly linked loops (in the
+// them; half-edge k of triangle t has the id 3 t + k, as in
+// halfedge_table.h (ids 4 t + k would save the remainders by 3, but only
+// 1 % of the decoding instructions, for a third more memory). Of the
+// leading triangle, half-edge 1 is the left leading edge and 2 the right
+// one. Boundary half-edges are kept in doubly linked loops (in the
 // triangles' orientation), so that gluing two of them and walking along a
 // boundary are O(1).
 #pragma once
@@ -17,13 +18,12 @@
 #include <span>
 #include <vector>
 
+#include "connectivity/halfedge_table.h"
+
 namespace surfvol::detail {
 
 inline int32_t halfedge_of(uint32_t triangle, int k) { return int32_t(3 * triangle) + k; }
 inline uint32_t triangle_of(int32_t h) { return uint32_t(h) / 3; }
-// The next and previous half-edge of a triangle (h >= 0).
-inline int32_t next_in_triangle(int32_t h) { return uint32_t(h) % 3 == 2 ? h - 2 : h + 1; }
-inline int32_t prev_in_triangle(int32_t h) { return uint32_t(h) % 3 == 0 ? h + 2 : h - 1; }
 
 inline int32_t strip_gate(uint32_t first) { return halfedge_of(first, 0); }
 inline int32_t strip_left_leading(uint32_t first, uint32_t length) { return halfedge_of(first + length - 1, 1); }

@@ -12,7 +12,6 @@
 
 namespace surfvol::detail {
 
-
 struct StripNodeSymbol {
   uint32_t length = 0;
   uint8_t children = 0;
@@ -95,8 +94,6 @@ inline std::string node_problem(uint32_t length, uint8_t children, const Subtree
          " boundary edges would be left, at least 3 are needed)";
 }
 
-inline const char* traversal_name(StripTraversal t) { return t == StripTraversal::Preorder ? "preorder" : "postorder"; }
-
 // The end of both decoders: numbers the vertices along `order` (the strips
 // and removed triangles in output order), checks that the result is simplicial and has the
 // header's vertex count. node_first: first triangle of each node (stream
@@ -105,7 +102,7 @@ DecodedConnectivity finish_decoding(const StripStreamLayout& layout, StripAssemb
                                     std::span<const TriangleRun> order, std::span<const uint32_t> node_first);
 
 [[noreturn]] inline void fail_node(StripTraversal traversal, std::size_t node, const std::string& what) {
-  throw ParseError("invalid connectivity code at node " + std::to_string(node) + " (" + traversal_name(traversal) +
+  throw ParseError("invalid connectivity code at node " + std::to_string(node) + " (" + strip_traversal_name(traversal) +
                    "): " + what);
 }
 

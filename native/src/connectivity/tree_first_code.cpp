@@ -26,26 +26,27 @@ namespace surfvol {
 namespace detail {
 namespace {
 
-bool read_bit(RangeDecoder& rc, HistoryModel& m) {
-  const bool b = rc.decode(m.model());
-  m.push(b);
-  return b;
+// An offset among `count` legal lengths in truncated unary: no end mark
+// after the last one.
+void put_offset(HistoryBitWriter& bits, uint32_t offset, uint32_t count) {
+  for (uint32_t k = 0; k < offset; ++k) bits.put(true);
+  if (offset + 1 < count) bits.put(false);
 }
 
-// A node's length from its offset in `set` (truncated unary); names the
-// node if the set is empty (`rule` says why), the payload ends or the length
-// is above the triangles left.
-uint32_t read_length(const LegalSet& set, RangeDecoder& rc, HistoryModel& m, StripTraversal order, std::size_t index,
+// A node's length from its offset in `set` (as put_offset writes it);
+// names the node if the set is empty (`rule` says why), the payload ends or
+// the length is above the triangles left.
+uint32_t read_length(const LegalSet& set, HistoryBitReader& bits, StripTraversal order, std::size_t index,
                      std::size_t max_length, const char* rule) {
   const uint32_t count = set.count();
   if (count == 0) fail_node(order, index, std::string("no strip length is legal here (") + rule + ")");
   uint32_t offset = 0;
-  while (offset + 1 < count && read_bit(rc, m)) {
+  while (offset + 1 < count && bits.get()) {
     ++offset;
-    if (rc.exhausted()) break;  // a run of ones past the input: bounded by the payload
+    if (bits.exhausted()) break;  // a run of ones past the input: bounded by the payload
   }
   const uint32_t length = set.length(offset);
-  if (rc.exhausted()) fail_node(order, index, "the tree-first payload ends inside this node");
+  if (bits.exhausted()) fail_node(order, index, "the tree-first payload ends inside this node");
   if (length > max_length)
     fail_node(order, index, "strip length " + std::to_string(length) + " above " + std::to_string(max_length) +
                                 " (triangles left)");
@@ -55,30 +56,27 @@ uint32_t read_length(const LegalSet& set, RangeDecoder& rc, HistoryModel& m, Str
 class TreeFirstNodeReader final : public StripNodeReader {
  public:
   TreeFirstNodeReader(std::span<const uint8_t> payload, const StripStreamLayout& layout, bool no_valence_three)
-      : rc_(payload), layout_(layout.components, layout.splits), no_valence_three_(no_valence_three) {}
+      : bits_(payload), layout_(layout.components, layout.splits), no_valence_three_(no_valence_three) {}
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
     constexpr StripTraversal order = StripTraversal::Postorder;
     if (layout_.starts_component(index)) subtrees_.new_component();
-    const bool left = bit(), right = bit();
+    const bool left = bits_.get(), right = bits_.get();
     const auto c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
     LegalSet set;
     if (!subtrees_.open(c, right && layout_.is_split(index), layout_.closed_root(index), set))
       fail_node(order, index, "a child bit names a submesh that was not decoded");
     set.no_valence_three = no_valence_three_;
-    const uint32_t length = read_length(set, rc_, m_, order, index, max_length, "Theorem 4.2 (i)");
+    const uint32_t length = read_length(set, bits_, order, index, max_length, "Theorem 4.2 (i)");
     subtrees_.close(length);
     return {length, c};
   }
 
  private:
-  RangeDecoder rc_;
-  HistoryModel m_;
+  HistoryBitReader bits_;
   PostorderLayout layout_;
   SubtreeStack subtrees_;
   bool no_valence_three_;
-
-  bool bit() { return read_bit(rc_, m_); }
 };
 
 // Visits the nodes of a valid postorder sequence with their legal sets.
@@ -149,18 +147,18 @@ class TreeFirstPreorderReader final : public StripNodeReader {
  public:
   // Reads the whole tree: the sets need every subtree's size.
   TreeFirstPreorderReader(std::span<const uint8_t> payload, const StripStreamLayout& layout)
-      : rc_(payload), children_(layout.num_nodes) {
+      : bits_(payload), children_(layout.num_nodes) {
     for (uint8_t& c : children_) {
-      const bool left = bit(), right = bit();
+      const bool left = bits_.get(), right = bits_.get();
       c = uint8_t((left ? strip_children::left_bit : 0) | (right ? strip_children::right_bit : 0));
     }
-    if (rc_.exhausted()) fail_node(kOrder, layout.num_nodes - 1, "the tree-first payload ends inside the tree");
+    if (bits_.exhausted()) fail_node(kOrder, layout.num_nodes - 1, "the tree-first payload ends inside the tree");
     const TreeNodes nodes = tree_nodes(children_, layout.splits, layout.components, kOrder);
     sets_.emplace(shape_of(nodes), nodes.split);
   }
 
   StripNodeSymbol next(std::size_t index, std::size_t max_length) override {
-    const uint32_t length = read_length(sets_->at(index, children_[index]), rc_, m_, kOrder, index, max_length,
+    const uint32_t length = read_length(sets_->at(index, children_[index]), bits_, kOrder, index, max_length,
                                         "Theorem 4.2 (i) at an ancestor");
     sets_->sent(index, length);
     return {length, children_[index]};
@@ -168,49 +166,35 @@ class TreeFirstPreorderReader final : public StripNodeReader {
 
  private:
   static constexpr StripTraversal kOrder = StripTraversal::Preorder;
-  RangeDecoder rc_;
-  HistoryModel m_;
+  HistoryBitReader bits_;
   std::vector<uint8_t> children_;
   std::optional<TopDownSets> sets_;
-
-  bool bit() { return read_bit(rc_, m_); }
 };
 
 }  // namespace
 
 CodedNodes encode_nodes_tree_first(const StripSequence& post, const std::vector<StripTree::Component>& components,
                                    bool no_valence_three) {
-  RangeEncoder rc;
-  HistoryModel m;
-  auto put = [&](bool bit) {
-    rc.encode(m.model(), bit);
-    m.push(bit);
-  };
+  HistoryBitWriter bits;
   for_each_legal_set(post, components, [&](std::size_t i, LegalSet set) {
     set.no_valence_three = no_valence_three;
-    put(set.children & strip_children::left_bit);
-    put(set.children & strip_children::right_bit);
+    bits.put(set.children & strip_children::left_bit);
+    bits.put(set.children & strip_children::right_bit);
     const uint32_t offset = set.offset(post.lengths[i]), count = set.count();
     if (offset >= count)
       throw InvalidInput("strip tree node " + std::to_string(i) + " (postorder) has length " +
                          std::to_string(post.lengths[i]) + ", which needs a valence-3 vertex");
-    for (uint32_t k = 0; k < offset; ++k) put(true);
-    if (offset + 1 < count) put(false);  // truncated unary: no end mark after the last legal value
+    put_offset(bits, offset, count);
   });
-  return payload_only(rc.finish());
+  return payload_only(bits.finish());
 }
 
 CodedNodes encode_nodes_tree_first_preorder(const StripSequence& pre, const std::vector<StripTree::Component>& components,
                                             std::size_t* one_choice) {
-  RangeEncoder rc;
-  HistoryModel m;
-  auto put = [&](bool bit) {
-    rc.encode(m.model(), bit);
-    m.push(bit);
-  };
+  HistoryBitWriter bits;
   for (const uint8_t c : pre.children) {
-    put(c & strip_children::left_bit);
-    put(c & strip_children::right_bit);
+    bits.put(c & strip_children::left_bit);
+    bits.put(c & strip_children::right_bit);
   }
   const TreeNodes nodes = tree_nodes(pre.children, pre.splits, components, StripTraversal::Preorder);
   TopDownSets sets(shape_of(nodes), nodes.split);
@@ -223,12 +207,11 @@ CodedNodes encode_nodes_tree_first_preorder(const StripSequence& pre, const std:
       throw InvalidInput("strip tree node " + std::to_string(x) + " (preorder): length " + std::to_string(length) +
                          " outside the set known top-down");
     free += count == 1;
-    for (uint32_t k = 0; k < offset; ++k) put(true);
-    if (offset + 1 < count) put(false);
+    put_offset(bits, offset, count);
     sets.sent(x, length);
   }
   if (one_choice) *one_choice = free;
-  return payload_only(rc.finish());
+  return payload_only(bits.finish());
 }
 
 std::unique_ptr<StripNodeReader> tree_first_preorder_node_reader(std::span<const uint8_t> payload,

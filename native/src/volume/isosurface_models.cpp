@@ -144,10 +144,14 @@ class ModelIsosurface {
  private:
   int64_t node_index(int64_t i, int64_t j, int64_t k) const { return i + nodes_[0] * (j + nodes_[1] * k); }
 
+  std::array<int64_t, 3> node_indices(int64_t n) const {
+    return {n % nodes_[0], (n / nodes_[0]) % nodes_[1], n / (nodes_[0] * nodes_[1])};
+  }
+
   Vec3 node_position(int64_t n) const {
-    const int64_t index[3] = {n % nodes_[0], (n / nodes_[0]) % nodes_[1], n / (nodes_[0] * nodes_[1])};
+    const std::array<int64_t, 3> index = node_indices(n);
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[std::size_t(a)] = coordinates_[std::size_t(a)][std::size_t(index[a])];
+    for (int a = 0; a < 3; ++a) p[std::size_t(a)] = coordinates_[std::size_t(a)][std::size_t(index[std::size_t(a)])];
     return p;
   }
 
@@ -186,16 +190,20 @@ class ModelIsosurface {
         const auto& c = kTetCases[std::size_t(mask)];
         for (int t = 0; t < c.triangles; ++t) {
           for (const auto& [u, w] : c.corners[std::size_t(t)]) {
-            // Kuhn edges join corners one of which is a bit subset of the other.
-            const int a = tet[std::size_t(u)], b = tet[std::size_t(w)];
-            const int low = a & b, high = a | b;
-            out.push_back(uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low));
+            out.push_back(edge_key(corner, tet[std::size_t(u)], tet[std::size_t(w)]));
           }
         }
       }
     }
     active_cells_ += active;
     cap_triangles_ += caps;
+  }
+
+  // The key of the Kuhn edge between cell corners a and b (one is a bit
+  // subset of the other): its lower node and direction bits.
+  static uint64_t edge_key(const std::array<int64_t, 8>& corner, int a, int b) {
+    const int low = a & b, high = a | b;
+    return uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low);
   }
 
   // Caps on the domain faces of cell `cell`: per face triangle, the part
@@ -211,11 +219,7 @@ class ModelIsosurface {
         for (int m = 0; m < 3; ++m) in[m] = (inside >> tri[std::size_t(m)] & 1) != 0;
         emitted += detail::clip_cap_triangle(
             in, [&](int m) { return uint64_t(corner[std::size_t(tri[std::size_t(m)])]) << 3; },
-            [&](int m, int n) {
-              const int a = tri[std::size_t(m)], b = tri[std::size_t(n)], low = a & b, high = a | b;
-              return uint64_t(corner[std::size_t(low)]) << 3 | uint64_t(high ^ low);
-            },
-            out);
+            [&](int m, int n) { return edge_key(corner, tri[std::size_t(m)], tri[std::size_t(n)]); }, out);
       }
     }
     return emitted;
@@ -228,9 +232,10 @@ class ModelIsosurface {
     const int d = int(key & 7);
     if (d == 0) {
       const Vec3 p = node_position(low);
-      const int64_t index[3] = {low % nodes_[0], (low / nodes_[0]) % nodes_[1], low / (nodes_[0] * nodes_[1])};
+      const std::array<int64_t, 3> index = node_indices(low);
       double outward[3];
-      for (int c = 0; c < 3; ++c) outward[c] = index[c] == 0 ? -1.0 : index[c] == nodes_[c] - 1 ? 1.0 : 0.0;
+      for (int c = 0; c < 3; ++c)
+        outward[c] = index[std::size_t(c)] == 0 ? -1.0 : index[std::size_t(c)] == nodes_[std::size_t(c)] - 1 ? 1.0 : 0.0;
       const double length = std::hypot(outward[0], outward[1], outward[2]);
       for (int c = 0; c < 3; ++c) {
         position[c] = p[std::size_t(c)];

@@ -195,9 +195,9 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     constexpr int network[12][2] = {{1, 6}, {2, 4}, {3, 5}, {2, 3}, {4, 5}, {1, 4},
                                     {3, 6}, {1, 2}, {3, 4}, {5, 6}, {2, 3}, {4, 5}};
     for (const auto& [i, j] : network) {
-      const double lo = std::min(cuts[i], cuts[j]), hi = std::max(cuts[i], cuts[j]);
-      cuts[i] = lo;
-      cuts[j] = hi;
+      const double first = std::min(cuts[i], cuts[j]), second = std::max(cuts[i], cuts[j]);
+      cuts[i] = first;
+      cuts[j] = second;
     }
     cuts[7] = t_b;
     // The value at the end of the previous piece, reused as the next piece's
