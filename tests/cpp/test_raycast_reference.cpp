@@ -213,3 +213,43 @@ TEST(RaycastReference, ImagesOfTwoCastersInOneThread) {
     }
   EXPECT_GT(compared, 100u);
 }
+
+TEST(RaycastReference, RaysThroughEdgesAndAlongPlanes) {
+  // Rays that lie in planes of Δ or pass through its edges and vertices: the
+  // crossings of several planes coincide (or are absent), so the piece
+  // order and the tetrahedra of the fast caster (plane bits flipped along
+  // the sorted crossings) must still match the reference's midpoint location.
+  Volume v;
+  v.dims = {7, 6, 8};
+  v.values.resize(v.num_samples());
+  std::mt19937 rng(21);
+  for (float& x : v.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
+  const SuperSpline s(v, {VolumeBoundary::Clamp});
+  const SuperSplineRaycaster caster(s, 1);
+  const Vec3 lo = s.domain_min();
+  const std::vector<Vec3> directions{{1, 0, 0},  {0, 1, 0},  {0, 0, -1}, {1, 1, 0},  {1, -1, 0}, {0, 1, 1},
+                                     {-1, 0, 1}, {1, 1, 1},  {1, -1, 1}, {2, 1, 0},  {1, 2, 2}, {-1, -1, 1}};
+  int hits = 0, total = 0;
+  for (const Vec3& raw : directions) {
+    const Vec3 d = unit(raw);
+    for (int n = 0; n < 60; ++n) {
+      // A point on the half-integer lattice of cube centres, face centres,
+      // edge midpoints and corners, and the ray through it from outside.
+      Vec3 p;
+      for (int a = 0; a < 3; ++a)
+        p[a] = lo[a] + 0.5 * std::uniform_int_distribution<int>(1, 2 * v.dims[a] - 1)(rng);
+      const Vec3 o{p[0] - 20 * d[0], p[1] - 20 * d[1], p[2] - 20 * d[2]};
+      for (double iso : {0.45, 0.6}) {
+        const RayHit fast = caster.cast(o, d, iso);
+        const ReferenceHit ref = reference_cast(s, o, d, iso);
+        ++total;
+        ASSERT_EQ(fast.hit, ref.hit) << "direction " << raw[0] << " " << raw[1] << " " << raw[2] << " ray " << n;
+        if (!ref.hit) continue;
+        ++hits;
+        EXPECT_NEAR(fast.t, ref.t, 1e-9 * std::abs(ref.t)) << "ray " << n;
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(fast.normal[a], ref.normal[a], 1e-7) << "ray " << n;
+      }
+    }
+  }
+  EXPECT_GT(hits, total / 3);
+}
