@@ -9,12 +9,19 @@
 // volume, for every iso-value). Each frame time is the best of --runs runs,
 // with the process CPU time (all threads) of that run.
 //
-// Usage: bench_raycast [--size N] [--runs R] [--dump DIR] [--only NAME]
+// Usage: bench_raycast [--size N] [--runs R] [--pairs P] [--dump DIR] [--only NAME]
 //   --only NAME times only the volumes whose name starts with NAME.
+//   --pairs P then renders P interleaved 1-thread frame pairs per volume
+//   (spline, trilinear, spline, ...; thread CPU time) and reports the best
+//   of each and the median of the P per-pair ratios: this machine has slow
+//   phases of seconds to minutes, which the interleaving shares between the
+//   two casters, so the pair ratios are the steadier comparison.
 //   --dump DIR writes each frame's depth and normals (float32, row-major) as
 //   DIR/<volume>-<model>-{depth,normals}.f32, to compare images before and
 //   after a change.
+#include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -28,6 +35,27 @@
 
 namespace {
 
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// The CLI's default view of the volume: its centre from direction (1, -1.5, 1), z up.
+surfvol::RaycastOptions frame_options(const bench::VolumeCase& c, const surfvol::SuperSpline& s, int threads) {
+  surfvol::RaycastOptions o;
+  o.iso = c.iso;
+  o.threads = threads;
+  const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
+  const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
+  o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
+  o.camera.target = centre;
+  o.camera.up = {0, 0, 1};
+  o.camera.fov_y_degrees = 35;
+  return o;
+}
+
 void dump(const std::string& path, const std::vector<float>& v) {
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
@@ -37,15 +65,16 @@ void dump(const std::string& path, const std::vector<float>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int size = 256, runs = 5;
+  int size = 256, runs = 5, pairs = 0;
   std::string dump_dir, only;
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--dump" && i + 1 < argc) dump_dir = argv[++i];
     else if (std::string(argv[i]) == "--only" && i + 1 < argc) only = argv[++i];
+    else if (std::string(argv[i]) == "--pairs" && i + 1 < argc) pairs = std::atoi(argv[++i]);
     else rest.push_back(argv[i]);
   }
-  if (!bench::parse_size_and_runs(int(rest.size()), rest.data(), "bench_raycast [--dump DIR] [--only NAME]", size,
+  if (!bench::parse_size_and_runs(int(rest.size()), rest.data(), "bench_raycast [--pairs P] [--dump DIR] [--only NAME]", size,
                                   runs))
     return 2;
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -74,16 +103,7 @@ int main(int argc, char** argv) {
         if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
         else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
         const double t_build = bench::seconds_since(t0);
-        surfvol::RaycastOptions o;
-        o.iso = c.iso;
-        o.threads = threads;
-        const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
-        const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
-        const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
-        o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
-        o.camera.target = centre;
-        o.camera.up = {0, 0, 1};
-        o.camera.fov_y_degrees = 35;
+        const surfvol::RaycastOptions o = frame_options(c, s, threads);
         surfvol::RaycastImage image;
         const bench::Timing t =
             bench::best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
@@ -99,6 +119,36 @@ int main(int argc, char** argv) {
         }
         if (threads == hw) break;
       }
+  }
+  if (pairs < 1) return 0;
+  std::printf("\nInterleaved 1-thread frames, %d pairs per volume (thread CPU time), load average %s:\n\n", pairs,
+              bench::load_average().c_str());
+  std::printf("| volume | super spline, best (s) | trilinear, best (s) | ratio of bests | median pair ratio | pair ratios "
+              "(min-max) |\n|---|---:|---:|---:|---:|---|\n");
+  for (const bench::VolumeCase& c : cases) {
+    if (c.name.rfind(only, 0) != 0) continue;
+    const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
+    const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
+    const surfvol::SuperSplineRaycaster spline_caster(s);
+    const surfvol::TrilinearRaycaster trilinear_caster(trilinear);
+    const surfvol::RaycastOptions o = frame_options(c, s, 1);
+    std::vector<double> spline_times, trilinear_times, ratios;
+    for (int p = 0; p < pairs; ++p) {
+      const double t0 = thread_cpu_seconds();
+      spline_caster.render(o);
+      const double t1 = thread_cpu_seconds();
+      trilinear_caster.render(o);
+      const double t2 = thread_cpu_seconds();
+      spline_times.push_back(t1 - t0);
+      trilinear_times.push_back(t2 - t1);
+      ratios.push_back((t1 - t0) / (t2 - t1));
+    }
+    std::sort(ratios.begin(), ratios.end());
+    const double best_spline = *std::min_element(spline_times.begin(), spline_times.end());
+    const double best_trilinear = *std::min_element(trilinear_times.begin(), trilinear_times.end());
+    std::printf("| %s | %.4f | %.4f | %.3f | %.3f | %.2f-%.2f |\n", c.name.c_str(), best_spline, best_trilinear,
+                best_spline / best_trilinear, ratios[ratios.size() / 2], ratios.front(), ratios.back());
+    std::fflush(stdout);
   }
   return 0;
 }
