@@ -48,6 +48,20 @@ Vec3 unit(const Vec3& v) {
   return {v[0] / l, v[1] / l, v[2] / l};
 }
 
+// The unit direction of pixel (x, y)'s ray, as RaycastOptions' camera makes it:
+// forward f, right = f x up, image up = right x f.
+Vec3 pixel_ray(const Camera& cam, int x, int y) {
+  auto cross = [](const Vec3& a, const Vec3& b) {
+    return Vec3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  const Vec3 f = unit({cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1], cam.target[2] - cam.eye[2]});
+  const Vec3 r = unit(cross(f, cam.up));
+  const Vec3 u = cross(r, f);
+  const double th = std::tan(0.5 * cam.fov_y_degrees * M_PI / 180), aspect = double(cam.width) / cam.height;
+  const double px = (2 * (x + 0.5) / cam.width - 1) * th * aspect, py = (1 - 2 * (y + 0.5) / cam.height) * th;
+  return unit({f[0] + px * r[0] + py * u[0], f[1] + px * r[1] + py * u[1], f[2] + px * r[2] + py * u[2]});
+}
+
 }  // namespace
 
 TEST(Raycast, SphereHitsAreExact) {
@@ -155,20 +169,11 @@ TEST(Raycast, RenderedSphere) {
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.depth, b.depth);
   ASSERT_EQ(a.rgb.size(), 3u * 64u * 48u);
-  // Per pixel against the analytic sphere, with the pixel rays of Camera:
-  // forward f, right = f x up, image up = right x f.
-  auto cross = [](const Vec3& a, const Vec3& b) {
-    return Vec3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  };
-  const Vec3 f = unit({0.25 - 0.3, 0.1 + 0.4, -3.0});
-  const Vec3 r = unit(cross(f, o.camera.up));
-  const Vec3 u = cross(r, f);
-  const double th = std::tan(0.5 * 35 * M_PI / 180), aspect = 64.0 / 48.0;
+  // Per pixel against the analytic sphere.
   std::size_t expected_hits = 0;
   for (int y = 0; y < 48; ++y)
     for (int x = 0; x < 64; ++x) {
-      const double px = (2 * (x + 0.5) / 64 - 1) * th * aspect, py = (1 - 2 * (y + 0.5) / 48) * th;
-      const Vec3 d = unit({f[0] + px * r[0] + py * u[0], f[1] + px * r[1] + py * u[1], f[2] + px * r[2] + py * u[2]});
+      const Vec3 d = pixel_ray(o.camera, x, y);
       double tn, tf, disc;
       const bool hit = sphere_hits(o.camera.eye, d, sc.R, tn, tf, disc);
       const std::size_t p = std::size_t(y) * 64 + std::size_t(x);
@@ -183,6 +188,53 @@ TEST(Raycast, RenderedSphere) {
   float brightest = 0;
   for (std::size_t p = 0; p < 64 * 48; ++p) brightest = std::max(brightest, a.rgb[3 * p]);
   EXPECT_GT(brightest, 0.9f * float(o.shading.colour[0] * (o.shading.ambient + o.shading.diffuse)));
+}
+
+TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
+  // A blob in one corner of a 40^3 grid: render() starts and stops its rays
+  // at the blocks whose range holds iso; every pixel must be what cast()
+  // (the whole grid) gives, for both casters, and an iso-value outside all
+  // ranges gives an empty image.
+  Volume v;
+  v.dims = {40, 40, 40};
+  v.values.resize(v.num_samples());
+  for (std::size_t k = 0; k < 40; ++k)
+    for (std::size_t j = 0; j < 40; ++j)
+      for (std::size_t i = 0; i < 40; ++i) {
+        const double r2 = (double(i) - 8) * (double(i) - 8) + (double(j) - 30) * (double(j) - 30) +
+                          (double(k) - 9) * (double(k) - 9);
+        v.values[v.index(i, j, k)] = float(std::exp(-r2 / 80));
+      }
+  const SuperSpline s(v, {VolumeBoundary::Clamp});
+  const Trilinear t(v, TrilinearGradient::CentralDifferences);
+  const SuperSplineRaycaster spline_caster(s, 1);
+  const TrilinearRaycaster trilinear_caster(t);
+  RaycastOptions o;
+  o.iso = 0.5;
+  o.camera.eye = {40, -10, 40};
+  o.camera.target = {8, 30, 9};  // the blob
+  o.camera.up = {0, 0, 1};
+  o.camera.fov_y_degrees = 40;
+  o.camera.width = 48;
+  o.camera.height = 40;
+  o.threads = 1;
+  for (int model = 0; model < 2; ++model) {
+    auto cast = [&](const Vec3& d) {
+      return model == 0 ? spline_caster.cast(o.camera.eye, d, o.iso) : trilinear_caster.cast(o.camera.eye, d, o.iso);
+    };
+    const RaycastImage image = model == 0 ? spline_caster.render(o) : trilinear_caster.render(o);
+    EXPECT_GT(image.hits, 100u) << "model " << model;
+    for (int y = 0; y < o.camera.height; ++y)
+      for (int x = 0; x < o.camera.width; ++x) {
+        const RayHit h = cast(pixel_ray(o.camera, x, y));
+        const float depth = image.depth[std::size_t(y * o.camera.width + x)];
+        ASSERT_EQ(std::isfinite(depth), h.hit) << "model " << model << " pixel " << x << ", " << y;
+        if (h.hit) EXPECT_NEAR(depth, h.t, 1e-6 * h.t) << "model " << model << " pixel " << x << ", " << y;
+      }
+    RaycastOptions above = o;
+    above.iso = 2;  // above every sample: no block holds it
+    EXPECT_EQ((model == 0 ? spline_caster.render(above) : trilinear_caster.render(above)).hits, 0u);
+  }
 }
 
 TEST(Raycast, BadInput) {

@@ -74,6 +74,11 @@ struct RangeBricks {
   std::vector<std::array<float, 2>> block;  // b = bx + blocks[0] (by + blocks[1] bz)
 };
 
+// An axis-aligned box in grid units (cell (i, j, k) spans [i, i + 1] x ...); empty if lo > hi on an axis.
+struct GridBox {
+  std::array<double, 3> lo{}, hi{};
+};
+
 }  // namespace detail
 
 class SuperSplineRaycaster {
@@ -92,6 +97,10 @@ class SuperSplineRaycaster {
   RaycastImage render(const RaycastOptions& options) const;
 
  private:
+  // cast() with the ray clipped to `box` (render: the blocks that may hold iso).
+  RayHit cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space, double t_max,
+                 const detail::GridBox& box) const;
+
   const SuperSpline& spline_;
   Vec3 domain_min_;             // spline_.domain_min(), out of line: once, not per ray
   detail::RangeBricks ranges_;  // of the 65 coefficients of each cube
@@ -116,6 +125,10 @@ class TrilinearRaycaster {
   RaycastImage render(const RaycastOptions& options) const;
 
  private:
+  // cast() with the ray clipped to `box` (render: the blocks that may hold iso).
+  RayHit cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space, double t_max,
+                 const detail::GridBox& box) const;
+
   const Trilinear& model_;
   detail::RangeBricks ranges_;  // of the 8 samples of each cell
 };

@@ -47,6 +47,26 @@ RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& 
   return r;
 }
 
+GridBox active_box(const RangeBricks& r, double iso) {
+  GridBox box{{1, 1, 1}, {0, 0, 0}};  // empty
+  bool any = false;
+  for (int bz = 0; bz < r.blocks[2]; ++bz)
+    for (int by = 0; by < r.blocks[1]; ++by)
+      for (int bx = 0; bx < r.blocks[0]; ++bx) {
+        const std::size_t b =
+            std::size_t(bx) + std::size_t(r.blocks[0]) * (std::size_t(by) + std::size_t(r.blocks[1]) * std::size_t(bz));
+        if (!(double(r.block[b][0]) <= iso && iso <= double(r.block[b][1]))) continue;
+        const int index[3] = {bx, by, bz};
+        for (int a = 0; a < 3; ++a) {
+          const double lo = double(index[a] * kRayBlock), hi = double(std::min((index[a] + 1) * kRayBlock, r.cells[a]));
+          box.lo[a] = any ? std::min(box.lo[a], lo) : lo;
+          box.hi[a] = any ? std::max(box.hi[a], hi) : hi;
+        }
+        any = true;
+      }
+  return box;
+}
+
 RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3&, const Vec3&)>& cast) {
   const Camera& cam = o.camera;
   if (cam.width < 1 || cam.height < 1) throw InvalidInput("camera width and height must be >= 1");

@@ -16,17 +16,21 @@ namespace surfvol::detail {
 constexpr int kRayBlock = 8;  // cells per block edge of the coarse min-max level
 constexpr int kBrickCells = kRayBlock * kRayBlock * kRayBlock;
 
-// [t_in, t_out] of g0 + t gd inside [0, n]^3 (grid units), intersected with
+// The whole grid of n cells as a box.
+inline GridBox whole_grid(const std::array<int, 3>& n) {
+  return {{0, 0, 0}, {double(n[0]), double(n[1]), double(n[2])}};
+}
+
+// [t_in, t_out] of g0 + t gd inside the box (grid units), intersected with
 // the given interval; false if empty or not finite.
-inline bool clip_to_grid(const double g0[3], const double gd[3], const std::array<int, 3>& n, double& t_in,
-                         double& t_out) {
+inline bool clip_to_box(const double g0[3], const double gd[3], const GridBox& box, double& t_in, double& t_out) {
   for (int a = 0; a < 3; ++a) {
-    if (!std::isfinite(g0[a]) || !std::isfinite(gd[a])) return false;
+    if (!std::isfinite(g0[a]) || !std::isfinite(gd[a]) || box.lo[a] > box.hi[a]) return false;
     if (gd[a] == 0) {
-      if (g0[a] < 0 || g0[a] > n[a]) return false;
+      if (g0[a] < box.lo[a] || g0[a] > box.hi[a]) return false;
       continue;
     }
-    double t1 = (0 - g0[a]) / gd[a], t2 = (n[a] - g0[a]) / gd[a];
+    double t1 = (box.lo[a] - g0[a]) / gd[a], t2 = (box.hi[a] - g0[a]) / gd[a];
     if (t1 > t2) std::swap(t1, t2);
     t_in = std::max(t_in, t1);
     t_out = std::min(t_out, t2);
@@ -93,6 +97,11 @@ inline void traverse_ranges(const double g0[3], const double gd[3], double t_in,
     });
   });
 }
+
+// The smallest box of whole blocks (clamped to the grid) that holds every
+// block whose range contains iso: no cell outside it can hold iso, so a
+// frame's rays can start and stop at it. Empty if no block holds iso.
+GridBox active_box(const RangeBricks& r, double iso);
 
 // The image loop of RaycastOptions with cast(eye, unit direction); throws
 // InvalidInput for a bad camera or iso-value.

@@ -122,8 +122,8 @@ SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int thread
   ranges_ = detail::range_bricks(spline.num_cubes(), r.min, r.max);
 }
 
-RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip,
-                                  double t_max) const {
+RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip,
+                                     double t_max, const detail::GridBox& box) const {
   if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");
   RayHit hit;
   const auto n = spline_.num_cubes();
@@ -135,7 +135,7 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
     g0[a] = (origin[a] - lo[a]) / h[a];
     gd[a] = direction[a] / h[a];
   }
-  if (!detail::clip_to_grid(g0, gd, n, t_in, t_out)) return hit;
+  if (!detail::clip_to_box(g0, gd, box, t_in, t_out)) return hit;
 
   // The per-ray set-up of the cube visits waits for the first cube that may
   // hold iso: most rays cross only empty blocks and cubes, and six divisions
@@ -276,9 +276,17 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
   return hit;
 }
 
+RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
+  return cast_in(origin, direction, iso, skip, t_max, detail::whole_grid(ranges_.cells));
+}
+
 RaycastImage SuperSplineRaycaster::render(const RaycastOptions& o) const {
-  return detail::render_image(
-      o, [&](const Vec3& eye, const Vec3& dir) { return cast(eye, dir, o.iso, o.skip_empty_space); });
+  // Rays start and stop at the blocks that may hold iso (the image is the same).
+  const detail::GridBox box =
+      o.skip_empty_space ? detail::active_box(ranges_, o.iso) : detail::whole_grid(ranges_.cells);
+  return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) {
+    return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
+  });
 }
 
 }  // namespace surfvol

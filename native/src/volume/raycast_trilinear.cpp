@@ -80,7 +80,8 @@ TrilinearRaycaster::TrilinearRaycaster(const Trilinear& model) : model_(model) {
   ranges_ = detail::range_bricks(cells, cell_min, cell_max);
 }
 
-RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
+RayHit TrilinearRaycaster::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max,
+                                   const detail::GridBox& box) const {
   if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");
   RayHit hit;
   const Vec3 lo = model_.domain_min(), h = model_.spacing();
@@ -89,7 +90,7 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
     g0[a] = (origin[a] - lo[a]) / h[a];
     gd[a] = direction[a] / h[a];
   }
-  if (!detail::clip_to_grid(g0, gd, ranges_.cells, t_in, t_out)) return hit;
+  if (!detail::clip_to_box(g0, gd, box, t_in, t_out)) return hit;
   auto in_cell = [&](const int* c, double t_a, double t_b) {
     const auto v = model_.cell_corners(c[0], c[1], c[2]);
     // f = Σ c_m monomials of the local (x, y, z) in [0, 1]^3, with x = xa + τ dx, τ = t - t_a.
@@ -123,9 +124,17 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
   return hit;
 }
 
+RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
+  return cast_in(origin, direction, iso, skip, t_max, detail::whole_grid(ranges_.cells));
+}
+
 RaycastImage TrilinearRaycaster::render(const RaycastOptions& o) const {
-  return detail::render_image(
-      o, [&](const Vec3& eye, const Vec3& dir) { return cast(eye, dir, o.iso, o.skip_empty_space); });
+  // Rays start and stop at the blocks that may hold iso (the image is the same).
+  const detail::GridBox box =
+      o.skip_empty_space ? detail::active_box(ranges_, o.iso) : detail::whole_grid(ranges_.cells);
+  return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) {
+    return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
+  });
 }
 
 }  // namespace surfvol
