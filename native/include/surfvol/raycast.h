@@ -7,7 +7,7 @@
 // tetrahedron is solved in closed form ((8.8), in the cancellation-free
 // form). Tetrahedra whose 10 coefficients all lie on one side of the
 // iso-value are skipped (convex hull property), and so are cubes and blocks
-// of 8 x 8 x 8 cubes whose coefficient range excludes it (a two-level
+// of 4 x 4 x 4 cubes whose coefficient range excludes it (a two-level
 // min-max structure that works for every iso-value). The hit's normal is
 // -∇s/|∇s| from the same polynomial piece (7.6), shaded with Phong's model.
 #pragma once
@@ -64,13 +64,13 @@ struct RaycastImage {
 namespace detail {
 // The two-level min-max structure of the ray casters: the value range of
 // every cell (a super spline cube or a trilinear cell) and of every block of
-// 8 x 8 x 8 cells. Cell ranges are stored brick by brick (the 512 cells of a
+// 4 x 4 x 4 cells. Cell ranges are stored brick by brick (the 64 cells of a
 // block together, min and max side by side), so the cells a ray visits in a
 // block share pages and cache lines; a row-major layout with power-of-two
 // dimensions made the DDA's steps in y and z collide in the same cache sets.
 struct RangeBricks {
   std::array<int, 3> cells{}, blocks{};
-  std::vector<std::array<float, 2>> cell;   // block b, cell (x, y, z) in it: 512 b + x + 8 y + 64 z
+  std::vector<std::array<float, 2>> cell;   // block b, cell (x, y, z) in it: 64 b + x + 4 y + 16 z
   std::vector<std::array<float, 2>> block;  // b = bx + blocks[0] (by + blocks[1] bz)
 };
 
@@ -83,7 +83,7 @@ struct GridBox {
 
 class SuperSplineRaycaster {
  public:
-  // Builds the min-max structure (cube ranges and 8^3-cube blocks). Keeps a
+  // Builds the min-max structure (cube ranges and 4^3-cube blocks). Keeps a
   // reference to the spline, which must outlive the ray caster.
   explicit SuperSplineRaycaster(const SuperSpline& spline, int threads = 0);
 

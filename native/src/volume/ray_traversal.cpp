@@ -21,7 +21,6 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 }  // namespace
 
 RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& min, const std::vector<float>& max) {
-  static_assert(kRayBlock == 8, "the brick index uses 3 bits per axis");
   RangeBricks r;
   r.cells = n;
   for (int a = 0; a < 3; ++a) r.blocks[a] = (n[a] + kRayBlock - 1) / kRayBlock;

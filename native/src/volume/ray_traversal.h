@@ -13,7 +13,11 @@
 
 namespace surfvol::detail {
 
-constexpr int kRayBlock = 8;  // cells per block edge of the coarse min-max level
+// Cells per block edge of the coarse min-max level: 4 (measured, 2026-12-13:
+// 4^3 blocks made both casters' frames of 64^3 volumes 5-7 % faster than
+// 8^3 and those of 256^3 as fast; 2^3 and 16^3 were slower).
+constexpr int kRayBlockBits = 2;
+constexpr int kRayBlock = 1 << kRayBlockBits;
 constexpr int kBrickCells = kRayBlock * kRayBlock * kRayBlock;
 
 // The whole grid of n cells as a box.
@@ -92,7 +96,7 @@ inline void traverse_ranges(const double g0[3], const double gd[3], double t_in,
     const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
     return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) {
       constexpr int m = kRayBlock - 1;
-      if (skip && !holds(brick[(c[0] & m) | (c[1] & m) << 3 | (c[2] & m) << 6])) return false;
+      if (skip && !holds(brick[(c[0] & m) | (c[1] & m) << kRayBlockBits | (c[2] & m) << (2 * kRayBlockBits)])) return false;
       return visit(c, t_a, t_b);
     });
   });
