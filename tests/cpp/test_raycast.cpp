@@ -192,7 +192,7 @@ TEST(Raycast, RenderedSphere) {
 
 TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
   // A blob in one corner of a 40^3 grid: render() starts and stops its rays
-  // at the blocks whose range holds iso; every pixel must be what cast()
+  // at the box of the cells whose range holds iso; every pixel must be what cast()
   // (the whole grid) gives, for both casters, and an iso-value outside all
   // ranges gives an empty image.
   Volume v;

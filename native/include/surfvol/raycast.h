@@ -97,7 +97,7 @@ class SuperSplineRaycaster {
   RaycastImage render(const RaycastOptions& options) const;
 
  private:
-  // cast() with the ray clipped to `box` (render: the blocks that may hold iso).
+  // cast() with the ray clipped to `box` (render: the box of the cells that may hold iso).
   RayHit cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space, double t_max,
                  const detail::GridBox& box) const;
 
@@ -125,7 +125,7 @@ class TrilinearRaycaster {
   RaycastImage render(const RaycastOptions& options) const;
 
  private:
-  // cast() with the ray clipped to `box` (render: the blocks that may hold iso).
+  // cast() with the ray clipped to `box` (render: the box of the cells that may hold iso).
   RayHit cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space, double t_max,
                  const detail::GridBox& box) const;
 

@@ -47,22 +47,52 @@ RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& 
 }
 
 GridBox active_box(const RangeBricks& r, double iso) {
-  GridBox box{{1, 1, 1}, {0, 0, 0}};  // empty
-  bool any = false;
+  auto holds = [&](const std::array<float, 2>& range) { return double(range[0]) <= iso && iso <= double(range[1]); };
+  auto block_index = [&](int bx, int by, int bz) {
+    return std::size_t(bx) + std::size_t(r.blocks[0]) * (std::size_t(by) + std::size_t(r.blocks[1]) * std::size_t(bz));
+  };
+  // The box of the blocks that hold iso, in block indices [lo, hi].
+  std::array<int, 3> lo{r.blocks}, hi{-1, -1, -1};
   for (int bz = 0; bz < r.blocks[2]; ++bz)
     for (int by = 0; by < r.blocks[1]; ++by)
       for (int bx = 0; bx < r.blocks[0]; ++bx) {
-        const std::size_t b =
-            std::size_t(bx) + std::size_t(r.blocks[0]) * (std::size_t(by) + std::size_t(r.blocks[1]) * std::size_t(bz));
-        if (!(double(r.block[b][0]) <= iso && iso <= double(r.block[b][1]))) continue;
-        const int index[3] = {bx, by, bz};
+        if (!holds(r.block[block_index(bx, by, bz)])) continue;
+        const int b[3] = {bx, by, bz};
         for (int a = 0; a < 3; ++a) {
-          const double lo = double(index[a] * kRayBlock), hi = double(std::min((index[a] + 1) * kRayBlock, r.cells[a]));
-          box.lo[a] = any ? std::min(box.lo[a], lo) : lo;
-          box.hi[a] = any ? std::max(box.hi[a], hi) : hi;
+          lo[a] = std::min(lo[a], b[a]);
+          hi[a] = std::max(hi[a], b[a]);
         }
-        any = true;
       }
+  if (hi[0] < 0) return GridBox{{1, 1, 1}, {0, 0, 0}};  // empty
+  // Tightened to cells: the lowest cell on an axis that holds iso lies in
+  // a block of the box's lowest layer on that axis (every block that holds
+  // iso has a cell that does), so the cells of the blocks on the box's
+  // faces give the cell box. Rays then skip the empty cells at the edge of
+  // the blocks as well (most of the rays of a frame miss the surface).
+  std::array<int, 3> cell_lo{r.cells}, cell_hi{-1, -1, -1};
+  for (int bz = lo[2]; bz <= hi[2]; ++bz)
+    for (int by = lo[1]; by <= hi[1]; ++by) {
+      const bool face_row = by == lo[1] || by == hi[1] || bz == lo[2] || bz == hi[2];
+      // A row inside the box has face blocks only at its two ends.
+      for (int bx = lo[0]; bx <= hi[0]; bx = face_row || bx == hi[0] ? bx + 1 : hi[0]) {
+        const std::size_t block = block_index(bx, by, bz);
+        if (!holds(r.block[block])) continue;
+        for (int i = 0; i < kBrickCells; ++i) {
+          if (!holds(r.cell[block * kBrickCells + std::size_t(i)])) continue;
+          const int c[3] = {bx * kRayBlock + (i & (kRayBlock - 1)), by * kRayBlock + (i >> kRayBlockBits & (kRayBlock - 1)),
+                            bz * kRayBlock + (i >> (2 * kRayBlockBits))};
+          for (int a = 0; a < 3; ++a) {
+            cell_lo[a] = std::min(cell_lo[a], c[a]);
+            cell_hi[a] = std::max(cell_hi[a], c[a]);
+          }
+        }
+      }
+    }
+  GridBox box;
+  for (int a = 0; a < 3; ++a) {
+    box.lo[a] = double(cell_lo[a]);
+    box.hi[a] = double(cell_hi[a] + 1);
+  }
   return box;
 }
 

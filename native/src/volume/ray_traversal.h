@@ -102,9 +102,9 @@ inline void traverse_ranges(const double g0[3], const double gd[3], double t_in,
   });
 }
 
-// The smallest box of whole blocks (clamped to the grid) that holds every
-// block whose range contains iso: no cell outside it can hold iso, so a
-// frame's rays can start and stop at it. Empty if no block holds iso.
+// The smallest box of cells that holds every cell whose range contains iso:
+// no cell outside it can hold iso, so a frame's rays can start and stop at
+// it. Empty if no cell holds iso.
 GridBox active_box(const RangeBricks& r, double iso);
 
 // The image loop of RaycastOptions with cast(eye, unit direction); throws

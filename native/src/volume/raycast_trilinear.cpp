@@ -129,7 +129,7 @@ RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, doubl
 }
 
 RaycastImage TrilinearRaycaster::render(const RaycastOptions& o) const {
-  // Rays start and stop at the blocks that may hold iso (the image is the same).
+  // Rays start and stop at the box of the cells that may hold iso (the image is the same).
   const detail::GridBox box =
       o.skip_empty_space ? detail::active_box(ranges_, o.iso) : detail::whole_grid(ranges_.cells);
   return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) {
