@@ -1,4 +1,5 @@
 // The image loop shared by the ray casters (ray_traversal.h).
+#include <bit>
 #include <string>
 
 #include "common/parallel.h"
@@ -118,12 +119,23 @@ RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(co
   img.rgb.assign(3 * pixels, 0.0f);
   img.depth.assign(pixels, std::numeric_limits<float>::infinity());
   img.normals.assign(3 * pixels, 0.0f);
+  // 8 x 8 pixel tiles in Morton (Z) order over the smallest power-of-two
+  // square of tiles that holds the image: consecutive tiles are neighbours
+  // in both directions, so nearby rays meet the same cells while their
+  // ranges and the spline caster's cube coefficients are still cached.
   const int tiles_x = (cam.width + 7) / 8, tiles_y = (cam.height + 7) / 8;
+  const std::size_t tile_side = std::bit_ceil(std::size_t(std::max(tiles_x, tiles_y)));
   detail::parallel_for(
-      std::size_t(tiles_x) * std::size_t(tiles_y), o.threads,
+      tile_side * tile_side, o.threads,
       [&](std::size_t begin, std::size_t end) {
         for (std::size_t tile = begin; tile < end; ++tile) {
-          const int x0 = int(tile % std::size_t(tiles_x)) * 8, y0 = int(tile / std::size_t(tiles_x)) * 8;
+          int tx = 0, ty = 0;
+          for (int bit = 0; (std::size_t(1) << bit) < tile_side; ++bit) {
+            tx |= int(tile >> (2 * bit) & 1) << bit;
+            ty |= int(tile >> (2 * bit + 1) & 1) << bit;
+          }
+          if (tx >= tiles_x || ty >= tiles_y) continue;
+          const int x0 = tx * 8, y0 = ty * 8;
           for (int y = y0; y < std::min(y0 + 8, cam.height); ++y)
             for (int x = x0; x < std::min(x0 + 8, cam.width); ++x) {
               const double px = (2 * (x + 0.5) / cam.width - 1) * tan_half * aspect;
