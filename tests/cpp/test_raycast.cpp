@@ -160,23 +160,26 @@ TEST(Raycast, RenderedSphere) {
   o.camera.target = {0.25, 0.1, 0};  // off-centre: the image is not rotationally symmetric
   o.camera.up = {0, 1, 0};
   o.camera.fov_y_degrees = 35;
-  o.camera.width = 64;
-  o.camera.height = 48;
+  // 17 x 9 tiles of 8 x 8 pixels: the tile groups (8 x 8 tiles) at the
+  // image's right and lower edges are partly outside it.
+  constexpr int W = 136, H = 72;
+  o.camera.width = W;
+  o.camera.height = H;
   o.threads = 1;
   const RaycastImage a = caster.render(o);
   o.threads = 2;
   const RaycastImage b = caster.render(o);
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.depth, b.depth);
-  ASSERT_EQ(a.rgb.size(), 3u * 64u * 48u);
+  ASSERT_EQ(a.rgb.size(), std::size_t(3 * W * H));
   // Per pixel against the analytic sphere.
   std::size_t expected_hits = 0;
-  for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) {
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
       const Vec3 d = pixel_ray(o.camera, x, y);
       double tn, tf, disc;
       const bool hit = sphere_hits(o.camera.eye, d, sc.R, tn, tf, disc);
-      const std::size_t p = std::size_t(y) * 64 + std::size_t(x);
+      const std::size_t p = std::size_t(y) * W + std::size_t(x);
       expected_hits += hit;
       if (hit && disc < 1e-6) continue;
       EXPECT_EQ(std::isfinite(a.depth[p]), hit) << "pixel " << x << ", " << y;
@@ -186,7 +189,7 @@ TEST(Raycast, RenderedSphere) {
   EXPECT_EQ(a.hits, expected_hits);
   // Headlight shading: the pixel facing the eye is the brightest.
   float brightest = 0;
-  for (std::size_t p = 0; p < 64 * 48; ++p) brightest = std::max(brightest, a.rgb[3 * p]);
+  for (std::size_t p = 0; p < std::size_t(W * H); ++p) brightest = std::max(brightest, a.rgb[3 * p]);
   EXPECT_GT(brightest, 0.9f * float(o.shading.colour[0] * (o.shading.ambient + o.shading.diffuse)));
 }
 

@@ -1,5 +1,4 @@
 // The image loop shared by the ray casters (ray_traversal.h).
-#include <bit>
 #include <string>
 
 #include "common/parallel.h"
@@ -119,20 +118,22 @@ RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(co
   img.rgb.assign(3 * pixels, 0.0f);
   img.depth.assign(pixels, std::numeric_limits<float>::infinity());
   img.normals.assign(3 * pixels, 0.0f);
-  // 8 x 8 pixel tiles in Morton (Z) order over the smallest power-of-two
-  // square of tiles that holds the image: consecutive tiles are neighbours
-  // in both directions, so nearby rays meet the same cells while their
-  // ranges and the spline caster's cube coefficients are still cached.
+  // 8 x 8 pixel tiles, in Morton (Z) order inside groups of 8 x 8 tiles and
+  // the groups row by row: consecutive tiles are neighbours in both
+  // directions, so nearby rays meet the same cells while their ranges and
+  // the spline caster's cube coefficients are still cached. Indices past the
+  // image (in the groups at its right and lower edges) are skipped.
   const int tiles_x = (cam.width + 7) / 8, tiles_y = (cam.height + 7) / 8;
-  const std::size_t tile_side = std::bit_ceil(std::size_t(std::max(tiles_x, tiles_y)));
+  const std::size_t groups_x = std::size_t(tiles_x + 7) / 8, groups_y = std::size_t(tiles_y + 7) / 8;
   detail::parallel_for(
-      tile_side * tile_side, o.threads,
+      groups_x * groups_y * 64, o.threads,
       [&](std::size_t begin, std::size_t end) {
-        for (std::size_t tile = begin; tile < end; ++tile) {
-          int tx = 0, ty = 0;
-          for (int bit = 0; (std::size_t(1) << bit) < tile_side; ++bit) {
-            tx |= int(tile >> (2 * bit) & 1) << bit;
-            ty |= int(tile >> (2 * bit + 1) & 1) << bit;
+        for (std::size_t index = begin; index < end; ++index) {
+          const std::size_t group = index / 64, in_group = index % 64;
+          int tx = int(group % groups_x) * 8, ty = int(group / groups_x) * 8;
+          for (int bit = 0; bit < 3; ++bit) {
+            tx += int(in_group >> (2 * bit) & 1) << bit;
+            ty += int(in_group >> (2 * bit + 1) & 1) << bit;
           }
           if (tx >= tiles_x || ty >= tiles_y) continue;
           const int x0 = tx * 8, y0 = ty * 8;
