@@ -47,16 +47,12 @@ RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& 
 }
 
 GridBox active_box(const RangeBricks& r, double iso) {
-  auto holds = [&](const std::array<float, 2>& range) { return double(range[0]) <= iso && iso <= double(range[1]); };
-  auto block_index = [&](int bx, int by, int bz) {
-    return std::size_t(bx) + std::size_t(r.blocks[0]) * (std::size_t(by) + std::size_t(r.blocks[1]) * std::size_t(bz));
-  };
   // The box of the blocks that hold iso, in block indices [lo, hi].
   std::array<int, 3> lo{r.blocks}, hi{-1, -1, -1};
   for (int bz = 0; bz < r.blocks[2]; ++bz)
     for (int by = 0; by < r.blocks[1]; ++by)
       for (int bx = 0; bx < r.blocks[0]; ++bx) {
-        if (!holds(r.block[block_index(bx, by, bz)])) continue;
+        if (!range_holds(r.block[block_index(r, bx, by, bz)], iso)) continue;
         const int b[3] = {bx, by, bz};
         for (int a = 0; a < 3; ++a) {
           lo[a] = std::min(lo[a], b[a]);
@@ -75,10 +71,10 @@ GridBox active_box(const RangeBricks& r, double iso) {
       const bool face_row = by == lo[1] || by == hi[1] || bz == lo[2] || bz == hi[2];
       // A row inside the box has face blocks only at its two ends.
       for (int bx = lo[0]; bx <= hi[0]; bx = face_row || bx == hi[0] ? bx + 1 : hi[0]) {
-        const std::size_t block = block_index(bx, by, bz);
-        if (!holds(r.block[block])) continue;
+        const std::size_t block = block_index(r, bx, by, bz);
+        if (!range_holds(r.block[block], iso)) continue;
         for (int i = 0; i < kBrickCells; ++i) {
-          if (!holds(r.cell[block * kBrickCells + std::size_t(i)])) continue;
+          if (!range_holds(r.cell[block * kBrickCells + std::size_t(i)], iso)) continue;
           const int c[3] = {bx * kRayBlock + (i & (kRayBlock - 1)), by * kRayBlock + (i >> kRayBlockBits & (kRayBlock - 1)),
                             bz * kRayBlock + (i >> (2 * kRayBlockBits))};
           for (int a = 0; a < 3; ++a) {

@@ -77,6 +77,16 @@ inline bool traverse(const double g0[3], const double gd[3], double t_in, double
   }
 }
 
+// Whether a [min, max] range of the min-max structure holds iso.
+inline bool range_holds(const std::array<float, 2>& range, double iso) {
+  return double(range[0]) <= iso && iso <= double(range[1]);
+}
+
+// The index of block (bx, by, bz) in RangeBricks::block.
+inline std::size_t block_index(const RangeBricks& r, std::size_t bx, std::size_t by, std::size_t bz) {
+  return bx + std::size_t(r.blocks[0]) * (by + std::size_t(r.blocks[1]) * bz);
+}
+
 // The min-max structure of cells with row-major ranges [min, max]
 // (cell (i, j, k) at i + cells[0] (j + cells[1] k)), bricked.
 RangeBricks range_bricks(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
@@ -88,15 +98,14 @@ RangeBricks range_bricks(const std::array<int, 3>& cells, const std::vector<floa
 template <class Visit>
 inline void traverse_ranges(const double g0[3], const double gd[3], double t_in, double t_out, const RangeBricks& r,
                             double iso, bool skip, const Visit& visit) {
-  auto holds = [&](const std::array<float, 2>& range) { return double(range[0]) <= iso && iso <= double(range[1]); };
   traverse(g0, gd, t_in, t_out, kRayBlock, r.blocks, [&](const int* b, double tb_a, double tb_b) {
-    const std::size_t bx = std::size_t(b[0]), by = std::size_t(b[1]), bz = std::size_t(b[2]);
-    const std::size_t block = bx + std::size_t(r.blocks[0]) * (by + std::size_t(r.blocks[1]) * bz);
-    if (skip && !holds(r.block[block])) return false;
+    const std::size_t block = block_index(r, std::size_t(b[0]), std::size_t(b[1]), std::size_t(b[2]));
+    if (skip && !range_holds(r.block[block], iso)) return false;
     const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
     return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) {
       constexpr int m = kRayBlock - 1;
-      if (skip && !holds(brick[(c[0] & m) | (c[1] & m) << kRayBlockBits | (c[2] & m) << (2 * kRayBlockBits)])) return false;
+      if (skip && !range_holds(brick[(c[0] & m) | (c[1] & m) << kRayBlockBits | (c[2] & m) << (2 * kRayBlockBits)], iso))
+        return false;
       return visit(c, t_a, t_b);
     });
   });
