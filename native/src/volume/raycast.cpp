@@ -14,11 +14,10 @@
 
 #include "surfvol/errors.h"
 #include "volume/ray_traversal.h"
+#include "volume/tetrahedron_hull.h"
 
 namespace surfvol {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The smallest τ in [0, 1] where the quadratic with Bernstein coefficients
 // b0, b1, b2 on [0, 1] vanishes, or -1. Power form α τ² + β τ + γ as in
@@ -56,31 +55,20 @@ constexpr std::size_t kCacheSlots = 512;
 std::atomic<uint64_t> next_caster_id{1};
 
 // A cube's coefficients, and which of its tetrahedra pass the convex hull
-// test for the iso-value last asked (bit t known: tested; bit t straddling:
-// the 10 coefficients are not all on one side of iso). Tested when a ray
-// first meets the tetrahedron: most of the 24 are never met. The tag and
-// the test bits share the first cache line.
+// test for the iso-value last asked (tetrahedron_hull.h): classified at a
+// cache fill or a new iso-value, 64 comparisons, then one AND per
+// tetrahedron met.
 struct alignas(64) CachedCube {
   std::size_t tag;  // cube index + 1; 0: empty
   double iso;
-  uint32_t known, straddling;
+  uint64_t off_side;  // detail::off_centre_side(a, iso)
   std::array<double, 65> a;
 
-  // Whether tetrahedron t passes the convex hull test for the entry's iso.
-  bool straddles(int t) {
-    const uint32_t bit = uint32_t(1) << t;
-    if (!(known & bit)) {
-      double lo = kInf, hi = -kInf;
-      for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
-        lo = std::min(lo, a[q]);
-        hi = std::max(hi, a[q]);
-      }
-      known |= bit;
-      if (lo <= iso && iso <= hi) straddling |= bit;
-      else straddling &= ~bit;
-    }
-    return straddling & bit;
+  void classify(double new_iso) {
+    iso = new_iso;
+    off_side = detail::off_centre_side(a.data(), iso);
   }
+  bool straddles(int t) const { return detail::hull_holds_iso(off_side, t); }
 };
 
 struct CoefficientCache {
@@ -104,11 +92,9 @@ struct CoefficientCache {
     if (e.tag != cube + 1) {
       spline.cube_coefficients(c[0], c[1], c[2], e.a);
       e.tag = cube + 1;
-      e.known = 0;
-    }
-    if (!(e.iso == iso)) {
-      e.iso = iso;
-      e.known = 0;
+      e.classify(iso);
+    } else if (!(e.iso == iso)) {
+      e.classify(iso);
     }
     return e;
   }

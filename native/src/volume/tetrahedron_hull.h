@@ -1,0 +1,54 @@
+// Internal: the convex hull test of the 24 tetrahedra of a super spline cube
+// against an iso-value (thesis Section 8.5), for all 24 from one 64-bit mask
+// and then one AND per tetrahedron. Every tetrahedron of the type-6
+// partition has the cube centre (coefficient 64) as a vertex, so its 10
+// coefficients lie on both sides of iso (min <= iso <= max: the piece may
+// hold iso) exactly when one of its other 9 is not strictly on the centre's
+// side.
+#pragma once
+#include <array>
+#include <cstdint>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+#include "surfvol/type6_partition.h"
+
+namespace surfvol::detail {
+
+// Each tetrahedron's coefficients other than the centre as bits 0..63.
+constexpr std::array<uint64_t, type6::kTetrahedraPerCube> make_tetrahedron_masks() {
+  std::array<uint64_t, type6::kTetrahedraPerCube> masks{};
+  for (int t = 0; t < type6::kTetrahedraPerCube; ++t)
+    for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)])
+      if (q != type6::q2::kCoefficientsPerCube - 1) masks[std::size_t(t)] |= uint64_t(1) << q;
+  return masks;
+}
+inline constexpr std::array<uint64_t, type6::kTetrahedraPerCube> kTetrahedronMasks = make_tetrahedron_masks();
+
+// Of the 65 coefficients a of a cube, which of 0..63 are not strictly on the
+// side of iso where a[64] is: a[q] <= iso if a[64] > iso, a[q] >= iso if
+// a[64] < iso; all of them if a[64] == iso (every tetrahedron holds iso).
+inline uint64_t off_centre_side(const double* a, double iso) {
+  const double centre = a[64];
+  if (centre == iso) return ~uint64_t(0);
+  const bool above = centre > iso;
+  uint64_t m = 0;
+#ifdef __SSE2__
+  // Two comparisons per instruction (x86-64 always has SSE2): 64 comparisons
+  // cost about as much as testing one tetrahedron by its minimum and maximum.
+  const __m128d v = _mm_set1_pd(iso);
+  for (int q = 0; q < 64; q += 2) {
+    const __m128d pair = _mm_loadu_pd(a + q);
+    m |= uint64_t(_mm_movemask_pd(above ? _mm_cmple_pd(pair, v) : _mm_cmpge_pd(pair, v))) << q;
+  }
+#else
+  for (int q = 0; q < 64; ++q) m |= uint64_t(above ? a[q] <= iso : a[q] >= iso) << q;
+#endif
+  return m;
+}
+
+// Whether tetrahedron t passes the convex hull test, given off_centre_side.
+inline bool hull_holds_iso(uint64_t off_side, int t) { return off_side & kTetrahedronMasks[std::size_t(t)]; }
+
+}  // namespace surfvol::detail
