@@ -20,8 +20,6 @@
 //   DIR/<volume>-<model>-{depth,normals}.f32, to compare images before and
 //   after a change.
 #include <algorithm>
-#include <cmath>
-#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -29,32 +27,9 @@
 #include <thread>
 #include <vector>
 
-#include "surfvol/raycast.h"
-#include "surfvol/super_spline.h"
-#include "volume_bench_support.h"
+#include "raycast_bench_support.h"
 
 namespace {
-
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-// The CLI's default view of the volume: its centre from direction (1, -1.5, 1), z up.
-surfvol::RaycastOptions frame_options(const bench::VolumeCase& c, const surfvol::SuperSpline& s, int threads) {
-  surfvol::RaycastOptions o;
-  o.iso = c.iso;
-  o.threads = threads;
-  const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
-  const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
-  const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
-  o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
-  o.camera.target = centre;
-  o.camera.up = {0, 0, 1};
-  o.camera.fov_y_degrees = 35;
-  return o;
-}
 
 void dump(const std::string& path, const std::vector<float>& v) {
   std::ofstream out(path, std::ios::binary);
@@ -103,7 +78,7 @@ int main(int argc, char** argv) {
         if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
         else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
         const double t_build = bench::seconds_since(t0);
-        const surfvol::RaycastOptions o = frame_options(c, s, threads);
+        const surfvol::RaycastOptions o = bench::frame_options(c, s, threads);
         surfvol::RaycastImage image;
         const bench::Timing t =
             bench::best_of(runs, [&] { image = model == 0 ? spline_caster->render(o) : trilinear_caster->render(o); });
@@ -131,14 +106,14 @@ int main(int argc, char** argv) {
     const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
     const surfvol::SuperSplineRaycaster spline_caster(s);
     const surfvol::TrilinearRaycaster trilinear_caster(trilinear);
-    const surfvol::RaycastOptions o = frame_options(c, s, 1);
+    const surfvol::RaycastOptions o = bench::frame_options(c, s, 1);
     std::vector<double> spline_times, trilinear_times, ratios;
     for (int p = 0; p < pairs; ++p) {
-      const double t0 = thread_cpu_seconds();
+      const double t0 = bench::thread_cpu_seconds();
       spline_caster.render(o);
-      const double t1 = thread_cpu_seconds();
+      const double t1 = bench::thread_cpu_seconds();
       trilinear_caster.render(o);
-      const double t2 = thread_cpu_seconds();
+      const double t2 = bench::thread_cpu_seconds();
       spline_times.push_back(t1 - t0);
       trilinear_times.push_back(t2 - t1);
       ratios.push_back((t1 - t0) / (t2 - t1));

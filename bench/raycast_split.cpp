@@ -9,30 +9,17 @@
 // Traversal = replaying frame; work = normal frame - replaying frame (best
 // of 11 interleaved frames each).
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <ctime>
+#include <cstdlib>
 #include <vector>
 
-#include "surfvol/raycast.h"
-#include "surfvol/super_spline.h"
-#include "volume_bench_support.h"
+#include "raycast_bench_support.h"
 
 namespace surfvol::split {
 int mode;  // 0: normal, 1: record the hit cell of each ray, 2: replay
 std::size_t spline_ray, trilinear_ray;
 std::vector<std::size_t> spline_hits, trilinear_hits;
 }  // namespace surfvol::split
-
-namespace {
-
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   namespace split = surfvol::split;
@@ -44,17 +31,7 @@ int main(int argc, char** argv) {
     const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
     const surfvol::SuperSplineRaycaster spline_caster(s, 1);
     const surfvol::TrilinearRaycaster trilinear_caster(trilinear);
-    // bench_raycast's view: the volume's centre from direction (1, -1.5, 1), z up.
-    surfvol::RaycastOptions o;
-    o.iso = c.iso;
-    o.threads = 1;
-    const surfvol::Vec3 lo = s.domain_min(), hi = s.domain_max();
-    const surfvol::Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
-    const double k = 1.4 * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / std::sqrt(4.25);
-    o.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
-    o.camera.target = centre;
-    o.camera.up = {0, 0, 1};
-    o.camera.fov_y_degrees = 35;
+    const surfvol::RaycastOptions o = bench::frame_options(c, s, 1);  // bench_raycast's view
     split::mode = 1;
     split::spline_ray = split::trilinear_ray = 0;
     spline_caster.render(o);
@@ -64,10 +41,10 @@ int main(int argc, char** argv) {
       for (int v = 0; v < 4; ++v) {
         split::mode = v % 2 == 0 ? 0 : 2;
         split::spline_ray = split::trilinear_ray = 0;
-        const double t0 = thread_cpu_seconds();
+        const double t0 = bench::thread_cpu_seconds();
         if (v < 2) spline_caster.render(o);
         else trilinear_caster.render(o);
-        best[v] = std::min(best[v], thread_cpu_seconds() - t0);
+        best[v] = std::min(best[v], bench::thread_cpu_seconds() - t0);
       }
     const double spline_work = best[0] - best[1], trilinear_work = best[2] - best[3];
     std::printf("| %s | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.3f | %.3f | %.3f |\n", c.name.c_str(), best[0], best[1],

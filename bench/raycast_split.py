@@ -1,7 +1,8 @@
 """Where the ray casters' frame time goes: traversal against the work per visited cube or cell.
 
-Copies the working tree's tracked files to a scratch directory, adds three hooks to each ray caster
-there (never to the real sources), builds bench/raycast_split.cpp against that copy and runs it:
+Copies the working tree's tracked files (git ls-files: add new files first) to a scratch directory,
+adds three hooks to each ray caster there (never to the real sources), builds
+bench/raycast_split.cpp against that copy and runs it:
 
     /usr/bin/python3 bench/raycast_split.py [--size N] [--scratch DIR]
 
