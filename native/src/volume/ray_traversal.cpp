@@ -32,13 +32,11 @@ RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& 
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j) {
       const std::size_t row = std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
-      const std::size_t brow = std::size_t(r.blocks[0]) *
-                               (std::size_t(j / kRayBlock) + std::size_t(r.blocks[1]) * std::size_t(k / kRayBlock));
-      const std::size_t in_brick = std::size_t(kRayBlock * (j % kRayBlock) + kRayBlock * kRayBlock * (k % kRayBlock));
+      const std::size_t brow = block_index(r, 0, std::size_t(j / kRayBlock), std::size_t(k / kRayBlock));
       for (int i = 0; i < n[0]; ++i) {
         const std::size_t b = brow + std::size_t(i / kRayBlock);
         const float lo = min[row + std::size_t(i)], hi = max[row + std::size_t(i)];
-        r.cell[b * kBrickCells + in_brick + std::size_t(i % kRayBlock)] = {lo, hi};
+        r.cell[b * kBrickCells + cell_in_brick(i, j, k)] = {lo, hi};
         r.block[b][0] = std::min(r.block[b][0], lo);
         r.block[b][1] = std::max(r.block[b][1], hi);
       }
@@ -73,15 +71,17 @@ GridBox active_box(const RangeBricks& r, double iso) {
       for (int bx = lo[0]; bx <= hi[0]; bx = face_row || bx == hi[0] ? bx + 1 : hi[0]) {
         const std::size_t block = block_index(r, bx, by, bz);
         if (!range_holds(r.block[block], iso)) continue;
-        for (int i = 0; i < kBrickCells; ++i) {
-          if (!range_holds(r.cell[block * kBrickCells + std::size_t(i)], iso)) continue;
-          const int c[3] = {bx * kRayBlock + (i & (kRayBlock - 1)), by * kRayBlock + (i >> kRayBlockBits & (kRayBlock - 1)),
-                            bz * kRayBlock + (i >> (2 * kRayBlockBits))};
-          for (int a = 0; a < 3; ++a) {
-            cell_lo[a] = std::min(cell_lo[a], c[a]);
-            cell_hi[a] = std::max(cell_hi[a], c[a]);
-          }
-        }
+        const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
+        for (int dz = 0; dz < kRayBlock; ++dz)
+          for (int dy = 0; dy < kRayBlock; ++dy)
+            for (int dx = 0; dx < kRayBlock; ++dx) {
+              if (!range_holds(brick[cell_in_brick(dx, dy, dz)], iso)) continue;
+              const int c[3] = {bx * kRayBlock + dx, by * kRayBlock + dy, bz * kRayBlock + dz};
+              for (int a = 0; a < 3; ++a) {
+                cell_lo[a] = std::min(cell_lo[a], c[a]);
+                cell_hi[a] = std::max(cell_hi[a], c[a]);
+              }
+            }
       }
     }
   GridBox box;

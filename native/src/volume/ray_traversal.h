@@ -87,6 +87,13 @@ inline std::size_t block_index(const RangeBricks& r, std::size_t bx, std::size_t
   return bx + std::size_t(r.blocks[0]) * (by + std::size_t(r.blocks[1]) * bz);
 }
 
+// The position of cell (i, j, k) in its block's brick of RangeBricks::cell
+// (x fastest; only the low kRayBlockBits bits of each index count).
+inline std::size_t cell_in_brick(int i, int j, int k) {
+  constexpr int m = kRayBlock - 1;
+  return std::size_t((i & m) | (j & m) << kRayBlockBits | (k & m) << (2 * kRayBlockBits));
+}
+
 // The min-max structure of cells with row-major ranges [min, max]
 // (cell (i, j, k) at i + cells[0] (j + cells[1] k)), bricked.
 RangeBricks range_bricks(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
@@ -103,9 +110,7 @@ inline void traverse_ranges(const double g0[3], const double gd[3], double t_in,
     if (skip && !range_holds(r.block[block], iso)) return false;
     const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
     return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) {
-      constexpr int m = kRayBlock - 1;
-      if (skip && !range_holds(brick[(c[0] & m) | (c[1] & m) << kRayBlockBits | (c[2] & m) << (2 * kRayBlockBits)], iso))
-        return false;
+      if (skip && !range_holds(brick[cell_in_brick(c[0], c[1], c[2])], iso)) return false;
       return visit(c, t_a, t_b);
     });
   });

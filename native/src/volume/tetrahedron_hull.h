@@ -16,12 +16,15 @@
 
 namespace surfvol::detail {
 
+// The centre is the last coefficient, so the others fit bits 0..63.
+static_assert(type6::q2::centre() == 64 && type6::q2::kCoefficientsPerCube == 65);
+
 // Each tetrahedron's coefficients other than the centre as bits 0..63.
 constexpr std::array<uint64_t, type6::kTetrahedraPerCube> make_tetrahedron_masks() {
   std::array<uint64_t, type6::kTetrahedraPerCube> masks{};
   for (int t = 0; t < type6::kTetrahedraPerCube; ++t)
     for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)])
-      if (q != type6::q2::kCoefficientsPerCube - 1) masks[std::size_t(t)] |= uint64_t(1) << q;
+      if (q != type6::q2::centre()) masks[std::size_t(t)] |= uint64_t(1) << q;
   return masks;
 }
 inline constexpr std::array<uint64_t, type6::kTetrahedraPerCube> kTetrahedronMasks = make_tetrahedron_masks();
@@ -30,7 +33,7 @@ inline constexpr std::array<uint64_t, type6::kTetrahedraPerCube> kTetrahedronMas
 // side of iso where a[64] is: a[q] <= iso if a[64] > iso, a[q] >= iso if
 // a[64] < iso; all of them if a[64] == iso (every tetrahedron holds iso).
 inline uint64_t off_centre_side(const double* a, double iso) {
-  const double centre = a[64];
+  const double centre = a[type6::q2::centre()];
   if (centre == iso) return ~uint64_t(0);
   const bool above = centre > iso;
   uint64_t m = 0;
