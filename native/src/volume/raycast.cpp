@@ -233,10 +233,11 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       // (what the three-point form 2 w - (w1 + w2) / 2 with the midpoint
       // value w equals, with one de Casteljau step fewer).
       const auto l0 = lambda_at(c, tet, s0), l1 = lambda_at(c, tet, s1);
-      double a0[4], a1[4];
+      double a1[4], a0[4]{};  // A λ1, and A λ0 where needed: without a carried start value, and at a root
       times_lambda(coeff, l1, a1);
+      const bool start_known = !std::isnan(carried);
       double w1 = carried;
-      if (std::isnan(carried)) {
+      if (!start_known) {
         times_lambda(coeff, l0, a0);
         w1 = dot(l0, a0) - iso;
       }
@@ -247,9 +248,14 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
-      const bb::ValueGradient g = evaluate_cube_piece(entry.a, tet, local_at(c, hit.t), h);
-      const double len = std::hypot(g.gradient[0], g.gradient[1], g.gradient[2]);
-      for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g.gradient[d] / len : 0.0;
+      // The normal from the spline's gradient at the root. A λ is linear in
+      // λ, and λ is linear along the piece: A λ there is (1 - τ) A λ0 + τ A λ1.
+      if (start_known) times_lambda(coeff, l0, a0);
+      const std::array<double, 4> b{a0[0] + tau * (a1[0] - a0[0]), a0[1] + tau * (a1[1] - a0[1]),
+                                    a0[2] + tau * (a1[2] - a0[2]), a0[3] + tau * (a1[3] - a0[3])};
+      const Vec3 g = cube_piece_gradient(tet, b, h);
+      const double len = std::hypot(g[0], g[1], g[2]);
+      for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g[d] / len : 0.0;
       return true;
     }
     return false;
