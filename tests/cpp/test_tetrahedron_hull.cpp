@@ -19,9 +19,11 @@ TEST(TetrahedronHull, EveryTetrahedronHasTheCentreAndNineOthers) {
   }
 }
 
-TEST(TetrahedronHull, AgreesWithMinimumAndMaximum) {
-  // Coefficients and iso-values from a few small integers, so that ties
-  // (a coefficient, or the centre, equal to iso) are frequent.
+// Whether off_side(a, iso) agrees with the minimum and maximum of every
+// tetrahedron's coefficients, for coefficients and iso-values from a few
+// small integers, so that ties (a coefficient, or the centre, equal to iso)
+// are frequent.
+void expect_agrees_with_minimum_and_maximum(uint64_t (*off_side)(const double*, double)) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> value(0, 4);
   int passed = 0, failed = 0;
@@ -34,7 +36,7 @@ TEST(TetrahedronHull, AgreesWithMinimumAndMaximum) {
     const int across = std::uniform_int_distribution<int>(0, 3)(rng);
     for (int k = 0; k < across; ++k) a[std::size_t(std::uniform_int_distribution<int>(0, 64)(rng))] = value(rng);
     const double iso = 0.5 * std::uniform_int_distribution<int>(0, 8)(rng);
-    const uint64_t off = detail::off_centre_side(a.data(), iso);
+    const uint64_t off = off_side(a.data(), iso);
     for (int t = 0; t < type6::kTetrahedraPerCube; ++t) {
       double lo = a[64], hi = a[64];
       for (uint8_t q : type6::q2::kTetrahedronCoefficients[std::size_t(t)]) {
@@ -50,3 +52,17 @@ TEST(TetrahedronHull, AgreesWithMinimumAndMaximum) {
   EXPECT_GT(passed, 50000);
   EXPECT_GT(failed, 50000);
 }
+
+TEST(TetrahedronHull, AgreesWithMinimumAndMaximum) {
+  // The dispatching function, and the portable path it falls back to.
+  expect_agrees_with_minimum_and_maximum(detail::off_centre_side);
+  expect_agrees_with_minimum_and_maximum(detail::off_centre_side_portable);
+}
+
+#ifdef SURFVOL_HULL_AVX512
+TEST(TetrahedronHull, X86PathsAgreeWithMinimumAndMaximum) {
+  expect_agrees_with_minimum_and_maximum(detail::off_centre_side_sse2);
+  if (!detail::kCpuHasAvx512) GTEST_SKIP() << "this CPU has no AVX-512F: its path is not tested here";
+  expect_agrees_with_minimum_and_maximum(detail::off_centre_side_avx512);
+}
+#endif

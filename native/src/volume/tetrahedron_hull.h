@@ -8,8 +8,9 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#ifdef __SSE2__
-#include <emmintrin.h>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SURFVOL_HULL_AVX512 1
 #endif
 
 #include "surfvol/type6_partition.h"
@@ -32,23 +33,62 @@ inline constexpr std::array<uint64_t, type6::kTetrahedraPerCube> kTetrahedronMas
 // Of the 65 coefficients a of a cube, which of 0..63 are not strictly on the
 // side of iso where a[64] is: a[q] <= iso if a[64] > iso, a[q] >= iso if
 // a[64] < iso; all of them if a[64] == iso (every tetrahedron holds iso).
-inline uint64_t off_centre_side(const double* a, double iso) {
+// Portable: one comparison per coefficient.
+inline uint64_t off_centre_side_portable(const double* a, double iso) {
   const double centre = a[type6::q2::centre()];
   if (centre == iso) return ~uint64_t(0);
   const bool above = centre > iso;
   uint64_t m = 0;
-#ifdef __SSE2__
-  // Two comparisons per instruction (x86-64 always has SSE2): 64 comparisons
-  // cost about as much as testing one tetrahedron by its minimum and maximum.
+  for (int q = 0; q < 64; ++q) m |= uint64_t(above ? a[q] <= iso : a[q] >= iso) << q;
+  return m;
+}
+
+#ifdef SURFVOL_HULL_AVX512
+// Two comparisons per instruction (every x86-64 has SSE2): 64 comparisons
+// cost about as much as testing one tetrahedron by its minimum and maximum.
+inline uint64_t off_centre_side_sse2(const double* a, double iso) {
+  const double centre = a[type6::q2::centre()];
+  if (centre == iso) return ~uint64_t(0);
+  const bool above = centre > iso;
   const __m128d v = _mm_set1_pd(iso);
+  uint64_t m = 0;
   for (int q = 0; q < 64; q += 2) {
     const __m128d pair = _mm_loadu_pd(a + q);
     m |= uint64_t(_mm_movemask_pd(above ? _mm_cmple_pd(pair, v) : _mm_cmpge_pd(pair, v))) << q;
   }
-#else
-  for (int q = 0; q < 64; ++q) m |= uint64_t(above ? a[q] <= iso : a[q] >= iso) << q;
-#endif
   return m;
+}
+
+// Eight comparisons per instruction, straight into mask bits: a third of the
+// SSE2 path's time, on every cache fill of the ray caster (about 1.5 % of a
+// 256^3 frame). Not inlined: the caller is compiled for baseline x86-64.
+[[gnu::target("avx512f"), gnu::noinline]] inline uint64_t off_centre_side_avx512(const double* a, double iso) {
+  const double centre = a[type6::q2::centre()];
+  if (centre == iso) return ~uint64_t(0);
+  const __m512d v = _mm512_set1_pd(iso);
+  uint64_t m = 0;
+  if (centre > iso) {
+    for (int q = 0; q < 64; q += 8) m |= uint64_t(_mm512_cmp_pd_mask(_mm512_loadu_pd(a + q), v, _CMP_LE_OQ)) << q;
+  } else {
+    for (int q = 0; q < 64; q += 8) m |= uint64_t(_mm512_cmp_pd_mask(_mm512_loadu_pd(a + q), v, _CMP_GE_OQ)) << q;
+  }
+  return m;
+}
+
+// Whether this CPU (and its operating system) runs AVX-512F code.
+inline const bool kCpuHasAvx512 = [] {
+  __builtin_cpu_init();  // this may run in a static constructor, before libgcc's own
+  return bool(__builtin_cpu_supports("avx512f"));
+}();
+#endif
+
+// off_centre_side_portable by the fastest path this CPU has.
+inline uint64_t off_centre_side(const double* a, double iso) {
+#ifdef SURFVOL_HULL_AVX512
+  return kCpuHasAvx512 ? off_centre_side_avx512(a, iso) : off_centre_side_sse2(a, iso);
+#else
+  return off_centre_side_portable(a, iso);
+#endif
 }
 
 // Whether tetrahedron t passes the convex hull test, given off_centre_side.
