@@ -46,6 +46,8 @@ def main():
     args = parser.parse_args()
     if args.copies < 1 or args.pairs < 1 or args.rounds < 1:
         sys.exit("--copies, --pairs and --rounds must be >= 1")
+    if not (os.path.isfile(args.binary) and os.access(args.binary, os.X_OK)):
+        sys.exit(f"{args.binary}: not an executable file (build it: make bench, or the cmake lines in docs/volume.md)")
     with tempfile.TemporaryDirectory(prefix="raycast_copies_") as scratch:
         copies = []
         for i in range(args.copies):
