@@ -59,7 +59,7 @@ TEST(TetrahedronHull, AgreesWithMinimumAndMaximum) {
   expect_agrees_with_minimum_and_maximum(detail::off_centre_side_portable);
 }
 
-#ifdef SURFVOL_HULL_AVX512
+#ifdef SURFVOL_HULL_X86
 TEST(TetrahedronHull, X86PathsAgreeWithMinimumAndMaximum) {
   expect_agrees_with_minimum_and_maximum(detail::off_centre_side_sse2);
   if (!detail::kCpuHasAvx512) GTEST_SKIP() << "this CPU has no AVX-512F: its path is not tested here";

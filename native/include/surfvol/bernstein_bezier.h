@@ -75,15 +75,19 @@ struct ValueAndEdgeDerivatives {
   std::array<double, 3> edge_derivatives{};
 };
 
+// The edge derivatives from the four coefficients a^{[q-1]} that
+// de_casteljau_to_linear leaves at a point: dp/dς_nu = q (a_{nu+1} - a_0).
+template <int Q>
+inline std::array<double, 3> edge_derivatives_from_linear(const double* a) {
+  return {Q * (a[1] - a[0]), Q * (a[2] - a[0]), Q * (a[3] - a[0])};
+}
+
 template <int Q>
 inline ValueAndEdgeDerivatives de_casteljau_value_and_derivatives(const double* coefficients, const double* lambda) {
   double a[num_coefficients(Q)];
   for (int i = 0; i < num_coefficients(Q); ++i) a[i] = coefficients[i];
   de_casteljau_to_linear<Q>(a, lambda);
-  ValueAndEdgeDerivatives r;
-  r.value = lambda[0] * a[0] + lambda[1] * a[1] + lambda[2] * a[2] + lambda[3] * a[3];
-  for (int nu = 0; nu < 3; ++nu) r.edge_derivatives[nu] = Q * (a[nu + 1] - a[0]);
-  return r;
+  return {lambda[0] * a[0] + lambda[1] * a[1] + lambda[2] * a[2] + lambda[3] * a[3], edge_derivatives_from_linear<Q>(a)};
 }
 
 // Runtime-degree versions (q in 1..kMaxDegree, coefficients of size

@@ -38,11 +38,10 @@ void super_spline_cube_coefficients(std::span<const double, 27> stencil, std::sp
 // spacing. For callers that already hold a cube's coefficients.
 bb::ValueGradient evaluate_cube_piece(std::span<const double, 65> a, int t, const Vec3& local, const Vec3& spacing);
 
-// The gradient, in world units, of the piece on tetrahedron t at a point λ
-// from b = A λ, its 10 coefficients after one de Casteljau step at λ (the
-// piece is λ·(A λ), so its derivative along edge ν is 2 (b_ν - b_0), (7.5)).
-// For callers that already hold b: A λ is linear in λ.
-Vec3 cube_piece_gradient(int t, const std::array<double, 4>& b, const Vec3& spacing);
+// The gradient, in world units, of the piece on tetrahedron t from its
+// derivatives along the tetrahedron's edges at a point ((7.5) and the chain
+// rule of cube-local coordinates): for callers that already hold them.
+Vec3 cube_piece_gradient(int t, const std::array<double, 3>& edge_derivatives, const Vec3& spacing);
 
 class SuperSpline {
  public:

@@ -251,9 +251,9 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       // The normal from the spline's gradient at the root. A λ is linear in
       // λ, and λ is linear along the piece: A λ there is (1 - τ) A λ0 + τ A λ1.
       if (start_known) times_lambda(coeff, l0, a0);
-      const std::array<double, 4> b{a0[0] + tau * (a1[0] - a0[0]), a0[1] + tau * (a1[1] - a0[1]),
-                                    a0[2] + tau * (a1[2] - a0[2]), a0[3] + tau * (a1[3] - a0[3])};
-      const Vec3 g = cube_piece_gradient(tet, b, h);
+      double b[4];
+      for (int q = 0; q < 4; ++q) b[q] = a0[q] + tau * (a1[q] - a0[q]);
+      const Vec3 g = cube_piece_gradient(tet, bb::edge_derivatives_from_linear<2>(b), h);
       const double len = std::hypot(g[0], g[1], g[2]);
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g[d] / len : 0.0;
       return true;

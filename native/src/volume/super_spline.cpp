@@ -89,12 +89,13 @@ void SuperSpline::gather_tetrahedron(const std::array<int, 3>& cube, int t, doub
   for (int p = 0; p < 10; ++p) out[p] = a[type6::q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(p)]];
 }
 
-Vec3 cube_piece_gradient(int t, const std::array<double, 4>& b, const Vec3& spacing) {
+Vec3 cube_piece_gradient(int t, const std::array<double, 3>& edge_derivatives, const Vec3& spacing) {
   // (7.5): ∇ = Σ_ν dp/dς_ν ∇λ_{ν+1} in local units, then the chain rule of local = (p - centre) / spacing.
   const auto& G = type6::detail::kBarycentricGradients[std::size_t(t)];
   Vec3 gradient;
   for (int d = 0; d < 3; ++d)
-    gradient[d] = 2 * ((b[1] - b[0]) * G[1][d] + (b[2] - b[0]) * G[2][d] + (b[3] - b[0]) * G[3][d]) / spacing[d];
+    gradient[d] = (edge_derivatives[0] * G[1][d] + edge_derivatives[1] * G[2][d] + edge_derivatives[2] * G[3][d]) /
+                  spacing[d];
   return gradient;
 }
 
@@ -102,9 +103,8 @@ bb::ValueGradient evaluate_cube_piece(std::span<const double, 65> cube, int t, c
   double a[10];
   for (int p = 0; p < 10; ++p) a[p] = cube[type6::q2::kTetrahedronCoefficients[std::size_t(t)][std::size_t(p)]];
   const auto lambda = type6::barycentric_in_cube(t, local[0], local[1], local[2]);
-  bb::de_casteljau_to_linear<2>(a, lambda.data());
-  const std::array<double, 4> b{a[0], a[1], a[2], a[3]};
-  return {lambda[0] * b[0] + lambda[1] * b[1] + lambda[2] * b[2] + lambda[3] * b[3], cube_piece_gradient(t, b, spacing)};
+  const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a, lambda.data());
+  return {r.value, cube_piece_gradient(t, r.edge_derivatives, spacing)};
 }
 
 bb::ValueGradient SuperSpline::evaluate_piece(const std::array<int, 3>& cube, int t, const Vec3& local) const {

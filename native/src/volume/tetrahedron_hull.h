@@ -8,9 +8,10 @@
 #pragma once
 #include <array>
 #include <cstdint>
+// x86-64 with GCC: the SSE2 and AVX-512 paths below.
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
-#define SURFVOL_HULL_AVX512 1
+#define SURFVOL_HULL_X86 1
 #endif
 
 #include "surfvol/type6_partition.h"
@@ -43,7 +44,7 @@ inline uint64_t off_centre_side_portable(const double* a, double iso) {
   return m;
 }
 
-#ifdef SURFVOL_HULL_AVX512
+#ifdef SURFVOL_HULL_X86
 // Two comparisons per instruction (every x86-64 has SSE2): 64 comparisons
 // cost about as much as testing one tetrahedron by its minimum and maximum.
 inline uint64_t off_centre_side_sse2(const double* a, double iso) {
@@ -84,7 +85,7 @@ inline const bool kCpuHasAvx512 = [] {
 
 // off_centre_side_portable by the fastest path this CPU has.
 inline uint64_t off_centre_side(const double* a, double iso) {
-#ifdef SURFVOL_HULL_AVX512
+#ifdef SURFVOL_HULL_X86
   return kCpuHasAvx512 ? off_centre_side_avx512(a, iso) : off_centre_side_sse2(a, iso);
 #else
   return off_centre_side_portable(a, iso);
