@@ -1,17 +1,21 @@
-"""Volume demo scene: the Marschner-Lobb iso-surface coloured by its error, as thesis Figure 8.1.
+"""Volume demo scene: Marschner-Lobb iso-surfaces coloured by their error, as thesis Figures 8.1 and 8.8.
 
     blender --background --factory-startup --python-exit-code 1 \\
-        --python blend_examples/volume_demo.py -- --addon dist/surfvol_blender.zip --out build/demo
+        --python blend_examples/volume_demo.py -- --addon dist/surfvol_blender.zip --out build/demo [--figure 8.8]
 
 41^3 samples of the Marschner-Lobb function (8.9) (surfvol.marschner_lobb_volume,
 written to <out>/marschner_lobb_41.nrrd), the iso-surface 1/2 made by
-surfvol.volume_isosurface with the trilinear model (left) and the quadratic
-super spline (right), each vertex coloured by the approximation error
+surfvol.volume_isosurface, each vertex coloured by the approximation error
 |f(v) - 1/2| of the original function at the surface point v (the model has
-the value 1/2 there), from blue = 0 to red >= 0.075 as in the figure. The
-errors come from the native module (surfvol.marschner_lobb, rainbow_colors)
-and are stored as the point attributes volume_error and volume_error_color.
-Writes <out>/volume_demo.png and .blend; renders with Cycles on the CPU.
+the value 1/2 there), from blue = 0 to red >= 0.075 as in the figures. Figure
+8.1 (the default): the trilinear model (left) and the quadratic super spline
+(right); Figure 8.8: the piecewise linear model on the type-6 partition, the
+quadratic C0 model on the Freudenthal partition and the triquadratic B-spline,
+from left to right. The errors come from the native module
+(surfvol.marschner_lobb, rainbow_colors) and are stored as the point
+attributes volume_error and volume_error_color. Writes <out>/volume_demo.png
+and .blend (Figure 8.8: volume_models_demo.png and .blend); renders with
+Cycles on the CPU.
 """
 import sys
 import tempfile
@@ -28,13 +32,28 @@ SAMPLES_PER_AXIS = 41
 ISO = 0.5
 ERROR_RED = 0.075  # Figure 8.1: red >= 0.075, blue = 0
 ERROR_ATTRIBUTE, COLOR_ATTRIBUTE = "volume_error", "volume_error_color"
-# model, boundary, label, x offset. The spline with the thesis' Interior boundary: the clamped border
-# layer of the default would add errors up to 0.12 at the domain faces that the figure does not have.
-MODELS = (("TRILINEAR", "CLAMP", "Trilinear", -1.15), ("SUPER_SPLINE", "INTERIOR", "Super Spline", 1.15))
+# Per figure: the output name, the resolution, the camera's lens (mm: wider for three surfaces), and the
+# models as (model, boundary, label, x offset).
+# The quasi-interpolants with the thesis' Interior boundary: the clamped border layer of the default
+# would add errors up to 0.12 at the domain faces that the figures do not have.
+FIGURES = {
+    "8.1": ("volume_demo", (800, 400), 42, (("TRILINEAR", "CLAMP", "Trilinear", -1.15),
+                                             ("SUPER_SPLINE", "INTERIOR", "Super Spline", 1.15))),
+    "8.8": ("volume_models_demo", (1200, 400), 27, (("LINEAR_TYPE6", "CLAMP", "Linear on Type-6", -2.3),
+                                                    ("FREUDENTHAL", "CLAMP", "Quadratic C0 (Freudenthal)", 0.0),
+                                                    ("TRIQUADRATIC", "INTERIOR", "Triquadratic B-Spline", 2.3))),
+}
 
 
 def parse_arguments():
-    return demo_support.parse_arguments(demo_support.argument_parser(__file__, __doc__, samples=24, resolution=(800, 400)))
+    parser = demo_support.argument_parser(__file__, __doc__, samples=24)
+    parser.add_argument("--figure", choices=sorted(FIGURES), default="8.1", help="the thesis figure to stage")
+    parser.add_argument("--resolution", type=int, nargs=2, metavar=("X", "Y"),
+                        help="default: 800 400 (Figure 8.1), 1200 400 (Figure 8.8)")
+    args = demo_support.parse_arguments(parser)
+    args.name, default_resolution, args.lens, args.models = FIGURES[args.figure]
+    args.resolution = args.resolution or default_resolution
+    return args
 
 
 def colour_by_error(addon, obj):
@@ -51,8 +70,8 @@ def colour_by_error(addon, obj):
     return float(error.max()), float(error.mean())
 
 
-def stage(scene, resolution, samples):
-    demo_support.camera_and_sun(scene, (0.0, -5.2, 3.3), 42, (0.0, 0.0, -0.05), (2, -3, 5), 8)
+def stage(scene, resolution, samples, lens):
+    demo_support.camera_and_sun(scene, (0.0, -5.2, 3.3), lens, (0.0, 0.0, -0.05), (2, -3, 5), 8)
     demo_support.studio_world(scene)
     demo_support.cycles_settings(scene, samples, resolution)
 
@@ -67,7 +86,7 @@ def main():
         volume_path = (args.out / f"marschner_lobb_{SAMPLES_PER_AXIS}.nrrd").resolve()
         surfvol.write_nrrd(str(volume_path), surfvol.marschner_lobb_volume(SAMPLES_PER_AXIS))
         material = demo_support.attribute_material("Volume error", COLOR_ATTRIBUTE, roughness=0.5)
-        for model, boundary, label, offset in MODELS:
+        for model, boundary, label, offset in args.models:
             result = bpy.ops.surfvol.volume_isosurface(filepath=str(volume_path), iso=ISO, mid_range=False,
                                                        model=model, boundary=boundary)
             if result != {'FINISHED'}:
@@ -80,15 +99,15 @@ def main():
             print(f"volume_demo: {label}: {len(obj.data.vertices):,} vertices, {len(obj.data.polygons):,} "
                   f"triangles, error |f - {ISO}| max {worst:.4f} mean {mean:.4f}")
         scene = bpy.context.scene
-        stage(scene, tuple(args.resolution), args.samples)
-        image = args.out / "volume_demo.png"
+        stage(scene, tuple(args.resolution), args.samples, args.lens)
+        image = args.out / f"{args.name}.png"
         scene.render.filepath = str(image)
         scene.render.image_settings.compression = 100
         start = time.perf_counter()
         bpy.ops.render.render(write_still=True)
         print(f"volume_demo: rendered {image} with Cycles ({args.samples} samples, "
               f"{args.resolution[0]}x{args.resolution[1]}) in {time.perf_counter() - start:.1f} s")
-        blend = args.out / "volume_demo.blend"
+        blend = args.out / f"{args.name}.blend"
         bpy.context.preferences.filepaths.save_version = 0
         bpy.ops.wm.save_as_mainfile(filepath=str(blend.resolve()), compress=True)
         print(f"volume_demo: saved {blend}")

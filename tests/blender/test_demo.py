@@ -56,25 +56,49 @@ def test_glyphs_demo_renders_green_and_red_focal_curves(addon, tmp_path):
 VOLUME_DEMO = REPO / "blend_examples" / "volume_demo.py"
 
 
-def test_volume_demo_colours_the_marschner_lobb_surface_by_error(addon, tmp_path):
-    stdout = run_demo(VOLUME_DEMO, addon, tmp_path, "--samples", "2", "--resolution", "400", "200")
-    assert (tmp_path / "volume_demo.blend").is_file()
-    # The report lines: both models; the spline's largest error is the thesis' 0.088 (Figure 8.1).
+def volume_demo_errors(stdout):
+    """{label: largest |f - 1/2|} from the report lines of volume_demo.py."""
     errors = {}
     for line in stdout.splitlines():
         if line.startswith("volume_demo: ") and "error |f - 0.5| max" in line:
             label = line.split(":")[1].strip()
             errors[label] = float(line.split("max ")[1].split()[0])
-    assert set(errors) == {"Trilinear", "Super Spline"}, stdout
-    assert errors["Super Spline"] == pytest.approx(0.088, rel=0.1), errors  # measured 0.0840
-    assert 0.06 < errors["Trilinear"] < 0.1, errors  # measured 0.0844
-    rgb = image_pixels(tmp_path / "volume_demo.png")[:, :3].reshape(200, 400, 3)
+    return errors
+
+
+def assert_small_and_large_errors_in_each_part(image, height, width, parts):
+    """Each of `parts` side-by-side surfaces shows blue (small errors) and green to red (large ones)."""
+    rgb = image_pixels(image)[:, :3].reshape(height, width, 3)
     blue = (rgb[:, :, 2] > rgb[:, :, 0] + 0.15) & (rgb[:, :, 2] > rgb[:, :, 1])
     warm = rgb[:, :, 0] > rgb[:, :, 2] + 0.25  # yellow to red: large errors
     green = (rgb[:, :, 1] > rgb[:, :, 0] + 0.15) & (rgb[:, :, 1] > rgb[:, :, 2] + 0.15)
-    for half in (slice(0, 200), slice(200, 400)):  # both surfaces show small and large errors
-        assert blue[:, half].mean() > 0.02 and warm[:, half].mean() + green[:, half].mean() > 0.01, \
-            (blue[:, half].mean(), warm[:, half].mean(), green[:, half].mean())
+    step = width // parts
+    for part in range(parts):
+        columns = slice(part * step, (part + 1) * step)
+        assert blue[:, columns].mean() > 0.02 and warm[:, columns].mean() + green[:, columns].mean() > 0.01, \
+            (part, blue[:, columns].mean(), warm[:, columns].mean(), green[:, columns].mean())
+
+
+def test_volume_demo_colours_the_marschner_lobb_surface_by_error(addon, tmp_path):
+    stdout = run_demo(VOLUME_DEMO, addon, tmp_path, "--samples", "2", "--resolution", "400", "200")
+    assert (tmp_path / "volume_demo.blend").is_file()
+    # The report lines: both models; the spline's largest error is the thesis' 0.088 (Figure 8.1).
+    errors = volume_demo_errors(stdout)
+    assert set(errors) == {"Trilinear", "Super Spline"}, stdout
+    assert errors["Super Spline"] == pytest.approx(0.088, rel=0.1), errors  # measured 0.0840
+    assert 0.06 < errors["Trilinear"] < 0.1, errors  # measured 0.0844
+    assert_small_and_large_errors_in_each_part(tmp_path / "volume_demo.png", 200, 400, 2)
+
+
+def test_volume_demo_figure_8_8_shows_the_other_three_models(addon, tmp_path):
+    stdout = run_demo(VOLUME_DEMO, addon, tmp_path, "--figure", "8.8", "--samples", "2", "--resolution", "600", "200")
+    assert (tmp_path / "volume_models_demo.blend").is_file()
+    # The same maxima as tests/python/test_volume.py's table (float32 vertices here): the Freudenthal model's
+    # direction-dependent artefacts are its largest errors.
+    assert volume_demo_errors(stdout) == pytest.approx(
+        {"Linear on Type-6": 0.0844, "Quadratic C0 (Freudenthal)": 0.1606, "Triquadratic B-Spline": 0.0841},
+        rel=0.01), stdout
+    assert_small_and_large_errors_in_each_part(tmp_path / "volume_models_demo.png", 200, 600, 3)
 
 
 HATCHING_DEMO = REPO / "blend_examples" / "hatching_demo.py"

@@ -278,3 +278,36 @@ def test_nodal_super_spline_memory_option():
     a, ga = s.evaluate(points)
     b, gb = nodal.evaluate(points)
     assert np.abs(a - b).max() <= 1e-12 and np.abs(ga - gb).max() <= 1e-12
+
+
+# |f(v) - 1/2| on each model's iso-surface 1/2 of the Marschner-Lobb samples (Figures 8.1, 8.8, 8.9):
+# (samples per axis, model) -> (max, mean) as measured and tabulated in docs/volume.md.
+MARSCHNER_LOBB_ISO_ERRORS = {
+    (41, "trilinear"): (0.0844, 0.0150), (41, "linear on type-6"): (0.0844, 0.0154),
+    (41, "quadratic C0 on Freudenthal"): (0.1606, 0.0192), (41, "triquadratic B-spline"): (0.0841, 0.0285),
+    (41, "super spline"): (0.0840, 0.0291),
+    (164, "trilinear"): (0.00629, 0.00131), (164, "linear on type-6"): (0.00714, 0.00138),
+    (164, "quadratic C0 on Freudenthal"): (0.00640, 0.00072), (164, "triquadratic B-spline"): (0.00644, 0.00261),
+    (164, "super spline"): (0.00644, 0.00262),
+}
+
+
+def test_marschner_lobb_iso_surface_errors_of_the_five_models():
+    measured = {}
+    for n in (41, 164):
+        v = surfvol.marschner_lobb_volume(n)
+        # The quasi-interpolants on their interior cubes, as in the thesis (the clamped border layer has its own errors).
+        for name, model in (("trilinear", surfvol.Trilinear(v)), ("linear on type-6", surfvol.LinearType6(v)),
+                            ("quadratic C0 on Freudenthal", surfvol.FreudenthalQuadratic(v)),
+                            ("triquadratic B-spline", surfvol.TriquadraticBSpline(v, "interior")),
+                            ("super spline", surfvol.super_spline(v, boundary="interior"))):
+            error = np.abs(surfvol.marschner_lobb(surfvol.isosurface(model, 0.5).vertices) - 0.5)
+            measured[n, name] = (error.max(), error.mean())
+    for key, (worst, mean) in MARSCHNER_LOBB_ISO_ERRORS.items():
+        assert measured[key] == pytest.approx((worst, mean), rel=0.01), (key, measured[key])
+    # Figure 8.1's caption: the spline's maximum is 0.088 from 41^3 samples and 0.0065 from (4 x 41)^3.
+    assert measured[41, "super spline"][0] == pytest.approx(0.088, rel=0.1)
+    assert measured[164, "super spline"][0] == pytest.approx(0.0065, rel=0.1)
+    # Second order for every model: 4 times the samples, at least 10 times smaller errors at the worst point.
+    for name in {name for _, name in measured}:
+        assert measured[41, name][0] > 10 * measured[164, name][0], name
