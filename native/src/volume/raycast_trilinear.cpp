@@ -25,6 +25,12 @@ double slope(const Cubic& p, double t) { return (3 * p[3] * t + 2 * p[2]) * t + 
 // p', so each piece holds at most one root, bracketed by a sign change and
 // found by Newton steps that fall back to bisection outside the bracket.
 double first_cubic_root(const Cubic& p, double T) {
+  // The convex hull test of the cubic's Bernstein coefficients on [0, T], as
+  // the spline caster's first_root does for its quadratics: cells whose
+  // range holds iso are often crossed where the cubic keeps one sign.
+  const double d1 = p[1] * T, d2 = p[2] * T * T, d3 = p[3] * T * T * T;
+  const double b0 = p[0], b1 = b0 + d1 / 3, b2 = b1 + (d1 + d2) / 3, b3 = b0 + d1 + d2 + d3;
+  if ((b0 > 0 && b1 > 0 && b2 > 0 && b3 > 0) || (b0 < 0 && b1 < 0 && b2 < 0 && b3 < 0)) return -1;
   double breaks[4] = {0, 0, 0, T};
   int m = 1;
   // p'(τ) = p1 + 2 p2 τ + 3 p3 τ², stable roots.
