@@ -1,27 +1,57 @@
 // surfvol volume iso|render: iso-surfaces and exact ray casting of the
-// quadratic super spline (thesis Chapter 8) from the shell.
+// quadratic super spline (thesis Chapter 8), or of a comparison model
+// (8.6.3), from the shell.
 #include <cmath>
 #include <iostream>
+#include <variant>
 
 #include "cli_common.h"
+#include "surfvol/freudenthal_quadratic.h"
 #include "surfvol/isosurface.h"
+#include "surfvol/linear_type6.h"
 #include "surfvol/mesh.h"
 #include "surfvol/raycast.h"
 #include "surfvol/super_spline.h"
+#include "surfvol/trilinear.h"
+#include "surfvol/triquadratic_bspline.h"
 #include "surfvol/volume.h"
 
 namespace surfvol::cli {
 namespace {
 
-SuperSplineOptions spline_options(Args& args) {
-  SuperSplineOptions o;
-  if (const auto b = args.choice("--boundary", {"interior", "clamp", "linear"}))
-    o.boundary = *b == "interior" ? VolumeBoundary::Interior : *b == "clamp" ? VolumeBoundary::Clamp : VolumeBoundary::Linear;
-  return o;
+// --model and --boundary: which reconstruction of the samples, and the
+// boundary mode of the two models that have one.
+struct ModelChoice {
+  std::string model = "super_spline";
+  VolumeBoundary boundary = VolumeBoundary::Clamp;
+};
+
+ModelChoice model_choice(Args& args) {
+  ModelChoice c;
+  if (const auto m = args.choice("--model", {"super_spline", "trilinear", "triquadratic", "linear_type6", "freudenthal"}))
+    c.model = *m;
+  if (const auto b = args.choice("--boundary", {"interior", "clamp", "linear"})) {
+    if (c.model != "super_spline" && c.model != "triquadratic")
+      throw UsageError("--boundary applies to --model super_spline or triquadratic, not " + c.model);
+    c.boundary = *b == "interior" ? VolumeBoundary::Interior : *b == "clamp" ? VolumeBoundary::Clamp : VolumeBoundary::Linear;
+  }
+  return c;
 }
 
-const char* boundary_name(VolumeBoundary b) {
-  return b == VolumeBoundary::Interior ? "interior" : b == VolumeBoundary::Clamp ? "clamp" : "linear";
+using Model = std::variant<SuperSpline, Trilinear, TriquadraticBSpline, LinearType6, FreudenthalQuadratic>;
+
+Model build_model(const Volume& volume, const ModelChoice& c) {
+  if (c.model == "trilinear") return Model(std::in_place_type<Trilinear>, volume);
+  if (c.model == "triquadratic") return Model(std::in_place_type<TriquadraticBSpline>, volume, c.boundary);
+  if (c.model == "linear_type6") return Model(std::in_place_type<LinearType6>, volume);
+  if (c.model == "freudenthal") return Model(std::in_place_type<FreudenthalQuadratic>, volume);
+  return Model(std::in_place_type<SuperSpline>, volume, SuperSplineOptions{c.boundary});
+}
+
+// The boundary mode for the JSON report: null for the models without one.
+json boundary_json(const ModelChoice& c) {
+  if (c.model != "super_spline" && c.model != "triquadratic") return nullptr;
+  return c.boundary == VolumeBoundary::Interior ? "interior" : c.boundary == VolumeBoundary::Clamp ? "clamp" : "linear";
 }
 
 double required_iso(Args& args, const char* command) {
@@ -44,7 +74,7 @@ int run_volume_iso(Args args) {
   IsosurfaceOptions options;
   options.close_boundary = args.flag("--close");
   options.iso = required_iso(args, "volume iso");
-  const SuperSplineOptions so = spline_options(args);
+  const ModelChoice choice = model_choice(args);
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   const std::string input = args.positional("input volume");
   args.finish();
@@ -53,10 +83,10 @@ int run_volume_iso(Args args) {
   double t_read = 0;
   const Volume volume = read_input_volume(input, t_read);
   auto t0 = Clock::now();
-  const SuperSpline spline(volume, so);
-  const double t_spline = seconds_since(t0);
+  const Model model = build_model(volume, choice);
+  const double t_model = seconds_since(t0);
   t0 = Clock::now();
-  const IsosurfaceMesh mesh = isosurface(spline, options);
+  const IsosurfaceMesh mesh = std::visit([&](const auto& m) { return isosurface(m, options); }, model);
   const double t_iso = seconds_since(t0);
   double t_write = 0;
   if (output) {
@@ -72,7 +102,6 @@ int run_volume_iso(Args args) {
     write_ply(*output, mesh.view(), {{"nx", nx, 1}, {"ny", ny, 1}, {"nz", nz, 1}});
     t_write = seconds_since(t0);
   }
-  const auto cubes = spline.num_cubes();
   json out = {{"command", "volume iso"},
               {"input", input},
               {"output", output ? json(*output) : json(nullptr)},
@@ -80,14 +109,18 @@ int run_volume_iso(Args args) {
               {"spacing", {volume.spacing[0], volume.spacing[1], volume.spacing[2]}},
               {"origin", {volume.origin[0], volume.origin[1], volume.origin[2]}},
               {"iso", options.iso},
-              {"boundary", boundary_name(so.boundary)},
+              {"model", choice.model},
+              {"boundary", boundary_json(choice)},
               {"closed", options.close_boundary},
-              {"cubes", {cubes[0], cubes[1], cubes[2]}},
               {"active_cubes", mesh.active_cubes},
               {"vertices", mesh.positions.size() / 3},
               {"triangles", mesh.triangles.size() / 3},
               {"cap_triangles", mesh.cap_triangles},
-              {"seconds", {{"read", t_read}, {"spline", t_spline}, {"isosurface", t_iso}, {"write", t_write}}}};
+              {"seconds", {{"read", t_read}, {"model", t_model}, {"isosurface", t_iso}, {"write", t_write}}}};
+  if (const auto* spline = std::get_if<SuperSpline>(&model)) {
+    const auto cubes = spline->num_cubes();
+    out["cubes"] = {cubes[0], cubes[1], cubes[2]};
+  }
   if (as_json) {
     std::cout << out.dump(2) << "\n";
   } else {
@@ -121,7 +154,9 @@ int run_volume_render(Args args) {
       throw UsageError("--size must be WxH, got '" + *size + "'");
     }
   }
-  const SuperSplineOptions so = spline_options(args);
+  const ModelChoice choice = model_choice(args);
+  if (choice.model != "super_spline" && choice.model != "trilinear")
+    throw UsageError("volume render: --model " + choice.model + " has no ray caster (super_spline or trilinear)");
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   const std::string input = args.positional("input volume");
   args.finish();
@@ -130,11 +165,14 @@ int run_volume_render(Args args) {
   double t_read = 0;
   const Volume volume = read_input_volume(input, t_read);
   auto t0 = Clock::now();
-  const SuperSpline spline(volume, so);
-  const SuperSplineRaycaster caster(spline, options.threads);
+  const Model model = build_model(volume, choice);
+  using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster>;
+  const Caster caster = std::holds_alternative<SuperSpline>(model)
+                            ? Caster(std::in_place_type<SuperSplineRaycaster>, std::get<SuperSpline>(model), options.threads)
+                            : Caster(std::in_place_type<TrilinearRaycaster>, std::get<Trilinear>(model));
   const double t_prepare = seconds_since(t0);
   // Default view: the domain's centre from direction (1, -1.5, 1), far enough to see all of it.
-  const Vec3 lo = spline.domain_min(), hi = spline.domain_max();
+  const auto [lo, hi] = std::visit([](const auto& m) { return std::pair{m.domain_min(), m.domain_max()}; }, model);
   const Vec3 centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
   const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   options.camera.target = target ? *target : centre;
@@ -145,7 +183,7 @@ int run_volume_render(Args args) {
     options.camera.eye = {centre[0] + k, centre[1] - 1.5 * k, centre[2] + k};
   }
   t0 = Clock::now();
-  const RaycastImage image = caster.render(options);
+  const RaycastImage image = std::visit([&](const auto& c) { return c.render(options); }, caster);
   const double t_render = seconds_since(t0);
   double t_write = 0;
   if (output) {
@@ -159,7 +197,8 @@ int run_volume_render(Args args) {
               {"output", output ? json(*output) : json(nullptr)},
               {"dims", {volume.dims[0], volume.dims[1], volume.dims[2]}},
               {"iso", options.iso},
-              {"boundary", boundary_name(so.boundary)},
+              {"model", choice.model},
+              {"boundary", boundary_json(choice)},
               {"camera",
                {{"eye", {c.eye[0], c.eye[1], c.eye[2]}},
                 {"target", {c.target[0], c.target[1], c.target[2]}},

@@ -118,6 +118,33 @@ def test_cli_volume_iso(cli, volumes, tmp_path):
     np.testing.assert_allclose(V, res.vertices, atol=1e-4)  # PLY stores float32
 
 
+def test_cli_volume_iso_comparison_models(cli, volumes, tmp_path):
+    path = volumes / "neghip.nrrd"
+    v = surfvol.read_volume(str(path))
+    for name, boundary, model in (("trilinear", None, surfvol.Trilinear(v)),
+                                  ("triquadratic", "interior", surfvol.TriquadraticBSpline(v, "interior")),
+                                  ("linear_type6", None, surfvol.LinearType6(v)),
+                                  ("freudenthal", None, surfvol.FreudenthalQuadratic(v))):
+        out = tmp_path / f"{name}.ply"
+        command = [cli, "volume", "iso", str(path), "--iso", "64.5", "--model", name, "-o", str(out), "--json"]
+        p = subprocess.run(command + (["--boundary", boundary] if boundary else []), capture_output=True, text=True,
+                           check=True)
+        report = json.loads(p.stdout)
+        assert report["model"] == name and report["boundary"] == boundary and "cubes" not in report
+        # The module's mesh of the same model.
+        res = surfvol.isosurface(model, 64.5)
+        V, F = surfvol.read_mesh(str(out))
+        assert report["triangles"] == len(res.triangles) == len(F) > 1000, name
+        np.testing.assert_array_equal(F, res.triangles)
+        np.testing.assert_allclose(V, res.vertices, atol=1e-4)
+    p = subprocess.run([cli, "volume", "iso", str(path), "--iso", "64.5", "--model", "trilinear", "--boundary", "clamp"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "--boundary applies to" in p.stderr
+    p = subprocess.run([cli, "volume", "iso", str(path), "--iso", "64.5", "--model", "cubic"], capture_output=True,
+                       text=True)
+    assert p.returncode == 2 and "--model must be one of" in p.stderr
+
+
 def test_cli_volume_errors(cli, tmp_path):
     p = subprocess.run([cli, "volume", "iso", "x.nrrd"], capture_output=True, text=True)
     assert p.returncode == 2 and "--iso" in p.stderr
@@ -217,6 +244,22 @@ def test_cli_volume_render(cli, volumes, tmp_path):
     rc = surfvol.Raycaster(surfvol.super_spline(surfvol.read_volume(str(volumes / "hydrogen.nrrd"))))
     img = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
     assert img.hits == report["hits"]
+    assert report["model"] == "super_spline" and report["boundary"] == "clamp"
+    # The trilinear caster: the module's image with the same camera.
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64x48",
+                        "-o", str(out), "--json", "--fov", "30", "--model", "trilinear"], capture_output=True, text=True,
+                       check=True)
+    report = json.loads(p.stdout)
+    assert report["model"] == "trilinear" and report["boundary"] is None
+    c = report["camera"]
+    tri = surfvol.TrilinearRaycaster(surfvol.Trilinear(surfvol.read_volume(str(volumes / "hydrogen.nrrd"))))
+    img = tri.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
+    assert img.hits == report["hits"] > 100
+    img.save_png(str(tmp_path / "module.png"))
+    np.testing.assert_array_equal(read_png(out), read_png(tmp_path / "module.png"))
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--model",
+                        "freudenthal"], capture_output=True, text=True)
+    assert p.returncode == 2 and "no ray caster" in p.stderr
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "WxH" in p.stderr
