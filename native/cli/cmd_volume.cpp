@@ -26,12 +26,14 @@ struct ModelChoice {
   VolumeBoundary boundary = VolumeBoundary::Clamp;
 };
 
+bool has_boundary_mode(const std::string& model) { return model == "super_spline" || model == "triquadratic"; }
+
 ModelChoice model_choice(Args& args) {
   ModelChoice c;
   if (const auto m = args.choice("--model", {"super_spline", "trilinear", "triquadratic", "linear_type6", "freudenthal"}))
     c.model = *m;
   if (const auto b = args.choice("--boundary", {"interior", "clamp", "linear"})) {
-    if (c.model != "super_spline" && c.model != "triquadratic")
+    if (!has_boundary_mode(c.model))
       throw UsageError("--boundary applies to --model super_spline or triquadratic, not " + c.model);
     c.boundary = *b == "interior" ? VolumeBoundary::Interior : *b == "clamp" ? VolumeBoundary::Clamp : VolumeBoundary::Linear;
   }
@@ -50,7 +52,7 @@ Model build_model(const Volume& volume, const ModelChoice& c) {
 
 // The boundary mode for the JSON report: null for the models without one.
 json boundary_json(const ModelChoice& c) {
-  if (c.model != "super_spline" && c.model != "triquadratic") return nullptr;
+  if (!has_boundary_mode(c.model)) return nullptr;
   return c.boundary == VolumeBoundary::Interior ? "interior" : c.boundary == VolumeBoundary::Clamp ? "clamp" : "linear";
 }
 
