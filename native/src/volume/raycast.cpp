@@ -7,14 +7,15 @@
 
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "surfvol/errors.h"
 #include "volume/ray_traversal.h"
 #include "volume/tetrahedron_hull.h"
+#include "volume/type6_ray_pieces.h"
 
 namespace surfvol {
 namespace {
@@ -146,85 +147,23 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
   auto dot = [](const std::array<double, 4>& l, const double b[4]) {
     return l[0] * b[0] + l[1] * b[1] + l[2] * b[2] + l[3] * b[3];
   };
-  // The six planes (7.11) as local-coordinate pairs; their rates along the ray are fixed.
-  constexpr int planes[6][3] = {{0, 1, 1}, {0, 1, -1}, {0, 2, 1}, {0, 2, -1}, {1, 2, 1}, {1, 2, -1}};
-  double inverse_rate[6];
-  // Plane-sign bits of the planes the ray moves up through, and of those it is parallel to.
-  int rising = 0, parallel = 0;
-  // The tetrahedra of one cube along [t_a, t_b]: split at the six planes.
+  std::optional<detail::Type6RayPlanes> planes;
+  // The tetrahedra of one cube along [t_a, t_b].
   auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {
     if (!cache) {
       cache = &CoefficientCache::of_thread(id_);
-      for (int p = 0; p < 6; ++p) {
-        const double rate = gd[planes[p][0]] + planes[p][2] * gd[planes[p][1]];
-        inverse_rate[p] = rate != 0 ? 1 / rate : NAN;  // parallel to the plane: no crossing (NaN compares false)
-        rising |= int(rate > 0) << p;
-        parallel |= int(rate == 0) << p;
-      }
+      planes.emplace(gd);
     }
     CachedCube& entry = cache->get(spline_, c.data(), cube, iso);
     a = entry.a.data();
-    const Vec3 origin_local = local_at(c, 0);
-    // cuts[1..6]: the six crossings, those outside (t_a, t_b) moved to t_b
-    // (NaN, no crossing, too), sorted by a network of min/max pairs. Both
-    // steps are branch-free: which planes a ray crosses in a cube, and in
-    // which order, is unpredictable, and an insertion sort's mispredicted
-    // branches cost more than the network's 24 min/max operations. Each
-    // crossing carries its plane in the 3 lowest bits of its mantissa (it
-    // moves by at most 7 units in the last place; t >= 0, so the bits sort
-    // as the numbers do), so that the sorted list says which plane sign
-    // flips where: every piece's tetrahedron follows from the one at t_a.
-    double cuts[8];
-    cuts[0] = t_a;
-    int ahead = 0;  // planes crossed after t_a
-    for (int p = 0; p < 6; ++p) {
-      const double t = -(origin_local[planes[p][0]] + planes[p][2] * origin_local[planes[p][1]]) * inverse_rate[p];
-      const bool after = t > t_a;
-      ahead |= int(after) << p;
-      // t (with p) if t > t_a, else t_b, by a bit mask: GCC turns `t > t_a ? t : t_b` into a branch.
-      const uint64_t keep = uint64_t(0) - uint64_t(after);
-      const uint64_t tagged = (std::bit_cast<uint64_t>(t) & ~uint64_t(7)) | uint64_t(p);
-      const double after_entry = std::bit_cast<double>((tagged & keep) | (std::bit_cast<uint64_t>(t_b) & ~keep));
-      cuts[p + 1] = std::min(t_b, after_entry);
-    }
-    // A 12-comparator network for six values: it sorts all 64 inputs of 0s
-    // and 1s, hence every input (the 0-1 principle).
-    constexpr int network[12][2] = {{1, 6}, {2, 4}, {3, 5}, {2, 3}, {4, 5}, {1, 4},
-                                    {3, 6}, {1, 2}, {3, 4}, {5, 6}, {2, 3}, {4, 5}};
-    for (const auto& [i, j] : network) {
-      const double first = std::min(cuts[i], cuts[j]), second = std::max(cuts[i], cuts[j]);
-      cuts[i] = first;
-      cuts[j] = second;
-    }
-    cuts[7] = t_b;
-    // The plane signs just after t_a (1: P >= 0), from the same crossings
-    // as the list, so that the two agree whatever the rounding: a plane the
-    // ray moves up through is behind it (P > 0) unless it is crossed ahead.
-    // A plane parallel to the ray keeps its sign (>= 0 as locate_tetrahedron).
-    int code = (ahead ^ rising) & ~parallel;
-    if (parallel) {
-      for (int p = 0; p < 6; ++p)
-        if ((parallel >> p & 1) && origin_local[planes[p][0]] + planes[p][2] * origin_local[planes[p][1]] >= 0)
-          code |= 1 << p;
-    }
     // The value at the end of the previous piece, reused as the next piece's
     // start (the spline is C0, and one value per point keeps roots on the
     // shared face from being lost or counted twice).
     double carried = NAN;
-    for (int s = 0; s < 7 && cuts[s] < t_b; ++s) {  // the moved crossings sort to the end
-      const double s0 = cuts[s], s1 = cuts[s + 1];
-      if (s > 0) code ^= 1 << (std::bit_cast<uint64_t>(s0) & 7);
-      if (!(s1 > s0)) continue;
-      const int tet = type6::detail::kLocationTable[std::size_t(code)];
-      // A sign pattern no tetrahedron has: crossings that rounding put out
-      // of order, a piece a few units in the last place long.
-      if (tet < 0) {
+    return detail::for_each_type6_piece(*planes, local_at(c, 0), t_a, t_b, [&](int tet, double s0, double s1) {
+      if (tet < 0 || !entry.straddles(tet)) {  // convex hull test per tetrahedron
         carried = NAN;
-        continue;
-      }
-      if (!entry.straddles(tet)) {  // convex hull test per tetrahedron
-        carried = NAN;
-        continue;
+        return false;
       }
       double coeff[10];
       for (int q = 0; q < 10; ++q) coeff[q] = a[type6::q2::kTetrahedronCoefficients[std::size_t(tet)][std::size_t(q)]];
@@ -244,7 +183,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       const double w2 = dot(l1, a1) - iso, middle = dot(l0, a1) - iso;
       carried = w2;
       const double tau = first_root(w1, middle, w2);
-      if (tau < 0) continue;
+      if (tau < 0) return false;
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
@@ -257,8 +196,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       const double len = std::hypot(g[0], g[1], g[2]);
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g[d] / len : 0.0;
       return true;
-    }
-    return false;
+    });
   };
   detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) {
     const std::size_t cube =
