@@ -36,7 +36,7 @@ MODELS = (
     ('LINEAR_TYPE6', "Linear on Type-6", "Linear interpolation on the type-6 partition of the sample cells"),
     ('FREUDENTHAL', "Quadratic C0 (Freudenthal)", "Quadratic interpolation on the Freudenthal partition"),
 )
-RAYCAST_MODELS = ('SUPER_SPLINE', 'TRILINEAR')  # the models with a ray caster
+RAYCAST_MODELS = ('SUPER_SPLINE', 'TRILINEAR', 'LINEAR_TYPE6')  # the models with a ray caster
 BOUNDARY_MODELS = ('SUPER_SPLINE', 'TRIQUADRATIC')  # the models with a boundary mode
 BOUNDARIES = (
     ('CLAMP', "Clamp", "One cube per sample, the border repeated outside (a zero background stays zero)"),
@@ -331,8 +331,8 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         raw = None if raw is None else raw.to_dict()
         model = obj.get(MODEL_PROPERTY, 'SUPER_SPLINE')
         if model not in RAYCAST_MODELS:
-            raise ValueError(f"{obj.name!r} was made with the model {model}; ray casting supports the super spline "
-                             "and the trilinear model only (choose Volume: File)")
+            raise ValueError(f"{obj.name!r} was made with the model {model}; ray casting supports the super spline, "
+                             "trilinear and linear type-6 models only (choose Volume: File)")
         return obj[PATH_PROPERTY], raw, float(obj[ISO_PROPERTY]), model, obj.get(BOUNDARY_PROPERTY, 'CLAMP')
 
     def execute(self, context):
@@ -348,7 +348,8 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
             volume = read_volume(path, raw)
             with ProgressForwarder(context.window_manager) as progress:
                 model = build_model(volume, model_name, boundary)
-                caster = surfvol.Raycaster(model) if model_name == 'SUPER_SPLINE' else surfvol.TrilinearRaycaster(model)
+                caster = {'SUPER_SPLINE': surfvol.Raycaster, 'TRILINEAR': surfvol.TrilinearRaycaster,
+                          'LINEAR_TYPE6': surfvol.LinearType6Raycaster}[model_name](model)
                 result = caster.render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
                                        colour=tuple(self.colour), background=tuple(self.background),
                                        progress=progress)

@@ -157,8 +157,9 @@ int run_volume_render(Args args) {
     }
   }
   const ModelChoice choice = model_choice(args);
-  if (choice.model != "super_spline" && choice.model != "trilinear")
-    throw UsageError("volume render: --model " + choice.model + " has no ray caster (super_spline or trilinear)");
+  if (choice.model != "super_spline" && choice.model != "trilinear" && choice.model != "linear_type6")
+    throw UsageError("volume render: --model " + choice.model +
+                     " has no ray caster (super_spline, trilinear or linear_type6)");
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   const std::string input = args.positional("input volume");
   args.finish();
@@ -168,10 +169,12 @@ int run_volume_render(Args args) {
   const Volume volume = read_input_volume(input, t_read);
   auto t0 = Clock::now();
   const Model model = build_model(volume, choice);
-  using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster>;
-  const Caster caster = std::holds_alternative<SuperSpline>(model)
-                            ? Caster(std::in_place_type<SuperSplineRaycaster>, std::get<SuperSpline>(model), options.threads)
-                            : Caster(std::in_place_type<TrilinearRaycaster>, std::get<Trilinear>(model));
+  using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster, LinearType6Raycaster>;
+  const Caster caster =
+      std::holds_alternative<SuperSpline>(model)
+          ? Caster(std::in_place_type<SuperSplineRaycaster>, std::get<SuperSpline>(model), options.threads)
+      : std::holds_alternative<Trilinear>(model) ? Caster(std::in_place_type<TrilinearRaycaster>, std::get<Trilinear>(model))
+                                                 : Caster(std::in_place_type<LinearType6Raycaster>, std::get<LinearType6>(model));
   const double t_prepare = seconds_since(t0);
   // Default view: the domain's centre from direction (1, -1.5, 1), far enough to see all of it.
   const auto [lo, hi] = std::visit([](const auto& m) { return std::pair{m.domain_min(), m.domain_max()}; }, model);

@@ -384,6 +384,13 @@ gradient mode.)");
   trilinear_raycaster.def(py::init<const Trilinear&>(), py::arg("model"), py::keep_alive<1, 2>());
   bind_raycaster_methods(trilinear_raycaster);
 
+  py::class_<LinearType6Raycaster> linear_raycaster(m, "LinearType6Raycaster",
+                                                    R"(Ray casting of a LinearType6 model (linear on the
+type-6 partition) with the same traversal, skipping, tiles and threads; exact roots per tetrahedron, normals from
+the tetrahedron's constant gradient.)");
+  linear_raycaster.def(py::init<const LinearType6&>(), py::arg("model"), py::keep_alive<1, 2>());
+  bind_raycaster_methods(linear_raycaster);
+
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")
       .def_readonly("triangles", &PyIsosurface::triangles, "(m, 3) int32, counter-clockwise seen from outside")

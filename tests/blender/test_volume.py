@@ -220,12 +220,13 @@ def srgb(linear):
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
 
 
-def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_path):
+@pytest.mark.parametrize("model", ['SUPER_SPLINE', 'LINEAR_TYPE6'])
+def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_path, model):
     camera = add_camera(location=(1.9, -2.4, 1.1), lens=35.0)
     scene = bpy.context.scene
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 96, 128, 100
     png = tmp_path / "operator.png"
-    assert bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd), iso=RADIUS,
+    assert bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd), iso=RADIUS, model=model,
                                           png_path=str(png)) == {'FINISHED'}
     eye, target, up, fov, width, height = addon.package.volume.camera_view(scene, camera)
     assert (width, height) == (96, 128)
@@ -236,7 +237,7 @@ def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_pat
     vector = lambda v: ",".join(repr(float(x)) for x in v)  # noqa: E731
     command = [str(cli_path()), "volume", "render", str(sphere_nrrd), "--iso", repr(RADIUS), "--eye", vector(eye),
                "--target", vector(target), "--up", vector(up), "--fov", repr(fov), "--size", f"{width}x{height}",
-               "-o", str(cli_png), "--json"]
+               "--model", model.lower(), "-o", str(cli_png), "--json"]
     process = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert process.returncode == 0, process.stderr
     assert json.loads(process.stdout)["hits"] > 0.1 * width * height
@@ -245,6 +246,19 @@ def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_pat
     assert np.abs(cli - mine).max() <= 1.5 / 255  # the same PNG writer: equal up to a rounding step
     datablock = srgb(image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3])
     assert np.mean(np.abs(datablock - cli) <= 1.5 / 255) > 0.999
+
+
+def test_raycast_of_an_isosurface_follows_its_model(addon, sphere_nrrd):
+    add_camera()
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 80, 60, 100
+    isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model='LINEAR_TYPE6')
+    assert bpy.ops.surfvol.volume_raycast(source='OBJECT') == {'FINISHED'}
+    hit = image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3].sum(axis=2) > 0
+    assert 0.1 < hit.mean() < 0.9, hit.mean()  # the sphere, as the super spline's caster shows it
+    isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model='FREUDENTHAL')
+    with pytest.raises(RuntimeError, match="ray casting supports the super spline, trilinear and linear type-6"):
+        bpy.ops.surfvol.volume_raycast(source='OBJECT')
 
 
 def test_raycast_needs_a_perspective_camera_and_an_isosurface(addon, sphere_nrrd):

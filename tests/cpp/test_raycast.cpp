@@ -196,7 +196,7 @@ TEST(Raycast, RenderedSphere) {
 TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
   // A blob in one corner of a 40^3 grid: render() starts and stops its rays
   // at the box of the cells whose range holds iso; every pixel must be what cast()
-  // (the whole grid) gives, for both casters, and an iso-value outside all
+  // (the whole grid) gives, for the three casters, and an iso-value outside all
   // ranges gives an empty image.
   Volume v;
   v.dims = {40, 40, 40};
@@ -221,11 +221,20 @@ TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
   o.camera.width = 48;
   o.camera.height = 40;
   o.threads = 1;
-  for (int model = 0; model < 2; ++model) {
+  const LinearType6 linear(v);
+  const LinearType6Raycaster linear_caster(linear);
+  for (int model = 0; model < 3; ++model) {
     auto cast = [&](const Vec3& d) {
-      return model == 0 ? spline_caster.cast(o.camera.eye, d, o.iso) : trilinear_caster.cast(o.camera.eye, d, o.iso);
+      return model == 0   ? spline_caster.cast(o.camera.eye, d, o.iso)
+             : model == 1 ? trilinear_caster.cast(o.camera.eye, d, o.iso)
+                          : linear_caster.cast(o.camera.eye, d, o.iso);
     };
-    const RaycastImage image = model == 0 ? spline_caster.render(o) : trilinear_caster.render(o);
+    auto render = [&](const RaycastOptions& options) {
+      return model == 0 ? spline_caster.render(options)
+             : model == 1 ? trilinear_caster.render(options)
+                          : linear_caster.render(options);
+    };
+    const RaycastImage image = render(o);
     EXPECT_GT(image.hits, 100u) << "model " << model;
     for (int y = 0; y < o.camera.height; ++y)
       for (int x = 0; x < o.camera.width; ++x) {
@@ -236,7 +245,7 @@ TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
       }
     RaycastOptions above = o;
     above.iso = 2;  // above every sample: no block holds it
-    EXPECT_EQ((model == 0 ? spline_caster.render(above) : trilinear_caster.render(above)).hits, 0u);
+    EXPECT_EQ(render(above).hits, 0u);
   }
 }
 
@@ -304,15 +313,18 @@ TEST(TrilinearRaycast, HyperbolicParaboloidHitsAreExact) {
   EXPECT_GT(hits, 500);
 }
 
-TEST(TrilinearRaycast, AgreesWithBruteForceMarching) {
+// A model's caster against brute-force marching of model.evaluate along 300
+// random rays through random data, with and without empty-space skipping.
+template <class Model, class Caster>
+void expect_agrees_with_brute_force_marching() {
   Volume v;
   v.dims = {9, 10, 8};
   v.spacing = {1, 0.5, 1.5};
   v.values.resize(v.num_samples());
   std::mt19937 rng(4);
   for (float& x : v.values) x = std::uniform_real_distribution<float>(0, 1)(rng);
-  const Trilinear model(v);
-  const TrilinearRaycaster caster(model);
+  const Model model(v);
+  const Caster caster(model);
   const double iso = 0.6;
   int compared = 0;
   for (int n = 0; n < 300; ++n) {
@@ -345,4 +357,45 @@ TEST(TrilinearRaycast, AgreesWithBruteForceMarching) {
     if (hit.hit) EXPECT_NEAR(model.evaluate(hit.point).value, iso, 1e-9);
   }
   EXPECT_GT(compared, 100);
+}
+
+TEST(TrilinearRaycast, AgreesWithBruteForceMarching) { expect_agrees_with_brute_force_marching<Trilinear, TrilinearRaycaster>(); }
+
+TEST(LinearType6Raycast, AgreesWithBruteForceMarching) {
+  expect_agrees_with_brute_force_marching<LinearType6, LinearType6Raycaster>();
+}
+
+TEST(LinearType6Raycast, LinearFunctionHitsAreExact) {
+  // The model reproduces linear functions (face and cell means of linear
+  // samples are the function's values), so the hits of f = iso are the
+  // ray's intersections with a plane, and the normals are -∇f/|∇f|.
+  Volume v;
+  v.dims = {9, 7, 6};
+  v.spacing = {0.25, 0.5, 0.4};
+  v.origin = {-1, -1.5, -1};
+  v.values.resize(v.num_samples());
+  const Vec3 a{0.3, -0.2, 0.5};
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t j = 0; j < 7; ++j)
+      for (std::size_t i = 0; i < 9; ++i) {
+        const Vec3 p = v.position(double(i), double(j), double(k));
+        v.values[v.index(i, j, k)] = float(a[0] * p[0] + a[1] * p[1] + a[2] * p[2]);
+      }
+  const LinearType6 model(v);
+  const LinearType6Raycaster caster(model);
+  const double iso = 0.05, length = std::hypot(a[0], a[1], a[2]);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.8, 0.8);
+  int hits = 0;
+  for (int n = 0; n < 1000; ++n) {
+    const Vec3 o{4 * u(rng), 4 * u(rng), 3.0};
+    const Vec3 d = unit({u(rng) - o[0], u(rng) - o[1], u(rng) - o[2]});
+    const RayHit hit = caster.cast(o, d, iso);
+    if (!hit.hit) continue;
+    // On the plane (a line crosses it once, so this is the only root).
+    EXPECT_NEAR(a[0] * hit.point[0] + a[1] * hit.point[1] + a[2] * hit.point[2], iso, 1e-6) << "ray " << n;
+    for (int d2 = 0; d2 < 3; ++d2) EXPECT_NEAR(hit.normal[d2], -a[d2] / length, 1e-5) << "ray " << n;
+    ++hits;
+  }
+  EXPECT_GT(hits, 200);
 }

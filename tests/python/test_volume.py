@@ -229,6 +229,14 @@ def test_raycaster_sphere_and_png(tmp_path):
     tri = surfvol.TrilinearRaycaster(surfvol.Trilinear(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24)))
     hit, t, _, N = tri.cast([[0, 0, 3.0]], [[0, 0, -1.0]], -R * R)
     assert hit[0] and abs(t[0] - (3 - R)) < 1e-3 and N[0, 2] > 0.999
+    # So does the linear caster on the type-6 partition, and its hits lie on its model's iso-surface.
+    linear = surfvol.LinearType6(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24))
+    lin = surfvol.LinearType6Raycaster(linear)
+    hit, t, P, N = lin.cast([[0, 0, 3.0], [0.1, 0.2, 3.0]], [[0, 0, -1.0], [0, 0, -1.0]], -R * R)
+    assert hit.all() and abs(t[0] - (3 - R)) < 2e-3 and N[0, 2] > 0.99
+    np.testing.assert_allclose(linear.evaluate(P)[0], -R * R, atol=1e-12)
+    img = lin.render(-R * R, eye=(0, 0, 3.0), target=(0, 0, 0), up=(0, 1, 0), fov=30, width=40, height=30)
+    assert img.hits == np.isfinite(img.depth).sum() > 100
 
 
 def test_cli_volume_render(cli, volumes, tmp_path):

@@ -29,6 +29,14 @@ class LinearType6 {
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;
 
+  // Cells between 2 x 2 x 2 samples, as Trilinear's: cell (i, j, k) has the
+  // samples (i + bx, j + by, k + bz) as corners, listed with b = bx + 2 by + 4 bz.
+  std::array<int, 3> num_cells() const { return {int(dims_[0]) - 1, int(dims_[1]) - 1, int(dims_[2]) - 1}; }
+  std::array<double, 8> cell_corners(int i, int j, int k) const;
+  // The values at the 4 vertices of tetrahedron t (type6 numbering) of a
+  // cell with these corner values: corners, face means, the mean of all 8.
+  static std::array<double, 4> tetrahedron_values(const std::array<double, 8>& corners, int t);
+
  private:
   std::array<std::size_t, 3> dims_{};
   Vec3 spacing_{}, origin_{};

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "surfvol/progress.h"
+#include "surfvol/linear_type6.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
 
@@ -107,18 +108,16 @@ class SuperSplineRaycaster {
   uint64_t id_;                 // tags the per-thread coefficient cache
 };
 
-// The trilinear model ray cast with the same engineering, for a fair
+// A comparison model whose values in a cell lie between the cell's 8
+// samples, ray cast with the same engineering as the super spline, for a fair
 // comparison (the thesis compares its frames with a trilinear ray caster):
 // the same two-level min-max skipping (a cell's range is the range of its 8
-// samples, exact for trilinear interpolation), DDA, tiles and threads.
-// Along a ray in a cell the model is a cubic; its first root is bracketed
-// between the cubic's critical points and refined by safeguarded Newton
-// steps (no closed form is used: Section 8.5 notes that cubics need
-// Cardano's formula or iteration). Normals: -∇/|∇| of the model's gradient
-// mode (central differences or analytic).
-class TrilinearRaycaster {
+// samples, exact for these models), DDA, tiles and threads. What happens in a
+// cell is the model's own (cast_in, specialised per model below).
+template <class Model>
+class CellRaycaster {
  public:
-  explicit TrilinearRaycaster(const Trilinear& model);
+  explicit CellRaycaster(const Model& model);
 
   RayHit cast(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space = true,
               double t_max = std::numeric_limits<double>::infinity()) const;
@@ -129,9 +128,28 @@ class TrilinearRaycaster {
   RayHit cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space, double t_max,
                  const detail::GridBox& box) const;
 
-  const Trilinear& model_;
+  const Model& model_;
   detail::RangeBricks ranges_;  // of the 8 samples of each cell
 };
+
+// The trilinear model: along a ray in a cell it is a cubic; its first root is
+// bracketed between the cubic's critical points and refined by safeguarded
+// Newton steps (no closed form is used: Section 8.5 notes that cubics need
+// Cardano's formula or iteration). Normals: -∇/|∇| of the model's gradient
+// mode (central differences or analytic).
+using TrilinearRaycaster = CellRaycaster<Trilinear>;
+template <>
+RayHit CellRaycaster<Trilinear>::cast_in(const Vec3&, const Vec3&, double, bool, double, const detail::GridBox&) const;
+extern template class CellRaycaster<Trilinear>;
+
+// The piecewise linear model on the type-6 partition: in a cell the ray is
+// cut into its pieces in the 24 tetrahedra as by the super spline's caster,
+// and on each piece the model is linear, so its root is exact. Normals:
+// -∇/|∇| of the hit tetrahedron's constant gradient.
+using LinearType6Raycaster = CellRaycaster<LinearType6>;
+template <>
+RayHit CellRaycaster<LinearType6>::cast_in(const Vec3&, const Vec3&, double, bool, double, const detail::GridBox&) const;
+extern template class CellRaycaster<LinearType6>;
 
 // Writes the image as an 8-bit RGB PNG: the linear rgb values are encoded
 // with the sRGB transfer curve (and an sRGB chunk says so). The zlib stream

@@ -19,6 +19,7 @@ from ._surfvol import (  # noqa: F401
     InvalidInput,
     IsosurfaceResult,
     LinearType6,
+    LinearType6Raycaster,
     NodalSuperSpline,
     ParseError,
     Polylines,

@@ -25,6 +25,35 @@ Vec3 LinearType6::domain_max() const {
           origin_[2] + double(dims_[2] - 1) * spacing_[2]};
 }
 
+std::array<double, 8> LinearType6::cell_corners(int i, int j, int k) const {
+  std::array<double, 8> corner;
+  for (std::size_t c = 0; c < 8; ++c)
+    corner[c] = values_[(std::size_t(i) + (c & 1)) +
+                        dims_[0] * ((std::size_t(j) + ((c >> 1) & 1)) + dims_[1] * (std::size_t(k) + (c >> 2)))];
+  return corner;
+}
+
+std::array<double, 4> LinearType6::tetrahedron_values(const std::array<double, 8>& corners, int t) {
+  // The value at a vertex of Δ given in doubled local coordinates: a corner,
+  // the mean of a face's corners, or the mean of all eight.
+  auto vertex_value = [&](const std::array<int, 3>& v) {
+    double sum = 0;
+    int count = 0;
+    for (std::size_t c = 0; c < 8; ++c) {
+      bool on = true;
+      for (int a = 0; a < 3; ++a)
+        if (v[a] != 0 && ((c >> a) & 1) != (v[a] > 0)) on = false;
+      if (on) {
+        sum += corners[c];
+        ++count;
+      }
+    }
+    return sum / count;
+  };
+  const auto& tet = type6::detail::kTets[std::size_t(t)];
+  return {vertex_value(tet.v[0]), vertex_value(tet.v[1]), vertex_value(tet.v[2]), vertex_value(tet.v[3])};
+}
+
 bb::ValueGradient LinearType6::evaluate(const Vec3& p) const {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::size_t cell[3];
@@ -35,33 +64,13 @@ bb::ValueGradient LinearType6::evaluate(const Vec3& p) const {
     cell[a] = std::min(std::size_t(t), dims_[a] - 2);  // the upper face belongs to the last cell
     local[a] = t - double(cell[a]) - 0.5;
   }
-  double corner[8];
-  for (int c = 0; c < 8; ++c)
-    corner[c] = values_[(cell[0] + std::size_t(c & 1)) + dims_[0] * ((cell[1] + std::size_t((c >> 1) & 1)) +
-                                                                     dims_[1] * (cell[2] + std::size_t(c >> 2)))];
-  // The value at a vertex of Δ given in doubled local coordinates: a corner,
-  // the mean of a face's corners, or the mean of all eight.
-  auto vertex_value = [&](const std::array<int, 3>& v) {
-    double sum = 0;
-    int count = 0;
-    for (int c = 0; c < 8; ++c) {
-      bool on = true;
-      for (int a = 0; a < 3; ++a)
-        if (v[a] != 0 && ((c >> a) & 1) != (v[a] > 0)) on = false;
-      if (on) {
-        sum += corner[c];
-        ++count;
-      }
-    }
-    return sum / count;
-  };
   const int t = type6::locate_tetrahedron(local[0], local[1], local[2]);
   const auto lambda = type6::barycentric_in_cube(t, local[0], local[1], local[2]);
-  const auto& tet = type6::detail::kTets[std::size_t(t)];
+  const auto values = tetrahedron_values(cell_corners(int(cell[0]), int(cell[1]), int(cell[2])), t);
   const auto& G = type6::detail::kBarycentricGradients[std::size_t(t)];
   bb::ValueGradient r{0, {0, 0, 0}};
   for (int v = 0; v < 4; ++v) {
-    const double f = vertex_value(tet.v[std::size_t(v)]);
+    const double f = values[std::size_t(v)];
     r.value += lambda[std::size_t(v)] * f;
     for (int d = 0; d < 3; ++d) r.gradient[d] += f * G[std::size_t(v)][std::size_t(d)] / spacing_[d];
   }

@@ -42,6 +42,20 @@ inline bool clip_to_box(const double g0[3], const double gd[3], const GridBox& b
   return t_in <= t_out;
 }
 
+// origin + t direction in the grid units of a grid whose cell (0, 0, 0)
+// starts at lo, with spacing h: g0 + t gd, clipped to the box and to
+// [0, t_max] as [t_in, t_out]; false if it misses the box.
+inline bool ray_in_grid(const Vec3& origin, const Vec3& direction, const Vec3& lo, const Vec3& h, const GridBox& box,
+                        double t_max, double g0[3], double gd[3], double& t_in, double& t_out) {
+  for (int a = 0; a < 3; ++a) {
+    g0[a] = (origin[a] - lo[a]) / h[a];
+    gd[a] = direction[a] / h[a];
+  }
+  t_in = 0;
+  t_out = t_max;
+  return clip_to_box(g0, gd, box, t_in, t_out);
+}
+
 // 3-d DDA over cells of edge `cell` (grid units) along g0 + t gd, t in
 // [t_in, t_out]: visit(cell index, t_a, t_b) in ray order; a true return stops it.
 template <class Visit>
@@ -116,6 +130,27 @@ inline void traverse_ranges(const double g0[3], const double gd[3], double t_in,
   });
 }
 
+// The min-max structure of a model whose values in a cell lie between its 8
+// corner samples (model.num_cells(), model.cell_corners(i, j, k)): exact
+// for the trilinear model and linear on Δ (samples are floats, so the float
+// range is exact).
+template <class Model>
+RangeBricks corner_range_bricks(const Model& model) {
+  const auto cells = model.num_cells();
+  const std::size_t count = std::size_t(cells[0]) * std::size_t(cells[1]) * std::size_t(cells[2]);
+  std::vector<float> cell_min(count), cell_max(count);
+  for (int k = 0; k < cells[2]; ++k)
+    for (int j = 0; j < cells[1]; ++j)
+      for (int i = 0; i < cells[0]; ++i) {
+        const auto v = model.cell_corners(i, j, k);
+        const std::size_t c =
+            std::size_t(i) + std::size_t(cells[0]) * (std::size_t(j) + std::size_t(cells[1]) * std::size_t(k));
+        cell_min[c] = float(*std::min_element(v.begin(), v.end()));
+        cell_max[c] = float(*std::max_element(v.begin(), v.end()));
+      }
+  return range_bricks(cells, cell_min, cell_max);
+}
+
 // The smallest box of cells that holds every cell whose range contains iso:
 // no cell outside it can hold iso, so a frame's rays can start and stop at
 // it. Empty if no cell holds iso.
@@ -124,5 +159,16 @@ GridBox active_box(const RangeBricks& r, double iso);
 // The image loop of RaycastOptions with cast(eye, unit direction); throws
 // InvalidInput for a bad camera or iso-value.
 RaycastImage render_image(const RaycastOptions& options, const std::function<RayHit(const Vec3&, const Vec3&)>& cast);
+
+// A ray caster's render: its rays start and stop at the box of the cells of
+// r that may hold iso (the image is the same), cast by
+// cast_in(eye, direction, iso, skip, t_max, box).
+template <class CastIn>
+RaycastImage render_in_active_box(const RangeBricks& r, const RaycastOptions& o, const CastIn& cast_in) {
+  const GridBox box = o.skip_empty_space ? active_box(r, o.iso) : whole_grid(r.cells);
+  return render_image(o, [&](const Vec3& eye, const Vec3& dir) {
+    return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
+  });
+}
 
 }  // namespace surfvol::detail

@@ -111,18 +111,12 @@ SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int thread
 
 RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip,
                                      double t_max, const detail::GridBox& box) const {
-  if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");
   RayHit hit;
   const auto n = spline_.num_cubes();
-  const Vec3& lo = domain_min_;
   const Vec3& h = spline_.spacing();
   // Grid coordinates: cube c spans [c, c + 1] on each axis.
-  double g0[3], gd[3], t_in = 0, t_out = t_max;
-  for (int a = 0; a < 3; ++a) {
-    g0[a] = (origin[a] - lo[a]) / h[a];
-    gd[a] = direction[a] / h[a];
-  }
-  if (!detail::clip_to_box(g0, gd, box, t_in, t_out)) return hit;
+  double g0[3], gd[3], t_in, t_out;
+  if (!detail::ray_in_grid(origin, direction, domain_min_, h, box, t_max, g0, gd, t_in, t_out)) return hit;
 
   // The per-ray set-up of the cube visits waits for the first cube that may
   // hold iso: most rays cross only empty blocks and cubes, and six divisions
@@ -207,16 +201,12 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
 }
 
 RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
+  if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");  // render_image checks it for render
   return cast_in(origin, direction, iso, skip, t_max, detail::whole_grid(ranges_.cells));
 }
 
 RaycastImage SuperSplineRaycaster::render(const RaycastOptions& o) const {
-  // Rays start and stop at the box of the cells that may hold iso (the image is the same).
-  const detail::GridBox box =
-      o.skip_empty_space ? detail::active_box(ranges_, o.iso) : detail::whole_grid(ranges_.cells);
-  return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) {
-    return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
-  });
+  return detail::render_in_active_box(ranges_, o, [&](auto&&... args) { return cast_in(args...); });
 }
 
 }  // namespace surfvol

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <string>
 
-#include "surfvol/errors.h"
 #include "surfvol/raycast.h"
 #include "volume/ray_traversal.h"
 
@@ -69,34 +68,13 @@ double first_cubic_root(const Cubic& p, double T) {
 
 }  // namespace
 
-TrilinearRaycaster::TrilinearRaycaster(const Trilinear& model) : model_(model) {
-  const auto cells = model.num_cells();
-  const std::size_t count = std::size_t(cells[0]) * std::size_t(cells[1]) * std::size_t(cells[2]);
-  std::vector<float> cell_min(count), cell_max(count);
-  for (int k = 0; k < cells[2]; ++k)
-    for (int j = 0; j < cells[1]; ++j)
-      for (int i = 0; i < cells[0]; ++i) {
-        const auto v = model.cell_corners(i, j, k);
-        const std::size_t c =
-            std::size_t(i) + std::size_t(cells[0]) * (std::size_t(j) + std::size_t(cells[1]) * std::size_t(k));
-        // Samples are floats, so the float range is exact.
-        cell_min[c] = float(*std::min_element(v.begin(), v.end()));
-        cell_max[c] = float(*std::max_element(v.begin(), v.end()));
-      }
-  ranges_ = detail::range_bricks(cells, cell_min, cell_max);
-}
-
-RayHit TrilinearRaycaster::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max,
-                                   const detail::GridBox& box) const {
-  if (!std::isfinite(iso)) throw InvalidInput("iso-value must be finite");
+template <>
+RayHit CellRaycaster<Trilinear>::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip,
+                                         double t_max, const detail::GridBox& box) const {
   RayHit hit;
-  const Vec3 lo = model_.domain_min(), h = model_.spacing();
-  double g0[3], gd[3], t_in = 0, t_out = t_max;
-  for (int a = 0; a < 3; ++a) {
-    g0[a] = (origin[a] - lo[a]) / h[a];
-    gd[a] = direction[a] / h[a];
-  }
-  if (!detail::clip_to_box(g0, gd, box, t_in, t_out)) return hit;
+  const Vec3 h = model_.spacing();
+  double g0[3], gd[3], t_in, t_out;
+  if (!detail::ray_in_grid(origin, direction, model_.domain_min(), h, box, t_max, g0, gd, t_in, t_out)) return hit;
   auto in_cell = [&](const int* c, double t_a, double t_b) {
     const auto v = model_.cell_corners(c[0], c[1], c[2]);
     // f = Σ c_m monomials of the local (x, y, z) in [0, 1]^3, with x = xa + τ dx, τ = t - t_a.
@@ -128,19 +106,6 @@ RayHit TrilinearRaycaster::cast_in(const Vec3& origin, const Vec3& direction, do
   };
   detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, in_cell);
   return hit;
-}
-
-RayHit TrilinearRaycaster::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip, double t_max) const {
-  return cast_in(origin, direction, iso, skip, t_max, detail::whole_grid(ranges_.cells));
-}
-
-RaycastImage TrilinearRaycaster::render(const RaycastOptions& o) const {
-  // Rays start and stop at the box of the cells that may hold iso (the image is the same).
-  const detail::GridBox box =
-      o.skip_empty_space ? detail::active_box(ranges_, o.iso) : detail::whole_grid(ranges_.cells);
-  return detail::render_image(o, [&](const Vec3& eye, const Vec3& dir) {
-    return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
-  });
 }
 
 }  // namespace surfvol
