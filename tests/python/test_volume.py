@@ -253,18 +253,20 @@ def test_cli_volume_render(cli, volumes, tmp_path):
     img = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
     assert img.hits == report["hits"]
     assert report["model"] == "super_spline" and report["boundary"] == "clamp"
-    # The trilinear caster: the module's image with the same camera.
-    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64x48",
-                        "-o", str(out), "--json", "--fov", "30", "--model", "trilinear"], capture_output=True, text=True,
-                       check=True)
-    report = json.loads(p.stdout)
-    assert report["model"] == "trilinear" and report["boundary"] is None
-    c = report["camera"]
-    tri = surfvol.TrilinearRaycaster(surfvol.Trilinear(surfvol.read_volume(str(volumes / "hydrogen.nrrd"))))
-    img = tri.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
-    assert img.hits == report["hits"] > 100
-    img.save_png(str(tmp_path / "module.png"))
-    np.testing.assert_array_equal(read_png(out), read_png(tmp_path / "module.png"))
+    # The trilinear and the linear type-6 casters: the module's images with the same camera.
+    volume = surfvol.read_volume(str(volumes / "hydrogen.nrrd"))
+    for name, caster in (("trilinear", surfvol.TrilinearRaycaster(surfvol.Trilinear(volume))),
+                         ("linear_type6", surfvol.LinearType6Raycaster(surfvol.LinearType6(volume)))):
+        p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size",
+                            "64x48", "-o", str(out), "--json", "--fov", "30", "--model", name], capture_output=True,
+                           text=True, check=True)
+        report = json.loads(p.stdout)
+        assert report["model"] == name and report["boundary"] is None
+        c = report["camera"]
+        img = caster.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
+        assert img.hits == report["hits"] > 100, name
+        img.save_png(str(tmp_path / "module.png"))
+        np.testing.assert_array_equal(read_png(out), read_png(tmp_path / "module.png"))
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--model",
                         "freudenthal"], capture_output=True, text=True)
     assert p.returncode == 2 and "no ray caster" in p.stderr
