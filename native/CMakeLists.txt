@@ -39,7 +39,11 @@ if(SURFVOL_BUILD_PYTHON)
   set(SURFVOL_PKG_DIR ${CMAKE_BINARY_DIR}/python/surfvol)
   set_target_properties(_surfvol PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SURFVOL_PKG_DIR})
   file(GLOB SURFVOL_PY_FILES CONFIGURE_DEPENDS python/surfvol/*.py)
-  add_custom_command(TARGET _surfvol POST_BUILD
+  # A target of its own, run on every build: an edited .py file reaches the
+  # package even when the extension module does not need relinking.
+  add_custom_target(surfvol_python_files ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${SURFVOL_PKG_DIR}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SURFVOL_PY_FILES} ${SURFVOL_PKG_DIR}/
     COMMENT "Assembling the surfvol Python package")
+  add_dependencies(_surfvol surfvol_python_files)
 endif()
