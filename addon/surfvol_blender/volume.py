@@ -36,7 +36,8 @@ MODELS = (
     ('LINEAR_TYPE6', "Linear on Type-6", "Linear interpolation on the type-6 partition of the sample cells"),
     ('FREUDENTHAL', "Quadratic C0 (Freudenthal)", "Quadratic interpolation on the Freudenthal partition"),
 )
-RAYCAST_MODELS = ('SUPER_SPLINE', 'TRILINEAR', 'LINEAR_TYPE6')  # the models with a ray caster
+# The models with a ray caster, and its class in the native module.
+RAYCASTERS = {'SUPER_SPLINE': "Raycaster", 'TRILINEAR': "TrilinearRaycaster", 'LINEAR_TYPE6': "LinearType6Raycaster"}
 BOUNDARY_MODELS = ('SUPER_SPLINE', 'TRIQUADRATIC')  # the models with a boundary mode
 BOUNDARIES = (
     ('CLAMP', "Clamp", "One cube per sample, the border repeated outside (a zero background stays zero)"),
@@ -272,7 +273,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         ('FILE', "File", "A volume file with the iso-value and model below")), default='OBJECT')
     filepath: StringProperty(name="File", subtype='FILE_PATH', description="Volume file (NRRD, VTK, raw)")
     iso: FloatProperty(name="Iso-Value", default=0.5, precision=4)
-    model: EnumProperty(name="Model", items=[m for m in MODELS if m[0] in RAYCAST_MODELS], default='SUPER_SPLINE')
+    model: EnumProperty(name="Model", items=[m for m in MODELS if m[0] in RAYCASTERS], default='SUPER_SPLINE')
     boundary: EnumProperty(name="Boundary", items=BOUNDARIES, default='CLAMP')
     colour: FloatVectorProperty(name="Colour", subtype='COLOR', size=3, min=0, max=1, default=(0.9, 0.75, 0.55))
     background: FloatVectorProperty(name="Background", subtype='COLOR', size=3, min=0, max=1,
@@ -330,7 +331,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         raw = obj.get(RAW_PROPERTY)
         raw = None if raw is None else raw.to_dict()
         model = obj.get(MODEL_PROPERTY, 'SUPER_SPLINE')
-        if model not in RAYCAST_MODELS:
+        if model not in RAYCASTERS:
             raise ValueError(f"{obj.name!r} was made with the model {model}; ray casting supports the super spline, "
                              "trilinear and linear type-6 models only (choose Volume: File)")
         return obj[PATH_PROPERTY], raw, float(obj[ISO_PROPERTY]), model, obj.get(BOUNDARY_PROPERTY, 'CLAMP')
@@ -348,8 +349,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
             volume = read_volume(path, raw)
             with ProgressForwarder(context.window_manager) as progress:
                 model = build_model(volume, model_name, boundary)
-                caster = {'SUPER_SPLINE': surfvol.Raycaster, 'TRILINEAR': surfvol.TrilinearRaycaster,
-                          'LINEAR_TYPE6': surfvol.LinearType6Raycaster}[model_name](model)
+                caster = getattr(surfvol, RAYCASTERS[model_name])(model)
                 result = caster.render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
                                        colour=tuple(self.colour), background=tuple(self.background),
                                        progress=progress)

@@ -27,6 +27,9 @@ struct ModelChoice {
 };
 
 bool has_boundary_mode(const std::string& model) { return model == "super_spline" || model == "triquadratic"; }
+bool has_ray_caster(const std::string& model) {
+  return model == "super_spline" || model == "trilinear" || model == "linear_type6";
+}
 
 ModelChoice model_choice(Args& args) {
   ModelChoice c;
@@ -48,6 +51,17 @@ Model build_model(const Volume& volume, const ModelChoice& c) {
   if (c.model == "linear_type6") return Model(std::in_place_type<LinearType6>, volume);
   if (c.model == "freudenthal") return Model(std::in_place_type<FreudenthalQuadratic>, volume);
   return Model(std::in_place_type<SuperSpline>, volume, SuperSplineOptions{c.boundary});
+}
+
+using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster, LinearType6Raycaster>;
+
+// The ray caster of a model for which has_ray_caster holds.
+Caster build_caster(const Model& model, int threads) {
+  if (const auto* spline = std::get_if<SuperSpline>(&model))
+    return Caster(std::in_place_type<SuperSplineRaycaster>, *spline, threads);
+  if (const auto* trilinear = std::get_if<Trilinear>(&model))
+    return Caster(std::in_place_type<TrilinearRaycaster>, *trilinear);
+  return Caster(std::in_place_type<LinearType6Raycaster>, std::get<LinearType6>(model));
 }
 
 // The boundary mode for the JSON report: null for the models without one.
@@ -157,7 +171,7 @@ int run_volume_render(Args args) {
     }
   }
   const ModelChoice choice = model_choice(args);
-  if (choice.model != "super_spline" && choice.model != "trilinear" && choice.model != "linear_type6")
+  if (!has_ray_caster(choice.model))
     throw UsageError("volume render: --model " + choice.model +
                      " has no ray caster (super_spline, trilinear or linear_type6)");
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
@@ -169,12 +183,7 @@ int run_volume_render(Args args) {
   const Volume volume = read_input_volume(input, t_read);
   auto t0 = Clock::now();
   const Model model = build_model(volume, choice);
-  using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster, LinearType6Raycaster>;
-  const Caster caster =
-      std::holds_alternative<SuperSpline>(model)
-          ? Caster(std::in_place_type<SuperSplineRaycaster>, std::get<SuperSpline>(model), options.threads)
-      : std::holds_alternative<Trilinear>(model) ? Caster(std::in_place_type<TrilinearRaycaster>, std::get<Trilinear>(model))
-                                                 : Caster(std::in_place_type<LinearType6Raycaster>, std::get<LinearType6>(model));
+  const Caster caster = build_caster(model, options.threads);
   const double t_prepare = seconds_since(t0);
   // Default view: the domain's centre from direction (1, -1.5, 1), far enough to see all of it.
   const auto [lo, hi] = std::visit([](const auto& m) { return std::pair{m.domain_min(), m.domain_max()}; }, model);

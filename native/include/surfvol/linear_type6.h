@@ -36,6 +36,8 @@ class LinearType6 {
   // The values at the 4 vertices of tetrahedron t (type6 numbering) of a
   // cell with these corner values: corners, face means, the mean of all 8.
   static std::array<double, 4> tetrahedron_values(const std::array<double, 8>& corners, int t);
+  // The constant gradient (world units) on tetrahedron t with these vertex values.
+  Vec3 tetrahedron_gradient(const std::array<double, 4>& values, int t) const;
 
  private:
   std::array<std::size_t, 3> dims_{};

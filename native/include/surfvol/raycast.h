@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "surfvol/progress.h"
 #include "surfvol/linear_type6.h"
+#include "surfvol/progress.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
 

@@ -54,6 +54,14 @@ std::array<double, 4> LinearType6::tetrahedron_values(const std::array<double, 8
   return {vertex_value(tet.v[0]), vertex_value(tet.v[1]), vertex_value(tet.v[2]), vertex_value(tet.v[3])};
 }
 
+Vec3 LinearType6::tetrahedron_gradient(const std::array<double, 4>& values, int t) const {
+  const auto& G = type6::detail::kBarycentricGradients[std::size_t(t)];
+  Vec3 g{0, 0, 0};
+  for (int v = 0; v < 4; ++v)
+    for (int d = 0; d < 3; ++d) g[d] += values[std::size_t(v)] * G[std::size_t(v)][std::size_t(d)] / spacing_[d];
+  return g;
+}
+
 bb::ValueGradient LinearType6::evaluate(const Vec3& p) const {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::size_t cell[3];
@@ -67,13 +75,8 @@ bb::ValueGradient LinearType6::evaluate(const Vec3& p) const {
   const int t = type6::locate_tetrahedron(local[0], local[1], local[2]);
   const auto lambda = type6::barycentric_in_cube(t, local[0], local[1], local[2]);
   const auto values = tetrahedron_values(cell_corners(int(cell[0]), int(cell[1]), int(cell[2])), t);
-  const auto& G = type6::detail::kBarycentricGradients[std::size_t(t)];
-  bb::ValueGradient r{0, {0, 0, 0}};
-  for (int v = 0; v < 4; ++v) {
-    const double f = values[std::size_t(v)];
-    r.value += lambda[std::size_t(v)] * f;
-    for (int d = 0; d < 3; ++d) r.gradient[d] += f * G[std::size_t(v)][std::size_t(d)] / spacing_[d];
-  }
+  bb::ValueGradient r{0, tetrahedron_gradient(values, t)};
+  for (int v = 0; v < 4; ++v) r.value += lambda[std::size_t(v)] * values[std::size_t(v)];
   return r;
 }
 

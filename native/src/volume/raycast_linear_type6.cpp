@@ -15,10 +15,10 @@ template <>
 RayHit CellRaycaster<LinearType6>::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip,
                                            double t_max, const detail::GridBox& box) const {
   RayHit hit;
-  const Vec3 h = model_.spacing();
   // Grid coordinates: cell c spans [c, c + 1] on each axis, its local coordinates are centred.
   double g0[3], gd[3], t_in, t_out;
-  if (!detail::ray_in_grid(origin, direction, model_.domain_min(), h, box, t_max, g0, gd, t_in, t_out)) return hit;
+  if (!detail::ray_in_grid(origin, direction, model_.domain_min(), model_.spacing(), box, t_max, g0, gd, t_in, t_out))
+    return hit;
   std::optional<detail::Type6RayPlanes> planes;  // set up at the first cell that may hold iso
   detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) {
     if (!planes) planes.emplace(gd);
@@ -45,10 +45,7 @@ RayHit CellRaycaster<LinearType6>::cast_in(const Vec3& origin, const Vec3& direc
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
-      const auto& G = type6::detail::kBarycentricGradients[std::size_t(tet)];
-      Vec3 g{0, 0, 0};
-      for (int v = 0; v < 4; ++v)
-        for (int d = 0; d < 3; ++d) g[d] += f[std::size_t(v)] * G[std::size_t(v)][std::size_t(d)] / h[d];
+      const Vec3 g = model_.tetrahedron_gradient(f, tet);
       const double len = std::hypot(g[0], g[1], g[2]);
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g[d] / len : 0.0;
       return true;

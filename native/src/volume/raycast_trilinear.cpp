@@ -72,9 +72,9 @@ template <>
 RayHit CellRaycaster<Trilinear>::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip,
                                          double t_max, const detail::GridBox& box) const {
   RayHit hit;
-  const Vec3 h = model_.spacing();
   double g0[3], gd[3], t_in, t_out;
-  if (!detail::ray_in_grid(origin, direction, model_.domain_min(), h, box, t_max, g0, gd, t_in, t_out)) return hit;
+  if (!detail::ray_in_grid(origin, direction, model_.domain_min(), model_.spacing(), box, t_max, g0, gd, t_in, t_out))
+    return hit;
   auto in_cell = [&](const int* c, double t_a, double t_b) {
     const auto v = model_.cell_corners(c[0], c[1], c[2]);
     // f = Σ c_m monomials of the local (x, y, z) in [0, 1]^3, with x = xa + τ dx, τ = t - t_a.
