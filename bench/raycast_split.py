@@ -29,7 +29,7 @@ extern std::vector<std::size_t> spline_hits, trilinear_hits;
 }  // namespace surfvol::split
 """
 
-CLIP = "  if (!detail::clip_to_box(g0, gd, box, t_in, t_out)) return hit;\n"
+START = "  double g0[3], gd[3], t_in, t_out;\n"  # the first line of both casters' cast_in
 
 
 def numbering(which):
@@ -50,9 +50,11 @@ def instrument(tree):
     cell_key = "std::size_t(c[0]) + 65536 * (std::size_t(c[1]) + 65536 * std::size_t(c[2]))"
     for name, which, visit, key, found in [
         ("raycast.cpp", "spline",
-         "  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {\n",
-         "cube", "      if (tau < 0) continue;\n"),
-        ("raycast_trilinear.cpp", "trilinear", "  auto in_cell = [&](const int* c, double t_a, double t_b) {\n",
+         "  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b)"
+         " __attribute__((always_inline)) {\n",
+         "cube", "      if (tau < 0) return false;\n"),
+        ("raycast_trilinear.cpp", "trilinear",
+         "  auto in_cell = [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {\n",
          cell_key, "    if (tau < 0) return false;\n"),
     ]:
         path = os.path.join(tree, "native", "src", "volume", name)
@@ -60,7 +62,7 @@ def instrument(tree):
             text = f.read()
         text = replace_once(text, '#include "volume/ray_traversal.h"\n',
                             '#include "volume/ray_traversal.h"\n#include <cstdint>\n#include <vector>\n' + HOOKS, path)
-        text = replace_once(text, CLIP, numbering(which) + CLIP, path)
+        text = replace_once(text, START, numbering(which) + START, path)
         text = replace_once(text, visit, visit + f"    if (split::mode == 2) return {key} == split::{which}_hits[ray];\n",
                             path)
         text = replace_once(text, found, found + f"    if (split::mode == 1) split::{which}_hits[ray] = {key};\n", path)

@@ -7,3 +7,18 @@ target_link_libraries(surfvol_tests PRIVATE surfvol_core GTest::gtest_main)
 target_compile_definitions(surfvol_tests PRIVATE SURFVOL_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
 include(GoogleTest)
 gtest_discover_tests(surfvol_tests)
+
+# The ray casters' cast_in is compiled in three clones (SURFVOL_RAY_CLONES in
+# native/src/volume/ray_traversal.h) and this machine runs the AVX-512 one.
+# Valgrind's virtual CPU has AVX2 but no AVX-512, so the ray casting tests run
+# a second time under it, on the x86-64-v3 clone; cpu_level says which clone
+# the CPU gets, and the test fails if that is not the one meant.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  find_program(VALGRIND valgrind REQUIRED)
+  add_executable(cpu_level cpu_level.cpp)
+  add_test(NAME RayCasters.X86_64_v3_clone_under_valgrind
+           COMMAND sh -c "level=$(${VALGRIND} -q --tool=none $<TARGET_FILE:cpu_level>) && \
+echo \"valgrind's CPU: $level\" && test \"$level\" = x86-64-v3 && \
+${VALGRIND} -q --tool=none --error-exitcode=1 $<TARGET_FILE:surfvol_tests> --gtest_brief=1 \
+--gtest_filter='Raycast*:TrilinearRaycast*:LinearType6Raycast*:RayTraversal*'")
+endif()

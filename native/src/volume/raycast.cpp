@@ -24,7 +24,7 @@ namespace {
 // b0, b1, b2 on [0, 1] vanishes, or -1. Power form α τ² + β τ + γ as in
 // (8.7); roots by the cancellation-free pair q/α and γ/q, the "numerically
 // stable" switch of Section 8.5.
-double first_root(double b0, double b1, double b2) {
+[[gnu::always_inline]] inline double first_root(double b0, double b1, double b2) {
   if ((b0 > 0 && b1 > 0 && b2 > 0) || (b0 < 0 && b1 < 0 && b2 < 0)) return -1;  // convex hull
   if (b0 == 0) return 0;
   const double alpha = b0 - 2 * b1 + b2, beta = 2 * (b1 - b0), gamma = b0;
@@ -109,6 +109,7 @@ SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int thread
   ranges_ = detail::range_bricks(spline.num_cubes(), r.min, r.max);
 }
 
+SURFVOL_RAY_CLONES
 RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, double iso, bool skip,
                                      double t_max, const detail::GridBox& box) const {
   RayHit hit;
@@ -123,12 +124,10 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
   // and a thread_local access cost as much as a short traversal.
   CoefficientCache* cache = nullptr;
   const double* a = nullptr;
-  auto local_at = [&](const std::array<int, 3>& c, double t) {
-    return Vec3{g0[0] + t * gd[0] - (c[0] + 0.5), g0[1] + t * gd[1] - (c[1] + 0.5), g0[2] + t * gd[2] - (c[2] + 0.5)};
-  };
-  auto lambda_at = [&](const std::array<int, 3>& c, int tet, double t) {
-    const Vec3 l = local_at(c, t);
-    return type6::barycentric_in_cube(tet, l[0], l[1], l[2]);
+  // λ of tetrahedron tet at origin_local + t gd (local coordinates of the cube).
+  auto lambda_at = [&](const Vec3& origin_local, int tet, double t) {
+    return type6::barycentric_in_cube(tet, origin_local[0] + t * gd[0], origin_local[1] + t * gd[1],
+                                      origin_local[2] + t * gd[2]);
   };
   // The blossom of the piece at (λ, λ') is λ·(A λ') with A the symmetric
   // matrix of the 10 coefficients; A λ' is one de Casteljau step.
@@ -143,7 +142,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
   };
   std::optional<detail::Type6RayPlanes> planes;
   // The tetrahedra of one cube along [t_a, t_b].
-  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) {
+  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) __attribute__((always_inline)) {
     if (!cache) {
       cache = &CoefficientCache::of_thread(id_);
       planes.emplace(gd);
@@ -154,7 +153,8 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
     // start (the spline is C0, and one value per point keeps roots on the
     // shared face from being lost or counted twice).
     double carried = NAN;
-    return detail::for_each_type6_piece(*planes, local_at(c, 0), t_a, t_b, [&](int tet, double s0, double s1) {
+    const Vec3 origin_local{g0[0] - (c[0] + 0.5), g0[1] - (c[1] + 0.5), g0[2] - (c[2] + 0.5)};  // the ray in cube-local coordinates
+    return detail::for_each_type6_piece(*planes, origin_local, t_a, t_b, [&](int tet, double s0, double s1) __attribute__((always_inline)) {
       if (tet < 0 || !entry.straddles(tet)) {  // convex hull test per tetrahedron
         carried = NAN;
         return false;
@@ -165,7 +165,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       // values w1, w2 at the ends and the blossom at (s0, s1) in the middle
       // (what the three-point form 2 w - (w1 + w2) / 2 with the midpoint
       // value w equals, with one de Casteljau step fewer).
-      const auto l0 = lambda_at(c, tet, s0), l1 = lambda_at(c, tet, s1);
+      const auto l0 = lambda_at(origin_local, tet, s0), l1 = lambda_at(origin_local, tet, s1);
       double a1[4], a0[4]{};  // A λ1, and A λ0 where needed: without a carried start value, and at a root
       times_lambda(coeff, l1, a1);
       const bool start_known = !std::isnan(carried);
@@ -192,7 +192,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       return true;
     });
   };
-  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) {
+  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {
     const std::size_t cube =
         std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
     return in_cube({c[0], c[1], c[2]}, cube, t_a, t_b);

@@ -37,7 +37,7 @@ struct Type6RayPlanes {
 // rounding put out of order, a piece a few units in the last place long).
 // Stops, and returns true, when piece does.
 template <class Piece>
-inline bool for_each_type6_piece(const Type6RayPlanes& r, const Vec3& origin_local, double t_a, double t_b,
+[[gnu::always_inline]] inline bool for_each_type6_piece(const Type6RayPlanes& r, const Vec3& origin_local, double t_a, double t_b,
                                  const Piece& piece) {
   // cuts[1..6]: the six crossings, those outside (t_a, t_b) moved to t_b
   // (NaN, no crossing, too), sorted by a network of min/max pairs. Both
