@@ -16,8 +16,9 @@
 // CPU picks one when the library loads. All casters get the same clones, so
 // that their comparison stays fair; their traversal and cell work are inlined
 // into each clone. Measured 2026-12-24 (docs/volume.md, ninth round): the
-// spline caster's frames are 10-13 % faster from the x86-64-v4 clone, the
-// trilinear's 1-4 %. Results may differ between clones by rounding (FMA).
+// spline caster's frames are 6-9 % faster from the x86-64-v4 clone than from
+// a baseline build, the trilinear's within +-2 %. Results may differ between
+// clones by rounding (FMA contraction).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SURFVOL_RAY_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
