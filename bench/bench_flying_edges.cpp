@@ -15,9 +15,21 @@
 //   surfvol spline    surfvol::isosurface(SuperSpline, clamp), no caps
 // Not timed: reading the files, building the models.
 //
+// Every method allocates its output afresh in each run. glibc hands large
+// blocks back to the kernel on free and raises its mmap threshold only after
+// the first such free, so by default the first runs of a process pay page
+// faults for their output that later runs do not: VTK's 1-thread flying
+// edges, timed first, took 3.5 times the CPU time of its 2-thread runs
+// (2026-12-24). This benchmark therefore keeps freed memory in the heap
+// (mallopt below): every run after the first reuses it, and the table times
+// the extraction rather than the first touch of the output pages.
+//
 // Usage: bench_flying_edges [--size N] [--runs R]
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -53,6 +65,10 @@ void row(const Case& c, const char* method, int threads, const Timing& t, std::s
 int main(int argc, char** argv) {
   int size = 256, runs = 5;
   if (!bench::parse_size_and_runs(argc, argv, "bench_flying_edges", size, runs)) return 2;
+  if (!mallopt(M_MMAP_MAX, 0) || !mallopt(M_TRIM_THRESHOLD, INT_MAX)) {
+    std::fprintf(stderr, "bench_flying_edges: mallopt failed\n");
+    return 1;
+  }
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("# bench_flying_edges: surfvol iso-surfaces beside vtkFlyingEdges3D\n\n%s, %d hardware threads, %s, "
               "%s, VTK SMP backend %s, load average %s\n\n",
