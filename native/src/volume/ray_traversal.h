@@ -15,15 +15,19 @@
 // for AVX2 with FMA and BMI (x86-64-v3) and for baseline x86-64, and the
 // CPU picks one when the library loads. All casters get the same clones, so
 // that their comparison stays fair; their traversal and cell work are inlined
-// into each clone. Measured 2026-12-24 (docs/volume.md, ninth round): the
-// spline caster's frames are 6-9 % faster from the x86-64-v4 clone than from
-// a baseline build, the trilinear's within +-2 %. Results may differ between
-// clones by rounding (FMA contraction).
+// into each clone (SURFVOL_INLINE). Measured 2026-12-24 (docs/volume.md,
+// ninth round): the spline caster's frames are 6-9 % faster from the
+// x86-64-v4 clone than from a baseline build, the trilinear's within +-2 %.
+// Results may differ between clones by rounding (FMA contraction).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SURFVOL_RAY_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define SURFVOL_RAY_CLONES
 #endif
+// Forces a function or lambda into its caller, so that it is compiled into
+// each of the caller's clones: GCC keeps the larger ones out of line
+// otherwise, as baseline code.
+#define SURFVOL_INLINE __attribute__((always_inline))
 
 namespace surfvol::detail {
 
@@ -41,7 +45,8 @@ inline GridBox whole_grid(const std::array<int, 3>& n) {
 
 // [t_in, t_out] of g0 + t gd inside the box (grid units), intersected with
 // the given interval; false if empty or not finite.
-[[gnu::always_inline]] inline bool clip_to_box(const double g0[3], const double gd[3], const GridBox& box, double& t_in, double& t_out) {
+SURFVOL_INLINE inline bool clip_to_box(const double g0[3], const double gd[3], const GridBox& box, double& t_in,
+                                       double& t_out) {
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(g0[a]) || !std::isfinite(gd[a]) || box.lo[a] > box.hi[a]) return false;
     if (gd[a] == 0) {
@@ -59,8 +64,9 @@ inline GridBox whole_grid(const std::array<int, 3>& n) {
 // origin + t direction in the grid units of a grid whose cell (0, 0, 0)
 // starts at lo, with spacing h: g0 + t gd, clipped to the box and to
 // [0, t_max] as [t_in, t_out]; false if it misses the box.
-[[gnu::always_inline]] inline bool ray_in_grid(const Vec3& origin, const Vec3& direction, const Vec3& lo, const Vec3& h, const GridBox& box,
-                        double t_max, double g0[3], double gd[3], double& t_in, double& t_out) {
+SURFVOL_INLINE inline bool ray_in_grid(const Vec3& origin, const Vec3& direction, const Vec3& lo, const Vec3& h,
+                                       const GridBox& box, double t_max, double g0[3], double gd[3], double& t_in,
+                                       double& t_out) {
   for (int a = 0; a < 3; ++a) {
     g0[a] = (origin[a] - lo[a]) / h[a];
     gd[a] = direction[a] / h[a];
@@ -73,8 +79,8 @@ inline GridBox whole_grid(const std::array<int, 3>& n) {
 // 3-d DDA over cells of edge `cell` (grid units) along g0 + t gd, t in
 // [t_in, t_out]: visit(cell index, t_a, t_b) in ray order; a true return stops it.
 template <class Visit>
-[[gnu::always_inline]] inline bool traverse(const double g0[3], const double gd[3], double t_in, double t_out, int cell,
-                     const std::array<int, 3>& count, const Visit& visit) {
+SURFVOL_INLINE inline bool traverse(const double g0[3], const double gd[3], double t_in, double t_out, int cell,
+                                    const std::array<int, 3>& count, const Visit& visit) {
   int idx[3], step[3];
   double t_next[3], t_delta[3];
   for (int a = 0; a < 3; ++a) {
@@ -131,13 +137,13 @@ RangeBricks range_bricks(const std::array<int, 3>& cells, const std::vector<floa
 // iso (all of them if !skip). visit(cell index, t_a, t_b) in ray order; a
 // true return stops it.
 template <class Visit>
-[[gnu::always_inline]] inline void traverse_ranges(const double g0[3], const double gd[3], double t_in, double t_out, const RangeBricks& r,
-                            double iso, bool skip, const Visit& visit) {
-  traverse(g0, gd, t_in, t_out, kRayBlock, r.blocks, [&](const int* b, double tb_a, double tb_b) __attribute__((always_inline)) {
+SURFVOL_INLINE inline void traverse_ranges(const double g0[3], const double gd[3], double t_in, double t_out,
+                                           const RangeBricks& r, double iso, bool skip, const Visit& visit) {
+  traverse(g0, gd, t_in, t_out, kRayBlock, r.blocks, [&](const int* b, double tb_a, double tb_b) SURFVOL_INLINE {
     const std::size_t block = block_index(r, std::size_t(b[0]), std::size_t(b[1]), std::size_t(b[2]));
     if (skip && !range_holds(r.block[block], iso)) return false;
     const std::array<float, 2>* brick = r.cell.data() + block * std::size_t(kBrickCells);
-    return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {
+    return traverse(g0, gd, tb_a, tb_b, 1, r.cells, [&](const int* c, double t_a, double t_b) SURFVOL_INLINE {
       if (skip && !range_holds(brick[cell_in_brick(c[0], c[1], c[2])], iso)) return false;
       return visit(c, t_a, t_b);
     });

@@ -24,7 +24,7 @@ namespace {
 // b0, b1, b2 on [0, 1] vanishes, or -1. Power form α τ² + β τ + γ as in
 // (8.7); roots by the cancellation-free pair q/α and γ/q, the "numerically
 // stable" switch of Section 8.5.
-[[gnu::always_inline]] inline double first_root(double b0, double b1, double b2) {
+SURFVOL_INLINE inline double first_root(double b0, double b1, double b2) {
   if ((b0 > 0 && b1 > 0 && b2 > 0) || (b0 < 0 && b1 < 0 && b2 < 0)) return -1;  // convex hull
   if (b0 == 0) return 0;
   const double alpha = b0 - 2 * b1 + b2, beta = 2 * (b1 - b0), gamma = b0;
@@ -142,7 +142,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
   };
   std::optional<detail::Type6RayPlanes> planes;
   // The tetrahedra of one cube along [t_a, t_b].
-  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) __attribute__((always_inline)) {
+  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) SURFVOL_INLINE {
     if (!cache) {
       cache = &CoefficientCache::of_thread(id_);
       planes.emplace(gd);
@@ -153,8 +153,10 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
     // start (the spline is C0, and one value per point keeps roots on the
     // shared face from being lost or counted twice).
     double carried = NAN;
-    const Vec3 origin_local{g0[0] - (c[0] + 0.5), g0[1] - (c[1] + 0.5), g0[2] - (c[2] + 0.5)};  // the ray in cube-local coordinates
-    return detail::for_each_type6_piece(*planes, origin_local, t_a, t_b, [&](int tet, double s0, double s1) __attribute__((always_inline)) {
+    // The ray in the cube's local coordinates.
+    const Vec3 origin_local{g0[0] - (c[0] + 0.5), g0[1] - (c[1] + 0.5), g0[2] - (c[2] + 0.5)};
+    return detail::for_each_type6_piece(*planes, origin_local, t_a, t_b,
+                                        [&](int tet, double s0, double s1) SURFVOL_INLINE {
       if (tet < 0 || !entry.straddles(tet)) {  // convex hull test per tetrahedron
         carried = NAN;
         return false;
@@ -192,11 +194,12 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       return true;
     });
   };
-  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {
+  auto visit = [&](const int* c, double t_a, double t_b) SURFVOL_INLINE {
     const std::size_t cube =
         std::size_t(c[0]) + std::size_t(n[0]) * (std::size_t(c[1]) + std::size_t(n[1]) * std::size_t(c[2]));
     return in_cube({c[0], c[1], c[2]}, cube, t_a, t_b);
-  });
+  };
+  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, visit);
   return hit;
 }
 

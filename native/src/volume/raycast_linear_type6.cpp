@@ -21,14 +21,15 @@ RayHit CellRaycaster<LinearType6>::cast_in(const Vec3& origin, const Vec3& direc
   if (!detail::ray_in_grid(origin, direction, model_.domain_min(), model_.spacing(), box, t_max, g0, gd, t_in, t_out))
     return hit;
   std::optional<detail::Type6RayPlanes> planes;  // set up at the first cell that may hold iso
-  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {
+  auto in_cell = [&](const int* c, double t_a, double t_b) SURFVOL_INLINE {
     if (!planes) planes.emplace(gd);
     const auto corners = model_.cell_corners(c[0], c[1], c[2]);
     const Vec3 origin_local{g0[0] - (c[0] + 0.5), g0[1] - (c[1] + 0.5), g0[2] - (c[2] + 0.5)};
     // The value at the end of the previous piece, the next one's start (the
     // model is C0; one value per point keeps a root on a face from being lost).
     double carried = NAN;
-    return detail::for_each_type6_piece(*planes, origin_local, t_a, t_b, [&](int tet, double s0, double s1) __attribute__((always_inline)) {
+    return detail::for_each_type6_piece(*planes, origin_local, t_a, t_b,
+                                        [&](int tet, double s0, double s1) SURFVOL_INLINE {
       if (tet < 0) {
         carried = NAN;
         return false;
@@ -51,7 +52,8 @@ RayHit CellRaycaster<LinearType6>::cast_in(const Vec3& origin, const Vec3& direc
       for (int d = 0; d < 3; ++d) hit.normal[d] = len > 0 ? -g[d] / len : 0.0;
       return true;
     });
-  });
+  };
+  detail::traverse_ranges(g0, gd, t_in, t_out, ranges_, iso, skip, in_cell);
   return hit;
 }
 

@@ -23,7 +23,7 @@ double slope(const Cubic& p, double t) { return (3 * p[3] * t + 2 * p[2]) * t + 
 // The first root of p in [0, T], or -1: p is monotone between the roots of
 // p', so each piece holds at most one root, bracketed by a sign change and
 // found by Newton steps that fall back to bisection outside the bracket.
-[[gnu::always_inline]] inline double first_cubic_root(const Cubic& p, double T) {
+SURFVOL_INLINE inline double first_cubic_root(const Cubic& p, double T) {
   // The convex hull test of the cubic's Bernstein coefficients on [0, T], as
   // the spline caster's first_root does for its quadratics: cells whose
   // range holds iso are often crossed where the cubic keeps one sign.
@@ -76,7 +76,7 @@ RayHit CellRaycaster<Trilinear>::cast_in(const Vec3& origin, const Vec3& directi
   double g0[3], gd[3], t_in, t_out;
   if (!detail::ray_in_grid(origin, direction, model_.domain_min(), model_.spacing(), box, t_max, g0, gd, t_in, t_out))
     return hit;
-  auto in_cell = [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {
+  auto in_cell = [&](const int* c, double t_a, double t_b) SURFVOL_INLINE {
     const auto v = model_.cell_corners(c[0], c[1], c[2]);
     // f = Σ c_m monomials of the local (x, y, z) in [0, 1]^3, with x = xa + τ dx, τ = t - t_a.
     const double c000 = v[0], c100 = v[1] - v[0], c010 = v[2] - v[0], c001 = v[4] - v[0];

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "surfvol/type6_partition.h"
+#include "volume/ray_traversal.h"
 
 namespace surfvol::detail {
 
@@ -37,8 +38,8 @@ struct Type6RayPlanes {
 // rounding put out of order, a piece a few units in the last place long).
 // Stops, and returns true, when piece does.
 template <class Piece>
-[[gnu::always_inline]] inline bool for_each_type6_piece(const Type6RayPlanes& r, const Vec3& origin_local, double t_a, double t_b,
-                                 const Piece& piece) {
+SURFVOL_INLINE inline bool for_each_type6_piece(const Type6RayPlanes& r, const Vec3& origin_local, double t_a,
+                                                double t_b, const Piece& piece) {
   // cuts[1..6]: the six crossings, those outside (t_a, t_b) moved to t_b
   // (NaN, no crossing, too), sorted by a network of min/max pairs. Both
   // steps are branch-free: which planes a ray crosses in a cube, and in
