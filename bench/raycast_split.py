@@ -51,10 +51,10 @@ def instrument(tree):
     for name, which, visit, key, found in [
         ("raycast.cpp", "spline",
          "  auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b)"
-         " __attribute__((always_inline)) {\n",
+         " SURFVOL_INLINE {\n",
          "cube", "      if (tau < 0) return false;\n"),
         ("raycast_trilinear.cpp", "trilinear",
-         "  auto in_cell = [&](const int* c, double t_a, double t_b) __attribute__((always_inline)) {\n",
+         "  auto in_cell = [&](const int* c, double t_a, double t_b) SURFVOL_INLINE {\n",
          cell_key, "    if (tau < 0) return false;\n"),
     ]:
         path = os.path.join(tree, "native", "src", "volume", name)
