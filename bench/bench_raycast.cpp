@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
         std::unique_ptr<surfvol::SuperSplineRaycaster> spline_caster;
         std::unique_ptr<surfvol::TrilinearRaycaster> trilinear_caster;
         if (model == 0) spline_caster = std::make_unique<surfvol::SuperSplineRaycaster>(s, threads);
-        else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear);
+        else trilinear_caster = std::make_unique<surfvol::TrilinearRaycaster>(trilinear, threads);
         const double t_build = bench::seconds_since(t0);
         const surfvol::RaycastOptions o = bench::frame_options(c, s, threads);
         surfvol::RaycastImage image;

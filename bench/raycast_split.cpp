@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     const surfvol::SuperSpline s(c.volume, {surfvol::VolumeBoundary::Clamp});
     const surfvol::Trilinear trilinear(c.volume, surfvol::TrilinearGradient::CentralDifferences);
     const surfvol::SuperSplineRaycaster spline_caster(s, 1);
-    const surfvol::TrilinearRaycaster trilinear_caster(trilinear);
+    const surfvol::TrilinearRaycaster trilinear_caster(trilinear, 1);
     const surfvol::RaycastOptions o = bench::frame_options(c, s, 1);  // bench_raycast's view
     split::mode = 1;
     split::spline_ray = split::trilinear_ray = 0;

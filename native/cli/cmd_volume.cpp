@@ -60,8 +60,8 @@ Caster build_caster(const Model& model, int threads) {
   if (const auto* spline = std::get_if<SuperSpline>(&model))
     return Caster(std::in_place_type<SuperSplineRaycaster>, *spline, threads);
   if (const auto* trilinear = std::get_if<Trilinear>(&model))
-    return Caster(std::in_place_type<TrilinearRaycaster>, *trilinear);
-  return Caster(std::in_place_type<LinearType6Raycaster>, std::get<LinearType6>(model));
+    return Caster(std::in_place_type<TrilinearRaycaster>, *trilinear, threads);
+  return Caster(std::in_place_type<LinearType6Raycaster>, std::get<LinearType6>(model), threads);
 }
 
 // The boundary mode for the JSON report: null for the models without one.

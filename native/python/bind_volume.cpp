@@ -381,14 +381,16 @@ every iso-value); keep it for several renders.)");
                                                      R"(Ray casting of a Trilinear model with the
 same traversal, empty-space skipping, tiles and threads as Raycaster (for comparisons); normals from the model's
 gradient mode.)");
-  trilinear_raycaster.def(py::init<const Trilinear&>(), py::arg("model"), py::keep_alive<1, 2>());
+  trilinear_raycaster.def(py::init<const Trilinear&, int>(), py::arg("model"), py::arg("threads") = 0,
+                          py::keep_alive<1, 2>());
   bind_raycaster_methods(trilinear_raycaster);
 
   py::class_<LinearType6Raycaster> linear_raycaster(m, "LinearType6Raycaster",
                                                     R"(Ray casting of a LinearType6 model (linear on the
 type-6 partition) with the same traversal, skipping, tiles and threads; exact roots per tetrahedron, normals from
 the tetrahedron's constant gradient.)");
-  linear_raycaster.def(py::init<const LinearType6&>(), py::arg("model"), py::keep_alive<1, 2>());
+  linear_raycaster.def(py::init<const LinearType6&, int>(), py::arg("model"), py::arg("threads") = 0,
+                       py::keep_alive<1, 2>());
   bind_raycaster_methods(linear_raycaster);
 
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")

@@ -3,8 +3,12 @@
 // clipped to, against brute force over the cells.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 
+#include "surfvol/linear_type6.h"
+#include "surfvol/trilinear.h"
 #include "volume/ray_traversal.h"
 
 using namespace surfvol;
@@ -32,13 +36,59 @@ struct RandomRanges {
       }
     }
   }
-  bool holds(int i, int j, int k, double iso) const {
-    const std::size_t c = std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
-    return min[c] <= iso && iso <= max[c];
+  std::size_t index(int i, int j, int k) const {
+    return std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
+  }
+  bool holds(int i, int j, int k, double iso) const { return min[index(i, j, k)] <= iso && iso <= max[index(i, j, k)]; }
+  // The min-max structure of these ranges, built by `threads` threads.
+  detail::RangeBricks bricks(int threads) const {
+    return detail::range_bricks(n, threads, [&](int j, int k, float* lo, float* hi) {
+      std::copy_n(min.data() + index(0, j, k), n[0], lo);
+      std::copy_n(max.data() + index(0, j, k), n[0], hi);
+    });
   }
 };
 
 }  // namespace
+
+TEST(RayTraversal, BricksHoldEveryCellsRangeAndBlocksTheirUnion) {
+  // Built in parallel over rows of blocks: the same structure from 1 and 2
+  // threads, on sizes that do and do not fill the last blocks, with random
+  // ranges in every cell.
+  for (const std::array<int, 3> n : {std::array<int, 3>{16, 16, 16}, {17, 9, 30}, {5, 6, 7}, {33, 1, 12}}) {
+    RandomRanges r(n, 7, 0);
+    std::mt19937 rng(11);
+    for (std::size_t c = 0; c < r.min.size(); ++c) {
+      r.min[c] = std::uniform_real_distribution<float>(-1, 1)(rng);
+      r.max[c] = r.min[c] + std::uniform_real_distribution<float>(0, 1)(rng);
+    }
+    for (int threads : {1, 2}) {
+      const detail::RangeBricks b = r.bricks(threads);
+      ASSERT_EQ(b.cells, n);
+      constexpr float inf = std::numeric_limits<float>::infinity();
+      for (int bz = 0; bz < b.blocks[2]; ++bz)
+        for (int by = 0; by < b.blocks[1]; ++by)
+          for (int bx = 0; bx < b.blocks[0]; ++bx) {
+            const std::size_t block = detail::block_index(b, std::size_t(bx), std::size_t(by), std::size_t(bz));
+            std::array<float, 2> expected_block{inf, -inf};
+            for (int dz = 0; dz < detail::kRayBlock; ++dz)
+              for (int dy = 0; dy < detail::kRayBlock; ++dy)
+                for (int dx = 0; dx < detail::kRayBlock; ++dx) {
+                  const int i = bx * detail::kRayBlock + dx, j = by * detail::kRayBlock + dy,
+                            k = bz * detail::kRayBlock + dz;
+                  const bool inside = i < n[0] && j < n[1] && k < n[2];
+                  const std::array<float, 2> expected =
+                      inside ? std::array<float, 2>{r.min[r.index(i, j, k)], r.max[r.index(i, j, k)]}
+                             : std::array<float, 2>{inf, -inf};  // past the grid's end: empty
+                  EXPECT_EQ(b.cell[block * detail::kBrickCells + detail::cell_in_brick(i, j, k)], expected)
+                      << i << " " << j << " " << k << ", " << threads << " threads";
+                  expected_block = {std::min(expected_block[0], expected[0]), std::max(expected_block[1], expected[1])};
+                }
+            EXPECT_EQ(b.block[block], expected_block) << bx << " " << by << " " << bz << ", " << threads << " threads";
+          }
+    }
+  }
+}
 
 TEST(RayTraversal, ActiveBoxIsTheBoxOfTheCellsThatHoldIso) {
   // Grids whose sizes are and are not multiples of the block edge; one to
@@ -48,7 +98,7 @@ TEST(RayTraversal, ActiveBoxIsTheBoxOfTheCellsThatHoldIso) {
     for (int clusters : {1, 2, 5, 40})
       for (unsigned seed = 1; seed <= 5; ++seed) {
         const RandomRanges r(n, seed, clusters);
-        const detail::RangeBricks bricks = detail::range_bricks(n, r.min, r.max);
+        const detail::RangeBricks bricks = r.bricks(2);
         for (double iso : {0.5, 2.5}) {  // 2.5: every cell
           std::array<int, 3> lo{n}, hi{-1, -1, -1};
           for (int k = 0; k < n[2]; ++k)
@@ -73,4 +123,40 @@ TEST(RayTraversal, ActiveBoxIsTheBoxOfTheCellsThatHoldIso) {
         EXPECT_GT(none.lo[0], none.hi[0]);
       }
   EXPECT_EQ(checked, 4 * 4 * 5 * 2);
+}
+
+namespace {
+
+// corner_range_bricks(model) against each cell's 8 corner samples.
+template <class Model>
+void expect_corner_ranges(const Model& model) {
+  const auto n = model.num_cells();
+  for (int threads : {1, 2}) {
+    const detail::RangeBricks b = detail::corner_range_bricks(model, threads);
+    ASSERT_EQ(b.cells, n);
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const auto v = model.cell_corners(i, j, k);
+          const std::array<float, 2> expected{float(*std::min_element(v.begin(), v.end())),
+                                              float(*std::max_element(v.begin(), v.end()))};
+          const std::size_t block =
+              detail::block_index(b, std::size_t(i / detail::kRayBlock), std::size_t(j / detail::kRayBlock),
+                                  std::size_t(k / detail::kRayBlock));
+          ASSERT_EQ(b.cell[block * detail::kBrickCells + detail::cell_in_brick(i, j, k)], expected)
+              << i << " " << j << " " << k << ", " << threads << " threads";
+        }
+  }
+}
+
+}  // namespace
+
+TEST(RayTraversal, CornerRangesAreTheLeastAndLargestOfEachCellsEightSamples) {
+  Volume v;
+  v.dims = {11, 6, 9};
+  v.values.resize(v.num_samples());
+  std::mt19937 rng(5);
+  for (float& x : v.values) x = std::uniform_real_distribution<float>(-3, 3)(rng);
+  expect_corner_ranges(Trilinear(v));
+  expect_corner_ranges(LinearType6(v));
 }

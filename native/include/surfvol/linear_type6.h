@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "surfvol/bernstein_bezier.h"
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/volume.h"
 
 namespace surfvol {
@@ -33,6 +34,11 @@ class LinearType6 {
   // samples (i + bx, j + by, k + bz) as corners, listed with b = bx + 2 by + 4 bz.
   std::array<int, 3> num_cells() const { return {int(dims_[0]) - 1, int(dims_[1]) - 1, int(dims_[2]) - 1}; }
   std::array<double, 8> cell_corners(int i, int j, int k) const;
+  // The samples (., j, k), j < dims[1], k < dims[2], unchecked: for the
+  // ray caster's min-max structure.
+  const float* sample_row(int j, int k) const {
+    return values_.data() + dims_[0] * (std::size_t(j) + dims_[1] * std::size_t(k));
+  }
   // The values at the 4 vertices of tetrahedron t (type6 numbering) of a
   // cell with these corner values: corners, face means, the mean of all 8.
   static std::array<double, 4> tetrahedron_values(const std::array<double, 8>& corners, int t);
@@ -42,7 +48,7 @@ class LinearType6 {
  private:
   std::array<std::size_t, 3> dims_{};
   Vec3 spacing_{}, origin_{};
-  std::vector<float> values_;
+  detail::HugePageVector<float> values_;
 };
 
 }  // namespace surfvol

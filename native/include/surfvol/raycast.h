@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/linear_type6.h"
 #include "surfvol/progress.h"
 #include "surfvol/super_spline.h"
@@ -71,8 +72,9 @@ namespace detail {
 // dimensions made the DDA's steps in y and z collide in the same cache sets.
 struct RangeBricks {
   std::array<int, 3> cells{}, blocks{};
-  std::vector<std::array<float, 2>> cell;   // block b, cell (x, y, z) in it: 64 b + x + 4 y + 16 z
-  std::vector<std::array<float, 2>> block;  // b = bx + blocks[0] (by + blocks[1] bz)
+  using Ranges = HugePageVector<std::array<float, 2>>;
+  Ranges cell;   // block b, cell (x, y, z) in it: 64 b + x + 4 y + 16 z
+  Ranges block;  // b = bx + blocks[0] (by + blocks[1] bz)
 };
 
 // An axis-aligned box in grid units (cell (i, j, k) spans [i, i + 1] x ...); empty if lo > hi on an axis.
@@ -84,8 +86,8 @@ struct GridBox {
 
 class SuperSplineRaycaster {
  public:
-  // Builds the min-max structure (cube ranges and 4^3-cube blocks). Keeps a
-  // reference to the spline, which must outlive the ray caster.
+  // Builds the min-max structure (cube ranges and 4^3-cube blocks; threads =
+  // 0: all cores). Keeps a reference to the spline, which must outlive the ray caster.
   explicit SuperSplineRaycaster(const SuperSpline& spline, int threads = 0);
 
   // The first point t in [0, t_max] where s = iso along origin + t * direction
@@ -117,7 +119,8 @@ class SuperSplineRaycaster {
 template <class Model>
 class CellRaycaster {
  public:
-  explicit CellRaycaster(const Model& model);
+  // Builds the min-max structure (threads = 0: all cores), as the spline's does.
+  explicit CellRaycaster(const Model& model, int threads = 0);
 
   RayHit cast(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space = true,
               double t_max = std::numeric_limits<double>::infinity()) const;

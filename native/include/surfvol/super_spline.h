@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "surfvol/bernstein_bezier.h"
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/progress.h"
 #include "surfvol/type6_partition.h"
 #include "surfvol/volume.h"
@@ -106,7 +107,7 @@ class SuperSpline {
 
   std::array<int, 3> cubes_{};
   std::array<std::size_t, 3> dims_{};  // of data_: cubes_ + 2 per axis
-  std::vector<float> data_;            // samples with the ghost layer; cube c is centred at data index c + 1
+  detail::HugePageVector<float> data_;  // samples with the ghost layer; cube c is centred at data index c + 1
   Vec3 spacing_{}, first_centre_{};    // world position of the centre of cube (0, 0, 0)
   VolumeBoundary boundary_ = VolumeBoundary::Clamp;
 };
@@ -126,6 +127,9 @@ struct CubeRanges {
   std::vector<float> min, max;  // cube (i, j, k) at i + cubes[0] * (j + cubes[1] * k)
 };
 CubeRanges coefficient_ranges(const SuperSpline& spline, int threads = 0, const ProgressCallback& progress = {});
+// The ranges of the cubes of row (., j, k) alone, as coefficient_ranges
+// stores them: lo[i], hi[i] for i < num_cubes()[0].
+void cube_float_ranges(const SuperSpline& spline, int j, int k, float* lo, float* hi);
 
 // s and ∇s at many points (3n coordinates): values (n) and gradients (3n),
 // NaN outside the domain. `threads` = 0 uses all cores.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "surfvol/bernstein_bezier.h"
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/volume.h"
 
 namespace surfvol {
@@ -38,13 +39,18 @@ class Trilinear {
   // b = bx + 2 by + 4 bz.
   std::array<int, 3> num_cells() const { return {int(dims_[0]) - 1, int(dims_[1]) - 1, int(dims_[2]) - 1}; }
   std::array<double, 8> cell_corners(int i, int j, int k) const;
+  // The samples (., j, k), j < dims[1], k < dims[2], unchecked: for the
+  // ray caster's min-max structure.
+  const float* sample_row(int j, int k) const {
+    return values_.data() + dims_[0] * (std::size_t(j) + dims_[1] * std::size_t(k));
+  }
   const Vec3& spacing() const { return spacing_; }
 
  private:
   std::array<std::size_t, 3> dims_{};
   Vec3 spacing_{}, origin_{};
-  std::vector<float> values_;
-  std::vector<float> differences_;  // 3 per sample (CentralDifferences only), world units
+  detail::HugePageVector<float> values_;
+  detail::HugePageVector<float> differences_;  // 3 per sample (CentralDifferences only), world units
   TrilinearGradient mode_;
 };
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "surfvol/bernstein_bezier.h"
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/volume.h"
 
 namespace surfvol {
@@ -31,7 +32,7 @@ class TriquadraticBSpline {
  private:
   std::array<int, 3> cubes_{};
   std::array<std::size_t, 3> dims_{};
-  std::vector<float> data_;
+  detail::HugePageVector<float> data_;
   Vec3 spacing_{}, first_centre_{};
 };
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <vector>
 
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/volume.h"
 
 namespace surfvol::detail {
@@ -11,7 +12,7 @@ namespace surfvol::detail {
 struct CubeCentredSamples {
   std::array<int, 3> cubes{};          // cubes per axis
   std::array<std::size_t, 3> dims{};   // of data: cubes + 2 per axis
-  std::vector<float> data;             // cube c is centred at data index c + 1
+  HugePageVector<float> data;          // cube c is centred at data index c + 1
   Vec3 first_centre{};                 // world position of the centre of cube (0, 0, 0)
 };
 

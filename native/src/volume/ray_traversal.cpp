@@ -20,7 +20,7 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 
 }  // namespace
 
-RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& min, const std::vector<float>& max) {
+RangeBricks range_bricks(const std::array<int, 3>& n, int threads, const RangeRow& row) {
   RangeBricks r;
   r.cells = n;
   for (int a = 0; a < 3; ++a) r.blocks[a] = (n[a] + kRayBlock - 1) / kRayBlock;
@@ -29,18 +29,26 @@ RangeBricks range_bricks(const std::array<int, 3>& n, const std::vector<float>& 
   r.block.assign(count, {inf, -inf});
   // Cells past the grid's end in the last bricks are never visited; empty ranges anyway.
   r.cell.assign(count * std::size_t(kBrickCells), {inf, -inf});
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j) {
-      const std::size_t row = std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
-      const std::size_t brow = block_index(r, 0, std::size_t(j / kRayBlock), std::size_t(k / kRayBlock));
-      for (int i = 0; i < n[0]; ++i) {
-        const std::size_t b = brow + std::size_t(i / kRayBlock);
-        const float lo = min[row + std::size_t(i)], hi = max[row + std::size_t(i)];
-        r.cell[b * kBrickCells + cell_in_brick(i, j, k)] = {lo, hi};
-        r.block[b][0] = std::min(r.block[b][0], lo);
-        r.block[b][1] = std::max(r.block[b][1], hi);
-      }
+  // One task item per row of blocks (by, bz): its bricks and blocks are its own.
+  const std::size_t block_rows = std::size_t(r.blocks[1]) * std::size_t(r.blocks[2]);
+  parallel_for(block_rows, threads, [&](std::size_t begin, std::size_t end) {
+    std::vector<float> lo(static_cast<std::size_t>(n[0])), hi(lo.size());
+    for (std::size_t block_row = begin; block_row < end; ++block_row) {
+      const int by = int(block_row % std::size_t(r.blocks[1])), bz = int(block_row / std::size_t(r.blocks[1]));
+      for (int k = bz * kRayBlock; k < std::min(n[2], (bz + 1) * kRayBlock); ++k)
+        for (int j = by * kRayBlock; j < std::min(n[1], (by + 1) * kRayBlock); ++j) {
+          row(j, k, lo.data(), hi.data());
+          const std::size_t first_block = block_index(r, 0, std::size_t(by), std::size_t(bz));
+          for (int i = 0; i < n[0]; ++i) {
+            const std::size_t b = first_block + std::size_t(i / kRayBlock);
+            const float l = lo[std::size_t(i)], h = hi[std::size_t(i)];
+            r.cell[b * kBrickCells + cell_in_brick(i, j, k)] = {l, h};
+            r.block[b][0] = std::min(r.block[b][0], l);
+            r.block[b][1] = std::max(r.block[b][1], h);
+          }
+        }
     }
+  });
   return r;
 }
 

@@ -128,9 +128,14 @@ inline std::size_t cell_in_brick(int i, int j, int k) {
   return std::size_t((i & m) | (j & m) << kRayBlockBits | (k & m) << (2 * kRayBlockBits));
 }
 
-// The min-max structure of cells with row-major ranges [min, max]
-// (cell (i, j, k) at i + cells[0] (j + cells[1] k)), bricked.
-RangeBricks range_bricks(const std::array<int, 3>& cells, const std::vector<float>& min, const std::vector<float>& max);
+// A row of the cell ranges a min-max structure is built from: row(j, k, lo,
+// hi) writes the least and largest value of cells (i, j, k), i < cells[0],
+// to lo[i] and hi[i]. Called from several threads at once.
+using RangeRow = std::function<void(int j, int k, float* lo, float* hi)>;
+
+// The min-max structure of cells whose ranges `row` gives, built in parallel
+// (threads = 0: all cores) over layers of blocks, which own disjoint bricks.
+RangeBricks range_bricks(const std::array<int, 3>& cells, int threads, const RangeRow& row);
 
 // The two-level DDA over the cells of r along g0 + t gd, t in [t_in, t_out]
 // (grid units): blocks, and cells inside the blocks, whose range contains
@@ -151,24 +156,31 @@ SURFVOL_INLINE inline void traverse_ranges(const double g0[3], const double gd[3
 }
 
 // The min-max structure of a model whose values in a cell lie between its 8
-// corner samples (model.num_cells(), model.cell_corners(i, j, k)): exact
-// for the trilinear model and linear on Δ (samples are floats, so the float
-// range is exact).
+// corner samples (model.num_cells(), model.sample_row(j, k): samples (., j, k)):
+// exact for the trilinear model and linear on Δ (samples are floats, so the
+// float range is exact). Each row of cells takes the least and largest of its
+// four sample rows per sample column, then of two neighbouring columns.
 template <class Model>
-RangeBricks corner_range_bricks(const Model& model) {
+RangeBricks corner_range_bricks(const Model& model, int threads) {
   const auto cells = model.num_cells();
-  const std::size_t count = std::size_t(cells[0]) * std::size_t(cells[1]) * std::size_t(cells[2]);
-  std::vector<float> cell_min(count), cell_max(count);
-  for (int k = 0; k < cells[2]; ++k)
-    for (int j = 0; j < cells[1]; ++j)
-      for (int i = 0; i < cells[0]; ++i) {
-        const auto v = model.cell_corners(i, j, k);
-        const std::size_t c =
-            std::size_t(i) + std::size_t(cells[0]) * (std::size_t(j) + std::size_t(cells[1]) * std::size_t(k));
-        cell_min[c] = float(*std::min_element(v.begin(), v.end()));
-        cell_max[c] = float(*std::max_element(v.begin(), v.end()));
+  return range_bricks(cells, threads, [&](int j, int k, float* lo, float* hi) {
+    const float* rows[4] = {model.sample_row(j, k), model.sample_row(j + 1, k), model.sample_row(j, k + 1),
+                            model.sample_row(j + 1, k + 1)};
+    float column_lo = 0, column_hi = 0;  // of sample column i - 1
+    for (int i = 0; i <= cells[0]; ++i) {
+      float l = rows[0][i], h = l;
+      for (int r = 1; r < 4; ++r) {
+        l = std::min(l, rows[r][i]);
+        h = std::max(h, rows[r][i]);
       }
-  return range_bricks(cells, cell_min, cell_max);
+      if (i > 0) {
+        lo[i - 1] = std::min(column_lo, l);
+        hi[i - 1] = std::max(column_hi, h);
+      }
+      column_lo = l;
+      column_hi = h;
+    }
+  });
 }
 
 // The smallest box of cells that holds every cell whose range contains iso:

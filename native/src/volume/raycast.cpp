@@ -105,8 +105,9 @@ struct CoefficientCache {
 
 SuperSplineRaycaster::SuperSplineRaycaster(const SuperSpline& spline, int threads)
     : spline_(spline), domain_min_(spline.domain_min()), id_(next_caster_id++) {
-  const CubeRanges r = coefficient_ranges(spline, threads);
-  ranges_ = detail::range_bricks(spline.num_cubes(), r.min, r.max);
+  ranges_ = detail::range_bricks(spline.num_cubes(), threads, [&](int j, int k, float* lo, float* hi) {
+    cube_float_ranges(spline, j, k, lo, hi);
+  });
 }
 
 SURFVOL_RAY_CLONES

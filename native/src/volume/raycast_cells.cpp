@@ -12,7 +12,8 @@
 namespace surfvol {
 
 template <class Model>
-CellRaycaster<Model>::CellRaycaster(const Model& model) : model_(model), ranges_(detail::corner_range_bricks(model)) {}
+CellRaycaster<Model>::CellRaycaster(const Model& model, int threads)
+    : model_(model), ranges_(detail::corner_range_bricks(model, threads)) {}
 
 template <class Model>
 RayHit CellRaycaster<Model>::cast(const Vec3& origin, const Vec3& direction, double iso, bool skip,

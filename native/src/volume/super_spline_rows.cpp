@@ -252,6 +252,18 @@ std::size_t row_buffer_stride(int cubes_per_row) {
   return (std::size_t(std::max(cubes_per_row, 1)) + 7) / 8 * 8 + 8;
 }
 
+void cube_float_ranges(const SuperSpline& spline, int j, int k, float* lo, float* hi) {
+  const std::size_t n = std::size_t(spline.num_cubes()[0]);
+  thread_local std::vector<double> lo_exact, hi_exact;
+  lo_exact.resize(n);
+  hi_exact.resize(n);
+  spline.row_ranges(j, k, lo_exact.data(), hi_exact.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[i] = float_at_most(lo_exact[i]);
+    hi[i] = -float_at_most(-hi_exact[i]);
+  }
+}
+
 CubeRanges coefficient_ranges(const SuperSpline& spline, int threads, const ProgressCallback& progress) {
   const auto n = spline.num_cubes();
   CubeRanges r;
@@ -262,18 +274,9 @@ CubeRanges coefficient_ranges(const SuperSpline& spline, int threads, const Prog
   detail::parallel_for(
       std::size_t(n[1]) * std::size_t(n[2]), threads,
       [&](std::size_t begin, std::size_t end) {
-        thread_local std::vector<double> lo, hi;
-        lo.resize(std::size_t(n[0]));
-        hi.resize(std::size_t(n[0]));
-        for (std::size_t jk = begin; jk < end; ++jk) {
-          spline.row_ranges(int(jk % std::size_t(n[1])), int(jk / std::size_t(n[1])), lo.data(), hi.data());
-          float* out_lo = r.min.data() + jk * std::size_t(n[0]);
-          float* out_hi = r.max.data() + jk * std::size_t(n[0]);
-          for (int i = 0; i < n[0]; ++i) {
-            out_lo[i] = float_at_most(lo[std::size_t(i)]);
-            out_hi[i] = -float_at_most(-hi[std::size_t(i)]);
-          }
-        }
+        for (std::size_t jk = begin; jk < end; ++jk)
+          cube_float_ranges(spline, int(jk % std::size_t(n[1])), int(jk / std::size_t(n[1])),
+                            r.min.data() + jk * std::size_t(n[0]), r.max.data() + jk * std::size_t(n[0]));
       },
       progress);
   return r;
