@@ -12,6 +12,7 @@ import time
 import bpy
 import numpy as np
 from mathutils import Vector
+from bpy.app.handlers import persistent
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, \
     IntVectorProperty, StringProperty
 
@@ -26,6 +27,8 @@ MODEL_PROPERTY = "surfvol_volume_model"
 BOUNDARY_PROPERTY = "surfvol_volume_boundary"
 RAW_PROPERTY = "surfvol_volume_raw"  # only for .raw files: {dims, dtype, spacing, origin, byte_order, header_bytes}
 IMAGE_NAME = "surfvol Ray Cast"
+# Ends an operator's report when the model was not rebuilt (ModelCache).
+REUSED_NOTE = " (model reused: the file is unchanged)"
 FILE_FILTER = "*.nrrd;*.nhdr;*.vtk;*.raw"
 
 MODELS = (
@@ -80,16 +83,78 @@ def build_model(volume, model, boundary):
             'FREUDENTHAL': lambda: surfvol.FreudenthalQuadratic(volume)}[model]()
 
 
-_range_cache = {}  # path -> ((mtime, size, raw layout), (min, max)), for the operator's draw()
+def file_version(path, raw=None):
+    """What identifies the contents of `path` as read with the raw layout `raw`; OSError if it cannot be stat'ed."""
+    stat = os.stat(path)
+    return (os.path.realpath(path), stat.st_mtime_ns, stat.st_size, repr(raw) if is_raw(path) else None)
+
+
+class BuiltModel:
+    """A volume file read and reconstructed: the model, the data's dimensions and range, and its ray caster
+    once one was asked for (built lazily)."""
+
+    def __init__(self, volume, model_name, boundary):
+        values = volume.values
+        self.dims = tuple(volume.dims)
+        self.data_range = (float(values.min()), float(values.max()))
+        self.model_name = model_name
+        self.model = build_model(volume, model_name, boundary)
+        self.caster = None
+
+    def raycaster(self):
+        if self.caster is None:
+            self.caster = getattr(native.module, RAYCASTERS[self.model_name])(self.model)
+        return self.caster
+
+
+class ModelCache:
+    """The last model (and ray caster) the volume operators built, kept for the next call on the same file.
+
+    Reading a file and building its model and ray caster costs far more than a frame or an extraction: for
+    Marschner-Lobb 256^3, about 1 s against 0.035 s per 512 x 512 frame (docs/blender.md). Trying camera angles
+    or iso-values repeats the same file, so one entry is kept, keyed by the file's real path, modification time
+    and size, its raw layout, the model and the boundary mode. It holds the model and its min-max structure
+    (about 200 MB for a 256^3 volume) until another file or model replaces it, a .blend file is loaded, or the
+    add-on is disabled."""
+
+    def __init__(self):
+        self.key = None
+        self.entry = None
+
+    def get(self, path, raw, model_name, boundary):
+        """(BuiltModel, True if it was cached); surfvol.Error if the file cannot be read."""
+        try:
+            key = (file_version(path, raw), model_name, boundary if model_name in BOUNDARY_MODELS else None)
+        except OSError:
+            key = None  # read_volume reports the missing file
+        if key is not None and key == self.key:
+            return self.entry, True
+        self.clear()  # the old model's memory goes before the new one is built
+        entry = BuiltModel(read_volume(path, raw), model_name, boundary)
+        self.key, self.entry = key, entry
+        return entry, False
+
+    def clear(self):
+        self.key = self.entry = None
+
+
+model_cache = ModelCache()
+
+
+@persistent
+def _clear_model_cache(*args):
+    model_cache.clear()
+
+
+_range_cache = {}  # path -> (file version, (min, max)), for the operator's draw()
 
 
 def data_range(path, raw=None):
     """(min, max) of the samples in `path`, or None if it cannot be read; cached per file version."""
     try:
-        stat = os.stat(path)
+        key = file_version(path, raw)
     except OSError:
         return None
-    key = (stat.st_mtime_ns, stat.st_size, repr(raw) if is_raw(path) else None)
     cached = _range_cache.get(path)
     if cached is not None and cached[0] == key:
         return cached[1]
@@ -162,6 +227,18 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         context.window_manager.fileselect_add(self)
         return {'RUNNING_MODAL'}
 
+    # The model cache, shared with surfvol.volume_raycast, lives as long as the add-on, per .blend session.
+    @classmethod
+    def register(cls):
+        if _clear_model_cache not in bpy.app.handlers.load_pre:
+            bpy.app.handlers.load_pre.append(_clear_model_cache)
+
+    @classmethod
+    def unregister(cls):
+        model_cache.clear()
+        if _clear_model_cache in bpy.app.handlers.load_pre:
+            bpy.app.handlers.load_pre.remove(_clear_model_cache)
+
     def draw(self, context):
         layout = self.layout
         layout.use_property_split = True
@@ -191,9 +268,8 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         raw = raw_layout(self) if is_raw(path) else None
         start = time.perf_counter()
         try:
-            volume = read_volume(path, raw)
-            values = volume.values
-            low, high = float(values.min()), float(values.max())
+            built, reused = model_cache.get(path, raw, self.model, self.boundary)
+            low, high = built.data_range
             # Mid-range unless a script gave only the iso-value; afterwards the redo
             # panel shows the value used, editable (a new invocation starts over).
             given = self.properties.is_property_set("iso") and not self.properties.is_property_set("mid_range")
@@ -201,8 +277,8 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
                 self.iso = 0.5 * (low + high)
             self.mid_range = False
             with ProgressForwarder(context.window_manager) as progress:
-                model = build_model(volume, self.model, self.boundary)
-                surface = surfvol.isosurface(model, self.iso, close_boundary=self.close_boundary, progress=progress)
+                surface = surfvol.isosurface(built.model, self.iso, close_boundary=self.close_boundary,
+                                             progress=progress)
         except surfvol.Error as error:
             self.report({'ERROR'}, f"surfvol: iso-surface of {os.path.basename(path)!r} failed: {error}")
             return {'CANCELLED'}
@@ -223,10 +299,11 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         obj.select_set(True)
         context.view_layer.objects.active = obj
 
-        dims = "x".join(str(d) for d in volume.dims)
+        dims = "x".join(str(d) for d in built.dims)
         message = (f"surfvol: iso-surface {self.iso:.6g} of {os.path.basename(path)!r} ({dims}, "
                    f"{dict((m[0], m[1]) for m in MODELS)[self.model]}): {len(surface.vertices):,} vertices, "
-                   f"{len(surface.triangles):,} triangles in {format_duration(time.perf_counter() - start)}")
+                   f"{len(surface.triangles):,} triangles in {format_duration(time.perf_counter() - start)}"
+                   f"{REUSED_NOTE if reused else ''}")
         if len(surface.triangles) == 0:
             where = "outside" if not low <= self.iso <= high else "inside"
             self.report({'WARNING'}, f"{message}: the surface is empty (iso-value {where} the data range "
@@ -346,11 +423,9 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
             return {'CANCELLED'}
         eye, target, up, fov, width, height = camera_view(context.scene, context.scene.camera)
         try:
-            volume = read_volume(path, raw)
+            built, reused = model_cache.get(path, raw, model_name, boundary)
             with ProgressForwarder(context.window_manager) as progress:
-                model = build_model(volume, model_name, boundary)
-                caster = getattr(surfvol, RAYCASTERS[model_name])(model)
-                result = caster.render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
+                result = built.raycaster().render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
                                        colour=tuple(self.colour), background=tuple(self.background),
                                        progress=progress)
             if self.png_path:
@@ -371,7 +446,8 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         image.update()
 
         message = (f"surfvol: ray cast iso {iso:.6g} of {os.path.basename(path)!r} into image {image.name!r} "
-                   f"({width}x{height}, {result.hits:,} pixels hit) in {format_duration(time.perf_counter() - start)}")
+                   f"({width}x{height}, {result.hits:,} pixels hit) in {format_duration(time.perf_counter() - start)}"
+                   f"{REUSED_NOTE if reused else ''}")
         if self.png_path:
             message += f"; written to {bpy.path.abspath(self.png_path)}"
         self.report({'INFO'} if result.hits else {'WARNING'},

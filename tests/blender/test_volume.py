@@ -1,6 +1,7 @@
 """surfvol.volume_isosurface and surfvol.volume_raycast: meshes and images of volume files."""
 import json
 import math
+import os
 import platform
 import shutil
 import subprocess
@@ -259,6 +260,48 @@ def test_raycast_of_an_isosurface_follows_its_model(addon, sphere_nrrd):
     isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model='FREUDENTHAL')
     with pytest.raises(RuntimeError, match="ray casting supports the super spline, trilinear and linear type-6"):
         bpy.ops.surfvol.volume_raycast(source='OBJECT')
+
+
+def test_the_model_is_reused_while_file_and_model_are_unchanged(addon, surfvol, sphere_nrrd, tmp_path, capfd):
+    volume = addon.package.volume
+    add_camera()
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 80, 60, 100
+
+    def render(**properties):
+        capfd.readouterr()
+        assert bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd), iso=RADIUS,
+                                              **properties) == {'FINISHED'}
+        reused = volume.REUSED_NOTE in capfd.readouterr().out
+        return image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3].copy(), reused
+
+    volume.model_cache.clear()
+    first, reused = render()
+    assert not reused
+    again, reused = render()
+    assert reused and np.array_equal(again, first)
+    # An iso-surface of the same file and model, at another iso-value, reuses it too.
+    capfd.readouterr()
+    isosurface(filepath=str(sphere_nrrd), iso=0.5)
+    assert volume.REUSED_NOTE in capfd.readouterr().out
+    # Another model is built anew, and replaces the cached one.
+    _, reused = render(model='TRILINEAR')
+    assert not reused
+    _, reused = render()
+    assert not reused
+    # A changed file is read again: a smaller sphere (every distance 0.1 larger) hits fewer pixels.
+    surfvol.write_nrrd(str(sphere_nrrd), surfvol.Volume(distance_values() + 0.1, spacing=SPACING, origin=ORIGIN))
+    stat = sphere_nrrd.stat()
+    os.utime(sphere_nrrd, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))  # a new time even on coarse clocks
+    smaller, reused = render()
+    assert not reused
+    assert (smaller.sum(axis=2) > 0).sum() < 0.9 * (first.sum(axis=2) > 0).sum()
+    # Loading a .blend file empties the cache.
+    assert volume.model_cache.entry is not None
+    blend = tmp_path / "cache.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), copy=True)
+    bpy.ops.wm.open_mainfile(filepath=str(blend))
+    assert volume.model_cache.entry is None
 
 
 def test_raycast_needs_a_perspective_camera_and_an_isosurface(addon, sphere_nrrd):
