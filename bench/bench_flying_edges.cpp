@@ -23,8 +23,10 @@
 // (2026-12-24). This benchmark therefore keeps freed memory in the heap
 // (mallopt below): every run after the first reuses it, and the table times
 // the extraction rather than the first touch of the output pages.
+// --default-malloc leaves glibc's defaults: every run then pays the first
+// touch of its output, as a single extraction in a user's process does.
 //
-// Usage: bench_flying_edges [--size N] [--runs R]
+// Usage: bench_flying_edges [--size N] [--runs R] [--default-malloc]
 #include <malloc.h>
 
 #include <algorithm>
@@ -64,16 +66,23 @@ void row(const Case& c, const char* method, int threads, const Timing& t, std::s
 
 int main(int argc, char** argv) {
   int size = 256, runs = 5;
-  if (!bench::parse_size_and_runs(argc, argv, "bench_flying_edges", size, runs)) return 2;
-  if (!mallopt(M_MMAP_MAX, 0) || !mallopt(M_TRIM_THRESHOLD, INT_MAX)) {
+  bool default_malloc = false;
+  std::vector<char*> rest{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--default-malloc") default_malloc = true;
+    else rest.push_back(argv[i]);
+  }
+  if (!bench::parse_size_and_runs(int(rest.size()), rest.data(), "bench_flying_edges [--default-malloc]", size, runs))
+    return 2;
+  if (!default_malloc && (!mallopt(M_MMAP_MAX, 0) || !mallopt(M_TRIM_THRESHOLD, INT_MAX))) {
     std::fprintf(stderr, "bench_flying_edges: mallopt failed\n");
     return 1;
   }
   const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
   std::printf("# bench_flying_edges: surfvol iso-surfaces beside vtkFlyingEdges3D\n\n%s, %d hardware threads, %s, "
-              "%s, VTK SMP backend %s, load average %s\n\n",
-              bench::cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD,
-              FlyingEdges::backend().c_str(), bench::load_average().c_str());
+              "%s, VTK SMP backend %s, %s, load average %s\n\n",
+              bench::cpu_model().c_str(), hw, __VERSION__, BENCH_BUILD, FlyingEdges::backend().c_str(),
+              default_malloc ? "glibc's default malloc" : "freed memory kept in the heap", bench::load_average().c_str());
 
   std::vector<Case> cases;
   for (const auto& [file, iso] : {std::pair{"ironProt.nrrd", 128.5}, {"neghip.nrrd", 64.5}, {"hydrogen.nrrd", 0.05}}) {

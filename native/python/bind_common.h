@@ -42,10 +42,10 @@ inline std::span<const double> span_of(const Doubles& a) { return {a.data(), std
 inline std::span<const int32_t> span_of(const Int32s& a) { return {a.data(), std::size_t(a.size())}; }
 
 // Hands a std::vector to numpy without copying.
-template <class T>
-py::array to_numpy(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
-  auto* owned = new std::vector<T>(std::move(v));
-  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+template <class T, class Allocator>
+py::array to_numpy(std::vector<T, Allocator>&& v, std::vector<py::ssize_t> shape) {
+  auto* owned = new std::vector<T, Allocator>(std::move(v));
+  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<T, Allocator>*>(p); });
   return py::array_t<T>(shape, owned->data(), free_when_done);
 }
 

@@ -20,9 +20,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "surfvol/freudenthal_quadratic.h"
+#include "surfvol/huge_page_allocator.h"
 #include "surfvol/mesh.h"
 #include "surfvol/progress.h"
-#include "surfvol/freudenthal_quadratic.h"
 #include "surfvol/linear_type6.h"
 #include "surfvol/super_spline.h"
 #include "surfvol/trilinear.h"
@@ -41,11 +42,13 @@ struct IsosurfaceOptions {
 };
 
 struct IsosurfaceMesh {
-  std::vector<double> positions;   // 3 per vertex, world coordinates
-  std::vector<int32_t> triangles;  // 3 per triangle
-  std::vector<double> normals;     // 3 per vertex, unit (zero where ∇s = 0 at a surface vertex)
-  std::size_t active_cubes = 0;    // cubes whose coefficient range contains iso (the others are skipped)
-  std::size_t cap_triangles = 0;   // triangles on the domain faces (close_boundary)
+  // In huge pages (huge_page_allocator.h): the first touch of 4 KiB pages
+  // was about a third of a large extraction's time.
+  detail::HugePageVector<double> positions;   // 3 per vertex, world coordinates
+  detail::HugePageVector<int32_t> triangles;  // 3 per triangle
+  detail::HugePageVector<double> normals;     // 3 per vertex, unit (zero where ∇s = 0 at a surface vertex)
+  std::size_t active_cubes = 0;                // cubes whose coefficient range contains iso (the others are skipped)
+  std::size_t cap_triangles = 0;               // triangles on the domain faces (close_boundary)
 
   MeshView view() const { return {positions, triangles}; }
 };

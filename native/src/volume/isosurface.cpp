@@ -381,7 +381,7 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
   mesh.triangles.resize(first_corner[num_rows]);
   mesh.positions.resize(3 * num_vertices);
   mesh.normals.resize(3 * num_vertices);
-  std::vector<uint64_t> keys(num_vertices);
+  detail::HugePageVector<uint64_t> keys(num_vertices);
   detail::parallel_for(num_rows, options.threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       const RowOutput& row = rows[r];
