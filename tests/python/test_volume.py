@@ -237,6 +237,14 @@ def test_raycaster_sphere_and_png(tmp_path):
     np.testing.assert_allclose(linear.evaluate(P)[0], -R * R, atol=1e-12)
     img = lin.render(-R * R, eye=(0, 0, 3.0), target=(0, 0, 0), up=(0, 1, 0), fov=30, width=40, height=30)
     assert img.hits == np.isfinite(img.depth).sum() > 100
+    # Every caster builds its min-max structure with the threads asked for, to the same image.
+    trilinear = surfvol.Trilinear(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24))
+    for make, model, value in ((surfvol.Raycaster, s, iso), (surfvol.TrilinearRaycaster, trilinear, -R * R),
+                               (surfvol.LinearType6Raycaster, linear, -R * R)):
+        one, two = (make(model, threads=k).render(value, eye=(0, 0, 3.0), target=(0, 0, 0), up=(0, 1, 0), fov=30,
+                                                  width=40, height=30) for k in (1, 2))
+        assert one.hits > 100
+        np.testing.assert_array_equal(one.depth, two.depth)
 
 
 def test_cli_volume_render(cli, volumes, tmp_path):
