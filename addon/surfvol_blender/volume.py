@@ -100,11 +100,16 @@ class BuiltModel:
         self.model_name = model_name
         self.model = build_model(volume, model_name, boundary)
         self.caster = None
+        self.image = None  # the last ray-cast image, whose memory the next one of its size reuses
 
-    def raycaster(self):
+    def render(self, iso, width, height, **camera_and_shading):
+        """A ray-cast image of the model (its ray caster is built on the first call)."""
         if self.caster is None:
             self.caster = getattr(native.module, RAYCASTERS[self.model_name])(self.model)
-        return self.caster
+        same_size = self.image is not None and self.image.rgb.shape[:2] == (height, width)
+        self.image = self.caster.render(iso, width=width, height=height, out=self.image if same_size else None,
+                                        **camera_and_shading)
+        return self.image
 
 
 class ModelCache:
@@ -425,7 +430,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         try:
             built, reused = model_cache.get(path, raw, model_name, boundary)
             with ProgressForwarder(context.window_manager) as progress:
-                result = built.raycaster().render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
+                result = built.render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
                                        colour=tuple(self.colour), background=tuple(self.background),
                                        progress=progress)
             if self.png_path:

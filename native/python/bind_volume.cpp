@@ -80,7 +80,7 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
        "render",
        [](const Caster& rc, double iso, const py::object& eye, const py::object& target, const py::object& up,
           double fov, int width, int height, const py::object& colour, const py::object& background,
-          bool skip_empty_space, int threads, const py::object& progress) {
+          bool skip_empty_space, int threads, const py::object& progress, const py::object& out) -> py::object {
          if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
          RaycastOptions o;
          o.iso = iso;
@@ -95,14 +95,32 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
          o.skip_empty_space = skip_empty_space;
          o.threads = threads;
          o.progress = wrap_progress(progress);
-         py::gil_scoped_release release;
-         return rc.render(o);
+         if (out.is_none()) {
+           RaycastImage img;
+           {
+             py::gil_scoped_release release;
+             rc.render(o, img);
+           }
+           return py::cast(std::move(img));
+         }
+         // Same size only: the arrays then keep their memory, so numpy views of them stay valid.
+         RaycastImage& img = out.cast<RaycastImage&>();
+         if (img.width != width || img.height != height)
+           throw InvalidInput("out is a " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                              " image; this render is " + std::to_string(width) + " x " + std::to_string(height));
+         {
+           py::gil_scoped_release release;
+           rc.render(o, img);
+         }
+         return out;
        },
        py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
        py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,
        py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
        py::arg("skip_empty_space") = true, py::arg("threads") = 0, py::arg("progress") = py::none(),
-       "Renders s = iso with a perspective camera (vertical fov in degrees) and a Phong headlight.")
+       py::arg("out") = py::none(),
+       "Renders s = iso with a perspective camera (vertical fov in degrees) and a Phong headlight. With out (a\n"
+       "RaycastResult of the same size) it renders into out's arrays and returns out: no new memory to touch.")
       .def(
           "cast",
           [](const Caster& rc, const py::object& origins, const py::object& directions, double iso) {

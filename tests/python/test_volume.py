@@ -225,6 +225,18 @@ def test_raycaster_sphere_and_png(tmp_path):
     assert png[0, 0].tolist() == [0, 0, 0] and png[15, 20, 0] > 200
     with pytest.raises(ValueError, match="width"):
         rc.render(iso, eye=(0, 0, 3.0), target=(0, 0, 0), width=0)
+    # Rendering into a previous image of the same size: the same pixels as a fresh render, in the same
+    # arrays (views of them see the new image); another size is refused and changes nothing.
+    depth_view = img.depth
+    camera = dict(target=(0, 0, 0), up=(0, 1, 0), fov=30, width=40, height=30)
+    fresh = rc.render(iso, eye=(0.3, 0, 3.0), **camera)
+    assert rc.render(iso, eye=(0.3, 0, 3.0), out=img, **camera) is img
+    np.testing.assert_array_equal(img.rgb, fresh.rgb)
+    np.testing.assert_array_equal(depth_view, fresh.depth)
+    assert img.hits == fresh.hits
+    with pytest.raises(ValueError, match="out is a 40 x 30 image; this render is 41 x 30"):
+        rc.render(iso, eye=(0, 0, 3.0), out=img, **{**camera, "width": 41})
+    np.testing.assert_array_equal(img.depth, fresh.depth)
     # The trilinear caster on the same samples sees the same sphere, up to the model's error.
     tri = surfvol.TrilinearRaycaster(surfvol.Trilinear(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24)))
     hit, t, _, N = tri.cast([[0, 0, 3.0]], [[0, 0, -1.0]], -R * R)

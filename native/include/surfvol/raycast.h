@@ -98,6 +98,10 @@ class SuperSplineRaycaster {
   // A shaded image of the iso-surface, in parallel over 8 x 8 pixel tiles.
   // Throws InvalidInput for a bad camera or a non-finite iso-value.
   RaycastImage render(const RaycastOptions& options) const;
+  // The same into `out`, whose arrays are reused when it has the camera's
+  // size already: no fresh pages to touch (on this VM about a quarter of a
+  // 512 x 512 frame of a 256^3 volume, docs/volume.md).
+  void render(const RaycastOptions& options, RaycastImage& out) const;
 
  private:
   // cast() with the ray clipped to `box` (render: the box of the cells that may hold iso).
@@ -125,6 +129,7 @@ class CellRaycaster {
   RayHit cast(const Vec3& origin, const Vec3& direction, double iso, bool skip_empty_space = true,
               double t_max = std::numeric_limits<double>::infinity()) const;
   RaycastImage render(const RaycastOptions& options) const;
+  void render(const RaycastOptions& options, RaycastImage& out) const;
 
  private:
   // cast() with the ray clipped to `box` (render: the box of the cells that may hold iso).

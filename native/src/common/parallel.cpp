@@ -19,8 +19,11 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
   // keep the callback lively without starving the threads.
   const std::size_t steps = progress ? 20 : 1;
   const std::size_t step = std::max<std::size_t>(1, (n + steps - 1) / steps);
-  // Grain: enough work per task to amortise scheduling.
-  const std::size_t grain = std::max<std::size_t>(256, step / (std::size_t(concurrency) * 8));
+  // Grain: about 8 tasks per thread and step, so that uneven items even out.
+  // No fixed minimum: one of 256 items made each 205-tile step of a 512 x 512
+  // render with a progress callback a single task, so such renders ran on one
+  // thread (2026-12-24: 0.089 s instead of 0.047 s a frame).
+  const std::size_t grain = std::max<std::size_t>(1, step / (std::size_t(concurrency) * 8));
   tbb::task_arena arena(concurrency);
   for (std::size_t begin = 0; begin < n; begin += step) {
     const std::size_t end = std::min(n, begin + step);

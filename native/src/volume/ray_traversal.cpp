@@ -100,7 +100,8 @@ GridBox active_box(const RangeBricks& r, double iso) {
   return box;
 }
 
-RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3&, const Vec3&)>& cast) {
+void render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3&, const Vec3&)>& cast,
+                  RaycastImage& img) {
   const Camera& cam = o.camera;
   if (cam.width < 1 || cam.height < 1) throw InvalidInput("camera width and height must be >= 1");
   if (!(cam.fov_y_degrees > 0 && cam.fov_y_degrees < 180))
@@ -115,7 +116,6 @@ RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(co
   const Vec3 right = normalized(side), up = cross(right, forward);
   const double tan_half = std::tan(0.5 * cam.fov_y_degrees * M_PI / 180), aspect = double(cam.width) / cam.height;
 
-  RaycastImage img;
   img.width = cam.width;
   img.height = cam.height;
   const std::size_t pixels = std::size_t(cam.width) * std::size_t(cam.height);
@@ -170,8 +170,8 @@ RaycastImage render_image(const RaycastOptions& o, const std::function<RayHit(co
         }
       },
       o.progress);
+  img.hits = 0;
   for (float d : img.depth) img.hits += std::isfinite(d);
-  return img;
 }
 
 }  // namespace surfvol::detail

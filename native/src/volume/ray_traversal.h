@@ -188,19 +188,24 @@ RangeBricks corner_range_bricks(const Model& model, int threads) {
 // it. Empty if no cell holds iso.
 GridBox active_box(const RangeBricks& r, double iso);
 
-// The image loop of RaycastOptions with cast(eye, unit direction); throws
-// InvalidInput for a bad camera or iso-value.
-RaycastImage render_image(const RaycastOptions& options, const std::function<RayHit(const Vec3&, const Vec3&)>& cast);
+// The image loop of RaycastOptions with cast(eye, unit direction) into img
+// (its arrays' memory reused where it suffices); throws InvalidInput for a
+// bad camera or iso-value.
+void render_image(const RaycastOptions& options, const std::function<RayHit(const Vec3&, const Vec3&)>& cast,
+                  RaycastImage& img);
 
 // A ray caster's render: its rays start and stop at the box of the cells of
 // r that may hold iso (the image is the same), cast by
 // cast_in(eye, direction, iso, skip, t_max, box).
 template <class CastIn>
-RaycastImage render_in_active_box(const RangeBricks& r, const RaycastOptions& o, const CastIn& cast_in) {
+void render_in_active_box(const RangeBricks& r, const RaycastOptions& o, const CastIn& cast_in, RaycastImage& img) {
   const GridBox box = o.skip_empty_space ? active_box(r, o.iso) : whole_grid(r.cells);
-  return render_image(o, [&](const Vec3& eye, const Vec3& dir) {
-    return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
-  });
+  render_image(
+      o,
+      [&](const Vec3& eye, const Vec3& dir) {
+        return cast_in(eye, dir, o.iso, o.skip_empty_space, std::numeric_limits<double>::infinity(), box);
+      },
+      img);
 }
 
 }  // namespace surfvol::detail

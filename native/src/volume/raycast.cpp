@@ -210,7 +210,13 @@ RayHit SuperSplineRaycaster::cast(const Vec3& origin, const Vec3& direction, dou
 }
 
 RaycastImage SuperSplineRaycaster::render(const RaycastOptions& o) const {
-  return detail::render_in_active_box(ranges_, o, [&](auto&&... args) { return cast_in(args...); });
+  RaycastImage img;
+  render(o, img);
+  return img;
+}
+
+void SuperSplineRaycaster::render(const RaycastOptions& o, RaycastImage& out) const {
+  detail::render_in_active_box(ranges_, o, [&](auto&&... args) { return cast_in(args...); }, out);
 }
 
 }  // namespace surfvol

@@ -24,7 +24,14 @@ RayHit CellRaycaster<Model>::cast(const Vec3& origin, const Vec3& direction, dou
 
 template <class Model>
 RaycastImage CellRaycaster<Model>::render(const RaycastOptions& o) const {
-  return detail::render_in_active_box(ranges_, o, [&](auto&&... args) { return cast_in(args...); });
+  RaycastImage img;
+  render(o, img);
+  return img;
+}
+
+template <class Model>
+void CellRaycaster<Model>::render(const RaycastOptions& o, RaycastImage& out) const {
+  detail::render_in_active_box(ranges_, o, [&](auto&&... args) { return cast_in(args...); }, out);
 }
 
 template class CellRaycaster<Trilinear>;
