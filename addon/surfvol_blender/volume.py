@@ -116,10 +116,10 @@ class ModelCache:
     """The last model (and ray caster) the volume operators built, kept for the next call on the same file.
 
     Reading a file and building its model and ray caster costs far more than a frame or an extraction: for
-    Marschner-Lobb 256^3, about 1 s against 0.035 s per 512 x 512 frame (docs/blender.md). Trying camera angles
+    Marschner-Lobb 256^3, 0.6-0.9 s against 0.03 s per 512 x 512 frame (docs/blender.md). Trying camera angles
     or iso-values repeats the same file, so one entry is kept, keyed by the file's real path, modification time
-    and size, its raw layout, the model and the boundary mode. It holds the model and its min-max structure
-    (about 200 MB for a 256^3 volume) until another file or model replaces it, a .blend file is loaded, or the
+    and size, its raw layout, the model and the boundary mode. It holds the model, its min-max structure and
+    the last image (about 200 MB for a 256^3 volume) until another file or model replaces it, a .blend file is loaded, or the
     add-on is disabled."""
 
     def __init__(self):

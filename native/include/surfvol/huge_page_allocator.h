@@ -1,13 +1,14 @@
-// Internal (in the public headers because RangeBricks in raycast.h holds
-// one): a std::allocator for large arrays that are filled once and read
-// often (the samples of the volume models, the ray casters' min-max structures). First touch of fresh memory
-// costs a page fault per 4 KiB page, and on the virtual machines measured
-// here (docs/volume.md, "Building a ray caster") that is about 9 µs per page:
-// 0.29 s for 134 MB, more than filling it. Blocks of 2 MiB and more are
-// therefore aligned to 2 MiB and marked MADV_HUGEPAGE, so that a kernel whose
-// transparent huge pages are in "madvise" mode (Debian's default) backs them
-// with 2 MiB pages: one fault per 2 MiB (0.012 s for the same 134 MB). Where
-// the kernel does not, or is not Linux, this is an ordinary allocation.
+// Internal (in the public headers because the classes there hold such
+// vectors): a std::allocator for large arrays, the samples of the volume
+// models, the ray casters' min-max structures and iso-surface meshes. First
+// touch of fresh memory costs a page fault per 4 KiB page, and on the virtual
+// machines measured here (docs/volume.md, "Building a ray caster") that is
+// about 9 µs per page: 0.29 s for 134 MB, more than filling it. Blocks of
+// 2 MiB and more are therefore aligned to 2 MiB and marked MADV_HUGEPAGE, so
+// that a kernel whose transparent huge pages are in "madvise" mode (Debian's
+// default) backs them with 2 MiB pages: one fault per 2 MiB (0.012 s for the
+// same 134 MB). Where the kernel does not, or is not Linux, this is an
+// ordinary allocation.
 #pragma once
 #include <cstddef>
 #include <cstdlib>

@@ -99,8 +99,8 @@ class SuperSplineRaycaster {
   // Throws InvalidInput for a bad camera or a non-finite iso-value.
   RaycastImage render(const RaycastOptions& options) const;
   // The same into `out`, whose arrays are reused when it has the camera's
-  // size already: no fresh pages to touch (on this VM about a quarter of a
-  // 512 x 512 frame of a 256^3 volume, docs/volume.md).
+  // size already: no fresh pages to touch (on this VM a fifth to a third of
+  // a 512 x 512 frame of a 256^3 volume, docs/volume.md).
   void render(const RaycastOptions& options, RaycastImage& out) const;
 
  private:
