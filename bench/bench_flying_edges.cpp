@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   std::printf("| volume | iso | method | threads | best time (s) | CPU time (s) | triangles | vertices |\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (const Case& c : cases) {
-    FlyingEdges flying(c.volume.dims, c.volume.spacing, c.volume.origin, c.volume.values);
+    FlyingEdges flying(c.volume.dims, c.volume.spacing, c.volume.origin, c.volume.values.data());
     const surfvol::Trilinear trilinear(c.volume);
     const surfvol::SuperSpline spline(c.volume, {surfvol::VolumeBoundary::Clamp});
     for (int threads : {1, hw}) {

@@ -17,12 +17,13 @@ struct FlyingEdges::Impl {
 };
 
 FlyingEdges::FlyingEdges(const std::array<std::size_t, 3>& dims, const std::array<double, 3>& spacing,
-                         const std::array<double, 3>& origin, const std::vector<float>& values)
+                         const std::array<double, 3>& origin, const float* values)
     : impl_(new Impl) {
+  const std::size_t count = dims[0] * dims[1] * dims[2];
   vtkNew<vtkFloatArray> scalars;
   scalars->SetNumberOfComponents(1);
-  scalars->SetNumberOfTuples(vtkIdType(values.size()));
-  std::copy(values.begin(), values.end(), scalars->GetPointer(0));
+  scalars->SetNumberOfTuples(vtkIdType(count));
+  std::copy(values, values + count, scalars->GetPointer(0));
   impl_->image->SetDimensions(int(dims[0]), int(dims[1]), int(dims[2]));
   impl_->image->SetSpacing(spacing[0], spacing[1], spacing[2]);
   impl_->image->SetOrigin(origin[0], origin[1], origin[2]);

@@ -6,7 +6,6 @@
 #include <cstddef>
 #include <memory>
 #include <string>
-#include <vector>
 
 struct FlyingEdgesRun {
   std::size_t triangles = 0, vertices = 0;
@@ -14,9 +13,9 @@ struct FlyingEdgesRun {
 
 class FlyingEdges {
  public:
-  // The samples (x fastest) as a vtkImageData, made once.
+  // The dims[0] dims[1] dims[2] samples (x fastest) as a vtkImageData, made once.
   FlyingEdges(const std::array<std::size_t, 3>& dims, const std::array<double, 3>& spacing,
-              const std::array<double, 3>& origin, const std::vector<float>& values);
+              const std::array<double, 3>& origin, const float* values);
   ~FlyingEdges();
   // vtkFlyingEdges3D::Update() with normals on `threads` SMP threads.
   FlyingEdgesRun run(double iso, int threads);

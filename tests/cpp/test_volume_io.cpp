@@ -147,7 +147,7 @@ TEST(VolumeIO, NrrdDetachedAsciiBigEndianAndSkips) {
       "NRRD0005\n# detached\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 nan 2\n"
       "endian: big\nencoding: raw\nline skip: 1\nbyte skip: 3\ndata file: v.raw\nkinds: domain domain domain\n");
   Volume v = read_volume(tmp.file("v.nhdr"));
-  EXPECT_EQ(v.values, (std::vector<float>{-300, 2, 3, 4, 5, 6, 7, 32000}));
+  EXPECT_EQ(v.values, (detail::HugePageVector<float>{-300, 2, 3, 4, 5, 6, 7, 32000}));
   EXPECT_EQ(v.spacing, (Vec3{0.5, 1, 2}));
   // byte skip -1: the samples are the last bytes of the file.
   write_bytes(tmp.file("w.nhdr"),
@@ -159,7 +159,7 @@ TEST(VolumeIO, NrrdDetachedAsciiBigEndianAndSkips) {
               "NRRD0004\ntype: double\ndimension: 3\nsizes: 3 1 1\nencoding: ascii\nspace: right-anterior-superior\n"
               "space directions: (2,0,0) (0,3,0) (0,0,4)\nspace origin: (1, -2, 3.5)\nmodality:=CT\n\n1.5 -2\n1e3\n");
   v = read_nrrd(tmp.file("a.nrrd"));
-  EXPECT_EQ(v.values, (std::vector<float>{1.5f, -2.f, 1000.f}));
+  EXPECT_EQ(v.values, (detail::HugePageVector<float>{1.5f, -2.f, 1000.f}));
   EXPECT_EQ(v.spacing, (Vec3{2, 3, 4}));
   EXPECT_EQ(v.origin, (Vec3{1, -2, 3.5}));
 }
@@ -319,7 +319,7 @@ TEST(VolumeIO, RawWithLayout) {
   b.dims = {2, 1, 1};
   b.type = VoxelType::UInt16;
   b.byte_order = ByteOrder::Big;
-  EXPECT_EQ(read_raw(tmp.file("b.raw"), b).values, (std::vector<float>{258, 65534}));
+  EXPECT_EQ(read_raw(tmp.file("b.raw"), b).values, (detail::HugePageVector<float>{258, 65534}));
   // Wrong sizes both ways.
   b.dims = {3, 1, 1};
   std::string m = parse_error_message([&] { read_raw(tmp.file("b.raw"), b); });

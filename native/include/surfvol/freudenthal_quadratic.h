@@ -33,7 +33,7 @@ class FreudenthalQuadratic {
   std::array<std::size_t, 3> dims_{};
   std::array<int, 3> cubes_{};
   Vec3 spacing_{}, origin_{};
-  std::vector<float> values_;
+  detail::HugePageVector<float> values_;
 };
 
 }  // namespace surfvol

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "surfvol/huge_page_allocator.h"
+
 namespace surfvol {
 
 using Vec3 = std::array<double, 3>;
@@ -25,7 +27,7 @@ struct Volume {
   std::array<std::size_t, 3> dims{0, 0, 0};
   Vec3 spacing{1, 1, 1};  // > 0 on every axis
   Vec3 origin{0, 0, 0};
-  std::vector<float> values;  // dims[0] * dims[1] * dims[2]
+  detail::HugePageVector<float> values;  // dims[0] * dims[1] * dims[2]; in huge pages (huge_page_allocator.h)
 
   std::size_t num_samples() const { return dims[0] * dims[1] * dims[2]; }
   std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return i + dims[0] * (j + dims[1] * k); }

@@ -167,7 +167,7 @@ void parse_field(NrrdHeader& h, const std::string& field, std::string_view value
 }  // namespace
 
 Volume read_nrrd(const std::string& path) {
-  const std::vector<unsigned char> bytes = detail::read_file_bytes(path);
+  const detail::HugePageVector<unsigned char> bytes = detail::read_file_bytes(path);
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   NrrdHeader h;
   std::size_t pos = 0, line_no = 0;
@@ -217,7 +217,7 @@ Volume read_nrrd(const std::string& path) {
     throw ParseError(path + ": sizes overflow the address space");
 
   // The bytes that hold the samples: attached after the header, or a detached file.
-  std::vector<unsigned char> detached;
+  detail::HugePageVector<unsigned char> detached;
   std::string data_path = path;
   std::size_t offset = h.data_offset;
   if (!h.data_file.empty()) {
@@ -229,7 +229,7 @@ Volume read_nrrd(const std::string& path) {
   } else if (!h.attached) {
     throw ParseError(path + ": no data: the header has no 'data file' field and no empty line before attached data");
   }
-  const std::vector<unsigned char>& data = h.data_file.empty() ? bytes : detached;
+  const detail::HugePageVector<unsigned char>& data = h.data_file.empty() ? bytes : detached;
   for (std::size_t l = 0; l < h.line_skip; ++l) {
     while (offset < data.size() && data[offset] != '\n') ++offset;
     if (offset >= data.size())

@@ -36,7 +36,7 @@ VoxelType vtk_type(std::string_view name, const std::string& where) {
 }  // namespace
 
 Volume read_vtk(const std::string& path) {
-  const std::vector<unsigned char> bytes = detail::read_file_bytes(path);
+  const detail::HugePageVector<unsigned char> bytes = detail::read_file_bytes(path);
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   std::size_t pos = 0, line_no = 0;
   // Next line (without '\n'); `eof` when there is none.

@@ -105,7 +105,7 @@ Volume read_raw(const std::string& path, const RawLayout& layout) {
   const std::size_t data_bytes = n * voxel_size(layout.type);
   if (n / layout.dims[0] / layout.dims[1] != layout.dims[2] || data_bytes / voxel_size(layout.type) != n)
     throw InvalidInput("raw layout: dimensions overflow the address space");
-  const std::vector<unsigned char> bytes = detail::read_file_bytes(path);
+  const detail::HugePageVector<unsigned char> bytes = detail::read_file_bytes(path);
   const std::size_t expected = layout.header_bytes + data_bytes;
   if (bytes.size() < expected)
     throw ParseError(path + ": raw data truncated: " + std::to_string(n) + " " + voxel_type_name(layout.type) +

@@ -12,12 +12,12 @@
 
 namespace surfvol::detail {
 
-std::vector<unsigned char> read_file_bytes(const std::string& path) {
+HugePageVector<unsigned char> read_file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw ParseError(path + ": no such file or not readable");
   const std::streamoff size = in.tellg();
   if (size < 0) throw ParseError(path + ": cannot determine the file size");
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
+  HugePageVector<unsigned char> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
   if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
     throw ParseError(path + ": read failed after " + std::to_string(in.gcount()) + " bytes");
@@ -57,7 +57,7 @@ void decode_samples(const unsigned char* bytes, std::size_t count, VoxelType typ
   }
 }
 
-std::size_t parse_ascii_samples(const std::vector<unsigned char>& bytes, std::size_t begin, std::size_t end,
+std::size_t parse_ascii_samples(const HugePageVector<unsigned char>& bytes, std::size_t begin, std::size_t end,
                                 std::size_t count, const std::string& where, float* out) {
   const char* base = reinterpret_cast<const char*>(bytes.data());
   std::size_t pos = begin;

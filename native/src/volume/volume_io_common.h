@@ -11,7 +11,7 @@
 namespace surfvol::detail {
 
 // The whole file; ParseError "<path>: no such file" / "cannot read".
-std::vector<unsigned char> read_file_bytes(const std::string& path);
+HugePageVector<unsigned char> read_file_bytes(const std::string& path);
 
 // Converts `count` samples of `type` stored in `order` at `bytes` to floats.
 void decode_samples(const unsigned char* bytes, std::size_t count, VoxelType type, ByteOrder order, float* out);
@@ -20,7 +20,7 @@ void decode_samples(const unsigned char* bytes, std::size_t count, VoxelType typ
 // out. ParseError (prefixed with `where`) names the byte offset of a bad
 // token, or says how many numbers were found when there are too few.
 // Returns the offset just after the last number read.
-std::size_t parse_ascii_samples(const std::vector<unsigned char>& bytes, std::size_t begin, std::size_t end,
+std::size_t parse_ascii_samples(const HugePageVector<unsigned char>& bytes, std::size_t begin, std::size_t end,
                                 std::size_t count, const std::string& where, float* out);
 
 // Whitespace-separated tokens of a header line.
