@@ -95,24 +95,17 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
          o.skip_empty_space = skip_empty_space;
          o.threads = threads;
          o.progress = wrap_progress(progress);
-         if (out.is_none()) {
-           RaycastImage img;
-           {
-             py::gil_scoped_release release;
-             rc.render(o, img);
-           }
-           return py::cast(std::move(img));
-         }
+         RaycastImage fresh;
+         RaycastImage& img = out.is_none() ? fresh : out.cast<RaycastImage&>();
          // Same size only: the arrays then keep their memory, so numpy views of them stay valid.
-         RaycastImage& img = out.cast<RaycastImage&>();
-         if (img.width != width || img.height != height)
+         if (!out.is_none() && (img.width != width || img.height != height))
            throw InvalidInput("out is a " + std::to_string(img.width) + " x " + std::to_string(img.height) +
                               " image; this render is " + std::to_string(width) + " x " + std::to_string(height));
          {
            py::gil_scoped_release release;
            rc.render(o, img);
          }
-         return out;
+         return out.is_none() ? py::cast(std::move(fresh)) : out;
        },
        py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
        py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,

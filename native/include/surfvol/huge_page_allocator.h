@@ -34,7 +34,7 @@ struct HugePageAllocator {
   T* allocate(std::size_t n) {
     if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
+    if (!huge(n)) return static_cast<T*>(::operator new(bytes));
     // aligned_alloc wants a multiple of the alignment.
     const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     void* p = std::aligned_alloc(kHugePage, rounded);
@@ -46,7 +46,7 @@ struct HugePageAllocator {
   }
 
   void deallocate(T* p, std::size_t n) {
-    if (n * sizeof(T) < kHugePage) ::operator delete(p);
+    if (!huge(n)) ::operator delete(p);
     else std::free(p);
   }
 
@@ -54,6 +54,10 @@ struct HugePageAllocator {
   bool operator==(const HugePageAllocator<U>&) const {
     return true;
   }
+
+ private:
+  // Whether n elements get the huge-page path (allocate and deallocate must agree).
+  static bool huge(std::size_t n) { return n * sizeof(T) >= kHugePage; }
 };
 
 template <class T>

@@ -47,8 +47,8 @@ struct IsosurfaceMesh {
   detail::HugePageVector<double> positions;   // 3 per vertex, world coordinates
   detail::HugePageVector<int32_t> triangles;  // 3 per triangle
   detail::HugePageVector<double> normals;     // 3 per vertex, unit (zero where ∇s = 0 at a surface vertex)
-  std::size_t active_cubes = 0;                // cubes whose coefficient range contains iso (the others are skipped)
-  std::size_t cap_triangles = 0;               // triangles on the domain faces (close_boundary)
+  std::size_t active_cubes = 0;               // cubes whose coefficient range contains iso (the others are skipped)
+  std::size_t cap_triangles = 0;              // triangles on the domain faces (close_boundary)
 
   MeshView view() const { return {positions, triangles}; }
 };

@@ -33,7 +33,7 @@ CubeCentredSamples cube_centred_samples(const Volume& volume, VolumeBoundary bou
   if (boundary == VolumeBoundary::Interior) {
     // Cubes of the inner samples; the grid itself holds every stencil.
     out.dims = volume.dims;
-    out.data.assign(volume.values.begin(), volume.values.end());
+    out.data = volume.values;
     for (int a = 0; a < 3; ++a) {
       out.cubes[a] = int(volume.dims[a]) - 2;
       out.first_centre[a] = volume.origin[a] + volume.spacing[a];

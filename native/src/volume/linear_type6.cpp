@@ -12,10 +12,7 @@
 namespace surfvol {
 
 LinearType6::LinearType6(const Volume& volume)
-    : dims_(volume.dims),
-      spacing_(volume.spacing),
-      origin_(volume.origin),
-      values_(volume.values.begin(), volume.values.end()) {
+    : dims_(volume.dims), spacing_(volume.spacing), origin_(volume.origin), values_(volume.values) {
   validate_volume(volume, true);
   for (int a = 0; a < 3; ++a)
     if (dims_[a] < 2)

@@ -35,10 +35,10 @@ RangeBricks range_bricks(const std::array<int, 3>& n, int threads, const RangeRo
     std::vector<float> lo(static_cast<std::size_t>(n[0])), hi(lo.size());
     for (std::size_t block_row = begin; block_row < end; ++block_row) {
       const int by = int(block_row % std::size_t(r.blocks[1])), bz = int(block_row / std::size_t(r.blocks[1]));
+      const std::size_t first_block = block_index(r, 0, std::size_t(by), std::size_t(bz));
       for (int k = bz * kRayBlock; k < std::min(n[2], (bz + 1) * kRayBlock); ++k)
         for (int j = by * kRayBlock; j < std::min(n[1], (by + 1) * kRayBlock); ++j) {
           row(j, k, lo.data(), hi.data());
-          const std::size_t first_block = block_index(r, 0, std::size_t(by), std::size_t(bz));
           for (int i = 0; i < n[0]; ++i) {
             const std::size_t b = first_block + std::size_t(i / kRayBlock);
             const float l = lo[std::size_t(i)], h = hi[std::size_t(i)];

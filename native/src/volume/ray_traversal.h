@@ -134,7 +134,7 @@ inline std::size_t cell_in_brick(int i, int j, int k) {
 using RangeRow = std::function<void(int j, int k, float* lo, float* hi)>;
 
 // The min-max structure of cells whose ranges `row` gives, built in parallel
-// (threads = 0: all cores) over layers of blocks, which own disjoint bricks.
+// (threads = 0: all cores) over rows of blocks, which own disjoint bricks.
 RangeBricks range_bricks(const std::array<int, 3>& cells, int threads, const RangeRow& row);
 
 // The two-level DDA over the cells of r along g0 + t gd, t in [t_in, t_out]

@@ -13,11 +13,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 Trilinear::Trilinear(const Volume& volume, TrilinearGradient gradient)
-    : dims_(volume.dims),
-      spacing_(volume.spacing),
-      origin_(volume.origin),
-      values_(volume.values.begin(), volume.values.end()),
-      mode_(gradient) {
+    : dims_(volume.dims), spacing_(volume.spacing), origin_(volume.origin), values_(volume.values), mode_(gradient) {
   validate_volume(volume, true);
   for (int a = 0; a < 3; ++a)
     if (dims_[a] < 2)
