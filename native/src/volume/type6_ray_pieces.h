@@ -23,11 +23,17 @@ struct Type6RayPlanes {
   int rising = 0, parallel = 0;  // plane-sign bits
 
   explicit Type6RayPlanes(const double gd[3]) {
+    // The six divisions as one vector division (two lanes spare): once per
+    // ray that meets a cube, and six scalar divisions cost about 2 % of a
+    // small volume's frame.
+    typedef double Lanes __attribute__((vector_size(64)));
+    Lanes rate{1, 1, 1, 1, 1, 1, 1, 1};
+    for (int p = 0; p < 6; ++p) rate[p] = gd[kType6Planes[p][0]] + kType6Planes[p][2] * gd[kType6Planes[p][1]];
+    const Lanes inverse = 1 / rate;
     for (int p = 0; p < 6; ++p) {
-      const double rate = gd[kType6Planes[p][0]] + kType6Planes[p][2] * gd[kType6Planes[p][1]];
-      inverse_rate[p] = rate != 0 ? 1 / rate : NAN;  // parallel to the plane: no crossing (NaN compares false)
-      rising |= int(rate > 0) << p;
-      parallel |= int(rate == 0) << p;
+      inverse_rate[p] = rate[p] != 0 ? inverse[p] : NAN;  // parallel to the plane: no crossing (NaN compares false)
+      rising |= int(rate[p] > 0) << p;
+      parallel |= int(rate[p] == 0) << p;
     }
   }
 };
