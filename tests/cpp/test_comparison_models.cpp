@@ -65,6 +65,20 @@ TEST(Trilinear, CentralDifferenceGradients) {
   }
   // One-sided at the border: d/dx of x^2 between the samples at 0 and 0.5.
   EXPECT_NEAR(t.evaluate({0, 1, 1}).gradient[0], 0.5, 1e-6);
+  // The value-only path is evaluate's value, bit for bit (iso-surfaces of
+  // the model use it), in both gradient modes, and NaN outside.
+  const Trilinear analytic(v, TrilinearGradient::Analytic);
+  std::uniform_real_distribution<double> around(-0.3, 2.8);  // the domain is [0, 2.5]^3
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3 p{around(rng), around(rng), around(rng)};
+    for (const Trilinear* model : {&t, &analytic}) {
+      const double value = model->value(p), evaluated = model->evaluate(p).value;
+      if (std::isnan(evaluated))
+        EXPECT_TRUE(std::isnan(value));
+      else
+        EXPECT_EQ(value, evaluated);
+    }
+  }
   Volume thin = v;
   thin.dims = {1, 6, 36};
   EXPECT_THROW(Trilinear{thin}, InvalidInput);

@@ -33,6 +33,10 @@ class Trilinear {
 
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;
+  // evaluate(p).value without the gradient (which reads 3 more floats per
+  // corner in the CentralDifferences mode): what iso-surface extraction
+  // asks at the grid nodes and along edges.
+  double value(const Vec3& p) const;
 
   // Cells between 2 x 2 x 2 samples: dims - 1 per axis. Cell (i, j, k) has
   // the samples (i + bx, j + by, k + bz) as corners, listed with
@@ -52,6 +56,9 @@ class Trilinear {
   detail::HugePageVector<float> values_;
   detail::HugePageVector<float> differences_;  // 3 per sample (CentralDifferences only), world units
   TrilinearGradient mode_;
+
+  template <bool WithGradient>
+  bb::ValueGradient interpolate(const Vec3& p) const;
 };
 
 }  // namespace surfvol

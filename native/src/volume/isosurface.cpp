@@ -22,13 +22,12 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "common/parallel.h"
 #include "marching_tetrahedra.h"
+#include "row_vertices.h"
 #include "surfvol/errors.h"
 
 namespace surfvol {
@@ -78,55 +77,6 @@ double edge_root(double g0, double g1, double g2) {
   }
   return best >= 0 && best <= 1 ? best : std::clamp(linear, 0.0, 1.0);
 }
-
-// Key -> number in order of first insertion: open addressing with linear
-// probing, grown at half load.
-class KeyTable {
- public:
-  uint32_t find_or_insert(uint64_t key) {
-    if (2 * (keys_.size() + 1) > slots_.size()) grow();
-    for (std::size_t s = slot(key);; s = (s + 1) & (slots_.size() - 1)) {
-      if (slots_[s] == kEmpty) {
-        slots_[s] = key;
-        ids_[s] = uint32_t(keys_.size());
-        keys_.push_back(key);
-        return ids_[s];
-      }
-      if (slots_[s] == key) return ids_[s];
-    }
-  }
-  // The number of a key, or kMissing.
-  static constexpr std::size_t kMissing = ~std::size_t(0);
-  std::size_t find(uint64_t key) const {
-    if (slots_.empty()) return kMissing;
-    for (std::size_t s = slot(key);; s = (s + 1) & (slots_.size() - 1)) {
-      if (slots_[s] == key) return ids_[s];
-      if (slots_[s] == kEmpty) return kMissing;
-    }
-  }
-  std::size_t size() const { return keys_.size(); }
-  const std::vector<uint64_t>& keys() const { return keys_; }
-
- private:
-  static constexpr uint64_t kEmpty = ~uint64_t(0);
-  std::size_t slot(uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift_); }
-  void grow() {
-    const std::size_t capacity = std::max<std::size_t>(64, 2 * slots_.size());
-    shift_ = 64 - std::countr_zero(capacity);
-    slots_.assign(capacity, kEmpty);
-    ids_.assign(capacity, 0);
-    for (std::size_t i = 0; i < keys_.size(); ++i) {
-      std::size_t s = slot(keys_[i]);
-      while (slots_[s] != kEmpty) s = (s + 1) & (capacity - 1);
-      slots_[s] = keys_[i];
-      ids_[s] = uint32_t(i);
-    }
-  }
-  std::vector<uint64_t> slots_;
-  std::vector<uint32_t> ids_;
-  std::vector<uint64_t> keys_;
-  int shift_ = 64;
-};
 
 class Extractor {
  public:
@@ -339,69 +289,26 @@ IsosurfaceMesh isosurface(const SuperSpline& spline, const IsosurfaceOptions& op
   // Pass 1: per row of cubes, each into its own buffer, so that the output
   // order does not depend on the threads. Every key has an owner row (the
   // row of the cube holding its edge, Extractor::owner_row), which is
-  // certain to emit it too; a row numbers the keys it owns in order of first
-  // use and leaves the others for pass 2.
-  struct RowOutput {
-    KeyTable owned;
-    std::vector<uint64_t> corners;  // 3 per triangle: owned id (high bit clear) or foreign key (high bit set)
-    std::size_t active = 0, caps = 0;
-  };
-  constexpr uint64_t kForeign = uint64_t(1) << 63;
+  // certain to emit it too (row_vertices.h).
   const std::size_t num_rows = std::size_t(n[1]) * std::size_t(n[2]);
-  std::vector<RowOutput> rows(num_rows);
+  std::vector<detail::RowOutput> rows(num_rows);
+  auto owner_row = [&](uint64_t k) { return x.owner_row(k); };
   detail::parallel_for(
       num_rows, options.threads,
       [&](std::size_t begin, std::size_t end) {
         std::vector<uint64_t> corner_keys;
         for (std::size_t r = begin; r < end; ++r) {
-          RowOutput& out = rows[r];
+          detail::RowOutput& out = rows[r];
           corner_keys.clear();
           x.extract_row(int(r % std::size_t(n[1])), int(r / std::size_t(n[1])), corner_keys, out.active, out.caps);
-          out.corners.resize(corner_keys.size());
-          for (std::size_t c = 0; c < corner_keys.size(); ++c) {
-            const uint64_t k = corner_keys[c];
-            out.corners[c] = x.owner_row(k) == r ? out.owned.find_or_insert(k) : (k | kForeign);
-          }
+          detail::number_row_corners(corner_keys, r, owner_row, out);
         }
       },
       stage(0.0, 0.7));
 
-  // Pass 2: vertices numbered row by row; foreign corners looked up in their owner's table.
+  // Pass 2: vertices numbered row by row, then computed.
   IsosurfaceMesh mesh;
-  std::vector<std::size_t> first_vertex(num_rows + 1, 0), first_corner(num_rows + 1, 0);
-  for (std::size_t r = 0; r < num_rows; ++r) {
-    first_vertex[r + 1] = first_vertex[r] + rows[r].owned.size();
-    first_corner[r + 1] = first_corner[r] + rows[r].corners.size();
-    mesh.active_cubes += rows[r].active;
-    mesh.cap_triangles += rows[r].caps;
-  }
-  const std::size_t num_vertices = first_vertex[num_rows];
-  if (num_vertices > std::size_t(std::numeric_limits<int32_t>::max()))
-    throw InvalidInput("iso-surface has " + std::to_string(num_vertices) + " vertices, more than int32 indices allow");
-  mesh.triangles.resize(first_corner[num_rows]);
-  mesh.positions.resize(3 * num_vertices);
-  mesh.normals.resize(3 * num_vertices);
-  detail::HugePageVector<uint64_t> keys(num_vertices);
-  detail::parallel_for(num_rows, options.threads, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t r = begin; r < end; ++r) {
-      const RowOutput& row = rows[r];
-      std::copy(row.owned.keys().begin(), row.owned.keys().end(), keys.begin() + std::ptrdiff_t(first_vertex[r]));
-      for (std::size_t c = 0; c < row.corners.size(); ++c) {
-        const uint64_t v = row.corners[c];
-        std::size_t id;
-        if (v & kForeign) {
-          const uint64_t k = v & ~kForeign;
-          const std::size_t owner = x.owner_row(k), owned = rows[owner].owned.find(k);
-          // Not reached: the owner row emits every key it owns (owner_row).
-          if (owned == KeyTable::kMissing) throw Error("isosurface: internal error: key without owner");
-          id = first_vertex[owner] + owned;
-        } else {
-          id = first_vertex[r] + std::size_t(v);
-        }
-        mesh.triangles[first_corner[r] + c] = int32_t(id);
-      }
-    }
-  });
+  const detail::HugePageVector<uint64_t> keys = detail::join_rows(rows, owner_row, options.threads, mesh);
   detail::parallel_for(
       keys.size(), options.threads,
       [&](std::size_t begin, std::size_t end) {

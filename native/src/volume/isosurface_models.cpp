@@ -9,23 +9,23 @@
 //   2. per row of cells in parallel, marching tetrahedra; triangle corners
 //      are emitted as edge keys (lower node, direction bits), each row into
 //      its own buffer, so the output does not depend on the thread count;
-//   3. the distinct keys become vertices in order of first use; each vertex
-//      is computed once (in parallel): the root along its edge, solved from
-//      the lower node to the upper one, and the normal there.
+//   3. the distinct keys become vertices, numbered row by row by the rows
+//      that own them (row_vertices.h); each vertex is computed once (in
+//      parallel): the root along its edge, solved from the lower node to the
+//      upper one, and the normal there.
 // With close_boundary, boundary cells also emit caps: the Kuhn triangles of
 // their domain faces clipped to the inside, with the crossings of the same
 // edge keys and the grid nodes as corners (key: node << 3, direction 0).
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "common/parallel.h"
 #include "marching_tetrahedra.h"
+#include "row_vertices.h"
 #include "surfvol/errors.h"
 #include "surfvol/isosurface.h"
 
@@ -77,6 +77,15 @@ constexpr FaceTriangles make_face_triangles() {
 }
 constexpr FaceTriangles kFaceTriangles = make_face_triangles();
 
+// The model's value at p: by its value-only path where it has one.
+template <class Model>
+double model_value(const Model& m, const Vec3& p) {
+  if constexpr (requires { m.value(p); })
+    return m.value(p);
+  else
+    return m.evaluate(p).value;
+}
+
 template <class Model>
 class ModelIsosurface {
  public:
@@ -101,7 +110,7 @@ class ModelIsosurface {
       for (double* end : {&c.front(), &c.back()}) {
         Vec3 probe = middle;
         probe[std::size_t(a)] = *end;
-        for (int step = 0; step < 64 && !std::isfinite(m_.evaluate(probe).value); ++step)
+        for (int step = 0; step < 64 && !std::isfinite(model_value(m_, probe)); ++step)
           probe[std::size_t(a)] = std::nextafter(probe[std::size_t(a)], middle[std::size_t(a)]);
         *end = probe[std::size_t(a)];
       }
@@ -110,34 +119,29 @@ class ModelIsosurface {
 
   IsosurfaceMesh run() {
     node_values();
-    std::vector<std::vector<uint64_t>> rows(std::size_t((nodes_[1] - 1) * (nodes_[2] - 1)));
+    // Pass 2 per row of cells, each into its own buffer (row_vertices.h).
+    std::vector<detail::RowOutput> rows(std::size_t((nodes_[1] - 1) * (nodes_[2] - 1)));
+    auto owner_row = [&](uint64_t key) { return this->owner_row(key); };
     detail::parallel_for(
         rows.size(), o_.threads,
         [&](std::size_t begin, std::size_t end) {
-          for (std::size_t r = begin; r < end; ++r) march_row(int64_t(r), rows[r]);
+          std::vector<uint64_t> corner_keys;
+          for (std::size_t r = begin; r < end; ++r) {
+            corner_keys.clear();
+            march_row(int64_t(r), corner_keys, rows[r].active, rows[r].caps);
+            detail::number_row_corners(corner_keys, r, owner_row, rows[r]);
+          }
         },
         o_.progress, 0.3, 0.6);
 
     IsosurfaceMesh mesh;
-    std::unordered_map<uint64_t, int32_t> ids;
-    std::vector<uint64_t> keys;  // vertex -> edge key
-    for (const auto& row : rows) {
-      for (uint64_t key : row) {
-        const auto [it, inserted] = ids.try_emplace(key, int32_t(keys.size()));
-        if (inserted) keys.push_back(key);
-        mesh.triangles.push_back(it->second);
-      }
-    }
-    mesh.positions.resize(3 * keys.size());
-    mesh.normals.resize(3 * keys.size());
+    const detail::HugePageVector<uint64_t> keys = detail::join_rows(rows, owner_row, o_.threads, mesh);
     detail::parallel_for(
         keys.size(), o_.threads,
         [&](std::size_t begin, std::size_t end) {
           for (std::size_t v = begin; v < end; ++v) vertex(keys[v], &mesh.positions[3 * v], &mesh.normals[3 * v]);
         },
         o_.progress, 0.6, 1.0);
-    mesh.active_cubes = active_cells_;
-    mesh.cap_triangles = cap_triangles_;
     return mesh;
   }
 
@@ -155,12 +159,24 @@ class ModelIsosurface {
     return p;
   }
 
+  // The row of cells that owns the edge (or cap corner) `key`: the cell with
+  // the edge's lower node as corner 0, moved inwards at the upper domain
+  // faces. The edge is one of that cell's Kuhn edges (the lower node's
+  // offset in the cell has no bit of the edge's direction), so a crossing
+  // there makes the cell active and its row emit the key; a cap corner is a
+  // corner of that boundary cell, whose caps emit it.
+  std::size_t owner_row(uint64_t key) const {
+    const std::array<int64_t, 3> index = node_indices(int64_t(key >> 3));
+    const int64_t j = std::min(index[1], nodes_[1] - 2), k = std::min(index[2], nodes_[2] - 2);
+    return std::size_t(j + (nodes_[1] - 1) * k);
+  }
+
   void node_values() {
     values_.resize(std::size_t(nodes_[0] * nodes_[1] * nodes_[2]));
     detail::parallel_for(
         values_.size(), o_.threads,
         [&](std::size_t begin, std::size_t end) {
-          for (std::size_t n = begin; n < end; ++n) values_[n] = m_.evaluate(node_position(int64_t(n))).value - o_.iso;
+          for (std::size_t n = begin; n < end; ++n) values_[n] = model_value(m_, node_position(int64_t(n))) - o_.iso;
         },
         o_.progress, 0.0, 0.3);
     for (std::size_t n = 0; n < values_.size(); ++n) {
@@ -169,9 +185,9 @@ class ModelIsosurface {
     }
   }
 
-  void march_row(int64_t row, std::vector<uint64_t>& out) {
+  // Marching tetrahedra over the cells of row (., j, k): corner keys to out.
+  void march_row(int64_t row, std::vector<uint64_t>& out, std::size_t& active, std::size_t& caps) const {
     const int64_t j = row % (nodes_[1] - 1), k = row / (nodes_[1] - 1);
-    std::size_t active = 0, caps = 0;
     for (int64_t i = 0; i + 1 < nodes_[0]; ++i) {
       std::array<int64_t, 8> corner{};
       int inside = 0;
@@ -195,8 +211,6 @@ class ModelIsosurface {
         }
       }
     }
-    active_cells_ += active;
-    cap_triangles_ += caps;
   }
 
   // The key of the Kuhn edge between cell corners a and b (one is a bit
@@ -256,7 +270,7 @@ class ModelIsosurface {
     int kept = 0;  // which end stayed in the last step (-1: a, +1: b)
     for (int iteration = 0; iteration < 200 && fa != 0 && fb != 0; ++iteration) {
       t = (a * fb - b * fa) / (fb - fa);
-      const double ft = m_.evaluate(at(t)).value - o_.iso;
+      const double ft = model_value(m_, at(t)) - o_.iso;
       if (std::abs(ft) <= tolerance || b - a <= 1e-14) break;
       if ((ft >= 0) == (fb >= 0)) {
         b = t, fb = ft;
@@ -282,9 +296,7 @@ class ModelIsosurface {
   Vec3 lo_{}, hi_{}, h_{};
   std::array<int64_t, 3> nodes_{};
   std::array<std::vector<double>, 3> coordinates_;  // of the nodes, per axis
-  std::vector<double> values_;
-  std::atomic<std::size_t> active_cells_{0};  // cells with both signs at their corners
-  std::atomic<std::size_t> cap_triangles_{0};
+  detail::HugePageVector<double> values_;  // model value - iso at each node
 };
 
 }  // namespace

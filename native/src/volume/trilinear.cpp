@@ -55,7 +55,8 @@ std::array<double, 8> Trilinear::cell_corners(int i, int j, int k) const {
   return v;
 }
 
-bb::ValueGradient Trilinear::evaluate(const Vec3& p) const {
+template <bool WithGradient>
+bb::ValueGradient Trilinear::interpolate(const Vec3& p) const {
   std::size_t cell[3];
   double f[3];
   for (int a = 0; a < 3; ++a) {
@@ -76,18 +77,24 @@ bb::ValueGradient Trilinear::evaluate(const Vec3& p) const {
     double w = 1, dw[3] = {1, 1, 1};
     for (int a = 0; a < 3; ++a) {
       const double wa = b[a] ? f[a] : 1 - f[a], da = b[a] ? 1.0 : -1.0;
-      for (int d = 0; d < 3; ++d) dw[d] *= d == a ? da / spacing_[a] : wa;
+      if constexpr (WithGradient)
+        for (int d = 0; d < 3; ++d) dw[d] *= d == a ? da / spacing_[a] : wa;
       w *= wa;
     }
     const double v = values_[corner[c]];
     value += w * v;
-    for (int d = 0; d < 3; ++d) {
-      analytic[d] += dw[d] * v;
-      if (mode_ == TrilinearGradient::CentralDifferences)
-        interpolated[d] += w * differences_[3 * corner[c] + std::size_t(d)];
+    if constexpr (WithGradient) {
+      for (int d = 0; d < 3; ++d) {
+        analytic[d] += dw[d] * v;
+        if (mode_ == TrilinearGradient::CentralDifferences)
+          interpolated[d] += w * differences_[3 * corner[c] + std::size_t(d)];
+      }
     }
   }
   return {value, mode_ == TrilinearGradient::Analytic ? analytic : interpolated};
 }
+
+bb::ValueGradient Trilinear::evaluate(const Vec3& p) const { return interpolate<true>(p); }
+double Trilinear::value(const Vec3& p) const { return interpolate<false>(p).value; }
 
 }  // namespace surfvol
