@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "common/parallel.h"
 #include "surfvol/errors.h"
 
 namespace surfvol {
@@ -22,18 +23,22 @@ Trilinear::Trilinear(const Volume& volume, TrilinearGradient gradient)
   if (mode_ != TrilinearGradient::CentralDifferences) return;
   differences_.resize(3 * values_.size());
   const std::size_t stride[3] = {1, dims_[0], dims_[0] * dims_[1]};
-  for (std::size_t k = 0; k < dims_[2]; ++k)
-    for (std::size_t j = 0; j < dims_[1]; ++j)
-      for (std::size_t i = 0; i < dims_[0]; ++i) {
-        const std::size_t c = volume.index(i, j, k), idx[3] = {i, j, k};
-        for (int a = 0; a < 3; ++a) {
-          // Central inside, one-sided at the border.
-          const std::size_t lo = idx[a] > 0 ? c - stride[a] : c, hi = idx[a] + 1 < dims_[a] ? c + stride[a] : c;
-          const double steps = double((idx[a] + 1 < dims_[a]) + (idx[a] > 0));
-          differences_[3 * c + std::size_t(a)] =
-              float((double(values_[hi]) - double(values_[lo])) / (steps * spacing_[a]));
+  // In parallel over slices (threads = 0: all cores): 0.08 s on one thread
+  // for a 256^3 volume, plus the first touch of its 200 MB.
+  detail::parallel_for(dims_[2], 0, [&](std::size_t k_begin, std::size_t k_end) {
+    for (std::size_t k = k_begin; k < k_end; ++k)
+      for (std::size_t j = 0; j < dims_[1]; ++j)
+        for (std::size_t i = 0; i < dims_[0]; ++i) {
+          const std::size_t c = volume.index(i, j, k), idx[3] = {i, j, k};
+          for (int a = 0; a < 3; ++a) {
+            // Central inside, one-sided at the border.
+            const std::size_t lo = idx[a] > 0 ? c - stride[a] : c, hi = idx[a] + 1 < dims_[a] ? c + stride[a] : c;
+            const double steps = double((idx[a] + 1 < dims_[a]) + (idx[a] > 0));
+            differences_[3 * c + std::size_t(a)] =
+                float((double(values_[hi]) - double(values_[lo])) / (steps * spacing_[a]));
+          }
         }
-      }
+  });
 }
 
 Vec3 Trilinear::domain_max() const {
