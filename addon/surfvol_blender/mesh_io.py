@@ -177,16 +177,30 @@ def show_color_attribute(mesh, name):
     colors.render_color_index = colors.find(name)
 
 
-def new_triangle_mesh(name, vertices, triangles, normals=None):
+def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True):
     """A new mesh datablock of triangles from (n, 3) vertices and (m, 3) indices.
 
     With `normals` ((n, 3) unit vectors, zero for "no opinion") the faces are
     smooth and the normals are stored as custom split normals, one per vertex;
     Blender < 4.1 shows custom normals only with Auto Smooth on, 4.1+ has no
     Auto Smooth and always does.
+
+    Indices outside the vertices are a ValueError. `validate` runs Blender's
+    Mesh.validate (which removes degenerate and duplicate faces, among other
+    repairs); without it only triangles with a repeated vertex are dropped,
+    for meshes that are valid by construction: validate took 7.0 s (Blender
+    3.4) and 4.1 s (4.3) for the 7.2 M triangles of a 256^3 iso-surface.
     """
     vertices = np.ascontiguousarray(vertices, dtype=np.float32).reshape(-1, 3)
     triangles = np.ascontiguousarray(triangles, dtype=np.int32).reshape(-1, 3)
+    if len(triangles) and (triangles.min() < 0 or triangles.max() >= len(vertices)):
+        raise ValueError(f"triangle indices {triangles.min()} .. {triangles.max()} are not all vertices "
+                         f"0 .. {len(vertices) - 1}")
+    if not validate:
+        a, b, c = triangles.T
+        proper = (a != b) & (b != c) & (c != a)
+        if not proper.all():
+            triangles = np.ascontiguousarray(triangles[proper])
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(len(vertices))
     mesh.vertices.foreach_set("co", vertices.ravel())
@@ -198,10 +212,16 @@ def new_triangle_mesh(name, vertices, triangles, normals=None):
     if not bpy.types.MeshPolygon.bl_rna.properties["loop_total"].is_readonly:  # Blender < 4.0 needs it set
         mesh.polygons.foreach_set("loop_total", np.full(len(triangles), 3, dtype=np.int32))
     mesh.update(calc_edges=True)
-    mesh.validate(clean_customdata=False)  # before the normals, which it would not keep
+    if validate:
+        mesh.validate(clean_customdata=False)  # before the normals, which it would not keep
     if normals is not None and len(triangles):
-        mesh.polygons.foreach_set("use_smooth", np.ones(len(triangles), dtype=bool))
+        set_smooth(mesh)
         if hasattr(mesh, "use_auto_smooth"):  # Blender < 4.1
             mesh.use_auto_smooth = True
         mesh.normals_split_custom_set_from_vertices(np.ascontiguousarray(normals, dtype=np.float32).reshape(-1, 3))
     return mesh
+
+
+def set_smooth(mesh):
+    """Smooth shading on every face."""
+    mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), dtype=bool))

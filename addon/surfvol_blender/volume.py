@@ -47,6 +47,14 @@ BOUNDARIES = (
     ('INTERIOR', "Interior", "Cubes of the inner samples only (the thesis' setting)"),
     ('LINEAR', "Linear", "One cube per sample, the data extrapolated linearly outside"),
 )
+NORMALS = (
+    ('EXACT', "Exact (Gradient)", "Custom split normals -grad s / |grad s| of the model at the vertices: exact "
+     "shading, but Blender takes about 2 s (3.4) or 0.7 s (4.3) per million triangles to set them"),
+    ('SMOOTH', "Blender's Smooth Shading", "Blender's own smooth vertex normals, fast; the exact normals are kept "
+     "in the point attribute surfvol_normal"),
+)
+NORMAL_ATTRIBUTE = "surfvol_normal"
+SLOW_NORMALS_SECONDS = 2.0  # a mesh that took longer with exact normals gets a hint in the report
 RAW_TYPES = tuple((t, t, f"{t} samples") for t in ("uint8", "int8", "uint16", "int16", "uint32", "int32",
                                                     "float32", "float64"))
 
@@ -217,6 +225,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
                            default='CLAMP')
     close_boundary: BoolProperty(name="Close at Domain Faces", description="Cap the surface where it leaves the "
                                  "domain, so that it is watertight", default=False)
+    normals: EnumProperty(name="Normals", description="How the faces are shaded", items=NORMALS, default='EXACT')
 
     @classmethod
     def poll(cls, context):
@@ -256,6 +265,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         if self.model in BOUNDARY_MODELS:
             layout.prop(self, "boundary")
         layout.prop(self, "close_boundary")
+        layout.prop(self, "normals")
         layout.prop(self, "mid_range")
         row = layout.row()
         row.enabled = not self.mid_range
@@ -289,7 +299,16 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
             return {'CANCELLED'}
 
         name = f"{bpy.path.display_name_from_filepath(path)} iso {self.iso:.4g}"
-        mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles, surface.normals)
+        # The extractors' meshes are valid by construction (watertight and manifold: tests), so Blender's
+        # Mesh.validate, the slowest step after the normals, is left out.
+        exact = self.normals == 'EXACT'
+        mesh_start = time.perf_counter()
+        mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles,
+                                         surface.normals if exact else None, validate=False)
+        if not exact:
+            mesh_io.set_smooth(mesh)
+            mesh_io.write_attributes(mesh, 'POINT', {NORMAL_ATTRIBUTE: ('FLOAT_VECTOR', surface.normals)})
+        mesh_seconds = time.perf_counter() - mesh_start
         obj = bpy.data.objects.new(name, mesh)
         # The core's coordinates are world coordinates (origin + index * spacing): no object transform.
         obj[PATH_PROPERTY] = path
@@ -309,6 +328,9 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
                    f"{dict((m[0], m[1]) for m in MODELS)[self.model]}): {len(surface.vertices):,} vertices, "
                    f"{len(surface.triangles):,} triangles in {format_duration(time.perf_counter() - start)}"
                    f"{REUSED_NOTE if reused else ''}")
+        if exact and mesh_seconds > SLOW_NORMALS_SECONDS:
+            message += (f"; Blender took {format_duration(mesh_seconds)} of it for the mesh with exact normals "
+                        f"(Normals: Blender's Smooth Shading is faster)")
         if len(surface.triangles) == 0:
             where = "outside" if not low <= self.iso <= high else "inside"
             self.report({'WARNING'}, f"{message}: the surface is empty (iso-value {where} the data range "

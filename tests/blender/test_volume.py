@@ -103,6 +103,38 @@ def test_sphere_isosurface_in_world_space_closed_with_analytic_normals(addon, sp
     assert obj["surfvol_volume_model"] == model
 
 
+def test_smooth_normals_keep_the_exact_ones_in_an_attribute(addon, sphere_nrrd):
+    exact = isosurface(filepath=str(sphere_nrrd), iso=RADIUS).data
+    smooth = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, normals='SMOOTH').data
+    assert np.array_equal(vertices(smooth), vertices(exact))
+    assert np.array_equal(loop_vertices(smooth), loop_vertices(exact))
+    assert exact.has_custom_normals and not smooth.has_custom_normals
+    faces = np.empty(len(smooth.polygons), bool)
+    smooth.polygons.foreach_get("use_smooth", faces)
+    assert faces.all()
+    # The attribute holds the normals the exact mesh shades with (one per vertex there).
+    attribute = np.empty(len(smooth.vertices) * 3, np.float32)
+    smooth.attributes["surfvol_normal"].data.foreach_get("vector", attribute)
+    per_corner = attribute.reshape(-1, 3)[loop_vertices(smooth)]
+    assert np.abs(per_corner - corner_normals(exact)).max() < 1e-3
+    assert "surfvol_normal" not in exact.attributes
+    # Blender's own smooth normals follow them on the whole, but not at every vertex (11 degrees
+    # at the worst one on this sphere, where the marching tetrahedra leave slivers).
+    deviation = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", corner_normals(smooth), per_corner), -1, 1)))
+    assert np.median(deviation) < 2 and deviation.max() > 2, (np.median(deviation), deviation.max())
+
+
+def test_a_mesh_without_validation_drops_repeated_corners_and_rejects_bad_indices(addon):
+    mesh_io = addon.package.mesh_io
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    mesh = mesh_io.new_triangle_mesh("t", vertices, [[0, 1, 2], [0, 0, 3], [1, 3, 2]], validate=False)
+    assert len(mesh.polygons) == 2 and len(mesh.vertices) == 4
+    with pytest.raises(ValueError, match="not all vertices"):
+        mesh_io.new_triangle_mesh("t", vertices, [[0, 1, 4]], validate=False)
+    with pytest.raises(ValueError, match="not all vertices"):
+        mesh_io.new_triangle_mesh("t", vertices, [[0, 1, -1]])
+
+
 def test_default_iso_is_the_mid_range_and_other_models_run(addon, sphere_nrrd):
     values = distance_values().astype(np.float32)
     obj = isosurface(filepath=str(sphere_nrrd))
