@@ -53,6 +53,12 @@ NORMALS = (
     ('SMOOTH', "Blender's Smooth Shading", "Blender's own smooth vertex normals, fast; the exact normals are kept "
      "in the point attribute surfvol_normal"),
 )
+TETRAHEDRA = (
+    ('TYPE6', "Type-6 Partition", "24 tetrahedra per cube of the spline (thesis 7.2), exact quadratic roots on "
+     "their edges"),
+    ('KUHN', "Kuhn Split (Coarser)", "6 tetrahedra per cube: about 2.4 times fewer triangles, vertices still on "
+     "s = iso and normals from the gradient; the extraction takes about twice as long, Blender's part less"),
+)
 NORMAL_ATTRIBUTE = "surfvol_normal"
 SLOW_NORMALS_SECONDS = 2.0  # a mesh that took longer with exact normals gets a hint in the report
 RAW_TYPES = tuple((t, t, f"{t} samples") for t in ("uint8", "int8", "uint16", "int16", "uint32", "int32",
@@ -226,6 +232,9 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
     close_boundary: BoolProperty(name="Close at Domain Faces", description="Cap the surface where it leaves the "
                                  "domain, so that it is watertight", default=False)
     normals: EnumProperty(name="Normals", description="How the faces are shaded", items=NORMALS, default='EXACT')
+    tetrahedra: EnumProperty(name="Mesh", description="The super spline's tetrahedra that marching tetrahedra "
+                             "runs on (the comparison models always use the Kuhn split of their sample grid)",
+                             items=TETRAHEDRA, default='TYPE6')
 
     @classmethod
     def poll(cls, context):
@@ -264,6 +273,8 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         layout.prop(self, "model")
         if self.model in BOUNDARY_MODELS:
             layout.prop(self, "boundary")
+        if self.model == 'SUPER_SPLINE':
+            layout.prop(self, "tetrahedra")
         layout.prop(self, "close_boundary")
         layout.prop(self, "normals")
         layout.prop(self, "mid_range")
@@ -293,6 +304,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
             self.mid_range = False
             with ProgressForwarder(context.window_manager) as progress:
                 surface = surfvol.isosurface(built.model, self.iso, close_boundary=self.close_boundary,
+                                             kuhn=self.model == 'SUPER_SPLINE' and self.tetrahedra == 'KUHN',
                                              progress=progress)
         except surfvol.Error as error:
             self.report({'ERROR'}, f"surfvol: iso-surface of {os.path.basename(path)!r} failed: {error}")

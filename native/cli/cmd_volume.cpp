@@ -89,8 +89,12 @@ int run_volume_iso(Args args) {
   const auto output = args.value("-o");
   IsosurfaceOptions options;
   options.close_boundary = args.flag("--close");
+  const bool kuhn = args.flag("--kuhn");
   options.iso = required_iso(args, "volume iso");
   const ModelChoice choice = model_choice(args);
+  if (kuhn && choice.model != "super_spline")
+    throw UsageError("--kuhn applies to --model super_spline (the comparison models are always meshed on the Kuhn "
+                     "split), not " + choice.model);
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   const std::string input = args.positional("input volume");
   args.finish();
@@ -102,7 +106,8 @@ int run_volume_iso(Args args) {
   const Model model = build_model(volume, choice);
   const double t_model = seconds_since(t0);
   t0 = Clock::now();
-  const IsosurfaceMesh mesh = std::visit([&](const auto& m) { return isosurface(m, options); }, model);
+  const IsosurfaceMesh mesh = kuhn ? isosurface_kuhn(std::get<SuperSpline>(model), options)
+                                   : std::visit([&](const auto& m) { return isosurface(m, options); }, model);
   const double t_iso = seconds_since(t0);
   double t_write = 0;
   if (output) {
@@ -128,6 +133,7 @@ int run_volume_iso(Args args) {
               {"model", choice.model},
               {"boundary", boundary_json(choice)},
               {"closed", options.close_boundary},
+              {"tetrahedra", choice.model != "super_spline" || kuhn ? "kuhn" : "type6"},
               {"active_cubes", mesh.active_cubes},
               {"vertices", mesh.positions.size() / 3},
               {"triangles", mesh.triangles.size() / 3},

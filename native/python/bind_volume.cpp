@@ -417,7 +417,8 @@ the tetrahedron's constant gradient.)");
 
   m.def(
       "isosurface",
-      [](const py::object& model, double iso, bool close_boundary, int threads, const py::object& progress) {
+      [](const py::object& model, double iso, bool close_boundary, bool kuhn, int threads,
+         const py::object& progress) {
         if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
         IsosurfaceOptions o;
         o.iso = iso;
@@ -425,8 +426,15 @@ the tetrahedron's constant gradient.)");
         o.threads = threads;
         o.progress = wrap_progress(progress);
         IsosurfaceMesh mesh;
-        if (!try_isosurface<SuperSpline, Trilinear, TriquadraticBSpline, LinearType6, FreudenthalQuadratic>(
-                model, o, mesh)) {
+        if (kuhn) {
+          if (!py::isinstance<SuperSpline>(model))
+            throw InvalidInput("kuhn=True applies to a SuperSpline (the comparison models are always meshed on the "
+                               "Kuhn split)");
+          const SuperSpline& spline = model.cast<const SuperSpline&>();
+          py::gil_scoped_release release;
+          mesh = isosurface_kuhn(spline, o);
+        } else if (!try_isosurface<SuperSpline, Trilinear, TriquadraticBSpline, LinearType6, FreudenthalQuadratic>(
+                       model, o, mesh)) {
           if (!py::isinstance<Volume>(model))
             throw InvalidInput("isosurface needs a SuperSpline, Trilinear, TriquadraticBSpline, LinearType6, "
                                "FreudenthalQuadratic or Volume");
@@ -438,12 +446,15 @@ the tetrahedron's constant gradient.)");
         return PyIsosurface{to_numpy(std::move(mesh.positions), {n, 3}), to_numpy(std::move(mesh.triangles), {t, 3}),
                             to_numpy(std::move(mesh.normals), {n, 3}), mesh.active_cubes, mesh.cap_triangles};
       },
-      py::arg("model"), py::arg("iso"), py::kw_only(), py::arg("close_boundary") = false, py::arg("threads") = 0,
-      py::arg("progress") = py::none(),
+      py::arg("model"), py::arg("iso"), py::kw_only(), py::arg("close_boundary") = false, py::arg("kuhn") = false,
+      py::arg("threads") = 0, py::arg("progress") = py::none(),
       R"(Iso-surface s = iso of a SuperSpline (or of a Volume's clamp super spline):
 marching tetrahedra on the type-6 partition with exact quadratic roots on
 the edges; watertight and manifold inside the domain, closed at the domain
 faces with close_boundary=True. progress(fraction) may return False to cancel.
+kuhn=True (SuperSpline only): a coarser mesh, marching tetrahedra on the Kuhn
+split of the cubes with roots of s itself on the edges and normals from grad s,
+about 2.4 times fewer triangles.
 Of a comparison model (Trilinear, TriquadraticBSpline, LinearType6,
 FreudenthalQuadratic): marching tetrahedra on the Kuhn split of its sample
 grid with the model's own roots on the edges, closed at the domain faces with

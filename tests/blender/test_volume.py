@@ -124,6 +124,19 @@ def test_smooth_normals_keep_the_exact_ones_in_an_attribute(addon, sphere_nrrd):
     assert np.median(deviation) < 2 and deviation.max() > 2, (np.median(deviation), deviation.max())
 
 
+def test_the_kuhn_mesh_is_coarser_on_the_same_surface(addon, sphere_nrrd):
+    fine = isosurface(filepath=str(sphere_nrrd), iso=RADIUS).data
+    coarse = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, tetrahedra='KUHN').data
+    assert len(coarse.polygons) < 0.5 * len(fine.polygons)
+    radius = np.linalg.norm(vertices(coarse) - CENTRE, axis=1)
+    assert np.abs(radius - RADIUS).max() < 0.004  # as the type-6 mesh: the spline's own surface
+    assert (edge_uses(coarse) == 2).all(), "the surface is not closed"
+    # Only the super spline has the choice: another model ignores it.
+    trilinear = isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model='TRILINEAR', tetrahedra='KUHN').data
+    assert len(trilinear.polygons) == len(isosurface(filepath=str(sphere_nrrd), iso=RADIUS,
+                                                     model='TRILINEAR').data.polygons)
+
+
 def test_a_mesh_without_validation_drops_repeated_corners_and_rejects_bad_indices(addon):
     mesh_io = addon.package.mesh_io
     vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)

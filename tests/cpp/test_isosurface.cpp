@@ -144,6 +144,50 @@ TEST(Isosurface, SphereIsExactAndClosed) {
   EXPECT_LT(m.active_cubes, 34u * 34u * 34u / 2);  // the min-max structure skipped most cubes
 }
 
+TEST(Isosurface, KuhnMeshOfTheSplineIsOnItsSurfaceWithFewerTriangles) {
+  // The sphere of SphereIsExactAndClosed, meshed on the Kuhn split of the cubes.
+  const double h = 0.0625, R = 0.7;
+  const Volume v = sample({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
+                          [](double x, double y, double z) { return -(x * x + y * y + z * z); });
+  const SuperSpline s(v, {VolumeBoundary::Interior});
+  IsosurfaceOptions o;
+  o.iso = -(R * R + 0.75 * h * h);
+  const IsosurfaceMesh delta = isosurface(s, o), m = isosurface_kuhn(s, o);
+  ASSERT_GT(m.triangles.size(), 3000u);
+  EXPECT_LT(double(m.triangles.size()), 0.5 * double(delta.triangles.size()));
+  double worst_radius = 0, worst_normal = 0;
+  for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
+    const Vec3 p = vertex(m, int32_t(i));
+    const double r = std::hypot(p[0], p[1], p[2]);
+    worst_radius = std::max(worst_radius, std::abs(r - R));
+    worst_normal = std::max(worst_normal, std::hypot(m.normals[3 * i] - p[0] / r, m.normals[3 * i + 1] - p[1] / r,
+                                                     m.normals[3 * i + 2] - p[2] / r));
+  }
+  EXPECT_LT(worst_radius, 1e-10);  // roots of s itself, which is exact here (Theorem 8.3)
+  EXPECT_LT(worst_normal, 1e-8);
+  const Topology t = topology(m);
+  EXPECT_TRUE(t.closed_manifold()) << t.boundary_edges << " boundary, " << t.overused_edges << " overused, "
+                                   << t.misoriented_edges << " misoriented edges, " << t.non_manifold_vertices
+                                   << " non-manifold vertices";
+  EXPECT_EQ(t.euler(), 2);
+  const double ball = 4.0 / 3.0 * M_PI * R * R * R, vol = enclosed_volume(m);
+  EXPECT_GT(vol, 0.97 * ball);  // larger chords than on Δ, still inscribed
+  EXPECT_LT(vol, ball);
+  o.threads = 1;
+  const IsosurfaceMesh serial = isosurface_kuhn(s, o);
+  EXPECT_EQ(serial.triangles, m.triangles);
+  EXPECT_EQ(serial.positions, m.positions);
+  // Caps: a ball that leaves the domain through three faces is closed by them.
+  const SuperSpline corner(sample({12, 12, 12}, {h, h, h}, {0, 0, 0},
+                                  [](double x, double y, double z) { return -(x * x + y * y + z * z); }),
+                           {VolumeBoundary::Clamp});
+  o.iso = -0.25;
+  o.close_boundary = true;
+  const IsosurfaceMesh capped = isosurface_kuhn(corner, o);
+  EXPECT_GT(capped.cap_triangles, 0u);
+  EXPECT_TRUE(topology(capped).closed_manifold());
+}
+
 TEST(Isosurface, AnisotropicEllipsoidIsExact) {
   const Vec3 h{0.125, 0.0625, 0.25}, axes{1.0, 0.5, 2.0};  // powers of two: the samples are exact floats
   const Volume v = sample({20, 22, 20}, h, {-1.25, -0.6875, -2.5}, [&](double x, double y, double z) {

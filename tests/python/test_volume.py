@@ -90,6 +90,31 @@ def test_isosurface_sphere_exact_and_closed():
     assert len(V) - len(F) * 3 // 2 + len(F) == 2  # Euler characteristic of a sphere
 
 
+def test_kuhn_mesh_of_the_spline_has_fewer_triangles_on_the_same_surface(cli, volumes, tmp_path):
+    h, R = 0.0625, 0.5
+    s = surfvol.super_spline(sampled(lambda x, y, z: -(x * x + y * y + z * z), n=24), boundary="interior")
+    iso = -(R * R + 0.75 * h * h)
+    delta, kuhn = surfvol.isosurface(s, iso), surfvol.isosurface(s, iso, kuhn=True)
+    assert len(kuhn.triangles) < 0.5 * len(delta.triangles)
+    np.testing.assert_allclose(np.linalg.norm(kuhn.vertices, axis=1), R, atol=1e-10)
+    np.testing.assert_allclose(kuhn.normals, kuhn.vertices / R, atol=1e-8)
+    assert closed_manifold(kuhn.triangles)
+    with pytest.raises(ValueError, match="kuhn=True applies to a SuperSpline"):
+        surfvol.isosurface(surfvol.Trilinear(sampled(lambda x, y, z: x)), 0.1, kuhn=True)
+    # The CLI's --kuhn makes the same mesh, and says which tetrahedra it marched.
+    path = volumes / "neghip.nrrd"
+    out = tmp_path / "kuhn.ply"
+    report = json.loads(subprocess.run([cli, "volume", "iso", str(path), "--iso", "64.5", "--kuhn", "-o", str(out),
+                                        "--json"], capture_output=True, text=True, check=True).stdout)
+    res = surfvol.isosurface(surfvol.super_spline(surfvol.read_volume(str(path))), 64.5, kuhn=True)
+    V, F = surfvol.read_mesh(str(out))
+    assert report["tetrahedra"] == "kuhn" and report["triangles"] == len(res.triangles) == len(F)
+    np.testing.assert_array_equal(F, res.triangles)
+    p = subprocess.run([cli, "volume", "iso", str(path), "--iso", "64.5", "--kuhn", "--model", "trilinear"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "--kuhn applies to --model super_spline" in p.stderr
+
+
 def test_isosurface_from_volume_caps_and_cancel(volumes):
     v = surfvol.read_volume(str(volumes / "hydrogen.nrrd"))
     res = surfvol.isosurface(v, 0.05, close_boundary=True, threads=2)

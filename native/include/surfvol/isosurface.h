@@ -76,4 +76,13 @@ IsosurfaceMesh isosurface(const TriquadraticBSpline& model, const IsosurfaceOpti
 IsosurfaceMesh isosurface(const LinearType6& model, const IsosurfaceOptions& options = {});
 IsosurfaceMesh isosurface(const FreudenthalQuadratic& model, const IsosurfaceOptions& options = {});
 
+// A coarser mesh of the super spline's iso-surface: marching tetrahedra on
+// the Kuhn split of its cubes (the grid of cube corners, as for the
+// comparison models above), about 2.4 times fewer triangles than on Δ. The
+// vertices are still roots of s itself (regula falsi on each Kuhn edge, which
+// crosses several pieces of s) and the normals -∇s/|∇s|; the triangles are
+// larger chords of the surface, and features between cube corners whose
+// signs agree are missed. Watertight and manifold inside the domain.
+IsosurfaceMesh isosurface_kuhn(const SuperSpline& spline, const IsosurfaceOptions& options = {});
+
 }  // namespace surfvol

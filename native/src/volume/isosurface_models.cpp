@@ -1,7 +1,8 @@
 // Iso-surfaces of the comparison models (trilinear, triquadratic B-spline,
-// linear on Δ, quadratic C0 on the Freudenthal partition): marching
-// tetrahedra on the Kuhn split of the grid cells with the crossings at roots
-// of the model itself (see isosurface.h).
+// linear on Δ, quadratic C0 on the Freudenthal partition), and the super
+// spline's coarser mesh (isosurface_kuhn): marching tetrahedra on the Kuhn
+// split of the grid cells with the crossings at roots of the model itself
+// (see isosurface.h).
 //
 // Three passes, like the spline's:
 //   1. the model's values at the grid nodes (in parallel), which decide the
@@ -121,7 +122,7 @@ class ModelIsosurface {
     node_values();
     // Pass 2 per row of cells, each into its own buffer (row_vertices.h).
     std::vector<detail::RowOutput> rows(std::size_t((nodes_[1] - 1) * (nodes_[2] - 1)));
-    auto owner_row = [&](uint64_t key) { return this->owner_row(key); };
+    auto owner = [&](uint64_t key) { return owner_row(key); };
     detail::parallel_for(
         rows.size(), o_.threads,
         [&](std::size_t begin, std::size_t end) {
@@ -129,13 +130,13 @@ class ModelIsosurface {
           for (std::size_t r = begin; r < end; ++r) {
             corner_keys.clear();
             march_row(int64_t(r), corner_keys, rows[r].active, rows[r].caps);
-            detail::number_row_corners(corner_keys, r, owner_row, rows[r]);
+            detail::number_row_corners(corner_keys, r, owner, rows[r]);
           }
         },
         o_.progress, 0.3, 0.6);
 
     IsosurfaceMesh mesh;
-    const detail::HugePageVector<uint64_t> keys = detail::join_rows(rows, owner_row, o_.threads, mesh);
+    const detail::HugePageVector<uint64_t> keys = detail::join_rows(rows, owner, o_.threads, mesh);
     detail::parallel_for(
         keys.size(), o_.threads,
         [&](std::size_t begin, std::size_t end) {
@@ -312,6 +313,9 @@ IsosurfaceMesh isosurface(const LinearType6& model, const IsosurfaceOptions& opt
 }
 IsosurfaceMesh isosurface(const FreudenthalQuadratic& model, const IsosurfaceOptions& options) {
   return ModelIsosurface<FreudenthalQuadratic>(model, options).run();
+}
+IsosurfaceMesh isosurface_kuhn(const SuperSpline& spline, const IsosurfaceOptions& options) {
+  return ModelIsosurface<SuperSpline>(spline, options).run();
 }
 
 }  // namespace surfvol
