@@ -233,6 +233,32 @@ TEST(SuperSpline, SharedFaceCoefficientsAreBitIdentical) {
         }
 }
 
+TEST(SuperSpline, CornerValuesAreTheVertexCoefficientsOfEveryCube) {
+  // corner_value(i, j, k) is the a_v of each of the up to 8 cubes at that
+  // corner, bit for bit, for every boundary mode and an anisotropic grid.
+  for (const VolumeBoundary boundary : {VolumeBoundary::Clamp, VolumeBoundary::Interior, VolumeBoundary::Linear}) {
+    const SuperSpline s(random_volume({6, 5, 7}, {0.5, 1.0, 0.25}, 9), {boundary});
+    const auto n = s.num_cubes();
+    for (int k = 0; k <= n[2]; ++k)
+      for (int j = 0; j <= n[1]; ++j)
+        for (int i = 0; i <= n[0]; ++i) {
+          const double value = s.corner_value(i, j, k);
+          int cubes = 0;
+          for (int c = 0; c < 8; ++c) {  // the cube on the far side of the corner along the bits of c
+            const int ci = i - 1 + (c & 1), cj = j - 1 + (c >> 1 & 1), ck = k - 1 + (c >> 2);
+            if (ci < 0 || cj < 0 || ck < 0 || ci >= n[0] || cj >= n[1] || ck >= n[2]) continue;
+            double a[65];
+            s.cube_coefficients(ci, cj, ck, a);
+            // Seen from that cube the corner has the opposite bits.
+            EXPECT_EQ(std::memcmp(&value, &a[type6::q2::vertex(7 - c)], sizeof(double)), 0)
+                << "corner " << i << ", " << j << ", " << k << ", cube bits " << c;
+            ++cubes;
+          }
+          EXPECT_GE(cubes, 1);
+        }
+  }
+}
+
 TEST(SuperSpline, Theorem81SmoothAcrossCubeFaces) {
   // C1 on the planes through cube faces: all pieces meeting at a point of a
   // cube face (in both cubes; 2 to 8 pieces on face diagonals, edges and

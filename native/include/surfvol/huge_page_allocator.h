@@ -11,6 +11,7 @@
 // ordinary allocation.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -32,7 +33,8 @@ struct HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) {}
 
   T* allocate(std::size_t n) {
-    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+    // Room for the rounding below too (and GCC then knows the size fits an object).
+    if (n > (std::size_t(PTRDIFF_MAX) - kHugePage) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (!huge(n)) return static_cast<T*>(::operator new(bytes));
     // aligned_alloc wants a multiple of the alignment.

@@ -61,6 +61,12 @@ class SuperSpline {
   // The 65 coefficients of cube (i, j, k), 0 <= i < num_cubes()[0], ...
   void cube_coefficients(int i, int j, int k, std::span<double, 65> coefficients) const;
 
+  // s at cube corner (i, j, k), 0 <= i <= num_cubes()[0], ... (the corner
+  // between cubes i - 1 and i on each axis): its coefficient a_v (8.2), the
+  // mean of the 8 samples around it, bit-identical to the a_v of every cube
+  // that has the corner. Unchecked: for iso-surfaces on the grid of corners.
+  double corner_value(int i, int j, int k) const;
+
   // Coefficients of the whole row of cubes (., j, k), structure of arrays:
   // coefficient c of cube i goes to out[c * stride + i]; stride >= num_cubes()[0].
   // The bulk path (about 4 ns per cube per core): what iso-surface

@@ -87,6 +87,47 @@ double model_value(const Model& m, const Vec3& p) {
     return m.evaluate(p).value;
 }
 
+// The model along one edge of the grid, for the root and the normal there:
+// by default the model's own evaluation.
+template <class Model>
+class EdgeEvaluator {
+ public:
+  EdgeEvaluator(const Model& model, const Vec3&, const Vec3&) : m_(model) {}
+  double value(const Vec3& p) const { return model_value(m_, p); }
+  bb::ValueGradient evaluate(const Vec3& p) const { return m_.evaluate(p); }
+
+ private:
+  const Model& m_;
+};
+
+// The super spline's grid is the grid of its cube corners, so every Kuhn edge
+// lies in one cube: its 65 coefficients are computed once per edge, not at
+// every step of the root finder (as SuperSpline::evaluate would).
+template <>
+class EdgeEvaluator<SuperSpline> {
+ public:
+  EdgeEvaluator(const SuperSpline& spline, const Vec3& p0, const Vec3& p1) : h_(spline.spacing()) {
+    const Vec3 lo = spline.domain_min();
+    std::array<int, 3> cube;
+    for (int a = 0; a < 3; ++a) {
+      const double middle = 0.5 * (p0[a] + p1[a]);
+      cube[a] = std::clamp(int(std::floor((middle - lo[a]) / h_[a])), 0, spline.num_cubes()[a] - 1);
+    }
+    centre_ = spline.cube_centre(cube[0], cube[1], cube[2]);
+    spline.cube_coefficients(cube[0], cube[1], cube[2], a_);
+  }
+  double value(const Vec3& p) const { return evaluate(p).value; }
+  bb::ValueGradient evaluate(const Vec3& p) const {
+    Vec3 local;
+    for (int a = 0; a < 3; ++a) local[a] = (p[a] - centre_[a]) / h_[a];
+    return evaluate_cube_piece(a_, type6::locate_tetrahedron(local[0], local[1], local[2]), local, h_);
+  }
+
+ private:
+  Vec3 h_, centre_;
+  std::array<double, 65> a_;
+};
+
 template <class Model>
 class ModelIsosurface {
  public:
@@ -174,12 +215,31 @@ class ModelIsosurface {
 
   void node_values() {
     values_.resize(std::size_t(nodes_[0] * nodes_[1] * nodes_[2]));
-    detail::parallel_for(
-        values_.size(), o_.threads,
-        [&](std::size_t begin, std::size_t end) {
-          for (std::size_t n = begin; n < end; ++n) values_[n] = model_value(m_, node_position(int64_t(n))) - o_.iso;
-        },
-        o_.progress, 0.0, 0.3);
+    auto fill = [&](const auto& value_of_node) {
+      detail::parallel_for(
+          values_.size(), o_.threads,
+          [&](std::size_t begin, std::size_t end) {
+            for (std::size_t n = begin; n < end; ++n) values_[n] = value_of_node(int64_t(n)) - o_.iso;
+          },
+          o_.progress, 0.0, 0.3);
+    };
+    auto at_position = [&](int64_t n) { return model_value(m_, node_position(n)); };
+    // The super spline's nodes are its cube corners, where s is a coefficient
+    // (SuperSpline::corner_value): 8 samples per node instead of a cube's 65
+    // coefficients.
+    if constexpr (requires { m_.corner_value(0, 0, 0); }) {
+      const auto cubes = m_.num_cubes();
+      if (nodes_[0] == cubes[0] + 1 && nodes_[1] == cubes[1] + 1 && nodes_[2] == cubes[2] + 1) {
+        fill([&](int64_t n) {
+          const std::array<int64_t, 3> index = node_indices(n);
+          return m_.corner_value(int(index[0]), int(index[1]), int(index[2]));
+        });
+      } else {
+        fill(at_position);
+      }
+    } else {
+      fill(at_position);
+    }
     for (std::size_t n = 0; n < values_.size(); ++n) {
       if (!std::isfinite(values_[n]))
         throw Error("iso-surface: the model is not finite at grid node " + std::to_string(n));
@@ -260,6 +320,7 @@ class ModelIsosurface {
     }
     const int64_t high = low + (d & 1) + (d >> 1 & 1) * nodes_[0] + (d >> 2 & 1) * nodes_[0] * nodes_[1];
     const Vec3 p0 = node_position(low), p1 = node_position(high);
+    const EdgeEvaluator<Model> edge(m_, p0, p1);
     auto at = [&](double t) {
       return Vec3{p0[0] + t * (p1[0] - p0[0]), p0[1] + t * (p1[1] - p0[1]), p0[2] + t * (p1[2] - p0[2])};
     };
@@ -271,7 +332,7 @@ class ModelIsosurface {
     int kept = 0;  // which end stayed in the last step (-1: a, +1: b)
     for (int iteration = 0; iteration < 200 && fa != 0 && fb != 0; ++iteration) {
       t = (a * fb - b * fa) / (fb - fa);
-      const double ft = model_value(m_, at(t)) - o_.iso;
+      const double ft = edge.value(at(t)) - o_.iso;
       if (std::abs(ft) <= tolerance || b - a <= 1e-14) break;
       if ((ft >= 0) == (fb >= 0)) {
         b = t, fb = ft;
@@ -284,7 +345,7 @@ class ModelIsosurface {
       }
     }
     const Vec3 p = at(t);
-    const bb::ValueGradient r = m_.evaluate(p);
+    const bb::ValueGradient r = edge.evaluate(p);
     const double length = std::hypot(r.gradient[0], r.gradient[1], r.gradient[2]);
     for (int c = 0; c < 3; ++c) {
       position[c] = p[std::size_t(c)];

@@ -66,6 +66,17 @@ void SuperSpline::cube_coefficients(int i, int j, int k, std::span<double, 65> o
                                             out.data(), 1);
 }
 
+double SuperSpline::corner_value(int i, int j, int k) const {
+  // The samples around corner (i, j, k) are those of cubes i - 1 and i, at
+  // data indices i and i + 1 (the data have a one-sample frame). Summed as
+  // super_spline_kernel.h sums a_v: pairs along z, then along y, then x.
+  const std::size_t sy = dims_[0], sz = dims_[0] * dims_[1];
+  const float* low = data_.data() + std::size_t(i) + sy * std::size_t(j) + sz * std::size_t(k);
+  auto z_pair = [&](std::size_t x, std::size_t y) { return double(low[x + sy * y]) + double(low[x + sy * y + sz]); };
+  auto yz_quad = [&](std::size_t x) { return z_pair(x, 0) + z_pair(x, 1); };
+  return 0.125 * (yz_quad(0) + yz_quad(1));
+}
+
 SuperSpline::Located SuperSpline::locate(const Vec3& p) const {
   Located r{};
   r.inside = true;
