@@ -20,6 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)  # gzip-encoded NRRD volumes
 # CGAL, header-only: jet fitting and 2D Delaunay (curvature evaluation). Its
 # exact predicates use Boost.Multiprecision instead of GMP, so the module
 # gains no run-time library.

@@ -1,6 +1,7 @@
 // Volume file formats: the shared NRRD volumes, round trips through every
 // reader, and clear errors for bad headers and truncated files.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +42,21 @@ void write_bytes(const std::string& path, const std::string& bytes) {
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// bytes as one gzip member (what teem and 3D Slicer write for "encoding: gzip").
+std::string gzip(const std::string& bytes) {
+  z_stream z{};
+  EXPECT_EQ(deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  std::string out(deflateBound(&z, uLong(bytes.size())) + 64, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+  z.avail_in = uInt(bytes.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = uInt(out.size());
+  EXPECT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
 }
 
 // Where a NRRD's attached data starts: after the first empty line.
@@ -164,6 +180,55 @@ TEST(VolumeIO, NrrdDetachedAsciiBigEndianAndSkips) {
   EXPECT_EQ(v.origin, (Vec3{1, -2, 3.5}));
 }
 
+TEST(VolumeIO, NrrdGzipAttachedDetachedAndErrors) {
+  TempDir tmp;
+  const std::string raw = read_bytes((kVolumes / "ironProt.nrrd").string());
+  ASSERT_FALSE(raw.empty()) << "test data missing: " << kVolumes;
+  const std::size_t at = nrrd_data_offset(raw);
+  std::string header = raw.substr(0, at);
+  const std::size_t encoding = header.find("encoding: raw");
+  ASSERT_NE(encoding, std::string::npos);
+  header.replace(encoding, 13, "encoding: gzip");
+  const std::string packed = gzip(raw.substr(at));
+  ASSERT_LT(packed.size(), raw.size() - at);
+  write_bytes(tmp.file("iron.nrrd"), header + packed);
+  const Volume expected = read_nrrd((kVolumes / "ironProt.nrrd").string()), v = read_volume(tmp.file("iron.nrrd"));
+  EXPECT_EQ(v.dims, expected.dims);
+  EXPECT_EQ(v.spacing, expected.spacing);
+  EXPECT_EQ(v.values, expected.values);
+
+  // Detached, big-endian int16: the line skip before the compressed stream, the byte skip after it.
+  const int16_t samples[8] = {-300, 2, 3, 4, 5, 6, 7, 32000};
+  std::string data = "xyz";
+  for (int16_t x : samples) {
+    data.push_back(char(uint16_t(x) >> 8));
+    data.push_back(char(uint16_t(x) & 0xff));
+  }
+  write_bytes(tmp.file("v.raw.gz"), "a text line\n" + gzip(data));
+  write_bytes(tmp.file("v.nhdr"), "NRRD0005\ntype: short\ndimension: 3\nsizes: 2 2 2\nendian: big\nencoding: gz\n"
+                                  "line skip: 1\nbyte skip: 3\ndata file: v.raw.gz\n");
+  EXPECT_EQ(read_volume(tmp.file("v.nhdr")).values,
+            (detail::HugePageVector<float>{-300, 2, 3, 4, 5, 6, 7, 32000}));
+
+  // A stream cut short, or corrupt, or with too few samples: errors that say so.
+  write_bytes(tmp.file("cut.nrrd"), header + packed.substr(0, packed.size() / 2));
+  std::string m = parse_error_message([&] { read_nrrd(tmp.file("cut.nrrd")); });
+  EXPECT_NE(m.find("data truncated"), std::string::npos) << m;
+  EXPECT_NE(m.find(std::to_string(68 * 68 * 68) + " bytes after decompression"), std::string::npos) << m;
+  std::string corrupt = packed;
+  for (std::size_t i = 100; i < 200; ++i) corrupt[i] = char(~corrupt[i]);
+  write_bytes(tmp.file("corrupt.nrrd"), header + corrupt);
+  m = parse_error_message([&] { read_nrrd(tmp.file("corrupt.nrrd")); });
+  EXPECT_NE(m.find("gzip data are corrupt"), std::string::npos) << m;
+  write_bytes(tmp.file("short.nrrd"), header + gzip(raw.substr(at, 1000)));
+  m = parse_error_message([&] { read_nrrd(tmp.file("short.nrrd")); });
+  EXPECT_NE(m.find("the gzip data hold 1000"), std::string::npos) << m;
+  write_bytes(tmp.file("last.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n"
+                                     "byte skip: -1\ndata file: v.raw.gz\n");
+  m = parse_error_message([&] { read_nrrd(tmp.file("last.nhdr")); });
+  EXPECT_NE(m.find("'byte skip: -1' is only allowed with raw encoding"), std::string::npos) << m;
+}
+
 TEST(VolumeIO, NrrdErrorsNameFieldOrByte) {
   TempDir tmp;
   const std::string good = read_bytes((kVolumes / "ironProt.nrrd").string());
@@ -196,8 +261,8 @@ TEST(VolumeIO, NrrdErrorsNameFieldOrByte) {
            {"NRRD0004\n" + base + "space directions: (1,0,0) (0,-1,0) (0,0,1)\n",
             "spacing of axis 1 must be finite and > 0"},
            {"NRRD0004\n" + base + "space origin: (1,x,0)\n", "line 6: space origin: 'x'"},
-           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n",
-            "line 5: encoding: 'gzip' is not supported"},
+           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: bzip2\n",
+            "line 5: encoding: 'bzip2' is not supported (raw, ascii or gzip)"},
            {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n\n12345678", "lacks the required field 'encoding'"},
            {"NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n", "lacks the field 'endian'"},
            {"NRRD0004\ntype uchar\n", "line 2: expected 'field: value'"},

@@ -1,3 +1,4 @@
+import gzip
 import json
 import subprocess
 
@@ -57,6 +58,15 @@ def test_volume_arrays_and_files(tmp_path):
         surfvol.Volume(np.zeros((3, 4)))
     with pytest.raises(ValueError, match="spacing"):
         surfvol.Volume(a, spacing=(1, 0, 1))
+
+
+def test_gzip_nrrd_as_python_writes_it(tmp_path, volumes):
+    raw = (volumes / "neghip.nrrd").read_bytes()
+    at = raw.index(b"\n\n") + 2
+    header = raw[:at].replace(b"encoding: raw", b"encoding: gzip")
+    (tmp_path / "neghip.nrrd").write_bytes(header + gzip.compress(raw[at:]))
+    np.testing.assert_array_equal(surfvol.read_volume(str(tmp_path / "neghip.nrrd")).values,
+                                  surfvol.read_volume(str(volumes / "neghip.nrrd")).values)
 
 
 def test_super_spline_reproduces_bilinear_and_shifts_squares():

@@ -4,6 +4,13 @@
 // Header: a magic line NRRD000[1-5], then "field: value" lines, "# comments"
 // and "key:=value" pairs, ended by an empty line (attached data follows it)
 // or by the end of a detached header file (.nhdr with "data file").
+// Encodings: raw, ascii, and gzip (zlib), the default of many writers (3D
+// Slicer, teem's unu). As teem does, "line skip" applies to the file and
+// "byte skip" to the decompressed data.
+#include <zlib.h>
+
+#include <algorithm>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -23,7 +30,7 @@ struct NrrdHeader {
   bool has_type = false, has_dimension = false, has_sizes = false, has_encoding = false, has_endian = false;
   VoxelType type = VoxelType::UInt8;
   std::array<std::size_t, 3> sizes{};
-  bool ascii = false;
+  enum class Encoding { Raw, Ascii, Gzip } encoding = Encoding::Raw;
   ByteOrder endian = ByteOrder::Little;
   Vec3 spacing{1, 1, 1}, origin{0, 0, 0};
   std::string data_file;
@@ -32,6 +39,37 @@ struct NrrdHeader {
   std::size_t data_offset = 0;  // attached data: first byte after the empty line
   bool attached = false;        // an empty line ended the header
 };
+
+// Up to `wanted` bytes of the gzip (or zlib) stream that starts at data[offset]:
+// fewer if the stream ends first. Corrupt data are a ParseError.
+detail::HugePageVector<unsigned char> gunzip(const detail::HugePageVector<unsigned char>& data, std::size_t offset,
+                                             std::size_t wanted, const std::string& path) {
+  detail::HugePageVector<unsigned char> out(wanted);
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error(path + ": zlib could not start");  // 32: gzip or zlib header
+  std::size_t in = offset, produced = 0;
+  int status = Z_OK;
+  // zlib counts in 32-bit units: feed and fill at most 1 GiB at a time.
+  constexpr std::size_t kStep = std::size_t(1) << 30;
+  while (status == Z_OK && produced < wanted) {
+    z.next_in = const_cast<unsigned char*>(data.data()) + in;  // zlib's API is not const-correct
+    z.avail_in = uInt(std::min(data.size() - in, kStep));
+    z.next_out = out.data() + produced;
+    z.avail_out = uInt(std::min(wanted - produced, kStep));
+    status = inflate(&z, Z_NO_FLUSH);
+    in = std::size_t(z.next_in - data.data());
+    produced = std::size_t(z.next_out - out.data());
+    if (status == Z_BUF_ERROR && in == data.size()) break;  // the input ended inside the stream
+    if (status == Z_BUF_ERROR) status = Z_OK;                // only a full 1 GiB step
+  }
+  const std::string message = z.msg ? z.msg : "";
+  inflateEnd(&z);
+  if (status == Z_DATA_ERROR || status == Z_MEM_ERROR || status == Z_STREAM_ERROR || status == Z_NEED_DICT)
+    throw ParseError(path + ": the gzip data are corrupt after " + std::to_string(produced) + " bytes" +
+                     (message.empty() ? "" : ": " + message));
+  out.resize(produced);
+  return out;
+}
 
 class HeaderError {
  public:
@@ -108,9 +146,10 @@ void parse_field(NrrdHeader& h, const std::string& field, std::string_view value
     h.has_endian = true;
   } else if (field == "encoding") {
     const std::string e = lowercase(value);
-    if (e == "raw") h.ascii = false;
-    else if (e == "ascii" || e == "text" || e == "txt") h.ascii = true;
-    else err.fail("encoding: '" + std::string(value) + "' is not supported (raw or ascii)");
+    if (e == "raw") h.encoding = NrrdHeader::Encoding::Raw;
+    else if (e == "ascii" || e == "text" || e == "txt") h.encoding = NrrdHeader::Encoding::Ascii;
+    else if (e == "gzip" || e == "gz") h.encoding = NrrdHeader::Encoding::Gzip;
+    else err.fail("encoding: '" + std::string(value) + "' is not supported (raw, ascii or gzip)");
     h.has_encoding = true;
   } else if (field == "space") {
     if (lowercase(value).find("time") != std::string::npos)
@@ -204,8 +243,9 @@ Volume read_nrrd(const std::string& path) {
   for (int i = 0; i < 4; ++i)
     if (!present[i]) throw ParseError(path + ": header lacks the required field '" + std::string(required[i]) + "'");
   const std::size_t sample_size = voxel_size(h.type);
-  if (!h.ascii && sample_size > 1 && !h.has_endian)
-    throw ParseError(path + ": header lacks the field 'endian', required for raw " + voxel_type_name(h.type) +
+  using Encoding = NrrdHeader::Encoding;
+  if (h.encoding != Encoding::Ascii && sample_size > 1 && !h.has_endian)
+    throw ParseError(path + ": header lacks the field 'endian', required for binary " + voxel_type_name(h.type) +
                      " samples");
 
   Volume v;
@@ -238,8 +278,23 @@ Volume read_nrrd(const std::string& path) {
     ++offset;
   }
   const std::size_t data_bytes = n * sample_size;
+  v.values.resize(n);
+  if (h.encoding == Encoding::Gzip) {
+    if (h.byte_skip == -1) throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
+    const std::size_t skip = std::size_t(h.byte_skip);
+    const detail::HugePageVector<unsigned char> inflated =
+        gunzip(data, std::min(offset, data.size()), skip + data_bytes, data_path);
+    if (inflated.size() < skip + data_bytes)
+      throw ParseError(data_path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(h.type) +
+                       " samples need " + std::to_string(skip + data_bytes) + " bytes after decompression" +
+                       (skip ? " (with the byte skip)" : "") + ", the gzip data hold " +
+                       std::to_string(inflated.size()));
+    detail::decode_samples(inflated.data() + skip, n, h.type, h.endian, v.values.data());
+    return v;
+  }
   if (h.byte_skip == -1) {
-    if (h.ascii) throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
+    if (h.encoding == Encoding::Ascii)
+      throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
     if (data.size() < data_bytes)
       throw ParseError(data_path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(h.type) +
                        " samples need " + std::to_string(data_bytes) + " bytes, the file has " +
@@ -248,8 +303,7 @@ Volume read_nrrd(const std::string& path) {
   } else {
     offset += std::size_t(h.byte_skip);
   }
-  v.values.resize(n);
-  if (h.ascii) {
+  if (h.encoding == Encoding::Ascii) {
     detail::parse_ascii_samples(data, std::min(offset, data.size()), data.size(), n, data_path, v.values.data());
   } else {
     if (offset > data.size() || data.size() - offset < data_bytes)
