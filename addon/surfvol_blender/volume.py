@@ -56,8 +56,8 @@ NORMALS = (
 TETRAHEDRA = (
     ('TYPE6', "Type-6 Partition", "24 tetrahedra per cube of the spline (thesis 7.2), exact quadratic roots on "
      "their edges"),
-    ('KUHN', "Kuhn Split (Coarser)", "6 tetrahedra per cube: about 2.4 times fewer triangles, vertices still on "
-     "s = iso and normals from the gradient; the extraction takes about twice as long, Blender's part less"),
+    ('KUHN', "Kuhn Split (Coarser)", "6 tetrahedra per cube: about 2.4 times fewer triangles, which Blender "
+     "builds faster; the vertices are still on s = iso and the normals from the gradient"),
 )
 NORMAL_ATTRIBUTE = "surfvol_normal"
 SLOW_NORMALS_SECONDS = 2.0  # a mesh that took longer with exact normals gets a hint in the report

@@ -223,6 +223,15 @@ TEST(VolumeIO, NrrdGzipAttachedDetachedAndErrors) {
   write_bytes(tmp.file("short.nrrd"), header + gzip(raw.substr(at, 1000)));
   m = parse_error_message([&] { read_nrrd(tmp.file("short.nrrd")); });
   EXPECT_NE(m.find("the gzip data hold 1000"), std::string::npos) << m;
+  // A header that asks for far more samples than the stream can hold (64 GB): an error, not an allocation.
+  write_bytes(tmp.file("huge.nrrd"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4000 4000 4000\nencoding: gzip\n\n" +
+                                         gzip(std::string(1000, 'x')));
+  m = parse_error_message([&] { read_nrrd(tmp.file("huge.nrrd")); });
+  EXPECT_NE(m.find("the gzip data hold 1000"), std::string::npos) << m;
+  write_bytes(tmp.file("huge_raw.nrrd"),
+              "NRRD0004\ntype: float\ndimension: 3\nsizes: 4000 4000 4000\nendian: little\nencoding: raw\n\n1234");
+  m = parse_error_message([&] { read_nrrd(tmp.file("huge_raw.nrrd")); });
+  EXPECT_NE(m.find("data truncated"), std::string::npos) << m;
   write_bytes(tmp.file("last.nhdr"), "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n"
                                      "byte skip: -1\ndata file: v.raw.gz\n");
   m = parse_error_message([&] { read_nrrd(tmp.file("last.nhdr")); });

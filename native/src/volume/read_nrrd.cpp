@@ -10,7 +10,6 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -44,18 +43,21 @@ struct NrrdHeader {
 // fewer if the stream ends first. Corrupt data are a ParseError.
 detail::HugePageVector<unsigned char> gunzip(const detail::HugePageVector<unsigned char>& data, std::size_t offset,
                                              std::size_t wanted, const std::string& path) {
-  detail::HugePageVector<unsigned char> out(wanted);
+  // Deflate expands by at most 1032:1, so a header that asks for more than
+  // that cannot be satisfied: no need to allocate it.
+  const std::size_t capacity = std::min(wanted, (data.size() - offset) * 1032 + 64);
+  detail::HugePageVector<unsigned char> out(capacity);
   z_stream z{};
   if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error(path + ": zlib could not start");  // 32: gzip or zlib header
   std::size_t in = offset, produced = 0;
   int status = Z_OK;
   // zlib counts in 32-bit units: feed and fill at most 1 GiB at a time.
   constexpr std::size_t kStep = std::size_t(1) << 30;
-  while (status == Z_OK && produced < wanted) {
+  while (status == Z_OK && produced < capacity) {
     z.next_in = const_cast<unsigned char*>(data.data()) + in;  // zlib's API is not const-correct
     z.avail_in = uInt(std::min(data.size() - in, kStep));
     z.next_out = out.data() + produced;
-    z.avail_out = uInt(std::min(wanted - produced, kStep));
+    z.avail_out = uInt(std::min(capacity - produced, kStep));
     status = inflate(&z, Z_NO_FLUSH);
     in = std::size_t(z.next_in - data.data());
     produced = std::size_t(z.next_out - out.data());
@@ -277,8 +279,9 @@ Volume read_nrrd(const std::string& path) {
                        "' runs past the end of the file after " + std::to_string(l) + " lines");
     ++offset;
   }
+  // The samples are allocated only once the data are known to hold them: a
+  // header may ask for more than the machine has.
   const std::size_t data_bytes = n * sample_size;
-  v.values.resize(n);
   if (h.encoding == Encoding::Gzip) {
     if (h.byte_skip == -1) throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
     const std::size_t skip = std::size_t(h.byte_skip);
@@ -289,6 +292,7 @@ Volume read_nrrd(const std::string& path) {
                        " samples need " + std::to_string(skip + data_bytes) + " bytes after decompression" +
                        (skip ? " (with the byte skip)" : "") + ", the gzip data hold " +
                        std::to_string(inflated.size()));
+    v.values.resize(n);
     detail::decode_samples(inflated.data() + skip, n, h.type, h.endian, v.values.data());
     return v;
   }
@@ -304,12 +308,14 @@ Volume read_nrrd(const std::string& path) {
     offset += std::size_t(h.byte_skip);
   }
   if (h.encoding == Encoding::Ascii) {
+    v.values.resize(n);
     detail::parse_ascii_samples(data, std::min(offset, data.size()), data.size(), n, data_path, v.values.data());
   } else {
     if (offset > data.size() || data.size() - offset < data_bytes)
       throw ParseError(data_path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(h.type) +
                        " samples need bytes " + std::to_string(offset) + " to " + std::to_string(offset + data_bytes) +
                        ", but the file ends at byte " + std::to_string(data.size()));
+    v.values.resize(n);
     detail::decode_samples(data.data() + offset, n, h.type, h.endian, v.values.data());
   }
   return v;

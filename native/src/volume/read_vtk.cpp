@@ -135,15 +135,16 @@ Volume read_vtk(const std::string& path) {
     throw ParseError(path + ": POINT_DATA " + std::to_string(point_count) + " does not match DIMENSIONS " +
                      std::to_string(v.dims[0]) + " x " + std::to_string(v.dims[1]) + " x " + std::to_string(v.dims[2]) +
                      " = " + std::to_string(n));
-  v.values.resize(n);
   if (binary) {
     const std::size_t need = n * voxel_size(type);
     if (need / voxel_size(type) != n || bytes.size() - pos < need)
       throw ParseError(path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(type) +
                        " samples need bytes " + std::to_string(pos) + " to " + std::to_string(pos + need) +
                        ", but the file ends at byte " + std::to_string(bytes.size()));
+    v.values.resize(n);  // only now: the header's sizes may ask for more than the machine has
     detail::decode_samples(bytes.data() + pos, n, type, ByteOrder::Big, v.values.data());
   } else {
+    v.values.resize(n);
     detail::parse_ascii_samples(bytes, pos, bytes.size(), n, path, v.values.data());
   }
   return v;
