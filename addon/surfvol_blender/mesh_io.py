@@ -177,7 +177,7 @@ def show_color_attribute(mesh, name):
     colors.render_color_index = colors.find(name)
 
 
-def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True):
+def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True, progress=None):
     """A new mesh datablock of triangles from (n, 3) vertices and (m, 3) indices.
 
     With `normals` ((n, 3) unit vectors, zero for "no opinion") the faces are
@@ -190,7 +190,12 @@ def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True):
     repairs); without it only triangles with a repeated vertex are dropped,
     for meshes that are valid by construction: validate took 7.0 s (Blender
     3.4) and 4.1 s (4.3) for the 7.2 M triangles of a 256^3 iso-surface.
+
+    `progress(fraction)`, if given, is called after each of Blender's steps
+    (faces, edges, validation, normals), with 1.0 at the end: for millions of
+    triangles each takes seconds.
     """
+    report = progress or (lambda fraction: None)
     vertices = np.ascontiguousarray(vertices, dtype=np.float32).reshape(-1, 3)
     triangles = np.ascontiguousarray(triangles, dtype=np.int32).reshape(-1, 3)
     if len(triangles) and (triangles.min() < 0 or triangles.max() >= len(vertices)):
@@ -211,14 +216,19 @@ def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True):
     mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * len(triangles), 3, dtype=np.int32))
     if not bpy.types.MeshPolygon.bl_rna.properties["loop_total"].is_readonly:  # Blender < 4.0 needs it set
         mesh.polygons.foreach_set("loop_total", np.full(len(triangles), 3, dtype=np.int32))
+    # The steps' shares of the time, roughly as measured on large meshes (docs/blender.md).
+    report(0.15)
     mesh.update(calc_edges=True)
+    report(0.3)
     if validate:
         mesh.validate(clean_customdata=False)  # before the normals, which it would not keep
+    report(0.45)
     if normals is not None and len(triangles):
         set_smooth(mesh)
         if hasattr(mesh, "use_auto_smooth"):  # Blender < 4.1
             mesh.use_auto_smooth = True
         mesh.normals_split_custom_set_from_vertices(np.ascontiguousarray(normals, dtype=np.float32).reshape(-1, 3))
+    report(1.0)
     return mesh
 
 

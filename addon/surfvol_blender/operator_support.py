@@ -21,6 +21,10 @@ class ProgressForwarder:
         self.window_manager.progress_update(fraction)
         return True  # never cancels: execute() runs to the end
 
+    def scaled(self, begin, end):
+        """A callback that reports its fraction f as begin + (end - begin) f: one stage of the work."""
+        return lambda fraction: self(begin + (end - begin) * fraction)
+
     def __exit__(self, *exc_info):
         self.window_manager.progress_end()
 

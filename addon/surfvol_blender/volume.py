@@ -61,6 +61,7 @@ TETRAHEDRA = (
 )
 NORMAL_ATTRIBUTE = "surfvol_normal"
 SLOW_NORMALS_SECONDS = 2.0  # a mesh that took longer with exact normals gets a hint in the report
+EXTRACTION_SHARE = 0.25  # of the progress indicator; Blender's mesh takes the rest
 RAW_TYPES = tuple((t, t, f"{t} samples") for t in ("uint8", "int8", "uint16", "int16", "uint32", "int32",
                                                     "float32", "float64"))
 
@@ -293,33 +294,36 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
             return {'CANCELLED'}
         raw = raw_layout(self) if is_raw(path) else None
         start = time.perf_counter()
-        try:
-            built, reused = model_cache.get(path, raw, self.model, self.boundary)
-            low, high = built.data_range
-            # Mid-range unless a script gave only the iso-value; afterwards the redo
-            # panel shows the value used, editable (a new invocation starts over).
-            given = self.properties.is_property_set("iso") and not self.properties.is_property_set("mid_range")
-            if self.mid_range and not given:
-                self.iso = 0.5 * (low + high)
-            self.mid_range = False
-            with ProgressForwarder(context.window_manager) as progress:
+        # One progress indicator for the extraction and Blender's mesh, which
+        # takes longer for large surfaces (docs/blender.md, "Large meshes").
+        with ProgressForwarder(context.window_manager) as progress:
+            try:
+                built, reused = model_cache.get(path, raw, self.model, self.boundary)
+                low, high = built.data_range
+                # Mid-range unless a script gave only the iso-value; afterwards the redo
+                # panel shows the value used, editable (a new invocation starts over).
+                given = self.properties.is_property_set("iso") and not self.properties.is_property_set("mid_range")
+                if self.mid_range and not given:
+                    self.iso = 0.5 * (low + high)
+                self.mid_range = False
                 surface = surfvol.isosurface(built.model, self.iso, close_boundary=self.close_boundary,
                                              kuhn=self.model == 'SUPER_SPLINE' and self.tetrahedra == 'KUHN',
-                                             progress=progress)
-        except surfvol.Error as error:
-            self.report({'ERROR'}, f"surfvol: iso-surface of {os.path.basename(path)!r} failed: {error}")
-            return {'CANCELLED'}
+                                             progress=progress.scaled(0.0, EXTRACTION_SHARE))
+            except surfvol.Error as error:
+                self.report({'ERROR'}, f"surfvol: iso-surface of {os.path.basename(path)!r} failed: {error}")
+                return {'CANCELLED'}
 
-        name = f"{bpy.path.display_name_from_filepath(path)} iso {self.iso:.4g}"
-        # The extractors' meshes are valid by construction (watertight and manifold: tests), so Blender's
-        # Mesh.validate, the slowest step after the normals, is left out.
-        exact = self.normals == 'EXACT'
-        mesh_start = time.perf_counter()
-        mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles,
-                                         surface.normals if exact else None, validate=False)
-        if not exact:
-            mesh_io.set_smooth(mesh)
-            mesh_io.write_attributes(mesh, 'POINT', {NORMAL_ATTRIBUTE: ('FLOAT_VECTOR', surface.normals)})
+            name = f"{bpy.path.display_name_from_filepath(path)} iso {self.iso:.4g}"
+            # The extractors' meshes are valid by construction (watertight and manifold: tests), so Blender's
+            # Mesh.validate, the slowest step after the normals, is left out.
+            exact = self.normals == 'EXACT'
+            mesh_start = time.perf_counter()
+            mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles,
+                                             surface.normals if exact else None, validate=False,
+                                             progress=progress.scaled(EXTRACTION_SHARE, 1.0))
+            if not exact:
+                mesh_io.set_smooth(mesh)
+                mesh_io.write_attributes(mesh, 'POINT', {NORMAL_ATTRIBUTE: ('FLOAT_VECTOR', surface.normals)})
         mesh_seconds = time.perf_counter() - mesh_start
         obj = bpy.data.objects.new(name, mesh)
         # The core's coordinates are world coordinates (origin + index * spacing): no object transform.

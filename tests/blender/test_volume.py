@@ -146,6 +146,11 @@ def test_a_mesh_without_validation_drops_repeated_corners_and_rejects_bad_indice
         mesh_io.new_triangle_mesh("t", vertices, [[0, 1, 4]], validate=False)
     with pytest.raises(ValueError, match="not all vertices"):
         mesh_io.new_triangle_mesh("t", vertices, [[0, 1, -1]])
+    # Progress after each of Blender's steps, rising to 1.
+    seen = []
+    mesh_io.new_triangle_mesh("t", vertices, [[0, 1, 2]], np.tile([0.0, 0.0, 1.0], (4, 1)), validate=False,
+                              progress=seen.append)
+    assert len(seen) >= 3 and seen == sorted(seen) and seen[-1] == 1.0, seen
 
 
 def test_default_iso_is_the_mid_range_and_other_models_run(addon, sphere_nrrd):
