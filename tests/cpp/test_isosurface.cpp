@@ -107,77 +107,75 @@ double enclosed_volume(const IsosurfaceMesh& m) {
 
 }  // namespace
 
-TEST(Isosurface, SphereIsExactAndClosed) {
-  // s of f = -|x|^2 is f - 3h^2/4 (Theorem 8.3), so the iso-surface
-  // s = -(R^2 + 3h^2/4) is the sphere |x| = R, and every crossing, an exact
-  // root, lies on it.
-  const double h = 0.0625, R = 0.7;
-  const Volume v = sample({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
-                          [](double x, double y, double z) { return -(x * x + y * y + z * z); });
-  const SuperSpline s(v, {VolumeBoundary::Interior});
+namespace {
+
+// s of f = -|x|^2 is f - 3h^2/4 (Theorem 8.3), so the iso-surface
+// s = -(R^2 + 3h^2/4) of this spline is the sphere |x| = R = 0.7.
+constexpr double kSphereH = 0.0625, kSphereRadius = 0.7;
+SuperSpline sphere_spline() {
+  const double h = kSphereH;
+  return SuperSpline(sample({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
+                            [](double x, double y, double z) { return -(x * x + y * y + z * z); }),
+                     {VolumeBoundary::Interior});
+}
+IsosurfaceOptions sphere_options() {
   IsosurfaceOptions o;
-  o.iso = -(R * R + 0.75 * h * h);
-  const IsosurfaceMesh m = isosurface(s, o);
+  o.iso = -(kSphereRadius * kSphereRadius + 0.75 * kSphereH * kSphereH);
+  return o;
+}
+
+// m is that sphere: vertices on it and normals radial (-∇s / |∇s| points
+// outwards) to the tolerances, closed with χ = 2, oriented outwards,
+// enclosing less than the ball (an inscribed polyhedron) but more than
+// volume_fraction of it.
+void expect_sphere(const IsosurfaceMesh& m, double radius_tolerance, double normal_tolerance,
+                   double volume_fraction) {
   ASSERT_GT(m.triangles.size(), 3000u);
+  const double R = kSphereRadius;
   double worst_radius = 0, worst_normal = 0;
   for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
     const Vec3 p = vertex(m, int32_t(i));
     const double r = std::hypot(p[0], p[1], p[2]);
     worst_radius = std::max(worst_radius, std::abs(r - R));
-    // -∇s / |∇s| is the outward radial direction.
     worst_normal = std::max(worst_normal, std::hypot(m.normals[3 * i] - p[0] / r, m.normals[3 * i + 1] - p[1] / r,
                                                      m.normals[3 * i + 2] - p[2] / r));
   }
-  EXPECT_LT(worst_radius, 1e-12);
-  EXPECT_LT(worst_normal, 1e-9);
+  EXPECT_LT(worst_radius, radius_tolerance);
+  EXPECT_LT(worst_normal, normal_tolerance);
   const Topology t = topology(m);
   EXPECT_TRUE(t.closed_manifold()) << t.boundary_edges << " boundary, " << t.overused_edges << " overused, "
                                    << t.misoriented_edges << " misoriented edges, " << t.non_manifold_vertices
                                    << " non-manifold vertices";
   EXPECT_EQ(t.euler(), 2);
-  // Outward orientation: positive enclosed volume, close to the ball's (the
-  // inscribed polyhedron loses O(h^2)).
   const double ball = 4.0 / 3.0 * M_PI * R * R * R, vol = enclosed_volume(m);
-  EXPECT_GT(vol, 0.98 * ball);
+  EXPECT_GT(vol, volume_fraction * ball);
   EXPECT_LT(vol, ball);
+}
+
+}  // namespace
+
+TEST(Isosurface, SphereIsExactAndClosed) {
+  // Every crossing, an exact root, lies on the sphere.
+  const IsosurfaceMesh m = isosurface(sphere_spline(), sphere_options());
+  expect_sphere(m, 1e-12, 1e-9, 0.98);  // the inscribed polyhedron loses O(h^2)
   EXPECT_EQ(m.cap_triangles, 0u);
   EXPECT_LT(m.active_cubes, 34u * 34u * 34u / 2);  // the min-max structure skipped most cubes
 }
 
 TEST(Isosurface, KuhnMeshOfTheSplineIsOnItsSurfaceWithFewerTriangles) {
-  // The sphere of SphereIsExactAndClosed, meshed on the Kuhn split of the cubes.
-  const double h = 0.0625, R = 0.7;
-  const Volume v = sample({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
-                          [](double x, double y, double z) { return -(x * x + y * y + z * z); });
-  const SuperSpline s(v, {VolumeBoundary::Interior});
-  IsosurfaceOptions o;
-  o.iso = -(R * R + 0.75 * h * h);
+  // The same sphere, meshed on the Kuhn split of the cubes.
+  const SuperSpline s = sphere_spline();
+  IsosurfaceOptions o = sphere_options();
   const IsosurfaceMesh delta = isosurface(s, o), m = isosurface_kuhn(s, o);
-  ASSERT_GT(m.triangles.size(), 3000u);
   EXPECT_LT(double(m.triangles.size()), 0.5 * double(delta.triangles.size()));
-  double worst_radius = 0, worst_normal = 0;
-  for (std::size_t i = 0; i < m.positions.size() / 3; ++i) {
-    const Vec3 p = vertex(m, int32_t(i));
-    const double r = std::hypot(p[0], p[1], p[2]);
-    worst_radius = std::max(worst_radius, std::abs(r - R));
-    worst_normal = std::max(worst_normal, std::hypot(m.normals[3 * i] - p[0] / r, m.normals[3 * i + 1] - p[1] / r,
-                                                     m.normals[3 * i + 2] - p[2] / r));
-  }
-  EXPECT_LT(worst_radius, 1e-10);  // roots of s itself, which is exact here (Theorem 8.3)
-  EXPECT_LT(worst_normal, 1e-8);
-  const Topology t = topology(m);
-  EXPECT_TRUE(t.closed_manifold()) << t.boundary_edges << " boundary, " << t.overused_edges << " overused, "
-                                   << t.misoriented_edges << " misoriented edges, " << t.non_manifold_vertices
-                                   << " non-manifold vertices";
-  EXPECT_EQ(t.euler(), 2);
-  const double ball = 4.0 / 3.0 * M_PI * R * R * R, vol = enclosed_volume(m);
-  EXPECT_GT(vol, 0.97 * ball);  // larger chords than on Δ, still inscribed
-  EXPECT_LT(vol, ball);
+  // Roots of s itself by regula falsi; larger chords than on Δ, still inscribed.
+  expect_sphere(m, 1e-10, 1e-8, 0.97);
   o.threads = 1;
   const IsosurfaceMesh serial = isosurface_kuhn(s, o);
   EXPECT_EQ(serial.triangles, m.triangles);
   EXPECT_EQ(serial.positions, m.positions);
   // Caps: a ball that leaves the domain through three faces is closed by them.
+  const double h = kSphereH;
   const SuperSpline corner(sample({12, 12, 12}, {h, h, h}, {0, 0, 0},
                                   [](double x, double y, double z) { return -(x * x + y * y + z * z); }),
                            {VolumeBoundary::Clamp});
