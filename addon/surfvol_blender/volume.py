@@ -357,8 +357,9 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
 
 
 def camera_view(scene, camera_object):
-    """(eye, target, up, vertical fov in degrees, width, height) of a perspective camera, as the ray caster's
-    camera: Blender's sensor fit and resolution percentage applied; lens shift is not supported."""
+    """(eye, target, up, vertical fov in degrees, width, height, shift) of a perspective camera, as the ray
+    caster's camera: Blender's sensor fit, resolution percentage and lens shift applied. Blender's shift is in
+    fractions of the fitted side of the image, the ray caster's in fractions of its height."""
     camera = camera_object.data
     scale = scene.render.resolution_percentage / 100
     width = max(1, int(scene.render.resolution_x * scale))
@@ -377,7 +378,9 @@ def camera_view(scene, camera_object):
     forward = matrix.to_3x3() @ Vector((0.0, 0.0, -1.0))
     up = matrix.to_3x3() @ Vector((0.0, 1.0, 0.0))
     target = eye + forward
-    return (tuple(eye), tuple(target), tuple(up), math.degrees(2 * math.atan(tan_y)), width, height)
+    side = aspect if fit == 'HORIZONTAL' else 1.0  # the fitted side over the height, in the image plane
+    shift = (camera.shift_x * side, camera.shift_y * side)
+    return (tuple(eye), tuple(target), tuple(up), math.degrees(2 * math.atan(tan_y)), width, height, shift)
 
 
 class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
@@ -464,12 +467,12 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         except ValueError as error:
             self.report({'ERROR'}, f"surfvol: {error}")
             return {'CANCELLED'}
-        eye, target, up, fov, width, height = camera_view(context.scene, context.scene.camera)
+        eye, target, up, fov, width, height, shift = camera_view(context.scene, context.scene.camera)
         try:
             built, reused = model_cache.get(path, raw, model_name, boundary)
             with ProgressForwarder(context.window_manager) as progress:
                 result = built.render(iso, eye=eye, target=target, up=up, fov=fov, width=width, height=height,
-                                       colour=tuple(self.colour), background=tuple(self.background),
+                                       shift=shift, colour=tuple(self.colour), background=tuple(self.background),
                                        progress=progress)
             if self.png_path:
                 result.save_png(bpy.path.abspath(self.png_path))

@@ -72,25 +72,33 @@ void Args::finish() const {
   throw UsageError(!a.empty() && a[0] == '-' ? "unknown option '" + a + "'" : "unexpected argument '" + a + "'");
 }
 
-std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option) {
+std::optional<std::vector<double>> numbers_option(Args& args, const std::string& option, std::size_t count) {
   const auto v = args.value(option);
   if (!v) return std::nullopt;
-  std::array<double, 3> out{};
+  const std::string expected = count == 2 ? "two numbers x,y" : "three numbers x,y,z";
+  std::vector<double> out(count);
   std::size_t at = 0;
-  for (int a = 0; a < 3; ++a) {
+  for (std::size_t a = 0; a < count; ++a) {
     const std::size_t comma = v->find(',', at);
     const std::string part = v->substr(at, comma == std::string::npos ? std::string::npos : comma - at);
     try {
       std::size_t used = 0;
-      out[std::size_t(a)] = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(out[std::size_t(a)])) throw std::invalid_argument(part);
+      out[a] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(out[a])) throw std::invalid_argument(part);
     } catch (const std::exception&) {
-      throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
+      throw UsageError(option + " must be " + expected + ", got '" + *v + "'");
     }
-    if ((a < 2) != (comma != std::string::npos)) throw UsageError(option + " must be three numbers x,y,z, got '" + *v + "'");
+    if ((a + 1 < count) != (comma != std::string::npos))
+      throw UsageError(option + " must be " + expected + ", got '" + *v + "'");
     at = comma + 1;
   }
   return out;
+}
+
+std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option) {
+  const auto v = numbers_option(args, option, 3);
+  if (!v) return std::nullopt;
+  return std::array<double, 3>{(*v)[0], (*v)[1], (*v)[2]};
 }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }

@@ -42,7 +42,9 @@ class Args {
   std::vector<std::string> args_;
 };
 
-// Three numbers "x,y,z" (e.g. --eye); UsageError naming the option otherwise.
+// `count` (2 or 3) numbers "x,y[,z]" (e.g. --shift); UsageError naming the option otherwise.
+std::optional<std::vector<double>> numbers_option(Args& args, const std::string& option, std::size_t count);
+// Three numbers "x,y,z" (e.g. --eye).
 std::optional<std::array<double, 3>> vec3_option(Args& args, const std::string& option);
 
 double seconds_since(Clock::time_point t0);

@@ -164,6 +164,7 @@ int run_volume_render(Args args) {
   const auto target = vec3_option(args, "--target");
   if (const auto up = vec3_option(args, "--up")) options.camera.up = *up;
   if (const auto fov = args.number("--fov")) options.camera.fov_y_degrees = *fov;
+  if (const auto shift = numbers_option(args, "--shift", 2)) options.camera.shift = {(*shift)[0], (*shift)[1]};
   if (const auto size = args.value("--size")) {
     const std::size_t x = size->find('x');
     try {
@@ -224,6 +225,7 @@ int run_volume_render(Args args) {
                 {"target", {c.target[0], c.target[1], c.target[2]}},
                 {"up", {c.up[0], c.up[1], c.up[2]}},
                 {"fov", c.fov_y_degrees},
+                {"shift", {c.shift[0], c.shift[1]}},
                 {"width", c.width},
                 {"height", c.height}}},
               {"hits", image.hits},

@@ -79,8 +79,9 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
   c.def(
        "render",
        [](const Caster& rc, double iso, const py::object& eye, const py::object& target, const py::object& up,
-          double fov, int width, int height, const py::object& colour, const py::object& background,
-          bool skip_empty_space, int threads, const py::object& progress, const py::object& out) -> py::object {
+          double fov, int width, int height, const py::object& shift, const py::object& colour,
+          const py::object& background, bool skip_empty_space, int threads, const py::object& progress,
+          const py::object& out) -> py::object {
          if (threads < 0) throw InvalidInput("threads must be >= 0 (0: all cores)");
          RaycastOptions o;
          o.iso = iso;
@@ -90,6 +91,9 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
          o.camera.fov_y_degrees = fov;
          o.camera.width = width;
          o.camera.height = height;
+         const auto shift_xy = shift.cast<std::vector<double>>();
+         if (shift_xy.size() != 2) throw InvalidInput("shift must be (x, y)");
+         o.camera.shift = {shift_xy[0], shift_xy[1]};
          o.shading.colour = as_vec3(colour, "colour");
          o.shading.background = as_vec3(background, "background");
          o.skip_empty_space = skip_empty_space;
@@ -109,10 +113,11 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
        },
        py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
        py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,
-       py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
+       py::arg("shift") = py::make_tuple(0.0, 0.0), py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
        py::arg("skip_empty_space") = true, py::arg("threads") = 0, py::arg("progress") = py::none(),
        py::arg("out") = py::none(),
-       "Renders s = iso with a perspective camera (vertical fov in degrees) and a Phong headlight. With out (a\n"
+       "Renders s = iso with a perspective camera (vertical fov in degrees; shift: lens shift, the image window\n"
+       "moved right and up by these fractions of its height) and a Phong headlight. With out (a\n"
        "RaycastResult of the same size) it renders into out's arrays and returns out: no new memory to touch.")
       .def(
           "cast",

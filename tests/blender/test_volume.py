@@ -249,6 +249,28 @@ def test_raycast_of_the_active_isosurface_into_an_image(addon, sphere_nrrd):
     assert tuple(bpy.data.images["surfvol Ray Cast"].size) == (160, 120)
 
 
+@pytest.mark.parametrize("size, fit", [((160, 120), 'AUTO'), ((96, 128), 'AUTO'), ((96, 128), 'HORIZONTAL')])
+def test_raycast_follows_the_camera_lens_shift(addon, sphere_nrrd, size, fit):
+    """The sphere's centre lands where Blender's own projection (world_to_camera_view) puts it."""
+    from bpy_extras.object_utils import world_to_camera_view
+    isosurface(filepath=str(sphere_nrrd), iso=RADIUS)
+    camera = add_camera(location=(4.4, -6.0, 3.2))  # far: the sphere is small, its centroid near the centre's image
+    camera.data.sensor_fit = fit
+    camera.data.shift_x, camera.data.shift_y = 0.2, -0.15
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+    assert bpy.ops.surfvol.volume_raycast(source='OBJECT') == {'FINISHED'}
+    hit = image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3].sum(axis=2) > 0
+    rows, columns = np.nonzero(hit)  # rows from the bottom, as Blender stores images
+    assert len(rows) > 30
+    expected = world_to_camera_view(scene, camera, Vector(CENTRE.tolist()))
+    assert abs(columns.mean() + 0.5 - expected.x * size[0]) < 1.5, (columns.mean(), expected.x * size[0])
+    assert abs(rows.mean() + 0.5 - expected.y * size[1]) < 1.5, (rows.mean(), expected.y * size[1])
+    # Without the shift the sphere is in the middle: the shift moved it.
+    assert abs(expected.x - 0.5) > 0.1
+
+
 def cli_path():
     """The CLI of this system's build: build/host on Debian 12, build/trixie in the Debian 13 chroot."""
     version = platform.freedesktop_os_release().get("VERSION_ID")
@@ -279,8 +301,8 @@ def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_pat
     png = tmp_path / "operator.png"
     assert bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd), iso=RADIUS, model=model,
                                           png_path=str(png)) == {'FINISHED'}
-    eye, target, up, fov, width, height = addon.package.volume.camera_view(scene, camera)
-    assert (width, height) == (96, 128)
+    eye, target, up, fov, width, height, shift = addon.package.volume.camera_view(scene, camera)
+    assert (width, height) == (96, 128) and shift == (0, 0)
     # The vertical field of view agrees with Blender's own camera frame (portrait: sensor fits the height).
     frame = camera.data.view_frame(scene=scene)
     assert fov == pytest.approx(math.degrees(2 * math.atan(max(v.y for v in frame) / -frame[0].z)), rel=1e-6)

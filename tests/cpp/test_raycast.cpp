@@ -58,7 +58,8 @@ Vec3 pixel_ray(const Camera& cam, int x, int y) {
   const Vec3 r = unit(cross(f, cam.up));
   const Vec3 u = cross(r, f);
   const double th = std::tan(0.5 * cam.fov_y_degrees * M_PI / 180), aspect = double(cam.width) / cam.height;
-  const double px = (2 * (x + 0.5) / cam.width - 1) * th * aspect, py = (1 - 2 * (y + 0.5) / cam.height) * th;
+  const double px = (2 * (x + 0.5) / cam.width - 1) * th * aspect + 2 * th * cam.shift[0],
+               py = (1 - 2 * (y + 0.5) / cam.height) * th + 2 * th * cam.shift[1];
   return unit({f[0] + px * r[0] + py * u[0], f[1] + px * r[1] + py * u[1], f[2] + px * r[2] + py * u[2]});
 }
 
@@ -172,21 +173,32 @@ TEST(Raycast, RenderedSphere) {
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(a.depth, b.depth);
   ASSERT_EQ(a.rgb.size(), std::size_t(3 * W * H));
-  // Per pixel against the analytic sphere.
-  std::size_t expected_hits = 0;
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const Vec3 d = pixel_ray(o.camera, x, y);
-      double tn, tf, disc;
-      const bool hit = sphere_hits(o.camera.eye, d, sc.R, tn, tf, disc);
-      const std::size_t p = std::size_t(y) * W + std::size_t(x);
-      expected_hits += hit;
-      if (hit && disc < 1e-6) continue;
-      EXPECT_EQ(std::isfinite(a.depth[p]), hit) << "pixel " << x << ", " << y;
-      if (hit) EXPECT_NEAR(a.depth[p], tn, 1e-5);
-      if (!hit) EXPECT_EQ(a.rgb[3 * p], 0.0f);  // background
-    }
-  EXPECT_EQ(a.hits, expected_hits);
+  // Per pixel against the analytic sphere, without and with a lens shift
+  // (the image window moved right by 0.13 and down by 0.07 of its height).
+  auto expect_analytic = [&](const RaycastImage& img) {
+    std::size_t expected_hits = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const Vec3 d = pixel_ray(o.camera, x, y);
+        double tn, tf, disc;
+        const bool hit = sphere_hits(o.camera.eye, d, sc.R, tn, tf, disc);
+        const std::size_t p = std::size_t(y) * W + std::size_t(x);
+        expected_hits += hit;
+        if (hit && disc < 1e-6) continue;
+        EXPECT_EQ(std::isfinite(img.depth[p]), hit) << "pixel " << x << ", " << y;
+        if (hit) EXPECT_NEAR(img.depth[p], tn, 1e-5);
+        if (!hit) EXPECT_EQ(img.rgb[3 * p], 0.0f);  // background
+      }
+    EXPECT_EQ(img.hits, expected_hits);
+  };
+  expect_analytic(a);
+  o.camera.shift = {0.13, -0.07};
+  const RaycastImage shifted = caster.render(o);
+  expect_analytic(shifted);
+  EXPECT_NE(shifted.hits, a.hits);
+  o.camera.shift = {NAN, 0};
+  EXPECT_THROW(caster.render(o), InvalidInput);
+  o.camera.shift = {0, 0};
   // Headlight shading: the pixel facing the eye is the brightest.
   float brightest = 0;
   for (std::size_t p = 0; p < std::size_t(W * H); ++p) brightest = std::max(brightest, a.rgb[3 * p]);

@@ -325,6 +325,24 @@ def test_cli_volume_render(cli, volumes, tmp_path):
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--model",
                         "freudenthal"], capture_output=True, text=True)
     assert p.returncode == 2 and "no ray caster" in p.stderr
+    # A lens shift: the same image as the module's with that shift, and a different one from no shift.
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64x48",
+                        "-o", str(out), "--json", "--fov", "30", "--shift", "0.2,-0.1"], capture_output=True,
+                       text=True, check=True)
+    report = json.loads(p.stdout)
+    assert report["camera"]["shift"] == [0.2, -0.1]
+    c = report["camera"]
+    shifted = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48,
+                        shift=(0.2, -0.1))
+    shifted.save_png(str(tmp_path / "shifted.png"))
+    np.testing.assert_array_equal(read_png(out), read_png(tmp_path / "shifted.png"))
+    plain = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
+    assert not np.array_equal(shifted.depth, plain.depth)
+    p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--shift", "0.2"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "--shift must be two numbers x,y" in p.stderr
+    with pytest.raises(ValueError, match="shift must be"):
+        rc.render(0.05, eye=c["eye"], target=c["target"], shift=(1, 2, 3))
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64"],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "WxH" in p.stderr

@@ -31,6 +31,10 @@ struct Camera {
   Vec3 eye{0, 0, 5}, target{0, 0, 0}, up{0, 1, 0};
   double fov_y_degrees = 40;  // vertical field of view
   int width = 512, height = 512;
+  // Lens shift: the image window moved right and up in its plane by these
+  // fractions of its height (the view direction stays; as Blender's camera
+  // shift, which is in fractions of the fitted side).
+  std::array<double, 2> shift{0, 0};
 };
 
 // Phong shading with a headlight (light at the eye), two-sided.

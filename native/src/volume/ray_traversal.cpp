@@ -106,6 +106,7 @@ void render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3
   if (cam.width < 1 || cam.height < 1) throw InvalidInput("camera width and height must be >= 1");
   if (!(cam.fov_y_degrees > 0 && cam.fov_y_degrees < 180))
     throw InvalidInput("camera fov_y_degrees must be in (0, 180)");
+  if (!std::isfinite(cam.shift[0]) || !std::isfinite(cam.shift[1])) throw InvalidInput("camera shift must be finite");
   if (!std::isfinite(o.iso)) throw InvalidInput("iso-value must be finite");
   const Vec3 view{cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1], cam.target[2] - cam.eye[2]};
   if (!(std::hypot(view[0], view[1], view[2]) > 0)) throw InvalidInput("camera eye and target must differ");
@@ -115,6 +116,7 @@ void render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3
     throw InvalidInput("camera up must not be parallel to the view");
   const Vec3 right = normalized(side), up = cross(right, forward);
   const double tan_half = std::tan(0.5 * cam.fov_y_degrees * M_PI / 180), aspect = double(cam.width) / cam.height;
+  const double shift_x = 2 * tan_half * cam.shift[0], shift_y = 2 * tan_half * cam.shift[1];  // in the view plane
 
   img.width = cam.width;
   img.height = cam.height;
@@ -143,8 +145,8 @@ void render_image(const RaycastOptions& o, const std::function<RayHit(const Vec3
           const int x0 = tx * 8, y0 = ty * 8;
           for (int y = y0; y < std::min(y0 + 8, cam.height); ++y)
             for (int x = x0; x < std::min(x0 + 8, cam.width); ++x) {
-              const double px = (2 * (x + 0.5) / cam.width - 1) * tan_half * aspect;
-              const double py = (1 - 2 * (y + 0.5) / cam.height) * tan_half;
+              const double px = (2 * (x + 0.5) / cam.width - 1) * tan_half * aspect + shift_x;
+              const double py = (1 - 2 * (y + 0.5) / cam.height) * tan_half + shift_y;
               const Vec3 dir =
                   normalized({forward[0] + px * right[0] + py * up[0], forward[1] + px * right[1] + py * up[1],
                               forward[2] + px * right[2] + py * up[2]});
