@@ -215,7 +215,8 @@ Volume(values, spacing=(1, 1, 1), origin=(0, 0, 0)) with values of shape
       py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0), py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
       py::arg("byte_order") = "little", py::arg("header_bytes") = 0,
       "Reads a headerless raw volume: dims (nx, ny, nz), dtype 'uint8', 'int16', 'float32', ...");
-  m.def("write_nrrd", &write_nrrd, py::arg("path"), py::arg("volume"), "Writes a float32 NRRD0004 file.");
+  m.def("write_nrrd", &write_nrrd, py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("gzip") = false,
+        "Writes a float32 NRRD0004 file; gzip=True compresses the samples (encoding: gzip).");
 
   py::class_<SuperSpline>(m, "SuperSpline", R"(Quadratic super spline reconstruction of a volume (thesis 8.3).
 

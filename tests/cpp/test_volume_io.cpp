@@ -146,6 +146,18 @@ TEST(VolumeIO, NrrdRoundTrip) {
   EXPECT_EQ(w.spacing, v.spacing);
   EXPECT_EQ(w.origin, v.origin);
   EXPECT_EQ(w.values, v.values);
+  // Compressed: the same volume back, in fewer bytes for smooth data.
+  const Volume smooth = read_nrrd((kVolumes / "hydrogen.nrrd").string());
+  write_nrrd(tmp.file("raw.nrrd"), smooth);
+  write_nrrd(tmp.file("gz.nrrd"), smooth, true);
+  EXPECT_LT(fs::file_size(tmp.file("gz.nrrd")), fs::file_size(tmp.file("raw.nrrd")) / 2);
+  const std::string head = read_bytes(tmp.file("gz.nrrd"));
+  EXPECT_NE(head.substr(0, nrrd_data_offset(head)).find("encoding: gzip\n"), std::string::npos);
+  const Volume back = read_nrrd(tmp.file("gz.nrrd"));
+  EXPECT_EQ(back.dims, smooth.dims);
+  EXPECT_EQ(back.values, smooth.values);
+  write_nrrd(tmp.file("small.nrrd"), v, true);
+  EXPECT_EQ(read_nrrd(tmp.file("small.nrrd")).values, v.values);
 }
 
 TEST(VolumeIO, NrrdDetachedAsciiBigEndianAndSkips) {

@@ -45,6 +45,12 @@ def test_volume_arrays_and_files(tmp_path):
     surfvol.write_nrrd(str(tmp_path / "v.nrrd"), v)
     w = surfvol.read_volume(str(tmp_path / "v.nrrd"))
     np.testing.assert_array_equal(w.values, a)
+    surfvol.write_nrrd(str(tmp_path / "z.nrrd"), v, gzip=True)
+    packed = (tmp_path / "z.nrrd").read_bytes()
+    at = packed.index(b"\n\n") + 2
+    assert b"encoding: gzip" in packed[:at]
+    np.testing.assert_array_equal(np.frombuffer(gzip.decompress(packed[at:]), "<f4").reshape(a.shape), a)
+    np.testing.assert_array_equal(surfvol.read_volume(str(tmp_path / "z.nrrd")).values, a)
     assert w.spacing == (0.5, 1, 2) and w.origin == (1, 2, 3)
     a.astype(">i2").tofile(tmp_path / "v.raw")
     r = surfvol.read_raw(str(tmp_path / "v.raw"), (5, 4, 3), "int16", byte_order="big", spacing=(1, 1, 4))

@@ -111,8 +111,9 @@ Volume read_vtk(const std::string& path);
 // Raw files need a RawLayout (read_raw).
 Volume read_volume(const std::string& path);
 
-// Writes a single-file NRRD0004: float32, raw, little endian, diagonal
-// space directions from the spacing, space origin.
-void write_nrrd(const std::string& path, const Volume& volume);
+// Writes a single-file NRRD0004: float32, little endian, diagonal space
+// directions from the spacing, space origin; the samples raw, or with gzip
+// compressed by zlib (encoding: gzip, which teem and 3D Slicer read too).
+void write_nrrd(const std::string& path, const Volume& volume, bool gzip = false);
 
 }  // namespace surfvol
