@@ -177,13 +177,16 @@ def show_color_attribute(mesh, name):
     colors.render_color_index = colors.find(name)
 
 
-def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True, progress=None):
+def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True, progress=None,
+                      normals_attribute=None):
     """A new mesh datablock of triangles from (n, 3) vertices and (m, 3) indices.
 
     With `normals` ((n, 3) unit vectors, zero for "no opinion") the faces are
     smooth and the normals are stored as custom split normals, one per vertex;
     Blender < 4.1 shows custom normals only with Auto Smooth on, 4.1+ has no
-    Auto Smooth and always does.
+    Auto Smooth and always does. With `normals_attribute` (a name) they go to
+    that point attribute instead, and Blender shades with its own smooth
+    normals, which is much faster for millions of triangles.
 
     Indices outside the vertices are a ValueError. `validate` runs Blender's
     Mesh.validate (which removes degenerate and duplicate faces, among other
@@ -224,14 +227,13 @@ def new_triangle_mesh(name, vertices, triangles, normals=None, validate=True, pr
         mesh.validate(clean_customdata=False)  # before the normals, which it would not keep
     report(0.45)
     if normals is not None and len(triangles):
-        set_smooth(mesh)
-        if hasattr(mesh, "use_auto_smooth"):  # Blender < 4.1
-            mesh.use_auto_smooth = True
-        mesh.normals_split_custom_set_from_vertices(np.ascontiguousarray(normals, dtype=np.float32).reshape(-1, 3))
+        mesh.polygons.foreach_set("use_smooth", np.ones(len(triangles), dtype=bool))
+        normals = np.ascontiguousarray(normals, dtype=np.float32).reshape(-1, 3)
+        if normals_attribute:
+            write_attributes(mesh, 'POINT', {normals_attribute: ('FLOAT_VECTOR', normals)})
+        else:
+            if hasattr(mesh, "use_auto_smooth"):  # Blender < 4.1
+                mesh.use_auto_smooth = True
+            mesh.normals_split_custom_set_from_vertices(normals)
     report(1.0)
     return mesh
-
-
-def set_smooth(mesh):
-    """Smooth shading on every face."""
-    mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), dtype=bool))

@@ -134,8 +134,8 @@ class ModelCache:
     Marschner-Lobb 256^3, 0.6-0.9 s against 0.03 s per 512 x 512 frame (docs/blender.md). Trying camera angles
     or iso-values repeats the same file, so one entry is kept, keyed by the file's real path, modification time
     and size, its raw layout, the model and the boundary mode. It holds the model, its min-max structure and
-    the last image (about 200 MB for a 256^3 volume) until another file or model replaces it, a .blend file is loaded, or the
-    add-on is disabled."""
+    the last image (about 200 MB for a 256^3 volume) until another file or model replaces it, a .blend file is
+    loaded, or the add-on is disabled."""
 
     def __init__(self):
         self.key = None
@@ -318,12 +318,9 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
             # Mesh.validate, the slowest step after the normals, is left out.
             exact = self.normals == 'EXACT'
             mesh_start = time.perf_counter()
-            mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles,
-                                             surface.normals if exact else None, validate=False,
-                                             progress=progress.scaled(EXTRACTION_SHARE, 1.0))
-            if not exact:
-                mesh_io.set_smooth(mesh)
-                mesh_io.write_attributes(mesh, 'POINT', {NORMAL_ATTRIBUTE: ('FLOAT_VECTOR', surface.normals)})
+            mesh = mesh_io.new_triangle_mesh(name, surface.vertices, surface.triangles, surface.normals,
+                                             validate=False, progress=progress.scaled(EXTRACTION_SHARE, 1.0),
+                                             normals_attribute=None if exact else NORMAL_ATTRIBUTE)
         mesh_seconds = time.perf_counter() - mesh_start
         obj = bpy.data.objects.new(name, mesh)
         # The core's coordinates are world coordinates (origin + index * spacing): no object transform.

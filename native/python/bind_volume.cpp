@@ -1,4 +1,7 @@
 // Bindings of the volume capability: surfvol/volume.h, super_spline.h, isosurface.h.
+#include <array>
+#include <string>
+
 #include "bind_common.h"
 #include "surfvol/errors.h"
 #include "surfvol/freudenthal_quadratic.h"
@@ -17,11 +20,18 @@ namespace {
 
 using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
-Vec3 as_vec3(const py::object& obj, const char* what) {
+// N numbers (a sequence or a 1-d array); InvalidInput naming `what` otherwise.
+template <std::size_t N>
+std::array<double, N> as_numbers(const py::object& obj, const char* what) {
   const Doubles a = Doubles::ensure(obj);
-  if (!a || a.ndim() != 1 || a.shape(0) != 3) throw InvalidInput(std::string(what) + " must be 3 numbers");
-  return {a.data()[0], a.data()[1], a.data()[2]};
+  if (!a || a.ndim() != 1 || a.shape(0) != py::ssize_t(N))
+    throw InvalidInput(std::string(what) + " must be " + std::to_string(N) + " numbers");
+  std::array<double, N> out;
+  for (std::size_t i = 0; i < N; ++i) out[i] = a.data()[i];
+  return out;
 }
+
+Vec3 as_vec3(const py::object& obj, const char* what) { return as_numbers<3>(obj, what); }
 
 py::tuple to_tuple(const Vec3& v) { return py::make_tuple(v[0], v[1], v[2]); }
 
@@ -91,9 +101,7 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
          o.camera.fov_y_degrees = fov;
          o.camera.width = width;
          o.camera.height = height;
-         const auto shift_xy = shift.cast<std::vector<double>>();
-         if (shift_xy.size() != 2) throw InvalidInput("shift must be (x, y)");
-         o.camera.shift = {shift_xy[0], shift_xy[1]};
+         o.camera.shift = as_numbers<2>(shift, "shift");
          o.shading.colour = as_vec3(colour, "colour");
          o.shading.background = as_vec3(background, "background");
          o.skip_empty_space = skip_empty_space;
@@ -113,7 +121,8 @@ void bind_raycaster_methods(py::class_<Caster>& c) {
        },
        py::arg("iso"), py::kw_only(), py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 0.0, 1.0),
        py::arg("fov") = 40.0, py::arg("width") = 512, py::arg("height") = 512,
-       py::arg("shift") = py::make_tuple(0.0, 0.0), py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55), py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
+       py::arg("shift") = py::make_tuple(0.0, 0.0), py::arg("colour") = py::make_tuple(0.9, 0.75, 0.55),
+       py::arg("background") = py::make_tuple(0.0, 0.0, 0.0),
        py::arg("skip_empty_space") = true, py::arg("threads") = 0, py::arg("progress") = py::none(),
        py::arg("out") = py::none(),
        "Renders s = iso with a perspective camera (vertical fov in degrees; shift: lens shift, the image window\n"

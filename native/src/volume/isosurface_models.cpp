@@ -223,10 +223,10 @@ class ModelIsosurface {
           },
           o_.progress, 0.0, 0.3);
     };
-    auto at_position = [&](int64_t n) { return model_value(m_, node_position(n)); };
     // The super spline's nodes are its cube corners, where s is a coefficient
     // (SuperSpline::corner_value): 8 samples per node instead of a cube's 65
     // coefficients.
+    bool filled = false;
     if constexpr (requires { m_.corner_value(0, 0, 0); }) {
       const auto cubes = m_.num_cubes();
       if (nodes_[0] == cubes[0] + 1 && nodes_[1] == cubes[1] + 1 && nodes_[2] == cubes[2] + 1) {
@@ -234,12 +234,10 @@ class ModelIsosurface {
           const std::array<int64_t, 3> index = node_indices(n);
           return m_.corner_value(int(index[0]), int(index[1]), int(index[2]));
         });
-      } else {
-        fill(at_position);
+        filled = true;
       }
-    } else {
-      fill(at_position);
     }
+    if (!filled) fill([&](int64_t n) { return model_value(m_, node_position(n)); });
     for (std::size_t n = 0; n < values_.size(); ++n) {
       if (!std::isfinite(values_[n]))
         throw Error("iso-surface: the model is not finite at grid node " + std::to_string(n));

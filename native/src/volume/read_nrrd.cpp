@@ -7,8 +7,6 @@
 // Encodings: raw, ascii, and gzip (zlib), the default of many writers (3D
 // Slicer, teem's unu). As teem does, "line skip" applies to the file and
 // "byte skip" to the decompressed data.
-#include <zlib.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -38,40 +36,6 @@ struct NrrdHeader {
   std::size_t data_offset = 0;  // attached data: first byte after the empty line
   bool attached = false;        // an empty line ended the header
 };
-
-// Up to `wanted` bytes of the gzip (or zlib) stream that starts at data[offset]:
-// fewer if the stream ends first. Corrupt data are a ParseError.
-detail::HugePageVector<unsigned char> gunzip(const detail::HugePageVector<unsigned char>& data, std::size_t offset,
-                                             std::size_t wanted, const std::string& path) {
-  // Deflate expands by at most 1032:1, so a header that asks for more than
-  // that cannot be satisfied: no need to allocate it.
-  const std::size_t capacity = std::min(wanted, (data.size() - offset) * 1032 + 64);
-  detail::HugePageVector<unsigned char> out(capacity);
-  z_stream z{};
-  if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error(path + ": zlib could not start");  // 32: gzip or zlib header
-  std::size_t in = offset, produced = 0;
-  int status = Z_OK;
-  // zlib counts in 32-bit units: feed and fill at most 1 GiB at a time.
-  constexpr std::size_t kStep = std::size_t(1) << 30;
-  while (status == Z_OK && produced < capacity) {
-    z.next_in = const_cast<unsigned char*>(data.data()) + in;  // zlib's API is not const-correct
-    z.avail_in = uInt(std::min(data.size() - in, kStep));
-    z.next_out = out.data() + produced;
-    z.avail_out = uInt(std::min(capacity - produced, kStep));
-    status = inflate(&z, Z_NO_FLUSH);
-    in = std::size_t(z.next_in - data.data());
-    produced = std::size_t(z.next_out - out.data());
-    if (status == Z_BUF_ERROR && in == data.size()) break;  // the input ended inside the stream
-    if (status == Z_BUF_ERROR) status = Z_OK;                // only a full 1 GiB step
-  }
-  const std::string message = z.msg ? z.msg : "";
-  inflateEnd(&z);
-  if (status == Z_DATA_ERROR || status == Z_MEM_ERROR || status == Z_STREAM_ERROR || status == Z_NEED_DICT)
-    throw ParseError(path + ": the gzip data are corrupt after " + std::to_string(produced) + " bytes" +
-                     (message.empty() ? "" : ": " + message));
-  out.resize(produced);
-  return out;
-}
 
 class HeaderError {
  public:
@@ -282,11 +246,12 @@ Volume read_nrrd(const std::string& path) {
   // The samples are allocated only once the data are known to hold them: a
   // header may ask for more than the machine has.
   const std::size_t data_bytes = n * sample_size;
+  if (h.byte_skip == -1 && h.encoding != Encoding::Raw)
+    throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
   if (h.encoding == Encoding::Gzip) {
-    if (h.byte_skip == -1) throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
     const std::size_t skip = std::size_t(h.byte_skip);
     const detail::HugePageVector<unsigned char> inflated =
-        gunzip(data, std::min(offset, data.size()), skip + data_bytes, data_path);
+        detail::gunzip(data, std::min(offset, data.size()), skip + data_bytes, data_path);
     if (inflated.size() < skip + data_bytes)
       throw ParseError(data_path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(h.type) +
                        " samples need " + std::to_string(skip + data_bytes) + " bytes after decompression" +
@@ -297,8 +262,6 @@ Volume read_nrrd(const std::string& path) {
     return v;
   }
   if (h.byte_skip == -1) {
-    if (h.encoding == Encoding::Ascii)
-      throw ParseError(path + ": 'byte skip: -1' is only allowed with raw encoding");
     if (data.size() < data_bytes)
       throw ParseError(data_path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(h.type) +
                        " samples need " + std::to_string(data_bytes) + " bytes, the file has " +

@@ -2,8 +2,6 @@
 // reader dispatch by file extension.
 #include "surfvol/volume.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -134,43 +132,6 @@ Volume read_volume(const std::string& path) {
                    "' (expected .nrrd, .nhdr or .vtk; raw files need dimensions and a sample type)");
 }
 
-namespace {
-
-// bytes as one gzip member, deflated by zlib at its default level.
-std::vector<unsigned char> gzip_bytes(const std::vector<unsigned char>& bytes, const std::string& path) {
-  z_stream z{};
-  if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-    throw Error(path + ": zlib could not start");
-  std::vector<unsigned char> out;
-  // zlib counts in 32-bit units: feed and drain at most 1 GiB at a time.
-  constexpr std::size_t kStep = std::size_t(1) << 30;
-  std::size_t in = 0;
-  int status = Z_OK;
-  while (status != Z_STREAM_END) {
-    const std::size_t chunk = std::min(bytes.size() - in, kStep);
-    z.next_in = const_cast<unsigned char*>(bytes.data()) + in;  // zlib's API is not const-correct
-    z.avail_in = uInt(chunk);
-    const int flush = in + chunk == bytes.size() ? Z_FINISH : Z_NO_FLUSH;
-    do {
-      const std::size_t before = out.size(), room = std::max<std::size_t>(1 << 16, chunk / 2);
-      out.resize(before + room);
-      z.next_out = out.data() + before;
-      z.avail_out = uInt(room);
-      status = deflate(&z, flush);
-      out.resize(before + room - z.avail_out);
-      if (status == Z_STREAM_ERROR) {
-        deflateEnd(&z);
-        throw Error(path + ": zlib failed while compressing");
-      }
-    } while (z.avail_out == 0 || (flush == Z_FINISH && status != Z_STREAM_END));
-    in += chunk - z.avail_in;
-  }
-  deflateEnd(&z);
-  return out;
-}
-
-}  // namespace
-
 void write_nrrd(const std::string& path, const Volume& v, bool gzip) {
   validate_volume(v, false);
   std::ofstream out(path, std::ios::binary);
@@ -191,7 +152,7 @@ void write_nrrd(const std::string& path, const Volume& v, bool gzip) {
     std::memcpy(&bits, &v.values[i], 4);
     for (int b = 0; b < 4; ++b) data[4 * i + std::size_t(b)] = static_cast<unsigned char>(bits >> (8 * b));
   }
-  if (gzip) data = gzip_bytes(data, path);
+  if (gzip) data = detail::gzip_bytes(data, path);
   out.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
   if (!out) throw ParseError(path + ": write failed");
 }

@@ -1,5 +1,7 @@
 #include "volume/volume_io_common.h"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -55,6 +57,69 @@ void decode_samples(const unsigned char* bytes, std::size_t count, VoxelType typ
     case VoxelType::Float32: return decode_as<float>(bytes, count, swap, out);
     case VoxelType::Float64: return decode_as<double>(bytes, count, swap, out);
   }
+}
+
+// zlib counts in 32-bit units: its streams are fed and drained at most 1 GiB at a time.
+constexpr std::size_t kZlibStep = std::size_t(1) << 30;
+
+std::vector<unsigned char> gzip_bytes(const std::vector<unsigned char>& bytes, const std::string& path) {
+  z_stream z{};
+  if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw Error(path + ": zlib could not start");
+  std::vector<unsigned char> out;
+  std::size_t in = 0;
+  int status = Z_OK;
+  while (status != Z_STREAM_END) {
+    const std::size_t chunk = std::min(bytes.size() - in, kZlibStep);
+    z.next_in = const_cast<unsigned char*>(bytes.data()) + in;  // zlib's API is not const-correct
+    z.avail_in = uInt(chunk);
+    const int flush = in + chunk == bytes.size() ? Z_FINISH : Z_NO_FLUSH;
+    do {
+      const std::size_t before = out.size(), room = std::max<std::size_t>(1 << 16, chunk / 2);
+      out.resize(before + room);
+      z.next_out = out.data() + before;
+      z.avail_out = uInt(room);
+      status = deflate(&z, flush);
+      out.resize(before + room - z.avail_out);
+      if (status == Z_STREAM_ERROR) {
+        deflateEnd(&z);
+        throw Error(path + ": zlib failed while compressing");
+      }
+    } while (z.avail_out == 0 || (flush == Z_FINISH && status != Z_STREAM_END));
+    in += chunk - z.avail_in;
+  }
+  deflateEnd(&z);
+  return out;
+}
+
+HugePageVector<unsigned char> gunzip(const HugePageVector<unsigned char>& data, std::size_t offset,
+                                     std::size_t wanted, const std::string& path) {
+  // Deflate expands by at most 1032:1, so a header that asks for more than
+  // that cannot be satisfied: no need to allocate it.
+  const std::size_t capacity = std::min(wanted, (data.size() - offset) * 1032 + 64);
+  HugePageVector<unsigned char> out(capacity);
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error(path + ": zlib could not start");  // 32: gzip or zlib header
+  std::size_t in = offset, produced = 0;
+  int status = Z_OK;
+  while (status == Z_OK && produced < capacity) {
+    z.next_in = const_cast<unsigned char*>(data.data()) + in;  // zlib's API is not const-correct
+    z.avail_in = uInt(std::min(data.size() - in, kZlibStep));
+    z.next_out = out.data() + produced;
+    z.avail_out = uInt(std::min(capacity - produced, kZlibStep));
+    status = inflate(&z, Z_NO_FLUSH);
+    in = std::size_t(z.next_in - data.data());
+    produced = std::size_t(z.next_out - out.data());
+    if (status == Z_BUF_ERROR && in == data.size()) break;  // the input ended inside the stream
+    if (status == Z_BUF_ERROR) status = Z_OK;                // only a full 1 GiB step
+  }
+  const std::string message = z.msg ? z.msg : "";
+  inflateEnd(&z);
+  if (status == Z_DATA_ERROR || status == Z_MEM_ERROR || status == Z_STREAM_ERROR || status == Z_NEED_DICT)
+    throw ParseError(path + ": the gzip data are corrupt after " + std::to_string(produced) + " bytes" +
+                     (message.empty() ? "" : ": " + message));
+  out.resize(produced);
+  return out;
 }
 
 std::size_t parse_ascii_samples(const HugePageVector<unsigned char>& bytes, std::size_t begin, std::size_t end,

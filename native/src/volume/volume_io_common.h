@@ -13,6 +13,14 @@ namespace surfvol::detail {
 // The whole file; ParseError "<path>: no such file" / "cannot read".
 HugePageVector<unsigned char> read_file_bytes(const std::string& path);
 
+// gzip (zlib) for NRRD's "encoding: gzip". gunzip: up to `wanted` bytes of
+// the gzip or zlib stream that starts at data[offset], fewer if the stream
+// ends first; corrupt data are a ParseError naming `path`. gzip_bytes: bytes
+// as one gzip member, deflated at zlib's default level.
+HugePageVector<unsigned char> gunzip(const HugePageVector<unsigned char>& data, std::size_t offset,
+                                     std::size_t wanted, const std::string& path);
+std::vector<unsigned char> gzip_bytes(const std::vector<unsigned char>& bytes, const std::string& path);
+
 // Converts `count` samples of `type` stored in `order` at `bytes` to floats.
 void decode_samples(const unsigned char* bytes, std::size_t count, VoxelType type, ByteOrder order, float* out);
 
