@@ -291,7 +291,12 @@ TEST(VolumeIO, NrrdErrorsNameFieldOrByte) {
            {"NRRD0004\n" + base + "\n1234", "data truncated"},
            {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3 4 5 6 seven 8\n",
             "sample 6 at byte"},
-           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3\n", "found 3"},
+           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3              \n", "found 3"},
+           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3\n",
+            "expected 8 numbers, but the 6 bytes of text from byte 64 hold at most 3"},
+           // Checked before the samples are allocated: 256 GB of floats would not fit.
+           {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4000 4000 4000\nencoding: ascii\n\n1 2 3\n",
+            "expected 64000000000 numbers"},
        }) {
     write_bytes(tmp.file("bad.nrrd"), c.header);
     m = parse_error_message([&] { read_nrrd(tmp.file("bad.nrrd")); });
@@ -375,6 +380,9 @@ TEST(VolumeIO, VtkStructuredPointsMatchesNrrd) {
             "SCALARS type 'bit' is not supported"},
            {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n",
             "truncated VTK header"},
+           {"# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 4000 4000 4000\n"
+            "POINT_DATA 64000000000\nSCALARS s float\n1 2 3\n",
+            "expected 64000000000 numbers, but the 6 bytes of text"},
            {"hello\n", "not a VTK legacy file"},
        }) {
     write_bytes(tmp.file("bad.vtk"), c.text);

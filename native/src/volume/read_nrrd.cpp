@@ -271,8 +271,7 @@ Volume read_nrrd(const std::string& path) {
     offset += std::size_t(h.byte_skip);
   }
   if (h.encoding == Encoding::Ascii) {
-    v.values.resize(n);
-    detail::parse_ascii_samples(data, std::min(offset, data.size()), data.size(), n, data_path, v.values.data());
+    detail::parse_ascii_samples(data, std::min(offset, data.size()), data.size(), n, data_path, v.values);
   } else {
     if (offset > data.size() || data.size() - offset < data_bytes)
       throw ParseError(data_path + ": data truncated: " + std::to_string(n) + " " + voxel_type_name(h.type) +

@@ -144,8 +144,7 @@ Volume read_vtk(const std::string& path) {
     v.values.resize(n);  // only now: the header's sizes may ask for more than the machine has
     detail::decode_samples(bytes.data() + pos, n, type, ByteOrder::Big, v.values.data());
   } else {
-    v.values.resize(n);
-    detail::parse_ascii_samples(bytes, pos, bytes.size(), n, path, v.values.data());
+    detail::parse_ascii_samples(bytes, pos, bytes.size(), n, path, v.values);
   }
   return v;
 }

@@ -123,7 +123,13 @@ HugePageVector<unsigned char> gunzip(const HugePageVector<unsigned char>& data, 
 }
 
 std::size_t parse_ascii_samples(const HugePageVector<unsigned char>& bytes, std::size_t begin, std::size_t end,
-                                std::size_t count, const std::string& where, float* out) {
+                                std::size_t count, const std::string& where, HugePageVector<float>& out) {
+  const std::size_t room = end > begin ? end - begin : 0, most = room / 2 + room % 2;
+  if (count > most)
+    throw ParseError(where + ": data truncated: expected " + std::to_string(count) + " numbers, but the " +
+                     std::to_string(room) + " bytes of text from byte " + std::to_string(begin) + " hold at most " +
+                     std::to_string(most));
+  out.resize(count);
   const char* base = reinterpret_cast<const char*>(bytes.data());
   std::size_t pos = begin;
   for (std::size_t n = 0; n < count; ++n) {

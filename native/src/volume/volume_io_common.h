@@ -25,11 +25,14 @@ std::vector<unsigned char> gzip_bytes(const std::vector<unsigned char>& bytes, c
 void decode_samples(const unsigned char* bytes, std::size_t count, VoxelType type, ByteOrder order, float* out);
 
 // Parses `count` whitespace-separated numbers from bytes[begin, end) into
-// out. ParseError (prefixed with `where`) names the byte offset of a bad
-// token, or says how many numbers were found when there are too few.
-// Returns the offset just after the last number read.
+// out, resized to `count` only once the text is long enough to hold them
+// (a character and a separator per number): a header that asks for more
+// samples than the file can hold is a ParseError, not an allocation of
+// memory the machine may not have. ParseError (prefixed with `where`) names
+// the byte offset of a bad token, or says how many numbers were found when
+// there are too few. Returns the offset just after the last number read.
 std::size_t parse_ascii_samples(const HugePageVector<unsigned char>& bytes, std::size_t begin, std::size_t end,
-                                std::size_t count, const std::string& where, float* out);
+                                std::size_t count, const std::string& where, HugePageVector<float>& out);
 
 // Whitespace-separated tokens of a header line.
 std::vector<std::string_view> split_words(std::string_view line);
