@@ -21,6 +21,15 @@ find_package(OpenMesh REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)  # gzip-encoded NRRD volumes
+# OpenVDB volumes (.vdb). Its own FindOpenVDB module wants Boost.Iostreams'
+# development files for features surfvol does not use, so the library is
+# found directly; its headers use Imath's half type.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h REQUIRED)
+find_library(OPENVDB_LIBRARY openvdb REQUIRED)
+find_package(Imath CONFIG REQUIRED)
+add_library(surfvol_openvdb INTERFACE)
+target_include_directories(surfvol_openvdb SYSTEM INTERFACE ${OPENVDB_INCLUDE_DIR})
+target_link_libraries(surfvol_openvdb INTERFACE ${OPENVDB_LIBRARY} Imath::Imath TBB::tbb)
 # CGAL, header-only: jet fitting and 2D Delaunay (curvature evaluation). Its
 # exact predicates use Boost.Multiprecision instead of GMP, so the module
 # gains no run-time library.

@@ -13,7 +13,7 @@ target_compile_options(surfvol_cgal PRIVATE -Wall -Wextra -O3)
 
 add_library(surfvol_core STATIC ${SURFVOL_CORE_SOURCES} $<TARGET_OBJECTS:surfvol_cgal>)
 target_include_directories(surfvol_core PUBLIC include PRIVATE src)
-target_link_libraries(surfvol_core PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore TBB::tbb ZLIB::ZLIB)
+target_link_libraries(surfvol_core PUBLIC Eigen3::Eigen PRIVATE OpenMeshCore TBB::tbb ZLIB::ZLIB surfvol_openvdb)
 target_compile_options(surfvol_core PRIVATE -Wall -Wextra -O3)
 target_compile_definitions(surfvol_core PRIVATE _USE_MATH_DEFINES)
 

@@ -15,7 +15,7 @@ ROOT=${SURFVOL_CHROOT:-/var/lib/surfvol/trixie}
 MIRROR=${SURFVOL_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 PACKAGES="blender python3-numpy python3-pytest python3-dev cmake g++ make pybind11-dev libeigen3-dev
 libopenmesh-dev libtbb-dev nlohmann-json3-dev libgtest-dev libcgal-dev xvfb xauth libgl1-mesa-dri poppler-utils valgrind
-zlib1g-dev"
+zlib1g-dev libopenvdb-dev"
 STAMP="$ROOT/.surfvol-packages"
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 SHARE=$(dirname "$REPO")

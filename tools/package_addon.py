@@ -41,10 +41,11 @@ PACKAGE = "surfvol"  # the subpackage name inside the add-on; native.py imports 
 
 # Libraries copied next to _surfvol*.so (by soname prefix).
 BUNDLED = ("libOpenMeshCore.so",)
-# Libraries left to the system: the C/C++ runtime, and oneTBB and zlib, which
-# Debian's blender package depends on (libtbb12, zlib1g).
+# Libraries left to the system: the C/C++ runtime, and oneTBB, zlib, OpenVDB
+# and Imath, which Debian's blender package depends on (libtbb12, zlib1g,
+# libopenvdb10.0, libimath-3-1-29; their t64 names in Debian 13).
 PROVIDED = ("libc.so", "libm.so", "libstdc++.so", "libgcc_s.so", "ld-linux-x86-64.so", "libpthread.so",
-            "libdl.so", "librt.so", "libtbb.so", "libz.so")
+            "libdl.so", "librt.so", "libtbb.so", "libz.so", "libopenvdb.so", "libImath-3_1.so")
 LIBRARY_DIRS = ("lib/x86_64-linux-gnu", "usr/lib/x86_64-linux-gnu", "usr/local/lib", "lib", "usr/lib")
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 

@@ -6,7 +6,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config
-  libeigen3-dev libopenmesh-dev libtbb-dev nlohmann-json3-dev pybind11-dev python3-dev zlib1g-dev
+  libeigen3-dev libopenmesh-dev libtbb-dev nlohmann-json3-dev pybind11-dev python3-dev zlib1g-dev libopenvdb-dev
   libgtest-dev libbenchmark-dev libcgal-dev libdraco-dev libmeshoptimizer-dev valgrind
   python3-numpy python3-pytest python3-matplotlib
   blender xvfb xauth libgl1-mesa-dri debootstrap

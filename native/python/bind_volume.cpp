@@ -201,7 +201,11 @@ Volume(values, spacing=(1, 1, 1), origin=(0, 0, 0)) with values of shape
       });
 
   m.def("read_volume", &read_volume, py::arg("path"),
-        "Reads a NRRD (.nrrd, .nhdr) or VTK legacy STRUCTURED_POINTS (.vtk) volume; ParseError if it cannot.");
+        "Reads a NRRD (.nrrd, .nhdr), VTK legacy STRUCTURED_POINTS (.vtk) or OpenVDB (.vdb) volume; ParseError if it "
+        "cannot.");
+  m.def("read_vdb", &read_vdb, py::arg("path"), py::kw_only(), py::arg("grid") = "",
+        "Reads a float or double grid of an OpenVDB file as the dense box of its active voxels: `grid`, or "
+        "'density', or the first scalar grid. Axis-aligned grids only.");
   m.def(
       "read_raw",
       [](const std::string& path, const py::object& dims, const std::string& dtype, const py::object& spacing,
@@ -226,6 +230,9 @@ Volume(values, spacing=(1, 1, 1), origin=(0, 0, 0)) with values of shape
       "Reads a headerless raw volume: dims (nx, ny, nz), dtype 'uint8', 'int16', 'float32', ...");
   m.def("write_nrrd", &write_nrrd, py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("gzip") = false,
         "Writes a float32 NRRD0004 file; gzip=True compresses the samples (encoding: gzip).");
+  m.def("write_vdb", &write_vdb, py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("grid") = "density",
+        "Writes an OpenVDB file with one float grid (every sample an active voxel, voxel size = spacing, "
+        "translated to the origin), which Blender opens as a Volume object.");
 
   py::class_<SuperSpline>(m, "SuperSpline", R"(Quadratic super spline reconstruction of a volume (thesis 8.3).
 

@@ -1,6 +1,9 @@
 // Volume file formats: the shared NRRD volumes, round trips through every
-// reader, and clear errors for bad headers and truncated files.
+// reader, and clear errors for bad headers and truncated files. OpenVDB
+// files that surfvol does not write (sparse, double, rotated, vector grids)
+// are made here with libopenvdb itself.
 #include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -389,6 +392,99 @@ TEST(VolumeIO, VtkStructuredPointsMatchesNrrd) {
     m = parse_error_message([&] { read_vtk(tmp.file("bad.vtk")); });
     EXPECT_NE(m.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << m;
   }
+}
+
+TEST(VolumeIO, VdbRoundTripAndBlenderPlacement) {
+  TempDir tmp;
+  const Volume v = small_random_volume(5, 4, 3, 2);
+  write_vdb(tmp.file("v.vdb"), v);
+  const Volume w = read_volume(tmp.file("v.vdb"));  // by extension
+  EXPECT_EQ(w.dims, v.dims);
+  EXPECT_EQ(w.spacing, v.spacing);
+  EXPECT_EQ(w.origin, v.origin);
+  EXPECT_EQ(w.values, v.values);
+  // What Blender reads: one float grid "density" whose voxel (i, j, k) lies at the sample's position.
+  openvdb::initialize();
+  openvdb::io::File file(tmp.file("v.vdb"));
+  file.open();
+  const auto grids = file.getGrids();
+  ASSERT_EQ(grids->size(), 1u);
+  const auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>((*grids)[0]);
+  ASSERT_TRUE(grid);
+  EXPECT_EQ(grid->getName(), "density");
+  EXPECT_EQ(grid->activeVoxelCount(), openvdb::Index64(v.num_samples()));
+  const openvdb::Vec3d p = grid->transform().indexToWorld(openvdb::Coord(4, 3, 2));
+  const Vec3 q = v.position(4, 3, 2);
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(p[a], q[std::size_t(a)]);
+  EXPECT_EQ(grid->tree().getValue(openvdb::Coord(4, 3, 2)), v.at(4, 3, 2));
+  // Another grid name, and a shared volume through both formats.
+  write_vdb(tmp.file("h.vdb"), read_nrrd((kVolumes / "hydrogen.nrrd").string()), "hydrogen");
+  EXPECT_EQ(read_vdb(tmp.file("h.vdb"), "hydrogen").values, read_nrrd((kVolumes / "hydrogen.nrrd").string()).values);
+}
+
+TEST(VolumeIO, VdbSparseDoubleGridsAndErrors) {
+  TempDir tmp;
+  openvdb::initialize();
+  // A sparse double grid beside a vector grid: the dense box of the active
+  // voxels, the background inside it, the first scalar grid by default.
+  auto sparse = openvdb::DoubleGrid::create(-3.0);
+  sparse->setName("sdf");
+  sparse->tree().setValue(openvdb::Coord(10, -2, 5), 1.5);
+  sparse->tree().setValue(openvdb::Coord(12, -1, 5), 2.5);
+  openvdb::Mat4d m = openvdb::Mat4d::identity();
+  m(0, 0) = 0.5;
+  m(1, 1) = 0.25;
+  m(2, 2) = 2;
+  m(3, 0) = 1;
+  m(3, 1) = -1;
+  m(3, 2) = 0.5;
+  sparse->setTransform(openvdb::math::Transform::createLinearTransform(m));
+  auto velocity = openvdb::Vec3SGrid::create();
+  velocity->setName("velocity");
+  velocity->tree().setValue(openvdb::Coord(0, 0, 0), openvdb::Vec3s(1, 0, 0));
+  openvdb::io::File(tmp.file("mixed.vdb")).write({velocity, sparse});
+  const Volume v = read_vdb(tmp.file("mixed.vdb"));
+  EXPECT_EQ(v.dims, (std::array<std::size_t, 3>{3, 2, 1}));
+  EXPECT_EQ(v.spacing, (Vec3{0.5, 0.25, 2}));
+  EXPECT_EQ(v.origin, (Vec3{1 + 10 * 0.5, -1 - 2 * 0.25, 0.5 + 5 * 2}));
+  EXPECT_EQ(std::vector<float>(v.values.begin(), v.values.end()), (std::vector<float>{1.5f, -3, -3, -3, -3, 2.5f}));
+  EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("mixed.vdb"), "velocity"); })
+                .find("grid 'velocity' holds vec3s values; surfvol reads float or double grids"),
+            std::string::npos);
+  EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("mixed.vdb"), "temperature"); })
+                .find("no grid named 'temperature'; the file holds sdf (double), velocity (vec3s)"),
+            std::string::npos);
+  // Only vector grids; a rotated grid; an empty grid; not a VDB file; a missing file.
+  openvdb::io::File(tmp.file("vectors.vdb")).write({velocity});
+  EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("vectors.vdb")); })
+                .find("no float or double grid; the file holds velocity (vec3s)"),
+            std::string::npos);
+  auto rotated = openvdb::FloatGrid::create();
+  rotated->tree().setValue(openvdb::Coord(0, 0, 0), 1.f);
+  rotated->transform().postRotate(0.3, openvdb::math::Z_AXIS);
+  openvdb::io::File(tmp.file("rotated.vdb")).write({rotated});
+  EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("rotated.vdb")); }).find("rotated or sheared"),
+            std::string::npos);
+  openvdb::io::File(tmp.file("empty.vdb")).write({openvdb::FloatGrid::create()});
+  EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("empty.vdb")); }).find("has no active voxels"),
+            std::string::npos);
+  write_bytes(tmp.file("text.vdb"), "not a vdb file\n");
+  EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("text.vdb")); }).find("text.vdb: cannot read as OpenVDB"),
+            std::string::npos);
+  EXPECT_NE(parse_error_message([&] { read_volume(tmp.file("missing.vdb")); }).find("missing.vdb: cannot read"),
+            std::string::npos);
+  // A sparse grid whose active voxels lie far apart is refused before allocating the box.
+  auto far = openvdb::FloatGrid::create();
+  far->tree().setValue(openvdb::Coord(0, 0, 0), 1.f);
+  far->tree().setValue(openvdb::Coord(5000, 5000, 5000), 1.f);
+  openvdb::io::File(tmp.file("far.vdb")).write({far});
+  try {
+    read_vdb(tmp.file("far.vdb"));
+    ADD_FAILURE() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("span 5001 x 5001 x 5001 samples"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(write_vdb(tmp.file("x.vdb"), small_random_volume(2, 2, 2, 3), ""), InvalidInput);
 }
 
 TEST(VolumeIO, RawWithLayout) {

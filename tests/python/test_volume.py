@@ -75,6 +75,28 @@ def test_gzip_nrrd_as_python_writes_it(tmp_path, volumes):
                                   surfvol.read_volume(str(volumes / "neghip.nrrd")).values)
 
 
+def test_vdb_files_round_trip_and_feed_the_cli(cli, volumes, tmp_path):
+    a = np.random.default_rng(3).random((3, 4, 5)).astype(np.float32)
+    v = surfvol.Volume(a, spacing=(0.5, 1, 2), origin=(1, 2, 3))
+    surfvol.write_vdb(str(tmp_path / "v.vdb"), v)
+    w = surfvol.read_volume(str(tmp_path / "v.vdb"))
+    np.testing.assert_array_equal(w.values, a)
+    assert w.spacing == (0.5, 1, 2) and w.origin == (1, 2, 3)
+    surfvol.write_vdb(str(tmp_path / "t.vdb"), v, grid="temperature")
+    np.testing.assert_array_equal(surfvol.read_vdb(str(tmp_path / "t.vdb"), grid="temperature").values, a)
+    with pytest.raises(surfvol.ParseError, match="no grid named 'density'; the file holds temperature \\(float\\)"):
+        surfvol.read_vdb(str(tmp_path / "t.vdb"), grid="density")
+    # A shared volume as VDB gives the CLI the same iso-surface as the NRRD file.
+    surfvol.write_vdb(str(tmp_path / "neghip.vdb"), surfvol.read_volume(str(volumes / "neghip.nrrd")))
+    reports = []
+    for name in (str(volumes / "neghip.nrrd"), str(tmp_path / "neghip.vdb")):
+        p = subprocess.run([cli, "volume", "iso", name, "--iso", "64.5", "-o", str(tmp_path / "n.ply"), "--json"],
+                           capture_output=True, text=True, check=True)
+        reports.append(json.loads(p.stdout))
+    for key in ("dims", "vertices", "triangles"):
+        assert reports[0][key] == reports[1][key]
+
+
 def test_super_spline_reproduces_bilinear_and_shifts_squares():
     rng = np.random.default_rng(2)
     P = rng.uniform(-0.6, 0.6, (500, 3))

@@ -1,5 +1,5 @@
 // Gridded scalar volumes and their file formats (thesis Chapter 8 works on
-// such data): NRRD, raw, and VTK legacy STRUCTURED_POINTS.
+// such data): NRRD, raw, VTK legacy STRUCTURED_POINTS and OpenVDB.
 //
 // The related headers of the volume capability:
 //   surfvol/bernstein_bezier.h  trivariate polynomials in Bernstein–Bézier form (7.1)
@@ -107,13 +107,30 @@ Volume read_nrrd(const std::string& path);
 // component. Errors name the line or byte offset.
 Volume read_vtk(const std::string& path);
 
-// Picks the reader by extension: .nrrd/.nhdr -> read_nrrd, .vtk -> read_vtk.
-// Raw files need a RawLayout (read_raw).
+// Reads a scalar grid of an OpenVDB file (.vdb, Blender's volume format):
+// `grid`, or "density" when it is empty and the file has a float or double
+// grid of that name, or else the first float or double grid. The samples
+// are the dense box of its active voxels (voxels inside the box that are
+// not active have the grid's inactive value, usually the background). The
+// grid's transform must be a scale and a translation (axis-aligned, voxel
+// sizes > 0): spacing = voxel size, origin = the box's first voxel. Errors
+// name the file and grid, and list the grids when the one asked for is
+// missing or not scalar.
+Volume read_vdb(const std::string& path, const std::string& grid = "");
+
+// Picks the reader by extension: .nrrd/.nhdr -> read_nrrd, .vtk -> read_vtk,
+// .vdb -> read_vdb. Raw files need a RawLayout (read_raw).
 Volume read_volume(const std::string& path);
 
 // Writes a single-file NRRD0004: float32, little endian, diagonal space
 // directions from the spacing, space origin; the samples raw, or with gzip
 // compressed by zlib (encoding: gzip, which teem and 3D Slicer read too).
 void write_nrrd(const std::string& path, const Volume& volume, bool gzip = false);
+
+// Writes an OpenVDB file with one float grid named `grid` ("density": what
+// Blender's volume shaders read), every sample an active voxel, scaled by
+// the spacing and translated to the origin, so that read_vdb gives the
+// volume back and Blender places the voxels where surfvol's samples are.
+void write_vdb(const std::string& path, const Volume& volume, const std::string& grid = "density");
 
 }  // namespace surfvol

@@ -62,6 +62,7 @@ from ._surfvol import (  # noqa: F401
     read_mesh,
     read_raw,
     read_svc,
+    read_vdb,
     read_volume,
     run_evaluation_estimator,
     rusinkiewicz_curvature,
@@ -77,5 +78,6 @@ from ._surfvol import (  # noqa: F401
     write_nrrd,
     write_ply,
     write_svc,
+    write_vdb,
     __version__,
 )

@@ -128,8 +128,9 @@ Volume read_volume(const std::string& path) {
   const std::string ext = dot == std::string::npos ? "" : detail::lowercase(path.substr(dot));
   if (ext == ".nrrd" || ext == ".nhdr") return read_nrrd(path);
   if (ext == ".vtk") return read_vtk(path);
+  if (ext == ".vdb") return read_vdb(path);
   throw ParseError(path + ": unknown volume format '" + ext +
-                   "' (expected .nrrd, .nhdr or .vtk; raw files need dimensions and a sample type)");
+                   "' (expected .nrrd, .nhdr, .vtk or .vdb; raw files need dimensions and a sample type)");
 }
 
 void write_nrrd(const std::string& path, const Volume& v, bool gzip) {
