@@ -1,6 +1,8 @@
 """The volume operators: ``surfvol.volume_isosurface`` (an iso-surface mesh of a
-volume file) and ``surfvol.volume_raycast`` (the active camera's view of an
-iso-surface, ray cast exactly into an image datablock), thesis Chapter 8.
+volume file), ``surfvol.volume_raycast`` (the active camera's view of an
+iso-surface, ray cast exactly into an image datablock), thesis Chapter 8, and
+``surfvol.volume_object`` (a volume file as a Blender Volume object, through
+an OpenVDB file, for Blender's own volume rendering).
 
 The native module reads the file, builds the model, extracts or ray casts the
 surface; this file only moves arrays into Blender datablocks.
@@ -29,7 +31,7 @@ RAW_PROPERTY = "surfvol_volume_raw"  # only for .raw files: {dims, dtype, spacin
 IMAGE_NAME = "surfvol Ray Cast"
 # Ends an operator's report when the model was not rebuilt (ModelCache).
 REUSED_NOTE = " (model reused: the file is unchanged)"
-FILE_FILTER = "*.nrrd;*.nhdr;*.vtk;*.raw"
+FILE_FILTER = "*.nrrd;*.nhdr;*.vtk;*.vdb;*.raw"
 
 MODELS = (
     ('SUPER_SPLINE', "Super Spline", "Quadratic super spline on the type-6 partition (thesis 8.3): exact roots, "
@@ -78,7 +80,8 @@ def raw_layout(source):
 
 
 def read_volume(path, raw=None):
-    """The volume in `path` (NRRD, VTK, or raw with the layout `raw`); surfvol.ParseError if unreadable."""
+    """The volume in `path` (NRRD, VTK, OpenVDB, or raw with the layout `raw`); surfvol.ParseError if
+    unreadable."""
     surfvol = native.module
     if not os.path.isfile(path):
         raise surfvol.ParseError(f"{path}: no such file")
@@ -212,15 +215,16 @@ class RawLayoutProperties:
 
 
 class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
-    """Import the iso-surface of a volume file (NRRD, VTK, raw) as a mesh with smooth normals from the model's
-    gradient"""
+    """Import the iso-surface of a volume file (NRRD, VTK, OpenVDB, raw) as a mesh with smooth normals from the
+    model's gradient"""
 
     bl_idname = "surfvol.volume_isosurface"
     bl_label = "Volume Iso-Surface"
     bl_options = {'REGISTER', 'UNDO'}
 
     filepath: StringProperty(name="File", description="Volume file: NRRD (.nrrd, .nhdr), VTK legacy structured "
-                             "points (.vtk) or headerless raw (.raw)", subtype='FILE_PATH')
+                             "points (.vtk), OpenVDB (.vdb: its 'density' or first scalar grid) or headerless raw "
+                             "(.raw)", subtype='FILE_PATH')
     filter_glob: StringProperty(default=FILE_FILTER, options={'HIDDEN'})
     mid_range: BoolProperty(name="Mid-Range", description="Use the middle of the data range as iso-value",
                             default=True, options={'SKIP_SAVE'})
@@ -290,7 +294,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
         surfvol = native.module
         path = bpy.path.abspath(self.filepath)
         if not self.filepath:
-            self.report({'ERROR'}, "surfvol: choose a volume file (NRRD, VTK or raw)")
+            self.report({'ERROR'}, "surfvol: choose a volume file (NRRD, VTK, OpenVDB or raw)")
             return {'CANCELLED'}
         raw = raw_layout(self) if is_raw(path) else None
         start = time.perf_counter()
@@ -391,7 +395,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         ('OBJECT', "Active Iso-Surface", "The volume file, iso-value and model the active iso-surface object was "
          "made from (surfvol.volume_isosurface)"),
         ('FILE', "File", "A volume file with the iso-value and model below")), default='OBJECT')
-    filepath: StringProperty(name="File", subtype='FILE_PATH', description="Volume file (NRRD, VTK, raw)")
+    filepath: StringProperty(name="File", subtype='FILE_PATH', description="Volume file (NRRD, VTK, OpenVDB, raw)")
     iso: FloatProperty(name="Iso-Value", default=0.5, precision=4)
     model: EnumProperty(name="Model", items=[m for m in MODELS if m[0] in RAYCASTERS], default='SUPER_SPLINE')
     boundary: EnumProperty(name="Boundary", items=BOUNDARIES, default='CLAMP')
@@ -498,8 +502,108 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         return {'FINISHED'}
 
 
+def vdb_target(path):
+    """Where surfvol.volume_object writes the OpenVDB file of `path` by default: beside it, same stem."""
+    return os.path.splitext(path)[0] + ".vdb"
+
+
+class SURFVOL_OT_volume_object(bpy.types.Operator, RawLayoutProperties):
+    """Add a volume file (NRRD, VTK, raw) as a Blender Volume object, for Blender's volume shaders and renderers:
+    its samples are written to an OpenVDB file, which the object reads"""
+
+    bl_idname = "surfvol.volume_object"
+    bl_label = "Volume as Volume Object"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    filepath: StringProperty(name="File", description="Volume file: NRRD (.nrrd, .nhdr), VTK legacy structured "
+                             "points (.vtk) or headerless raw (.raw)", subtype='FILE_PATH')
+    filter_glob: StringProperty(default="*.nrrd;*.nhdr;*.vtk;*.raw", options={'HIDDEN'})
+    vdb_path: StringProperty(name="OpenVDB File", description="Where the samples are written (empty: beside the "
+                             "volume file, with the extension .vdb)", subtype='FILE_PATH', default="")
+    overwrite: BoolProperty(name="Overwrite", description="Replace an existing OpenVDB file", default=False)
+
+    @classmethod
+    def poll(cls, context):
+        if native.module is None:
+            cls.poll_message_set(native.problem)
+            return False
+        if context.mode != 'OBJECT':
+            cls.poll_message_set("Switch to Object Mode first")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        context.window_manager.fileselect_add(self)
+        return {'RUNNING_MODAL'}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        if not isinstance(context.space_data, bpy.types.SpaceFileBrowser):
+            layout.prop(self, "filepath")
+        if is_raw(self.filepath):
+            _draw_raw_layout(layout, self)
+        layout.prop(self, "vdb_path")
+        layout.prop(self, "overwrite")
+
+    def execute(self, context):
+        surfvol = native.module
+        path = bpy.path.abspath(self.filepath)
+        if not self.filepath:
+            self.report({'ERROR'}, "surfvol: choose a volume file (NRRD, VTK or raw)")
+            return {'CANCELLED'}
+        if path.lower().endswith(".vdb"):
+            self.report({'ERROR'}, "surfvol: the file is OpenVDB already: File > Import > OpenVDB adds it as it is")
+            return {'CANCELLED'}
+        start = time.perf_counter()
+        target = bpy.path.abspath(self.vdb_path) if self.vdb_path else vdb_target(path)
+        try:
+            if os.path.exists(target) and not self.overwrite:
+                raise surfvol.InvalidInput(f"{target} exists; choose another OpenVDB File or tick Overwrite")
+            volume = read_volume(path, raw_layout(self) if is_raw(path) else None)
+            surfvol.write_vdb(target, volume)
+            high = float(np.abs(volume.values).max())
+        except surfvol.Error as error:
+            self.report({'ERROR'}, f"surfvol: Volume object of {os.path.basename(path)!r} failed: {error}")
+            return {'CANCELLED'}
+        name = bpy.path.display_name_from_filepath(path)
+        data = bpy.data.volumes.new(name)
+        data.filepath = target
+        if not data.grids.load():
+            bpy.data.volumes.remove(data)
+            self.report({'ERROR'}, f"surfvol: Blender cannot load {target}: {data.grids.error_message}")
+            return {'CANCELLED'}
+        # Blender's volume shader multiplies the samples by its Density (1 by default): data in 0..255 would
+        # render opaque, so the material's Density brings the largest sample to 1.
+        scale = 1.0 / high if high > 0 else 1.0
+        material = bpy.data.materials.new(f"{name} volume")
+        material.use_nodes = True
+        nodes = material.node_tree.nodes
+        nodes.clear()
+        shader = nodes.new('ShaderNodeVolumePrincipled')
+        shader.inputs["Density"].default_value = scale
+        output = nodes.new('ShaderNodeOutputMaterial')
+        material.node_tree.links.new(shader.outputs["Volume"], output.inputs["Volume"])
+        data.materials.append(material)
+        data.display.density = scale
+        obj = bpy.data.objects.new(name, data)
+        # OpenVDB's index-to-world transform puts voxel (i, j, k) at the sample's position: no object transform.
+        context.collection.objects.link(obj)
+        for other in context.selected_objects:
+            other.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        grid = data.grids[data.grids.active_index]
+        self.report({'INFO'}, f"surfvol: Volume object {obj.name!r} from {os.path.basename(path)!r}, samples "
+                    f"written to {target}; grid {grid.name!r}, density scale {scale:.4g}, in "
+                    f"{format_duration(time.perf_counter() - start)}")
+        return {'FINISHED'}
+
+
 def import_menu_entry(self, context):
-    self.layout.operator(SURFVOL_OT_volume_isosurface.bl_idname, text="surfvol Volume Iso-Surface (.nrrd/.vtk/.raw)")
+    self.layout.operator(SURFVOL_OT_volume_isosurface.bl_idname,
+                         text="surfvol Volume Iso-Surface (.nrrd/.vtk/.vdb/.raw)")
+    self.layout.operator(SURFVOL_OT_volume_object.bl_idname, text="surfvol Volume as Volume Object (.nrrd/.vtk/.raw)")
 
 
 def render_menu_entry(self, context):
@@ -509,11 +613,12 @@ def render_menu_entry(self, context):
 def draw_panel(layout, context):
     layout.operator(SURFVOL_OT_volume_isosurface.bl_idname, icon='META_BALL')
     layout.operator(SURFVOL_OT_volume_raycast.bl_idname, icon='RENDER_STILL')
+    layout.operator(SURFVOL_OT_volume_object.bl_idname, icon='VOLUME_DATA')
     obj = context.active_object
     if obj is not None and PATH_PROPERTY in obj:
         layout.label(text=f"{os.path.basename(obj[PATH_PROPERTY])}, iso {obj[ISO_PROPERTY]:.4g}", icon='INFO')
 
 
 # Registration (see registry.py).
-CLASSES = (SURFVOL_OT_volume_isosurface, SURFVOL_OT_volume_raycast)
+CLASSES = (SURFVOL_OT_volume_isosurface, SURFVOL_OT_volume_raycast, SURFVOL_OT_volume_object)
 MENU_ENTRIES = (("TOPBAR_MT_file_import", import_menu_entry), ("TOPBAR_MT_render", render_menu_entry))

@@ -1,4 +1,5 @@
-"""surfvol.volume_isosurface and surfvol.volume_raycast: meshes and images of volume files."""
+"""surfvol.volume_isosurface, surfvol.volume_raycast and surfvol.volume_object: meshes, images and Blender Volume
+objects of volume files."""
 import json
 import math
 import os
@@ -184,6 +185,46 @@ def test_raw_file_with_its_layout(addon, sphere_nrrd, tmp_path):
     radius = np.linalg.norm(vertices(obj.data) - CENTRE, axis=1)
     assert np.abs(radius - RADIUS).max() < 0.004
     assert obj["surfvol_volume_raw"].to_dict()["dtype"] == "uint16"
+
+
+def test_an_openvdb_file_gives_the_mesh_of_its_nrrd(addon, surfvol, sphere_nrrd, tmp_path):
+    vdb = tmp_path / "sphere.vdb"
+    surfvol.write_vdb(str(vdb), surfvol.read_volume(str(sphere_nrrd)))
+    from_nrrd = vertices(isosurface(filepath=str(sphere_nrrd), iso=RADIUS).data)
+    from_vdb = vertices(isosurface(filepath=str(vdb), iso=RADIUS).data)
+    np.testing.assert_array_equal(from_vdb, from_nrrd)
+
+
+def test_volume_object_puts_blenders_voxels_on_the_samples(addon, sphere_nrrd, tmp_path):
+    before = set(bpy.data.objects)
+    assert bpy.ops.surfvol.volume_object(filepath=str(sphere_nrrd)) == {'FINISHED'}
+    (obj,) = set(bpy.data.objects) - before
+    assert obj.type == 'VOLUME' and bpy.context.active_object == obj
+    assert obj.data.filepath == str(tmp_path / "sphere.vdb") and (tmp_path / "sphere.vdb").is_file()
+    assert obj.data.grids.load()
+    grid = obj.data.grids[0]
+    assert (grid.name, grid.data_type) == ("density", 'FLOAT')
+    assert grid.load()
+    # Blender maps voxel (i, j, k) to the sample's position origin + index * spacing.
+    m = np.array(grid.matrix_object)
+    np.testing.assert_allclose(m[:3, :3], np.diag(SPACING), atol=1e-12)
+    np.testing.assert_allclose(m[:3, 3], ORIGIN, atol=1e-12)
+    assert tuple(obj.matrix_world.translation) == (0, 0, 0)
+    # The shader's density brings the largest sample to 1.
+    shader = next(n for n in obj.data.materials[0].node_tree.nodes if n.bl_idname == 'ShaderNodeVolumePrincipled')
+    assert shader.inputs["Density"].default_value == pytest.approx(1 / distance_values().max(), rel=1e-6)
+    # An existing file is kept unless Overwrite is on; an OpenVDB file is Blender's own import.
+    objects = len(bpy.data.objects)
+    with pytest.raises(RuntimeError, match="sphere.vdb exists; choose another OpenVDB File or tick Overwrite"):
+        bpy.ops.surfvol.volume_object(filepath=str(sphere_nrrd))
+    with pytest.raises(RuntimeError, match="OpenVDB already"):
+        bpy.ops.surfvol.volume_object(filepath=str(tmp_path / "sphere.vdb"))
+    assert len(bpy.data.objects) == objects
+    assert bpy.ops.surfvol.volume_object(filepath=str(sphere_nrrd), overwrite=True) == {'FINISHED'}
+    elsewhere = tmp_path / "out" / "s.vdb"
+    elsewhere.parent.mkdir()
+    assert bpy.ops.surfvol.volume_object(filepath=str(sphere_nrrd), vdb_path=str(elsewhere)) == {'FINISHED'}
+    assert bpy.context.active_object.data.filepath == str(elsewhere) and elsewhere.is_file()
 
 
 def test_iso_outside_the_range_is_an_empty_surface_with_a_warning(addon, sphere_nrrd, capfd):

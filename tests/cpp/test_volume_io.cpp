@@ -417,6 +417,13 @@ TEST(VolumeIO, VdbRoundTripAndBlenderPlacement) {
   const Vec3 q = v.position(4, 3, 2);
   for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(p[a], q[std::size_t(a)]);
   EXPECT_EQ(grid->tree().getValue(openvdb::Coord(4, 3, 2)), v.at(4, 3, 2));
+  // Spacing and origin bit for bit, also where they are not binary fractions.
+  Volume fine = v;
+  fine.spacing = {0.05, 0.06, 0.04};
+  fine.origin = {-0.9, -1.1, -0.7};
+  write_vdb(tmp.file("fine.vdb"), fine);
+  EXPECT_EQ(read_vdb(tmp.file("fine.vdb")).spacing, fine.spacing);
+  EXPECT_EQ(read_vdb(tmp.file("fine.vdb")).origin, fine.origin);
   // Another grid name, and a shared volume through both formats.
   write_vdb(tmp.file("h.vdb"), read_nrrd((kVolumes / "hydrogen.nrrd").string()), "hydrogen");
   EXPECT_EQ(read_vdb(tmp.file("h.vdb"), "hydrogen").values, read_nrrd((kVolumes / "hydrogen.nrrd").string()).values);

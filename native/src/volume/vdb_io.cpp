@@ -132,12 +132,14 @@ void write_vdb(const std::string& path, const Volume& v, const std::string& grid
   openvdb::tools::Dense<const float, openvdb::tools::LayoutXYZ> dense(box, v.values.data());
   const openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
   openvdb::tools::copyFromDense(dense, *grid, -1.0f);
-  openvdb::Mat4d m = openvdb::Mat4d::identity();
-  for (int a = 0; a < 3; ++a) {
-    m(a, a) = v.spacing[std::size_t(a)];
-    m(3, a) = v.origin[std::size_t(a)];  // OpenVDB matrices act on row vectors: translation in the last row
-  }
-  grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
+  // Scale, then translate, applied to a unit transform: this keeps the
+  // spacing and origin bit for bit. A transform made from a matrix is
+  // simplified through an affine decomposition, which moved a spacing of
+  // 0.05 by 6 units in the last place.
+  const openvdb::math::Transform::Ptr transform = openvdb::math::Transform::createLinearTransform(1.0);
+  transform->postScale(openvdb::Vec3d(v.spacing[0], v.spacing[1], v.spacing[2]));
+  transform->postTranslate(openvdb::Vec3d(v.origin[0], v.origin[1], v.origin[2]));
+  grid->setTransform(transform);
   grid->setName(grid_name);
   try {
     openvdb::io::File file(path);
