@@ -1,5 +1,5 @@
 """The scenes of blend_examples/ render what they show (curvature colours, focal curves, feature lines,
-error colours, hatching, strip colours)."""
+error colours, a volume object, hatching, strip colours)."""
 import shutil
 import subprocess
 
@@ -99,6 +99,22 @@ def test_volume_demo_figure_8_8_shows_the_other_three_models(addon, tmp_path):
         {"Linear on Type-6": 0.0844, "Quadratic C0 (Freudenthal)": 0.1606, "Triquadratic B-Spline": 0.0841},
         rel=0.01), stdout
     assert_small_and_large_errors_in_each_part(tmp_path / "volume_models_demo.png", 200, 600, 3)
+
+
+VOLUME_OBJECT_DEMO = REPO / "blend_examples" / "volume_object_demo.py"
+
+
+def test_volume_object_demo_shows_the_volume_beside_its_isosurface(addon, tmp_path):
+    run_demo(VOLUME_OBJECT_DEMO, addon, tmp_path, "--samples", "4", "--resolution", "400", "200")
+    assert (tmp_path / "volume_object_demo.blend").is_file() and (tmp_path / "neghip.vdb").is_file()
+    rgb = image_pixels(tmp_path / "volume_object_demo.png")[:, :3].reshape(200, 400, 3)
+    background = rgb[:10, :10].reshape(-1, 3).mean(axis=0)
+    # Left: the Volume object absorbs the world's light (grey, darker than the background); right: the
+    # iso-surface's warm material. Neither shows on the other side.
+    dark = (rgb.sum(axis=2) < background.sum() - 0.15) & (np.abs(rgb[:, :, 0] - rgb[:, :, 2]) < 0.05)
+    warm = rgb[:, :, 0] > rgb[:, :, 2] + 0.1
+    assert dark[:, :200].mean() > 0.05 and dark[:, 200:].mean() < 0.01, (dark[:, :200].mean(), dark[:, 200:].mean())
+    assert warm[:, 200:].mean() > 0.05 and warm[:, :200].mean() < 0.01, (warm[:, 200:].mean(), warm[:, :200].mean())
 
 
 HATCHING_DEMO = REPO / "blend_examples" / "hatching_demo.py"
