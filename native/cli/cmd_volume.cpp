@@ -1,6 +1,7 @@
 // surfvol volume iso|render: iso-surfaces and exact ray casting of the
 // quadratic super spline (thesis Chapter 8), or of a comparison model
 // (8.6.3), from the shell.
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <variant>
@@ -76,10 +77,14 @@ double required_iso(Args& args, const char* command) {
   return *iso;
 }
 
-// The input volume, and the seconds reading it took (as read_input_mesh).
-Volume read_input_volume(const std::string& path, double& seconds) {
+// The input volume (with --grid NAME, that grid of an OpenVDB file), and
+// the seconds reading it took (as read_input_mesh).
+Volume read_input_volume(const std::string& path, const std::optional<std::string>& grid, double& seconds) {
+  std::string extension = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (grid && extension != ".vdb") throw UsageError("--grid applies to OpenVDB (.vdb) files, not " + path);
   const auto t0 = Clock::now();
-  Volume volume = read_volume(path);
+  Volume volume = grid ? read_vdb(path, *grid) : read_volume(path);
   seconds = seconds_since(t0);
   return volume;
 }
@@ -90,6 +95,7 @@ int run_volume_iso(Args args) {
   IsosurfaceOptions options;
   options.close_boundary = args.flag("--close");
   const bool kuhn = args.flag("--kuhn");
+  const auto grid = args.value("--grid");
   options.iso = required_iso(args, "volume iso");
   const ModelChoice choice = model_choice(args);
   if (kuhn && choice.model != "super_spline")
@@ -101,7 +107,7 @@ int run_volume_iso(Args args) {
   options.progress = progress_bar();
 
   double t_read = 0;
-  const Volume volume = read_input_volume(input, t_read);
+  const Volume volume = read_input_volume(input, grid, t_read);
   auto t0 = Clock::now();
   const Model model = build_model(volume, choice);
   const double t_model = seconds_since(t0);
@@ -160,6 +166,7 @@ int run_volume_render(Args args) {
   options.camera.up = {0, 0, 1};
   options.camera.fov_y_degrees = 35;
   options.iso = required_iso(args, "volume render");
+  const auto grid = args.value("--grid");
   const auto eye = vec3_option(args, "--eye");
   const auto target = vec3_option(args, "--target");
   if (const auto up = vec3_option(args, "--up")) options.camera.up = *up;
@@ -187,7 +194,7 @@ int run_volume_render(Args args) {
   options.progress = progress_bar();
 
   double t_read = 0;
-  const Volume volume = read_input_volume(input, t_read);
+  const Volume volume = read_input_volume(input, grid, t_read);
   auto t0 = Clock::now();
   const Model model = build_model(volume, choice);
   const Caster caster = build_caster(model, options.threads);

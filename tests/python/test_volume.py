@@ -95,6 +95,15 @@ def test_vdb_files_round_trip_and_feed_the_cli(cli, volumes, tmp_path):
         reports.append(json.loads(p.stdout))
     for key in ("dims", "vertices", "triangles"):
         assert reports[0][key] == reports[1][key]
+    # --grid picks a grid of an OpenVDB file, and only of one.
+    p = subprocess.run([cli, "volume", "render", str(tmp_path / "t.vdb"), "--iso", "0.5", "--grid", "temperature",
+                        "--size", "32x24", "--json"], capture_output=True, text=True, check=True)
+    assert json.loads(p.stdout)["dims"] == [5, 4, 3]
+    for name, message in ((str(tmp_path / "t.vdb"), "no grid named 'density'"),
+                          (str(volumes / "neghip.nrrd"), "--grid applies to OpenVDB")):
+        p = subprocess.run([cli, "volume", "iso", name, "--iso", "0.5", "--grid", "density"], capture_output=True,
+                           text=True)
+        assert p.returncode != 0 and message in p.stderr, p.stderr
 
 
 def test_super_spline_reproduces_bilinear_and_shifts_squares():

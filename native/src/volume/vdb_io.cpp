@@ -123,7 +123,8 @@ void write_vdb(const std::string& path, const Volume& v, const std::string& grid
   validate_volume(v, false);
   if (grid_name.empty()) throw InvalidInput("write_vdb: the grid name must not be empty");
   for (const std::size_t d : v.dims)
-    if (d > std::size_t(1) << 30) throw InvalidInput("write_vdb: " + std::to_string(d) + " samples on one axis are too many");
+    if (d > std::size_t(1) << 30)
+      throw InvalidInput("write_vdb: " + std::to_string(d) + " samples on one axis are too many");
   initialize_openvdb();
   // Every sample becomes an active voxel (tolerance -1: none is pruned to
   // the background), so that reading the file back gives the same box.
