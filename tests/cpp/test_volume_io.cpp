@@ -455,6 +455,15 @@ TEST(VolumeIO, VdbSparseDoubleGridsAndErrors) {
   EXPECT_EQ(v.spacing, (Vec3{0.5, 0.25, 2}));
   EXPECT_EQ(v.origin, (Vec3{1 + 10 * 0.5, -1 - 2 * 0.25, 0.5 + 5 * 2}));
   EXPECT_EQ(std::vector<float>(v.values.begin(), v.values.end()), (std::vector<float>{1.5f, -3, -3, -3, -3, 2.5f}));
+  // The same for a float grid, which is copied into the volume's samples directly.
+  auto sparse_float = openvdb::FloatGrid::create(7.0f);
+  sparse_float->setName("fog");
+  sparse_float->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
+  sparse_float->tree().setValue(openvdb::Coord(2, 0, 1), 2.0f);
+  openvdb::io::File(tmp.file("fog.vdb")).write({sparse_float});
+  const Volume fog = read_vdb(tmp.file("fog.vdb"), "fog");
+  EXPECT_EQ(fog.dims, (std::array<std::size_t, 3>{3, 1, 2}));
+  EXPECT_EQ(std::vector<float>(fog.values.begin(), fog.values.end()), (std::vector<float>{1, 7, 7, 7, 7, 2}));
   EXPECT_NE(parse_error_message([&] { read_vdb(tmp.file("mixed.vdb"), "velocity"); })
                 .find("grid 'velocity' holds vec3s values; surfvol reads float or double grids"),
             std::string::npos);
@@ -492,6 +501,9 @@ TEST(VolumeIO, VdbSparseDoubleGridsAndErrors) {
     EXPECT_NE(std::string(e.what()).find("span 5001 x 5001 x 5001 samples"), std::string::npos) << e.what();
   }
   EXPECT_THROW(write_vdb(tmp.file("x.vdb"), small_random_volume(2, 2, 2, 3), ""), InvalidInput);
+  EXPECT_NE(parse_error_message([&] { write_vdb(tmp.file("no/such/dir.vdb"), small_random_volume(2, 2, 2, 3)); })
+                .find("dir.vdb: cannot write"),
+            std::string::npos);
 }
 
 TEST(VolumeIO, RawWithLayout) {

@@ -60,13 +60,18 @@ openvdb::GridBase::Ptr pick_grid(const openvdb::GridPtrVec& grids, const std::st
   throw ParseError(path + ": no float or double grid; the file holds " + grid_list(grids));
 }
 
-template <class Grid>
-void copy_to_volume(const Grid& grid, const openvdb::CoordBBox& box, Volume& v) {
-  // LayoutXYZ: x fastest, as a Volume stores its samples. Voxels inside the
-  // box that are not active get the tree's inactive values (the background).
-  openvdb::tools::Dense<typename Grid::ValueType, openvdb::tools::LayoutXYZ> dense(box);
+// The grid's values in `box` into v.values (sized for the box). LayoutXYZ:
+// x fastest, as a Volume stores its samples. Voxels inside the box that are
+// not active get the tree's inactive values there (usually the background).
+void copy_to_volume(const openvdb::FloatGrid& grid, const openvdb::CoordBBox& box, Volume& v) {
+  openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, v.values.data());  // no second copy
   openvdb::tools::copyToDense(grid, dense);
-  const auto* data = dense.data();
+}
+
+void copy_to_volume(const openvdb::DoubleGrid& grid, const openvdb::CoordBBox& box, Volume& v) {
+  openvdb::tools::Dense<double, openvdb::tools::LayoutXYZ> dense(box);
+  openvdb::tools::copyToDense(grid, dense);
+  const double* data = dense.data();
   for (std::size_t i = 0; i < v.values.size(); ++i) v.values[i] = static_cast<float>(data[i]);
 }
 
