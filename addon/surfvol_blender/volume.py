@@ -19,7 +19,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProp
     IntVectorProperty, StringProperty
 
 from . import mesh_io, native
-from .operator_support import ProgressForwarder, format_duration
+from .operator_support import ProgressForwarder, format_duration, poll_with_message, unavailable_message
 
 # Public API (docs/blender.md): custom properties of the iso-surface objects,
 # which surfvol.volume_raycast reads back.
@@ -214,7 +214,19 @@ class RawLayoutProperties:
     raw_origin: FloatVectorProperty(name="Origin", size=3, default=(0.0, 0.0, 0.0), subtype='XYZ')
 
 
-class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
+class VolumeFileImport(RawLayoutProperties):
+    """Mixin for the operators that read a volume file chosen in a file browser, in Object Mode."""
+
+    @classmethod
+    def poll(cls, context):
+        return poll_with_message(cls, unavailable_message(context, active_mesh=False))
+
+    def invoke(self, context, event):
+        context.window_manager.fileselect_add(self)
+        return {'RUNNING_MODAL'}
+
+
+class SURFVOL_OT_volume_isosurface(bpy.types.Operator, VolumeFileImport):
     """Import the iso-surface of a volume file (NRRD, VTK, OpenVDB, raw) as a mesh with smooth normals from the
     model's gradient"""
 
@@ -240,20 +252,6 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, RawLayoutProperties):
     tetrahedra: EnumProperty(name="Mesh", description="The super spline's tetrahedra that marching tetrahedra "
                              "runs on (the comparison models always use the Kuhn split of their sample grid)",
                              items=TETRAHEDRA, default='TYPE6')
-
-    @classmethod
-    def poll(cls, context):
-        if native.module is None:
-            cls.poll_message_set(native.problem)
-            return False
-        if context.mode != 'OBJECT':
-            cls.poll_message_set("Switch to Object Mode first")
-            return False
-        return True
-
-    def invoke(self, context, event):
-        context.window_manager.fileselect_add(self)
-        return {'RUNNING_MODAL'}
 
     # The model cache, shared with surfvol.volume_raycast, lives as long as the add-on, per .blend session.
     @classmethod
@@ -507,7 +505,7 @@ def vdb_target(path):
     return os.path.splitext(path)[0] + ".vdb"
 
 
-class SURFVOL_OT_volume_object(bpy.types.Operator, RawLayoutProperties):
+class SURFVOL_OT_volume_object(bpy.types.Operator, VolumeFileImport):
     """Add a volume file (NRRD, VTK, raw) as a Blender Volume object, for Blender's volume shaders and renderers:
     its samples are written to an OpenVDB file, which the object reads"""
 
@@ -521,20 +519,6 @@ class SURFVOL_OT_volume_object(bpy.types.Operator, RawLayoutProperties):
     vdb_path: StringProperty(name="OpenVDB File", description="Where the samples are written (empty: beside the "
                              "volume file, with the extension .vdb)", subtype='FILE_PATH', default="")
     overwrite: BoolProperty(name="Overwrite", description="Replace an existing OpenVDB file", default=False)
-
-    @classmethod
-    def poll(cls, context):
-        if native.module is None:
-            cls.poll_message_set(native.problem)
-            return False
-        if context.mode != 'OBJECT':
-            cls.poll_message_set("Switch to Object Mode first")
-            return False
-        return True
-
-    def invoke(self, context, event):
-        context.window_manager.fileselect_add(self)
-        return {'RUNNING_MODAL'}
 
     def draw(self, context):
         layout = self.layout
