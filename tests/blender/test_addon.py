@@ -75,7 +75,7 @@ def test_panel_in_sidebar_tab(addon):
     assert layout.texts("operator") == ["surfvol.curvature", "surfvol.curvature_glyphs", "surfvol.feature_lines",
                                         "surfvol.feature_edit", "surfvol.feature_edit", "surfvol.hatching",
                                         "surfvol.stripify", "surfvol.import_svc", "surfvol.export_svc",
-                                        "surfvol.volume_isosurface", "surfvol.volume_raycast"]
+                                        "surfvol.volume_isosurface", "surfvol.volume_raycast", "surfvol.volume_object"]
 
 
 def test_panel_offers_the_viewport_colour_after_a_run(addon):
