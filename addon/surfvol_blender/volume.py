@@ -511,7 +511,9 @@ class SURFVOL_OT_volume_object(bpy.types.Operator, VolumeFileImport):
 
     bl_idname = "surfvol.volume_object"
     bl_label = "Volume as Volume Object"
-    bl_options = {'REGISTER', 'UNDO'}
+    # No redo panel: a redo would run it again over the OpenVDB file it has just written, which Overwrite
+    # guards. The options are in the file browser's side panel; Ctrl+Z still removes the object.
+    bl_options = {'UNDO'}
 
     filepath: StringProperty(name="File", description="Volume file: NRRD (.nrrd, .nhdr), VTK legacy structured "
                              "points (.vtk) or headerless raw (.raw)", subtype='FILE_PATH')

@@ -431,9 +431,10 @@ def test_raycast_needs_a_perspective_camera_and_an_isosurface(addon, sphere_nrrd
         bpy.ops.surfvol.volume_raycast(source='FILE', filepath=str(sphere_nrrd) + ".missing", iso=RADIUS)
 
 
-def test_undo_removes_the_isosurface_in_a_window_session(addon, sphere_nrrd, tmp_path):
+def test_undo_removes_the_isosurface_and_the_volume_object_in_a_window_session(addon, sphere_nrrd, tmp_path):
     assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_volume_isosurface.bl_options
     assert {'REGISTER', 'UNDO'} <= bpy.types.SURFVOL_OT_volume_raycast.bl_options
+    assert bpy.types.SURFVOL_OT_volume_object.bl_options == {'UNDO'}  # no redo over the file it wrote
     xvfb_run = shutil.which("xvfb-run")
     if xvfb_run is None:
         pytest.fail("xvfb-run not found: the undo test needs Blender with a window", pytrace=False)
@@ -444,4 +445,5 @@ def test_undo_removes_the_isosurface_in_a_window_session(addon, sphere_nrrd, tmp
     assert result.exists(), f"exit code {process.returncode}\n{process.stdout}\n{process.stderr}"
     outcome = json.loads(result.read_text())
     assert outcome["error"] is None, outcome["error"]
-    assert outcome["steps"] == [["operator", True], ["undo", False], ["redo", True]]
+    assert outcome["steps"] == [["operator", True], ["undo", False], ["redo", True], ["volume object", True],
+                                ["undo", False]]

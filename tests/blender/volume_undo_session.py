@@ -1,4 +1,4 @@
-"""Undo/redo of surfvol.volume_isosurface, run by test_volume.py in a Blender with
+"""Undo/redo of surfvol.volume_isosurface, and undo of surfvol.volume_object, run by test_volume.py in a Blender with
 a window (under Xvfb): in background mode Blender has no undo stack.
 
     blender --factory-startup --python volume_undo_session.py -- ADDON_MODULE VOLUME RESULT_JSON
@@ -16,6 +16,10 @@ def exists():
     return any("surfvol_volume_path" in obj for obj in bpy.data.objects)
 
 
+def volume_object_exists():
+    return any(obj.type == 'VOLUME' for obj in bpy.data.objects)
+
+
 def run(addon_module, volume):
     assert bpy.ops.preferences.addon_enable(module=addon_module) == {'FINISHED'}
     bpy.ops.ed.undo_push(message="Start")
@@ -26,6 +30,10 @@ def run(addon_module, volume):
     steps.append(("undo", exists()))
     bpy.ops.ed.redo()
     steps.append(("redo", exists()))
+    assert bpy.ops.surfvol.volume_object('EXEC_DEFAULT', True, filepath=volume) == {'FINISHED'}
+    steps.append(("volume object", volume_object_exists()))
+    bpy.ops.ed.undo()
+    steps.append(("undo", volume_object_exists()))
     return steps
 
 
