@@ -42,7 +42,8 @@ MODELS = (
     ('FREUDENTHAL', "Quadratic C0 (Freudenthal)", "Quadratic interpolation on the Freudenthal partition"),
 )
 # The models with a ray caster, and its class in the native module.
-RAYCASTERS = {'SUPER_SPLINE': "Raycaster", 'TRILINEAR': "TrilinearRaycaster", 'LINEAR_TYPE6': "LinearType6Raycaster"}
+RAYCASTERS = {'SUPER_SPLINE': "Raycaster", 'TRILINEAR': "TrilinearRaycaster", 'LINEAR_TYPE6': "LinearType6Raycaster",
+              'FREUDENTHAL': "FreudenthalRaycaster"}
 BOUNDARY_MODELS = ('SUPER_SPLINE', 'TRIQUADRATIC')  # the models with a boundary mode
 BOUNDARIES = (
     ('CLAMP', "Clamp", "One cube per sample, the border repeated outside (a zero background stays zero)"),
@@ -455,7 +456,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         model = obj.get(MODEL_PROPERTY, 'SUPER_SPLINE')
         if model not in RAYCASTERS:
             raise ValueError(f"{obj.name!r} was made with the model {model}; ray casting supports the super spline, "
-                             "trilinear and linear type-6 models only (choose Volume: File)")
+                             "trilinear, linear type-6 and Freudenthal models only (choose Volume: File)")
         return obj[PATH_PROPERTY], raw, float(obj[ISO_PROPERTY]), model, obj.get(BOUNDARY_PROPERTY, 'CLAMP')
 
     def execute(self, context):

@@ -29,7 +29,7 @@ struct ModelChoice {
 
 bool has_boundary_mode(const std::string& model) { return model == "super_spline" || model == "triquadratic"; }
 bool has_ray_caster(const std::string& model) {
-  return model == "super_spline" || model == "trilinear" || model == "linear_type6";
+  return model == "super_spline" || model == "trilinear" || model == "linear_type6" || model == "freudenthal";
 }
 
 ModelChoice model_choice(Args& args) {
@@ -54,7 +54,7 @@ Model build_model(const Volume& volume, const ModelChoice& c) {
   return Model(std::in_place_type<SuperSpline>, volume, SuperSplineOptions{c.boundary});
 }
 
-using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster, LinearType6Raycaster>;
+using Caster = std::variant<SuperSplineRaycaster, TrilinearRaycaster, LinearType6Raycaster, FreudenthalRaycaster>;
 
 // The ray caster of a model for which has_ray_caster holds.
 Caster build_caster(const Model& model, int threads) {
@@ -62,7 +62,9 @@ Caster build_caster(const Model& model, int threads) {
     return Caster(std::in_place_type<SuperSplineRaycaster>, *spline, threads);
   if (const auto* trilinear = std::get_if<Trilinear>(&model))
     return Caster(std::in_place_type<TrilinearRaycaster>, *trilinear, threads);
-  return Caster(std::in_place_type<LinearType6Raycaster>, std::get<LinearType6>(model), threads);
+  if (const auto* linear = std::get_if<LinearType6>(&model))
+    return Caster(std::in_place_type<LinearType6Raycaster>, *linear, threads);
+  return Caster(std::in_place_type<FreudenthalRaycaster>, std::get<FreudenthalQuadratic>(model), threads);
 }
 
 // The boundary mode for the JSON report: null for the models without one.
@@ -187,7 +189,7 @@ int run_volume_render(Args args) {
   const ModelChoice choice = model_choice(args);
   if (!has_ray_caster(choice.model))
     throw UsageError("volume render: --model " + choice.model +
-                     " has no ray caster (super_spline, trilinear or linear_type6)");
+                     " has no ray caster (super_spline, trilinear, linear_type6 or freudenthal)");
   if (const auto t = args.integer("--threads", 0)) options.threads = *t;
   const std::string input = args.positional("input volume");
   args.finish();

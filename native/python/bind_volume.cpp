@@ -426,6 +426,14 @@ the tetrahedron's constant gradient.)");
                        py::keep_alive<1, 2>());
   bind_raycaster_methods(linear_raycaster);
 
+  py::class_<FreudenthalRaycaster> freudenthal_raycaster(m, "FreudenthalRaycaster",
+                                                         R"(Ray casting of a FreudenthalQuadratic model (quadratic
+C0 on the Freudenthal partition) with the same traversal, skipping, tiles and threads; the exact first root of
+the quadratic on each piece of the ray in a tetrahedron, normals from the model's gradient.)");
+  freudenthal_raycaster.def(py::init<const FreudenthalQuadratic&, int>(), py::arg("model"), py::arg("threads") = 0,
+                            py::keep_alive<1, 2>());
+  bind_raycaster_methods(freudenthal_raycaster);
+
   py::class_<PyIsosurface>(m, "IsosurfaceResult", "Iso-surface mesh (see surfvol.isosurface).")
       .def_readonly("vertices", &PyIsosurface::vertices, "(n, 3) float64")
       .def_readonly("triangles", &PyIsosurface::triangles, "(m, 3) int32, counter-clockwise seen from outside")

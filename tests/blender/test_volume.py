@@ -334,7 +334,7 @@ def srgb(linear):
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
 
 
-@pytest.mark.parametrize("model", ['SUPER_SPLINE', 'LINEAR_TYPE6'])
+@pytest.mark.parametrize("model", ['SUPER_SPLINE', 'LINEAR_TYPE6', 'FREUDENTHAL'])
 def test_raycast_matches_the_cli_for_the_same_camera(addon, sphere_nrrd, tmp_path, model):
     camera = add_camera(location=(1.9, -2.4, 1.1), lens=35.0)
     scene = bpy.context.scene
@@ -371,7 +371,12 @@ def test_raycast_of_an_isosurface_follows_its_model(addon, sphere_nrrd):
     hit = image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3].sum(axis=2) > 0
     assert 0.1 < hit.mean() < 0.9, hit.mean()  # the sphere, as the super spline's caster shows it
     isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model='FREUDENTHAL')
-    with pytest.raises(RuntimeError, match="ray casting supports the super spline, trilinear and linear type-6"):
+    assert bpy.ops.surfvol.volume_raycast(source='OBJECT') == {'FINISHED'}
+    freudenthal = image_pixels(bpy.data.images["surfvol Ray Cast"])[:, :, :3].sum(axis=2) > 0
+    assert 0.9 < freudenthal.sum() / hit.sum() < 1.1, (freudenthal.sum(), hit.sum())  # the same sphere
+    isosurface(filepath=str(sphere_nrrd), iso=RADIUS, model='TRIQUADRATIC')
+    with pytest.raises(RuntimeError, match="ray casting supports the super spline, trilinear, linear type-6 and "
+                       "Freudenthal models only"):
         bpy.ops.surfvol.volume_raycast(source='OBJECT')
 
 

@@ -377,6 +377,54 @@ TEST(LinearType6Raycast, AgreesWithBruteForceMarching) {
   expect_agrees_with_brute_force_marching<LinearType6, LinearType6Raycaster>();
 }
 
+TEST(FreudenthalRaycast, AgreesWithBruteForceMarching) {
+  expect_agrees_with_brute_force_marching<FreudenthalQuadratic, FreudenthalRaycaster>();
+}
+
+TEST(FreudenthalRaycast, QuadraticFunctionHitsAreExact) {
+  // The model reproduces quadratics, so the hits of |x - c|^2 = r^2 are the
+  // ray's first intersections with a sphere (up to the float samples), and
+  // the normals -∇f/|∇f| point to its centre.
+  Volume v;
+  v.dims = {11, 9, 13};
+  v.spacing = {0.2, 0.25, 0.16};
+  v.origin = {-1, -1, -1};
+  v.values.resize(v.num_samples());
+  const Vec3 centre{0.05, -0.02, 0.03};
+  for (std::size_t k = 0; k < v.dims[2]; ++k)
+    for (std::size_t j = 0; j < v.dims[1]; ++j)
+      for (std::size_t i = 0; i < v.dims[0]; ++i) {
+        const Vec3 p = v.position(double(i), double(j), double(k));
+        v.values[v.index(i, j, k)] =
+            float(std::pow(p[0] - centre[0], 2) + std::pow(p[1] - centre[1], 2) + std::pow(p[2] - centre[2], 2));
+      }
+  const FreudenthalQuadratic model(v);
+  const FreudenthalRaycaster caster(model);
+  const double radius = 0.6;
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-0.7, 0.7);
+  int hits = 0;
+  for (int n = 0; n < 1000; ++n) {
+    const Vec3 o{u(rng), u(rng), 3.0};
+    const Vec3 d = unit({u(rng) - o[0], u(rng) - o[1], u(rng) - o[2]});
+    // The analytic first intersection with the sphere.
+    const Vec3 oc{o[0] - centre[0], o[1] - centre[1], o[2] - centre[2]};
+    const double b = oc[0] * d[0] + oc[1] * d[1] + oc[2] * d[2];
+    const double disc = b * b - (oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - radius * radius);
+    const RayHit hit = caster.cast(o, d, radius * radius);
+    if (disc < 1e-6) {  // misses or grazes it
+      if (disc < -1e-6) EXPECT_FALSE(hit.hit) << "ray " << n;
+      continue;
+    }
+    ASSERT_TRUE(hit.hit) << "ray " << n;
+    EXPECT_NEAR(hit.t, -b - std::sqrt(disc), 1e-5) << "ray " << n;
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(hit.normal[a], -(hit.point[a] - centre[a]) / radius, 1e-4) << "ray " << n;
+    ++hits;
+  }
+  EXPECT_GT(hits, 300);
+}
+
 TEST(LinearType6Raycast, LinearFunctionHitsAreExact) {
   // The model reproduces linear functions (face and cell means of linear
   // samples are the function's values), so the hits of f = iso are the

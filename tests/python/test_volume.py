@@ -345,10 +345,11 @@ def test_cli_volume_render(cli, volumes, tmp_path):
     img = rc.render(0.05, eye=c["eye"], target=c["target"], up=c["up"], fov=30, width=64, height=48)
     assert img.hits == report["hits"]
     assert report["model"] == "super_spline" and report["boundary"] == "clamp"
-    # The trilinear and the linear type-6 casters: the module's images with the same camera.
+    # The comparison models' casters: the module's images with the same camera.
     volume = surfvol.read_volume(str(volumes / "hydrogen.nrrd"))
     for name, caster in (("trilinear", surfvol.TrilinearRaycaster(surfvol.Trilinear(volume))),
-                         ("linear_type6", surfvol.LinearType6Raycaster(surfvol.LinearType6(volume)))):
+                         ("linear_type6", surfvol.LinearType6Raycaster(surfvol.LinearType6(volume))),
+                         ("freudenthal", surfvol.FreudenthalRaycaster(surfvol.FreudenthalQuadratic(volume)))):
         p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size",
                             "64x48", "-o", str(out), "--json", "--fov", "30", "--model", name], capture_output=True,
                            text=True, check=True)
@@ -360,7 +361,7 @@ def test_cli_volume_render(cli, volumes, tmp_path):
         img.save_png(str(tmp_path / "module.png"))
         np.testing.assert_array_equal(read_png(out), read_png(tmp_path / "module.png"))
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--model",
-                        "freudenthal"], capture_output=True, text=True)
+                        "triquadratic"], capture_output=True, text=True)
     assert p.returncode == 2 and "no ray caster" in p.stderr
     # A lens shift: the same image as the module's with that shift, and a different one from no shift.
     p = subprocess.run([cli, "volume", "render", str(volumes / "hydrogen.nrrd"), "--iso", "0.05", "--size", "64x48",

@@ -29,6 +29,15 @@ class FreudenthalQuadratic {
   // Value and gradient at a world point; NaN outside the domain.
   bb::ValueGradient evaluate(const Vec3& p) const;
 
+  // The cubes of 2 x 2 x 2 sample cells per axis.
+  const std::array<int, 3>& num_cubes() const { return cubes_; }
+  // The Bernstein–Bézier coefficients (bb order: a2000 a1100 a1010 a1001
+  // a0200 ...) of the tetrahedron {u[order[0]] >= u[order[1]] >= u[order[2]]}
+  // of cube (i, j, k), u its local coordinates in [0, 1]^3; its vertices are
+  // 0, e_order[0], e_order[0] + e_order[1], (1, 1, 1), and its barycentric
+  // coordinates 1 - u[order[0]], u[order[0]] - u[order[1]], u[order[1]] - u[order[2]], u[order[2]].
+  std::array<double, 10> tetrahedron_coefficients(int i, int j, int k, const int order[3]) const;
+
  private:
   std::array<std::size_t, 3> dims_{};
   std::array<int, 3> cubes_{};

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "surfvol/freudenthal_quadratic.h"
 #include "surfvol/huge_page_allocator.h"
 #include "surfvol/linear_type6.h"
 #include "surfvol/progress.h"
@@ -141,7 +142,7 @@ class CellRaycaster {
                  const detail::GridBox& box) const;
 
   const Model& model_;
-  detail::RangeBricks ranges_;  // of the 8 samples of each cell
+  detail::RangeBricks ranges_;  // of each cell: its 8 samples, or its coefficients (Freudenthal)
 };
 
 // The trilinear model: along a ray in a cell it is a cubic; its first root is
@@ -162,6 +163,21 @@ using LinearType6Raycaster = CellRaycaster<LinearType6>;
 template <>
 RayHit CellRaycaster<LinearType6>::cast_in(const Vec3&, const Vec3&, double, bool, double, const detail::GridBox&) const;
 extern template class CellRaycaster<LinearType6>;
+
+// Quadratic C0 interpolation on the Freudenthal partition: its cells are the
+// model's cubes of 2 x 2 x 2 samples, their ranges the hull of the 6
+// tetrahedra's Bernstein–Bézier coefficients (which can leave the samples'
+// range). In a cube the ray is cut where the order of its local coordinates
+// changes (the planes x = y, y = z, x = z), and on each piece the quadratic
+// from the blossom, as the super spline's (8.7), with the same first root
+// (8.8). Normals: -∇/|∇| of the model at the hit.
+using FreudenthalRaycaster = CellRaycaster<FreudenthalQuadratic>;
+template <>
+CellRaycaster<FreudenthalQuadratic>::CellRaycaster(const FreudenthalQuadratic& model, int threads);
+template <>
+RayHit CellRaycaster<FreudenthalQuadratic>::cast_in(const Vec3&, const Vec3&, double, bool, double,
+                                                    const detail::GridBox&) const;
+extern template class CellRaycaster<FreudenthalQuadratic>;
 
 // Writes the image as an 8-bit RGB PNG: the linear rgb values are encoded
 // with the sRGB transfer curve (and an sRGB chunk says so). The zlib stream

@@ -16,6 +16,7 @@ from ._surfvol import (  # noqa: F401
     Error,
     FrameBuffer,
     FreudenthalQuadratic,
+    FreudenthalRaycaster,
     InvalidInput,
     IsosurfaceResult,
     LinearType6,

@@ -26,24 +26,11 @@ Vec3 FreudenthalQuadratic::domain_max() const {
           origin_[2] + 2.0 * cubes_[2] * spacing_[2]};
 }
 
-bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::size_t base[3];
-  double u[3];
-  for (int a = 0; a < 3; ++a) {
-    const double t = (p[a] - origin_[a]) / (2 * spacing_[a]);  // in cube units
-    if (!(t >= 0 && t <= cubes_[a])) return {kNaN, {kNaN, kNaN, kNaN}};
-    const int c = std::min(int(t), cubes_[a] - 1);
-    base[a] = 2 * std::size_t(c);
-    u[a] = t - c;
-  }
-  // The tetrahedron {u_s0 >= u_s1 >= u_s2}: vertices 0, e_s0, e_s0 + e_s1, (1,1,1).
-  int s[3] = {0, 1, 2};
-  std::sort(s, s + 3, [&](int a, int b) { return u[a] > u[b] || (u[a] == u[b] && a < b); });
+std::array<double, 10> FreudenthalQuadratic::tetrahedron_coefficients(int i, int j, int k, const int order[3]) const {
   int V[4][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1}};
-  V[1][s[0]] = 1;
-  V[2][s[0]] = V[2][s[1]] = 1;
-  const double lambda[4] = {1 - u[s[0]], u[s[0]] - u[s[1]], u[s[1]] - u[s[2]], u[s[2]]};
+  V[1][order[0]] = 1;
+  V[2][order[0]] = V[2][order[1]] = 1;
+  const std::size_t base[3] = {2 * std::size_t(i), 2 * std::size_t(j), 2 * std::size_t(k)};
   // Samples at doubled local coordinates D in {0, 1, 2}^3.
   auto sample = [&](int dx, int dy, int dz) {
     return double(values_[(base[0] + std::size_t(dx)) +
@@ -53,14 +40,32 @@ bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
   for (int v = 0; v < 4; ++v) f_vertex[v] = sample(2 * V[v][0], 2 * V[v][1], 2 * V[v][2]);
   // Quadratic interpolation at the domain points: a_vertex = f, a_edge = 2 f(mid) - (f(a) + f(b)) / 2.
   constexpr int pairs[10][2] = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 1}, {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}};
-  double a[10];
+  std::array<double, 10> a;
   for (int q = 0; q < 10; ++q) {
-    const int i = pairs[q][0], j = pairs[q][1];
-    a[q] = i == j ? f_vertex[i]
-                  : 2 * sample(V[i][0] + V[j][0], V[i][1] + V[j][1], V[i][2] + V[j][2]) -
-                        0.5 * (f_vertex[i] + f_vertex[j]);
+    const int u = pairs[q][0], w = pairs[q][1];
+    a[std::size_t(q)] = u == w ? f_vertex[u]
+                               : 2 * sample(V[u][0] + V[w][0], V[u][1] + V[w][1], V[u][2] + V[w][2]) -
+                                     0.5 * (f_vertex[u] + f_vertex[w]);
   }
-  const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a, lambda);
+  return a;
+}
+
+bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  int cube[3];
+  double u[3];
+  for (int a = 0; a < 3; ++a) {
+    const double t = (p[a] - origin_[a]) / (2 * spacing_[a]);  // in cube units
+    if (!(t >= 0 && t <= cubes_[a])) return {kNaN, {kNaN, kNaN, kNaN}};
+    cube[a] = std::min(int(t), cubes_[a] - 1);
+    u[a] = t - cube[a];
+  }
+  // The tetrahedron {u_s0 >= u_s1 >= u_s2}.
+  int s[3] = {0, 1, 2};
+  std::sort(s, s + 3, [&](int a, int b) { return u[a] > u[b] || (u[a] == u[b] && a < b); });
+  const double lambda[4] = {1 - u[s[0]], u[s[0]] - u[s[1]], u[s[1]] - u[s[2]], u[s[2]]};
+  const std::array<double, 10> a = tetrahedron_coefficients(cube[0], cube[1], cube[2], s);
+  const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a.data(), lambda);
   // ∇λ1 = e_s0 - e_s1, ∇λ2 = e_s1 - e_s2, ∇λ3 = e_s2 in cube units (7.5); cubes are 2 spacings wide.
   double g[3] = {0, 0, 0};
   g[s[0]] += r.edge_derivatives[0];

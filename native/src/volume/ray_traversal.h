@@ -4,7 +4,9 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <vector>
@@ -109,6 +111,17 @@ SURFVOL_INLINE inline bool traverse(const double g0[3], const double gd[3], doub
     if (idx[axis] < 0 || idx[axis] >= count[axis]) return false;
     t_next[axis] += t_delta[axis];
   }
+}
+
+// The largest float <= x, for finite x: a float range built from these (and
+// -float_at_most(-x) above) still contains every double it was made from.
+// One ulp step down is one step of the bit pattern.
+inline float float_at_most(double x) {
+  const float f = float(x);
+  if (double(f) <= x) return f;
+  if (f == 0) return -std::numeric_limits<float>::denorm_min();
+  const uint32_t bits = std::bit_cast<uint32_t>(f);
+  return std::bit_cast<float>(f > 0 ? bits - 1 : bits + 1);
 }
 
 // Whether a [min, max] range of the min-max structure holds iso.

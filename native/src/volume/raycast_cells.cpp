@@ -2,7 +2,8 @@
 // surfvol/raycast.h): the min-max structure of the cells' samples, the
 // whole-grid cast, and the render over the box of the cells that may hold iso.
 // Each model's cast_in is in its own file (raycast_trilinear.cpp,
-// raycast_linear_type6.cpp).
+// raycast_linear_type6.cpp, raycast_freudenthal.cpp, which also has the
+// Freudenthal model's own min-max structure).
 #include <cmath>
 
 #include "surfvol/errors.h"
@@ -36,5 +37,6 @@ void CellRaycaster<Model>::render(const RaycastOptions& o, RaycastImage& out) co
 
 template class CellRaycaster<Trilinear>;
 template class CellRaycaster<LinearType6>;
+template class CellRaycaster<FreudenthalQuadratic>;
 
 }  // namespace surfvol

@@ -26,6 +26,7 @@
 #include "common/parallel.h"
 #include "surfvol/errors.h"
 #include "surfvol/super_spline.h"
+#include "volume/ray_traversal.h"
 #include "volume/super_spline_kernel.h"
 
 namespace surfvol {
@@ -232,20 +233,6 @@ void SuperSpline::sample_rows(int j, int k, const float* rows[9]) const {
 
 namespace surfvol {
 
-namespace {
-
-// The largest float <= x, for finite x: the float range then still contains
-// every coefficient. One ulp step down is one step of the bit pattern.
-float float_at_most(double x) {
-  const float f = float(x);
-  if (double(f) <= x) return f;
-  if (f == 0) return -std::numeric_limits<float>::denorm_min();
-  const uint32_t bits = std::bit_cast<uint32_t>(f);
-  return std::bit_cast<float>(f > 0 ? bits - 1 : bits + 1);
-}
-
-}  // namespace
-
 std::size_t row_buffer_stride(int cubes_per_row) {
   // A multiple of 4 (whole SIMD steps) that is 8 more than a multiple of 8:
   // consecutive coefficient rows then start in different cache sets.
@@ -259,8 +246,8 @@ void cube_float_ranges(const SuperSpline& spline, int j, int k, float* lo, float
   hi_exact.resize(n);
   spline.row_ranges(j, k, lo_exact.data(), hi_exact.data());
   for (std::size_t i = 0; i < n; ++i) {
-    lo[i] = float_at_most(lo_exact[i]);
-    hi[i] = -float_at_most(-hi_exact[i]);
+    lo[i] = detail::float_at_most(lo_exact[i]);
+    hi[i] = -detail::float_at_most(-hi_exact[i]);
   }
 }
 
