@@ -14,22 +14,26 @@ using namespace surfvol;
 
 namespace {
 
+// f sampled (as floats) at origin + index * spacing.
+template <class F>
+Volume sampled_volume(const std::array<std::size_t, 3>& dims, const Vec3& spacing, const Vec3& origin, const F& f) {
+  Volume v;
+  v.dims = dims;
+  v.spacing = spacing;
+  v.origin = origin;
+  v.values.resize(v.num_samples());
+  for (std::size_t k = 0; k < dims[2]; ++k)
+    for (std::size_t j = 0; j < dims[1]; ++j)
+      for (std::size_t i = 0; i < dims[0]; ++i)
+        v.values[v.index(i, j, k)] = float(f(v.position(double(i), double(j), double(k))));
+  return v;
+}
+
 // s of f = -|x|^2 is f - 3h^2/4 (Theorem 8.3), so s = -(R^2 + 3h^2/4) is the sphere |x| = R.
 struct SphereCase {
   double h = 0.0625, R = 0.7;
-  Volume volume;
-  SphereCase() {
-    volume.dims = {36, 36, 36};
-    volume.spacing = {h, h, h};
-    volume.origin = {-17 * h, -17 * h, -17 * h};
-    volume.values.resize(volume.num_samples());
-    for (std::size_t k = 0; k < 36; ++k)
-      for (std::size_t j = 0; j < 36; ++j)
-        for (std::size_t i = 0; i < 36; ++i) {
-          const Vec3 p = volume.position(double(i), double(j), double(k));
-          volume.values[volume.index(i, j, k)] = float(-(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]));
-        }
-  }
+  Volume volume = sampled_volume({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
+                                 [](const Vec3& p) { return -(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]); });
   double iso() const { return -(R * R + 0.75 * h * h); }
 };
 
@@ -210,16 +214,9 @@ TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
   // at the box of the cells whose range holds iso; every pixel must be what cast()
   // (the whole grid) gives, for the three casters, and an iso-value outside all
   // ranges gives an empty image.
-  Volume v;
-  v.dims = {40, 40, 40};
-  v.values.resize(v.num_samples());
-  for (std::size_t k = 0; k < 40; ++k)
-    for (std::size_t j = 0; j < 40; ++j)
-      for (std::size_t i = 0; i < 40; ++i) {
-        const double r2 = (double(i) - 8) * (double(i) - 8) + (double(j) - 30) * (double(j) - 30) +
-                          (double(k) - 9) * (double(k) - 9);
-        v.values[v.index(i, j, k)] = float(std::exp(-r2 / 80));
-      }
+  const Volume v = sampled_volume({40, 40, 40}, {1, 1, 1}, {0, 0, 0}, [](const Vec3& p) {
+    return std::exp(-((p[0] - 8) * (p[0] - 8) + (p[1] - 30) * (p[1] - 30) + (p[2] - 9) * (p[2] - 9)) / 80);
+  });
   const SuperSpline s(v, {VolumeBoundary::Clamp});
   const Trilinear t(v, TrilinearGradient::CentralDifferences);
   const SuperSplineRaycaster spline_caster(s, 1);
@@ -281,17 +278,8 @@ TEST(Raycast, BadInput) {
 TEST(TrilinearRaycast, HyperbolicParaboloidHitsAreExact) {
   // The trilinear model reproduces f = x y, so the hits of x y = iso are the
   // roots of (ox + t dx)(oy + t dy) = iso.
-  Volume v;
-  v.dims = {17, 17, 9};
-  v.spacing = {0.125, 0.125, 0.25};
-  v.origin = {-1, -1, -1};
-  v.values.resize(v.num_samples());
-  for (std::size_t k = 0; k < 9; ++k)
-    for (std::size_t j = 0; j < 17; ++j)
-      for (std::size_t i = 0; i < 17; ++i) {
-        const Vec3 p = v.position(double(i), double(j), double(k));
-        v.values[v.index(i, j, k)] = float(p[0] * p[1]);
-      }
+  const Volume v =
+      sampled_volume({17, 17, 9}, {0.125, 0.125, 0.25}, {-1, -1, -1}, [](const Vec3& p) { return p[0] * p[1]; });
   const Trilinear model(v, TrilinearGradient::Analytic);
   const TrilinearRaycaster caster(model);
   const double iso = 0.15;
@@ -385,19 +373,10 @@ TEST(FreudenthalRaycast, QuadraticFunctionHitsAreExact) {
   // The model reproduces quadratics, so the hits of |x - c|^2 = r^2 are the
   // ray's first intersections with a sphere (up to the float samples), and
   // the normals -∇f/|∇f| point to its centre.
-  Volume v;
-  v.dims = {11, 9, 13};
-  v.spacing = {0.2, 0.25, 0.16};
-  v.origin = {-1, -1, -1};
-  v.values.resize(v.num_samples());
   const Vec3 centre{0.05, -0.02, 0.03};
-  for (std::size_t k = 0; k < v.dims[2]; ++k)
-    for (std::size_t j = 0; j < v.dims[1]; ++j)
-      for (std::size_t i = 0; i < v.dims[0]; ++i) {
-        const Vec3 p = v.position(double(i), double(j), double(k));
-        v.values[v.index(i, j, k)] =
-            float(std::pow(p[0] - centre[0], 2) + std::pow(p[1] - centre[1], 2) + std::pow(p[2] - centre[2], 2));
-      }
+  const Volume v = sampled_volume({11, 9, 13}, {0.2, 0.25, 0.16}, {-1, -1, -1}, [&](const Vec3& p) {
+    return std::pow(p[0] - centre[0], 2) + std::pow(p[1] - centre[1], 2) + std::pow(p[2] - centre[2], 2);
+  });
   const FreudenthalQuadratic model(v);
   const FreudenthalRaycaster caster(model);
   const double radius = 0.6;
@@ -429,18 +408,9 @@ TEST(LinearType6Raycast, LinearFunctionHitsAreExact) {
   // The model reproduces linear functions (face and cell means of linear
   // samples are the function's values), so the hits of f = iso are the
   // ray's intersections with a plane, and the normals are -∇f/|∇f|.
-  Volume v;
-  v.dims = {9, 7, 6};
-  v.spacing = {0.25, 0.5, 0.4};
-  v.origin = {-1, -1.5, -1};
-  v.values.resize(v.num_samples());
   const Vec3 a{0.3, -0.2, 0.5};
-  for (std::size_t k = 0; k < 6; ++k)
-    for (std::size_t j = 0; j < 7; ++j)
-      for (std::size_t i = 0; i < 9; ++i) {
-        const Vec3 p = v.position(double(i), double(j), double(k));
-        v.values[v.index(i, j, k)] = float(a[0] * p[0] + a[1] * p[1] + a[2] * p[2]);
-      }
+  const Volume v = sampled_volume({9, 7, 6}, {0.25, 0.5, 0.4}, {-1, -1.5, -1},
+                                  [&](const Vec3& p) { return a[0] * p[0] + a[1] * p[1] + a[2] * p[2]; });
   const LinearType6 model(v);
   const LinearType6Raycaster caster(model);
   const double iso = 0.05, length = std::hypot(a[0], a[1], a[2]);
