@@ -10,30 +10,17 @@
 #include "surfvol/errors.h"
 #include "surfvol/raycast.h"
 
+#include "sampled_volume.h"
+
 using namespace surfvol;
 
 namespace {
 
-// f sampled (as floats) at origin + index * spacing.
-template <class F>
-Volume sampled_volume(const std::array<std::size_t, 3>& dims, const Vec3& spacing, const Vec3& origin, const F& f) {
-  Volume v;
-  v.dims = dims;
-  v.spacing = spacing;
-  v.origin = origin;
-  v.values.resize(v.num_samples());
-  for (std::size_t k = 0; k < dims[2]; ++k)
-    for (std::size_t j = 0; j < dims[1]; ++j)
-      for (std::size_t i = 0; i < dims[0]; ++i)
-        v.values[v.index(i, j, k)] = float(f(v.position(double(i), double(j), double(k))));
-  return v;
-}
-
 // s of f = -|x|^2 is f - 3h^2/4 (Theorem 8.3), so s = -(R^2 + 3h^2/4) is the sphere |x| = R.
 struct SphereCase {
   double h = 0.0625, R = 0.7;
-  Volume volume = sampled_volume({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
-                                 [](const Vec3& p) { return -(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]); });
+  Volume volume = test::sample({36, 36, 36}, {h, h, h}, {-17 * h, -17 * h, -17 * h},
+                               [](double x, double y, double z) { return -(x * x + y * y + z * z); });
   double iso() const { return -(R * R + 0.75 * h * h); }
 };
 
@@ -214,8 +201,8 @@ TEST(Raycast, RenderClipsRaysToTheBlocksThatMayHoldIso) {
   // at the box of the cells whose range holds iso; every pixel must be what cast()
   // (the whole grid) gives, for the three casters, and an iso-value outside all
   // ranges gives an empty image.
-  const Volume v = sampled_volume({40, 40, 40}, {1, 1, 1}, {0, 0, 0}, [](const Vec3& p) {
-    return std::exp(-((p[0] - 8) * (p[0] - 8) + (p[1] - 30) * (p[1] - 30) + (p[2] - 9) * (p[2] - 9)) / 80);
+  const Volume v = test::sample({40, 40, 40}, {1, 1, 1}, {0, 0, 0}, [](double x, double y, double z) {
+    return std::exp(-((x - 8) * (x - 8) + (y - 30) * (y - 30) + (z - 9) * (z - 9)) / 80);
   });
   const SuperSpline s(v, {VolumeBoundary::Clamp});
   const Trilinear t(v, TrilinearGradient::CentralDifferences);
@@ -279,7 +266,7 @@ TEST(TrilinearRaycast, HyperbolicParaboloidHitsAreExact) {
   // The trilinear model reproduces f = x y, so the hits of x y = iso are the
   // roots of (ox + t dx)(oy + t dy) = iso.
   const Volume v =
-      sampled_volume({17, 17, 9}, {0.125, 0.125, 0.25}, {-1, -1, -1}, [](const Vec3& p) { return p[0] * p[1]; });
+      test::sample({17, 17, 9}, {0.125, 0.125, 0.25}, {-1, -1, -1}, [](double x, double y, double) { return x * y; });
   const Trilinear model(v, TrilinearGradient::Analytic);
   const TrilinearRaycaster caster(model);
   const double iso = 0.15;
@@ -374,8 +361,8 @@ TEST(FreudenthalRaycast, QuadraticFunctionHitsAreExact) {
   // ray's first intersections with a sphere (up to the float samples), and
   // the normals -∇f/|∇f| point to its centre.
   const Vec3 centre{0.05, -0.02, 0.03};
-  const Volume v = sampled_volume({11, 9, 13}, {0.2, 0.25, 0.16}, {-1, -1, -1}, [&](const Vec3& p) {
-    return std::pow(p[0] - centre[0], 2) + std::pow(p[1] - centre[1], 2) + std::pow(p[2] - centre[2], 2);
+  const Volume v = test::sample({11, 9, 13}, {0.2, 0.25, 0.16}, {-1, -1, -1}, [&](double x, double y, double z) {
+    return std::pow(x - centre[0], 2) + std::pow(y - centre[1], 2) + std::pow(z - centre[2], 2);
   });
   const FreudenthalQuadratic model(v);
   const FreudenthalRaycaster caster(model);
@@ -409,8 +396,8 @@ TEST(LinearType6Raycast, LinearFunctionHitsAreExact) {
   // samples are the function's values), so the hits of f = iso are the
   // ray's intersections with a plane, and the normals are -∇f/|∇f|.
   const Vec3 a{0.3, -0.2, 0.5};
-  const Volume v = sampled_volume({9, 7, 6}, {0.25, 0.5, 0.4}, {-1, -1.5, -1},
-                                  [&](const Vec3& p) { return a[0] * p[0] + a[1] * p[1] + a[2] * p[2]; });
+  const Volume v = test::sample({9, 7, 6}, {0.25, 0.5, 0.4}, {-1, -1.5, -1},
+                                [&](double x, double y, double z) { return a[0] * x + a[1] * y + a[2] * z; });
   const LinearType6 model(v);
   const LinearType6Raycaster caster(model);
   const double iso = 0.05, length = std::hypot(a[0], a[1], a[2]);
