@@ -214,9 +214,20 @@ class RawLayoutProperties:
     raw_spacing: FloatVectorProperty(name="Spacing", size=3, default=(1.0, 1.0, 1.0), min=1e-9, subtype='XYZ')
     raw_origin: FloatVectorProperty(name="Origin", size=3, default=(0.0, 0.0, 0.0), subtype='XYZ')
 
+    def raw_layout_for(self, path):
+        """The raw layout for reading `path`: these properties for a .raw file, else None."""
+        return raw_layout(self) if is_raw(path) else None
+
 
 class VolumeFileImport(RawLayoutProperties):
     """Mixin for the operators that read a volume file chosen in a file browser, in Object Mode."""
+
+    def draw_file(self, context, layout):
+        """The file (unless the file browser shows it) and, for a .raw file, its layout."""
+        if not isinstance(context.space_data, bpy.types.SpaceFileBrowser):
+            layout.prop(self, "filepath")
+        if is_raw(self.filepath):
+            _draw_raw_layout(layout, self)
 
     @classmethod
     def poll(cls, context):
@@ -269,11 +280,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, VolumeFileImport):
     def draw(self, context):
         layout = self.layout
         layout.use_property_split = True
-        if not isinstance(context.space_data, bpy.types.SpaceFileBrowser):
-            layout.prop(self, "filepath")
-        path = bpy.path.abspath(self.filepath)
-        if is_raw(path):
-            _draw_raw_layout(layout, self)
+        self.draw_file(context, layout)
         layout.prop(self, "model")
         if self.model in BOUNDARY_MODELS:
             layout.prop(self, "boundary")
@@ -285,7 +292,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, VolumeFileImport):
         row = layout.row()
         row.enabled = not self.mid_range
         row.prop(self, "iso")
-        found = data_range(path, raw_layout(self)) if self.filepath else None
+        found = data_range(bpy.path.abspath(self.filepath), raw_layout(self)) if self.filepath else None
         if found is not None:
             layout.label(text=f"Data range: {found[0]:.6g} .. {found[1]:.6g}", icon='INFO')
 
@@ -295,7 +302,7 @@ class SURFVOL_OT_volume_isosurface(bpy.types.Operator, VolumeFileImport):
         if not self.filepath:
             self.report({'ERROR'}, "surfvol: choose a volume file (NRRD, VTK, OpenVDB or raw)")
             return {'CANCELLED'}
-        raw = raw_layout(self) if is_raw(path) else None
+        raw = self.raw_layout_for(path)
         start = time.perf_counter()
         # One progress indicator for the extraction and Blender's mesh, which
         # takes longer for large surfaces (docs/blender.md, "Large meshes").
@@ -446,7 +453,7 @@ class SURFVOL_OT_volume_raycast(bpy.types.Operator, RawLayoutProperties):
         """(path, raw layout or None, iso, model, boundary) from the active object or the properties."""
         if self.source == 'FILE':
             path = bpy.path.abspath(self.filepath)
-            return path, raw_layout(self) if is_raw(path) else None, self.iso, self.model, self.boundary
+            return path, self.raw_layout_for(path), self.iso, self.model, self.boundary
         obj = context.active_object
         if obj is None or PATH_PROPERTY not in obj:
             raise ValueError("the active object is not an iso-surface made by surfvol Volume Iso-Surface; "
@@ -526,10 +533,7 @@ class SURFVOL_OT_volume_object(bpy.types.Operator, VolumeFileImport):
     def draw(self, context):
         layout = self.layout
         layout.use_property_split = True
-        if not isinstance(context.space_data, bpy.types.SpaceFileBrowser):
-            layout.prop(self, "filepath")
-        if is_raw(self.filepath):
-            _draw_raw_layout(layout, self)
+        self.draw_file(context, layout)
         layout.prop(self, "vdb_path")
         layout.prop(self, "overwrite")
 
@@ -547,7 +551,7 @@ class SURFVOL_OT_volume_object(bpy.types.Operator, VolumeFileImport):
         try:
             if os.path.exists(target) and not self.overwrite:
                 raise surfvol.InvalidInput(f"{target} exists; choose another OpenVDB File or tick Overwrite")
-            volume = read_volume(path, raw_layout(self) if is_raw(path) else None)
+            volume = read_volume(path, self.raw_layout_for(path))
             surfvol.write_vdb(target, volume)
             high = float(np.abs(volume.values).max())
         except surfvol.Error as error:

@@ -31,12 +31,16 @@ class FreudenthalQuadratic {
 
   // The cubes of 2 x 2 x 2 sample cells per axis.
   const std::array<int, 3>& num_cubes() const { return cubes_; }
+  // A cube's tetrahedra are {u[order[0]] >= u[order[1]] >= u[order[2]]} for
+  // the six orders of the axes, u the cube's local coordinates in [0, 1]^3;
+  // the vertices of one are 0, e_order[0], e_order[0] + e_order[1], (1, 1, 1).
+  // The order of the tetrahedron that holds u (ties by axis number):
+  static std::array<int, 3> tetrahedron_order(const std::array<double, 3>& u);
+  // u's barycentric coordinates in the tetrahedron of `order`.
+  static std::array<double, 4> barycentric(const std::array<int, 3>& order, const std::array<double, 3>& u);
   // The Bernstein–Bézier coefficients (bb order: a2000 a1100 a1010 a1001
-  // a0200 ...) of the tetrahedron {u[order[0]] >= u[order[1]] >= u[order[2]]}
-  // of cube (i, j, k), u its local coordinates in [0, 1]^3; its vertices are
-  // 0, e_order[0], e_order[0] + e_order[1], (1, 1, 1), and its barycentric
-  // coordinates 1 - u[order[0]], u[order[0]] - u[order[1]], u[order[1]] - u[order[2]], u[order[2]].
-  std::array<double, 10> tetrahedron_coefficients(int i, int j, int k, const int order[3]) const;
+  // a0200 ...) of the tetrahedron of `order` in cube (i, j, k).
+  std::array<double, 10> tetrahedron_coefficients(int i, int j, int k, const std::array<int, 3>& order) const;
 
  private:
   std::array<std::size_t, 3> dims_{};

@@ -26,7 +26,24 @@ Vec3 FreudenthalQuadratic::domain_max() const {
           origin_[2] + 2.0 * cubes_[2] * spacing_[2]};
 }
 
-std::array<double, 10> FreudenthalQuadratic::tetrahedron_coefficients(int i, int j, int k, const int order[3]) const {
+std::array<int, 3> FreudenthalQuadratic::tetrahedron_order(const std::array<double, 3>& u) {
+  auto before = [&](int a, int b) {
+    const double ua = u[std::size_t(a)], ub = u[std::size_t(b)];
+    return ua > ub || (ua == ub && a < b);
+  };
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(), before);
+  return order;
+}
+
+std::array<double, 4> FreudenthalQuadratic::barycentric(const std::array<int, 3>& order,
+                                                        const std::array<double, 3>& u) {
+  const double u0 = u[std::size_t(order[0])], u1 = u[std::size_t(order[1])], u2 = u[std::size_t(order[2])];
+  return {1 - u0, u0 - u1, u1 - u2, u2};
+}
+
+std::array<double, 10> FreudenthalQuadratic::tetrahedron_coefficients(int i, int j, int k,
+                                                                      const std::array<int, 3>& order) const {
   int V[4][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1}};
   V[1][order[0]] = 1;
   V[2][order[0]] = V[2][order[1]] = 1;
@@ -53,19 +70,17 @@ std::array<double, 10> FreudenthalQuadratic::tetrahedron_coefficients(int i, int
 bb::ValueGradient FreudenthalQuadratic::evaluate(const Vec3& p) const {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   int cube[3];
-  double u[3];
+  std::array<double, 3> u;
   for (int a = 0; a < 3; ++a) {
     const double t = (p[a] - origin_[a]) / (2 * spacing_[a]);  // in cube units
     if (!(t >= 0 && t <= cubes_[a])) return {kNaN, {kNaN, kNaN, kNaN}};
     cube[a] = std::min(int(t), cubes_[a] - 1);
-    u[a] = t - cube[a];
+    u[std::size_t(a)] = t - cube[a];
   }
-  // The tetrahedron {u_s0 >= u_s1 >= u_s2}.
-  int s[3] = {0, 1, 2};
-  std::sort(s, s + 3, [&](int a, int b) { return u[a] > u[b] || (u[a] == u[b] && a < b); });
-  const double lambda[4] = {1 - u[s[0]], u[s[0]] - u[s[1]], u[s[1]] - u[s[2]], u[s[2]]};
+  const std::array<int, 3> s = tetrahedron_order(u);
+  const std::array<double, 4> lambda = barycentric(s, u);
   const std::array<double, 10> a = tetrahedron_coefficients(cube[0], cube[1], cube[2], s);
-  const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a.data(), lambda);
+  const bb::ValueAndEdgeDerivatives r = bb::de_casteljau_value_and_derivatives<2>(a.data(), lambda.data());
   // ∇λ1 = e_s0 - e_s1, ∇λ2 = e_s1 - e_s2, ∇λ3 = e_s2 in cube units (7.5); cubes are 2 spacings wide.
   double g[3] = {0, 0, 0};
   g[s[0]] += r.edge_derivatives[0];

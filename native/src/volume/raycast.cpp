@@ -13,7 +13,7 @@
 #include <string>
 
 #include "surfvol/errors.h"
-#include "volume/quadratic_root.h"
+#include "volume/quadratic_piece.h"
 #include "volume/ray_traversal.h"
 #include "volume/tetrahedron_hull.h"
 #include "volume/type6_ray_pieces.h"
@@ -106,17 +106,6 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
     return type6::barycentric_in_cube(tet, origin_local[0] + t * gd[0], origin_local[1] + t * gd[1],
                                       origin_local[2] + t * gd[2]);
   };
-  // The blossom of the piece at (λ, λ') is λ·(A λ') with A the symmetric
-  // matrix of the 10 coefficients; A λ' is one de Casteljau step.
-  auto times_lambda = [](const double* coeff, const std::array<double, 4>& l, double out[4]) {
-    double b[10];
-    for (int q = 0; q < 10; ++q) b[q] = coeff[q];
-    bb::de_casteljau_to_linear<2>(b, l.data());
-    for (int q = 0; q < 4; ++q) out[q] = b[q];
-  };
-  auto dot = [](const std::array<double, 4>& l, const double b[4]) {
-    return l[0] * b[0] + l[1] * b[1] + l[2] * b[2] + l[3] * b[3];
-  };
   std::optional<detail::Type6RayPlanes> planes;
   // The tetrahedra of one cube along [t_a, t_b].
   auto in_cube = [&](const std::array<int, 3>& c, std::size_t cube, double t_a, double t_b) SURFVOL_INLINE {
@@ -146,14 +135,14 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       // value w equals, with one de Casteljau step fewer).
       const auto l0 = lambda_at(origin_local, tet, s0), l1 = lambda_at(origin_local, tet, s1);
       double a1[4], a0[4]{};  // A λ1, and A λ0 where needed: without a carried start value, and at a root
-      times_lambda(coeff, l1, a1);
+      detail::times_lambda(coeff, l1, a1);
       const bool start_known = !std::isnan(carried);
       double w1 = carried;
       if (!start_known) {
-        times_lambda(coeff, l0, a0);
-        w1 = dot(l0, a0) - iso;
+        detail::times_lambda(coeff, l0, a0);
+        w1 = detail::dot4(l0, a0) - iso;
       }
-      const double w2 = dot(l1, a1) - iso, middle = dot(l0, a1) - iso;
+      const double w2 = detail::dot4(l1, a1) - iso, middle = detail::dot4(l0, a1) - iso;
       carried = w2;
       const double tau = detail::first_root(w1, middle, w2);
       if (tau < 0) return false;
@@ -162,7 +151,7 @@ RayHit SuperSplineRaycaster::cast_in(const Vec3& origin, const Vec3& direction, 
       for (int d = 0; d < 3; ++d) hit.point[d] = origin[d] + hit.t * direction[d];
       // The normal from the spline's gradient at the root. A λ is linear in
       // λ, and λ is linear along the piece: A λ there is (1 - τ) A λ0 + τ A λ1.
-      if (start_known) times_lambda(coeff, l0, a0);
+      if (start_known) detail::times_lambda(coeff, l0, a0);
       double b[4];
       for (int q = 0; q < 4; ++q) b[q] = a0[q] + tau * (a1[q] - a0[q]);
       const Vec3 g = cube_piece_gradient(tet, bb::edge_derivatives_from_linear<2>(b), h);

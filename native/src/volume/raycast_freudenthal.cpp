@@ -9,35 +9,14 @@
 #include <limits>
 
 #include "surfvol/raycast.h"
-#include "volume/quadratic_root.h"
+#include "volume/quadratic_piece.h"
 #include "volume/ray_traversal.h"
 
 namespace surfvol {
 namespace {
 
-// The six tetrahedra of a cube: {u[o[0]] >= u[o[1]] >= u[o[2]]} for the six orders o.
-constexpr int kOrders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-
-// The blossom B(l, m) of the quadratic with coefficients a (bb order): B(l, l)
-// is its value at l, and B(l0, l1) the middle Bernstein coefficient of its
-// restriction to the segment from l0 to l1.
-double blossom(const std::array<double, 10>& a, const double l[4], const double m[4]) {
-  constexpr int pairs[10][2] = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 1}, {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}};
-  double sum = 0;
-  for (int q = 0; q < 10; ++q) {
-    const int i = pairs[q][0], j = pairs[q][1];
-    sum += a[std::size_t(q)] * (i == j ? l[i] * m[i] : l[i] * m[j] + l[j] * m[i]);
-  }
-  return sum;
-}
-
-// Barycentric coordinates of local point u in the tetrahedron of `order`.
-void barycentric(const int order[3], const double u[3], double l[4]) {
-  l[0] = 1 - u[order[0]];
-  l[1] = u[order[0]] - u[order[1]];
-  l[2] = u[order[1]] - u[order[2]];
-  l[3] = u[order[2]];
-}
+// The six tetrahedra of a cube: one per order of the axes (FreudenthalQuadratic::tetrahedron_order).
+constexpr std::array<std::array<int, 3>, 6> kOrders{{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 
 }  // namespace
 
@@ -72,6 +51,9 @@ RayHit CellRaycaster<FreudenthalQuadratic>::cast_in(const Vec3& origin, const Ve
   auto in_cube = [&](const int* c, double t_a, double t_b) SURFVOL_INLINE {
     // Local coordinates u = u0 + t gd; the tetrahedron changes where two of them are equal.
     const double u0[3] = {g0[0] - c[0], g0[1] - c[1], g0[2] - c[2]};
+    auto u_at = [&](double t) {
+      return std::array<double, 3>{u0[0] + t * gd[0], u0[1] + t * gd[1], u0[2] + t * gd[2]};
+    };
     double cuts[5] = {t_a, t_b, t_b, t_b, t_b};
     int count = 1;
     constexpr int planes[3][2] = {{0, 1}, {1, 2}, {0, 2}};
@@ -88,21 +70,23 @@ RayHit CellRaycaster<FreudenthalQuadratic>::cast_in(const Vec3& origin, const Ve
     for (int s = 0; s < count; ++s) {
       const double s0 = cuts[s], s1 = cuts[s + 1];
       if (!(s1 > s0)) continue;
-      // The piece's tetrahedron from the order of u at its middle (ties as FreudenthalQuadratic::evaluate).
-      const double mid = 0.5 * (s0 + s1);
-      const double um[3] = {u0[0] + mid * gd[0], u0[1] + mid * gd[1], u0[2] + mid * gd[2]};
-      int order[3] = {0, 1, 2};
-      std::sort(order, order + 3, [&](int a, int b) { return um[a] > um[b] || (um[a] == um[b] && a < b); });
+      // The piece's tetrahedron from the order of u at its middle, its
+      // quadratic from the blossom (quadratic_piece.h).
+      const std::array<int, 3> order = FreudenthalQuadratic::tetrahedron_order(u_at(0.5 * (s0 + s1)));
       const std::array<double, 10> a = model_.tetrahedron_coefficients(c[0], c[1], c[2], order);
-      const double ua[3] = {u0[0] + s0 * gd[0], u0[1] + s0 * gd[1], u0[2] + s0 * gd[2]};
-      const double ub[3] = {u0[0] + s1 * gd[0], u0[1] + s1 * gd[1], u0[2] + s1 * gd[2]};
-      double l0[4], l1[4];
-      barycentric(order, ua, l0);
-      barycentric(order, ub, l1);
-      const double w1 = std::isnan(carried) ? blossom(a, l0, l0) - iso : carried;
-      const double w2 = blossom(a, l1, l1) - iso;
+      const std::array<double, 4> l0 = FreudenthalQuadratic::barycentric(order, u_at(s0)),
+                                  l1 = FreudenthalQuadratic::barycentric(order, u_at(s1));
+      double a1[4];
+      detail::times_lambda(a.data(), l1, a1);
+      double w1 = carried;
+      if (std::isnan(carried)) {
+        double a0[4];
+        detail::times_lambda(a.data(), l0, a0);
+        w1 = detail::dot4(l0, a0) - iso;
+      }
+      const double w2 = detail::dot4(l1, a1) - iso;
       carried = w2;
-      const double tau = detail::first_root(w1, blossom(a, l0, l1) - iso, w2);
+      const double tau = detail::first_root(w1, detail::dot4(l0, a1) - iso, w2);
       if (tau < 0) continue;
       hit.hit = true;
       hit.t = s0 + tau * (s1 - s0);

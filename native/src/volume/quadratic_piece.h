@@ -1,13 +1,30 @@
-// Internal: the first root of a quadratic piece of a ray, in Bernstein form,
-// shared by the ray casters whose models are quadratic per tetrahedron (the
-// super spline, quadratic C0 on the Freudenthal partition).
+// Internal: a ray's piece in a tetrahedron where the model is a quadratic
+// (10 Bernstein–Bézier coefficients), shared by the ray casters of such
+// models (the super spline, quadratic C0 on the Freudenthal partition): the
+// piece's own Bernstein coefficients from the blossom, and their first root.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 
+#include "surfvol/bernstein_bezier.h"
 #include "volume/ray_traversal.h"
 
 namespace surfvol::detail {
+
+// The blossom of the quadratic at (λ, λ') is λ·(A λ') with A the symmetric
+// matrix of its 10 coefficients; A λ' is one de Casteljau step. On the piece
+// from λ0 to λ1 the Bernstein coefficients are λ0·Aλ0, λ0·Aλ1, λ1·Aλ1.
+SURFVOL_INLINE inline void times_lambda(const double* coefficients, const std::array<double, 4>& l, double out[4]) {
+  double b[10];
+  for (int q = 0; q < 10; ++q) b[q] = coefficients[q];
+  bb::de_casteljau_to_linear<2>(b, l.data());
+  for (int q = 0; q < 4; ++q) out[q] = b[q];
+}
+
+SURFVOL_INLINE inline double dot4(const std::array<double, 4>& l, const double b[4]) {
+  return l[0] * b[0] + l[1] * b[1] + l[2] * b[2] + l[3] * b[3];
+}
 
 // The smallest τ in [0, 1] where the quadratic with Bernstein coefficients
 // b0, b1, b2 on [0, 1] vanishes, or -1. Power form α τ² + β τ + γ as in
